@@ -77,6 +77,21 @@ fn parameters(s: &Scene) -> String {
             s.underwater.spacing,
             s.underwater.shadow_map
         ),
+        PipelineKind::SurfaceCaustics => {
+            let q = &s.surface_caustics;
+            format!(
+                "{} bands, {grid}, {} slabs × {} m ({}² texels), floor {}², {} reflection slabs, {} reflected planes × {} m, shadow maps {}²",
+                s.bands.len(),
+                q.planes,
+                q.spacing,
+                q.slice_size,
+                q.floor_size,
+                q.reflection_planes,
+                q.reflected_planes,
+                q.reflected_spacing,
+                q.shadow_map
+            )
+        }
         PipelineKind::Surface => format!("{} bands, {grid}", s.bands.len()),
     }
 }

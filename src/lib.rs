@@ -33,6 +33,7 @@ pub mod render;
 pub mod scene;
 pub mod sea_colour;
 pub mod surface;
+pub mod surface_caustics;
 pub mod underwater;
 
 /// Every error the library returns, by layer.

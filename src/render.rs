@@ -115,6 +115,7 @@ pub enum Pipeline {
     Surface(Box<crate::above_water::AboveWater>),
     SeaColour(Box<crate::sea_colour::SeaColour>),
     Underwater(Box<crate::underwater::Underwater>),
+    SurfaceCaustics(Box<crate::surface_caustics::SurfaceCaustics>),
 }
 
 impl Pipeline {
@@ -124,6 +125,11 @@ impl Pipeline {
             PipelineKind::Surface => Pipeline::Surface(Box::new(crate::above_water::AboveWater::new(ctx, scene)?)),
             PipelineKind::SeaColour => Pipeline::SeaColour(Box::new(crate::sea_colour::SeaColour::new(ctx, scene)?)),
             PipelineKind::Underwater => Pipeline::Underwater(Box::new(crate::underwater::Underwater::new(ctx, scene)?)),
+            PipelineKind::SurfaceCaustics => {
+                let mut scene = scene.clone();
+                crate::surface_caustics::animate::at_time(&mut scene)?;
+                Pipeline::SurfaceCaustics(Box::new(crate::surface_caustics::SurfaceCaustics::new(ctx, &scene)?))
+            }
         })
     }
 
@@ -132,13 +138,14 @@ impl Pipeline {
             Pipeline::Surface(p) => p.render(ctx),
             Pipeline::SeaColour(p) => p.render(ctx, opts.scattering, opts.dump_maps.as_deref()),
             Pipeline::Underwater(p) => p.render(ctx),
+            Pipeline::SurfaceCaustics(p) => p.render(ctx),
         }
     }
 
     /// CPU time spent on precomputed tables at creation, ms (0 when there are none).
     pub fn precompute_ms(&self) -> f64 {
         match self {
-            Pipeline::Surface(_) | Pipeline::Underwater(_) => 0.0,
+            Pipeline::Surface(_) | Pipeline::Underwater(_) | Pipeline::SurfaceCaustics(_) => 0.0,
             Pipeline::SeaColour(p) => p.precompute_ms,
         }
     }

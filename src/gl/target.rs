@@ -13,6 +13,8 @@ use super::{Context, GlError};
 pub struct FloatTarget {
     fbo: Framebuffer,
     color: Texture2d,
+    /// Further colour attachments (COLOR_ATTACHMENT1…), written by `out` locations 1….
+    extra: Vec<Texture2d>,
     _depth_stencil: Renderbuffer,
     pub width: usize,
     pub height: usize,
@@ -21,6 +23,23 @@ pub struct FloatTarget {
 
 impl FloatTarget {
     pub fn new(ctx: &Context, name: &str, width: usize, height: usize) -> Result<FloatTarget, GlError> {
+        FloatTarget::with_attachments(ctx, name, width, height, 1)
+    }
+
+    /// A target with `attachments` RGBA32F colour textures (multiple render targets: fragment
+    /// output location i writes attachment i), 1 ≤ attachments ≤ 4 (GL 3.3 guarantees 8).
+    pub fn with_attachments(
+        ctx: &Context,
+        name: &str,
+        width: usize,
+        height: usize,
+        attachments: usize,
+    ) -> Result<FloatTarget, GlError> {
+        if !(1..=4).contains(&attachments) {
+            return Err(GlError::Invalid(format!(
+                "render target `{name}`: {attachments} colour attachments (1..=4)"
+            )));
+        }
         let info = ctx.info();
         let max = (info.max_renderbuffer_size.min(info.max_texture_size))
             .min(info.max_viewport[0].min(info.max_viewport[1]))
@@ -44,6 +63,13 @@ impl FloatTarget {
             },
             None,
         )?;
+        let sampling = Sampling {
+            linear: false,
+            repeat_s: false,
+        };
+        let extra = (1..attachments)
+            .map(|_| Texture2d::new(ctx, width, height, TextureFormat::Rgba32f, sampling, None))
+            .collect::<Result<Vec<_>, _>>()?;
         let ds = Renderbuffer::depth_stencil(ctx, width, height)?;
         let fbo = Framebuffer::new(ctx)?;
         let gl = ctx.gl();
@@ -57,6 +83,15 @@ impl FloatTarget {
                 Some(color.id),
                 0,
             );
+            for (i, t) in extra.iter().enumerate() {
+                gl.framebuffer_texture_2d(
+                    glow::FRAMEBUFFER,
+                    glow::COLOR_ATTACHMENT1 + i as u32,
+                    glow::TEXTURE_2D,
+                    Some(t.id),
+                    0,
+                );
+            }
             gl.framebuffer_renderbuffer(
                 glow::FRAMEBUFFER,
                 glow::DEPTH_STENCIL_ATTACHMENT,
@@ -77,6 +112,7 @@ impl FloatTarget {
         Ok(FloatTarget {
             fbo,
             color,
+            extra,
             _depth_stencil: ds,
             width,
             height,
@@ -89,32 +125,64 @@ impl FloatTarget {
         &self.color
     }
 
+    /// Colour attachment `i` (0 is [`FloatTarget::color`]).
+    pub fn color_at(&self, i: usize) -> &Texture2d {
+        if i == 0 {
+            &self.color
+        } else {
+            &self.extra[i - 1]
+        }
+    }
+
+    /// Number of colour attachments.
+    pub fn attachments(&self) -> usize {
+        1 + self.extra.len()
+    }
+
     pub(crate) fn bind(&self, ctx: &Context) {
+        let buffers: Vec<u32> = (0..self.attachments() as u32)
+            .map(|i| glow::COLOR_ATTACHMENT0 + i)
+            .collect();
         // SAFETY: binding our FBO and setting the viewport to its size.
         unsafe {
             let gl = ctx.gl();
             gl.bind_framebuffer(glow::FRAMEBUFFER, Some(self.fbo.id));
-            gl.draw_buffers(&[glow::COLOR_ATTACHMENT0]);
+            gl.draw_buffers(&buffers);
             gl.viewport(0, 0, self.width as i32, self.height as i32);
         }
     }
 
     /// A one-line description for the pass trace.
     pub fn describe(&self) -> String {
+        let colour = (0..self.attachments())
+            .map(|i| format!("COLOR_ATTACHMENT{i}"))
+            .collect::<Vec<_>>()
+            .join(", ");
         format!(
-            "FBO `{}` {}x{}: COLOR_ATTACHMENT0 RGBA32F texture, DEPTH_STENCIL_ATTACHMENT DEPTH24_STENCIL8 renderbuffer",
+            "FBO `{}` {}x{}: {colour} RGBA32F texture, DEPTH_STENCIL_ATTACHMENT DEPTH24_STENCIL8 renderbuffer",
             self.name, self.width, self.height
         )
     }
 
     /// Reads the colour attachment back as RGBA f32, row 0 at the bottom (GL order).
     pub fn read_rgba(&self, ctx: &Context) -> Result<Vec<f32>, GlError> {
+        self.read_rgba_at(ctx, 0)
+    }
+
+    /// Reads colour attachment `i` back as RGBA f32, row 0 at the bottom.
+    pub fn read_rgba_at(&self, ctx: &Context, i: usize) -> Result<Vec<f32>, GlError> {
+        if i >= self.attachments() {
+            return Err(GlError::Invalid(format!(
+                "target `{}` has no attachment {i}",
+                self.name
+            )));
+        }
         let mut out = vec![0f32; self.width * self.height * 4];
         // SAFETY: `out` holds width × height RGBA floats; PACK_ALIGNMENT 4 matches f32 rows.
         unsafe {
             let gl = ctx.gl();
             gl.bind_framebuffer(glow::READ_FRAMEBUFFER, Some(self.fbo.id));
-            gl.read_buffer(glow::COLOR_ATTACHMENT0);
+            gl.read_buffer(glow::COLOR_ATTACHMENT0 + i as u32);
             gl.pixel_store_i32(glow::PACK_ALIGNMENT, 4);
             let bytes = std::slice::from_raw_parts_mut(out.as_mut_ptr() as *mut u8, out.len() * 4);
             gl.read_pixels(

@@ -106,3 +106,79 @@ impl IlluminationVolumes {
         out
     }
 }
+
+/// Vertex arrays and closed outward faces of a chosen set of sub-volumes (§5: only those near
+/// the objects are drawn), 6 vertices per slab (top corners, then bottom), faces as
+/// [`IlluminationVolumes::slab_faces`] gives them, indexing these vertices.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SlabSubset {
+    pub vertices: SlabVertices,
+    pub faces: Vec<u32>,
+}
+
+impl IlluminationVolumes {
+    fn push_vertex(&self, out: &mut SlabVertices, t: usize, level: usize, corner: usize) {
+        let width = out.band_groups * BAND_GROUP;
+        let v = self.tris[t][corner] as usize;
+        let idx = out.count;
+        out.positions.extend(self.level_position(v, level).to_array());
+        out.directions.extend(self.ray_dir[v].to_array());
+        out.e_h.resize(width * (idx + 1), 0.0);
+        out.e_perp.resize(width * (idx + 1), 0.0);
+        for b in 0..self.bands {
+            let e = self.e_h(t, level, corner, b);
+            out.e_h[idx * width + b] = e;
+            out.e_perp[idx * width + b] = e / self.ray_dir[v].z.abs();
+        }
+        out.count += 1;
+    }
+
+    fn empty_vertices(&self) -> SlabVertices {
+        SlabVertices {
+            count: 0,
+            band_groups: self.bands.div_ceil(BAND_GROUP),
+            positions: Vec::new(),
+            directions: Vec::new(),
+            e_h: Vec::new(),
+            e_perp: Vec::new(),
+        }
+    }
+
+    /// The cross-sections S′ of volumes `volumes` at `level` (§5.1: where each volume meets a
+    /// sample plane), 3 vertices per triangle in the volume's corner order.
+    pub fn level_triangles(&self, volumes: &[usize], level: usize) -> SlabVertices {
+        let mut out = self.empty_vertices();
+        for &t in volumes {
+            for corner in 0..3 {
+                self.push_vertex(&mut out, t, level, corner);
+            }
+        }
+        out
+    }
+
+    /// The slabs `slabs` (as (volume, slab) pairs) with their outward faces.
+    pub fn slab_subset(&self, slabs: &[(usize, usize)]) -> SlabSubset {
+        let mut vertices = self.empty_vertices();
+        let mut faces = Vec::with_capacity(24 * slabs.len());
+        for &(t, s) in slabs {
+            let base = vertices.count as u32;
+            for corner in 0..6 {
+                self.push_vertex(&mut vertices, t, s + corner / 3, corner % 3);
+            }
+            for f in oriented_faces(self.tris[t], self.slab_orientation(t, s)) {
+                faces.extend(f.map(|i| base + i as u32));
+            }
+        }
+        SlabSubset { vertices, faces }
+    }
+
+    /// Lets no light in at the surface vertices marked `true` (their transmittance, or
+    /// reflectance for reflected volumes, becomes 0): the vertices an object shadows from the sun.
+    pub fn block_vertices(&mut self, blocked: &[bool]) {
+        for (v, _) in blocked.iter().enumerate().filter(|(_, &b)| b) {
+            for b in 0..self.bands {
+                self.transmittance[v * self.bands + b] = 0.0;
+            }
+        }
+    }
+}

@@ -47,7 +47,7 @@ mod topology;
 #[cfg(test)]
 mod tests;
 
-pub use buffers::{SlabVertices, BAND_GROUP};
+pub use buffers::{SlabSubset, SlabVertices, BAND_GROUP};
 
 use crate::optics::interface::{fresnel_reflectance, refract};
 use crate::surface::SurfaceMesh;
@@ -89,8 +89,6 @@ pub struct IlluminationVolumes {
     flux: Vec<f32>,
     /// Signed horizontal cross-section area per volume and level (`t * levels + k`).
     area: Vec<f32>,
-    /// +1 / −1 per slab (`t * planes + s`).
-    orientation: Vec<i8>,
 }
 
 /// Signed horizontal area ½ (b−a)×(c−a)·ẑ of a triangle.
@@ -144,10 +142,6 @@ impl IlluminationVolumes {
         let bands = e_sun.len();
         assert!(bands > 0, "at least one band");
         assert!(n_band.len() == bands && c_band.len() == bands, "one value per band");
-        assert!(
-            planes.first().is_none_or(|&d| d > 0.0) && planes.windows(2).all(|w| w[0] < w[1]),
-            "sample planes must be increasing and > 0"
-        );
         let s = sun_dir.normalize();
         let nv = mesh.positions.len();
         let mut ray_dir = Vec::with_capacity(nv);
@@ -156,13 +150,72 @@ impl IlluminationVolumes {
             let t = &mut transmittance[v * bands..(v + 1) * bands];
             ray_dir.push(enter_water(s, *n, n_geom, n_band, t));
         }
+        Self::sweep(mesh, s, e_sun, ray_dir, transmittance, c_band, planes, -1.0)
+    }
+
+    /// The *reflected* illumination volumes of §5.2 (reflective caustics): sunlight reflected
+    /// at every vertex, r = reflect(−s, n) = 2 (n·s) n − s, swept *up* to the planes at
+    /// heights `heights` (increasing, > 0, metres above z = 0), carrying the Fresnel
+    /// reflectance R_v instead of T_v and no attenuation (air). A reflected ray that would go
+    /// down (grazing sun on a steep facet) follows the flat-water reflection. Everything else —
+    /// flux conservation, sub-volumes, tetrahedra, outward winding — is as for the refracted
+    /// volumes; `planes()` then returns the heights.
+    pub fn build_reflected(
+        mesh: &SurfaceMesh,
+        sun_dir: Vec3,
+        e_sun: &[f32],
+        n_band: &[f32],
+        heights: &[f32],
+    ) -> IlluminationVolumes {
+        let bands = e_sun.len();
+        assert!(bands > 0 && n_band.len() == bands, "one value per band");
+        let s = sun_dir.normalize();
+        let nv = mesh.positions.len();
+        let mut ray_dir = Vec::with_capacity(nv);
+        let mut reflectance = vec![0.0; nv * bands];
+        let flat = Vec3::new(-s.x, -s.y, s.z.abs()).normalize();
+        for (v, n) in mesh.normals.iter().enumerate() {
+            let cos_i = n.dot(s);
+            let r = (2.0 * cos_i * *n - s).normalize();
+            ray_dir.push(if cos_i > 0.0 && r.z > 1e-4 { r } else { flat });
+            for (b, &nb) in n_band.iter().enumerate() {
+                reflectance[v * bands + b] = if cos_i > 0.0 {
+                    fresnel_reflectance(cos_i, 1.0, nb)
+                } else {
+                    0.0
+                };
+            }
+        }
+        Self::sweep(mesh, s, e_sun, ray_dir, reflectance, &vec![0.0; bands], heights, 1.0)
+    }
+
+    /// Sweeps the mesh's triangles along `ray_dir` to the planes z = `side` · d (d in
+    /// `planes`), with per-vertex, per-band energy factors `transmittance` and attenuation
+    /// `c_band`.
+    #[allow(clippy::too_many_arguments)]
+    fn sweep(
+        mesh: &SurfaceMesh,
+        s: Vec3,
+        e_sun: &[f32],
+        ray_dir: Vec<Vec3>,
+        transmittance: Vec<f32>,
+        c_band: &[f32],
+        planes: &[f32],
+        side: f32,
+    ) -> IlluminationVolumes {
+        let bands = e_sun.len();
+        assert!(
+            planes.first().is_none_or(|&d| d > 0.0) && planes.windows(2).all(|w| w[0] < w[1]),
+            "sample planes must be increasing and > 0"
+        );
+        let nv = mesh.positions.len();
         let levels = planes.len() + 1;
         let mut level_pos = mesh.positions.clone();
         let mut level_len = vec![0.0; nv * levels];
         for &d in planes {
             for (p, r) in mesh.positions.iter().zip(&ray_dir) {
-                // Ray p + t r meets z = −d at t = (−d − p.z) / r.z (|r| = 1, so t = path length).
-                let t = (-d - p.z) / r.z;
+                // Ray p + t r meets z = ±d at t = (±d − p.z) / r.z (|r| = 1: t = path length).
+                let t = (side * d - p.z) / r.z;
                 level_len[level_pos.len()] = t.max(0.0);
                 level_pos.push(*p + t * *r);
             }
@@ -180,7 +233,7 @@ impl IlluminationVolumes {
                 area.push(signed_area_xy(p, q, r));
             }
         }
-        let mut vols = IlluminationVolumes {
+        let vols = IlluminationVolumes {
             bands,
             planes: planes.to_vec(),
             tris,
@@ -192,12 +245,7 @@ impl IlluminationVolumes {
             level_len,
             flux,
             area,
-            orientation: Vec::new(),
         };
-        vols.orientation = (0..vols.tris.len())
-            .flat_map(|t| (0..planes.len()).map(move |s| (t, s)))
-            .map(|(t, s)| topology::slab_orientation(&vols.slab_corners(t, s), vols.tris[t]))
-            .collect();
         vols
     }
 
@@ -271,8 +319,9 @@ impl IlluminationVolumes {
         self.signed_area(t, level).abs() < AREA_CLAMP * self.signed_area(t, 0).abs()
     }
     /// Orientation (+1 canonical outward, −1 reversed) of slab `s` of volume `t`.
+    /// Computed from the corners when asked (§5 draws only a few slabs of many).
     pub fn slab_orientation(&self, t: usize, s: usize) -> i8 {
-        self.orientation[t * self.planes.len() + s]
+        topology::slab_orientation(&self.slab_corners(t, s), self.tris[t])
     }
 
     /// Horizontal irradiance E_h = Φ T_v exp(−c l_v) / A_h at corner `corner` of volume `t`,

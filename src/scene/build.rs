@@ -90,10 +90,11 @@ pub(super) fn build(raw: RawScene, file: &str, base_dir: Option<&std::path::Path
         "pipeline",
         raw.pipeline.as_deref(),
         "surface",
-        &["surface", "sea_colour", "underwater"],
+        &["surface", "sea_colour", "underwater", "surface_caustics"],
     )? {
         "sea_colour" => PipelineKind::SeaColour,
         "underwater" => PipelineKind::Underwater,
+        "surface_caustics" => PipelineKind::SurfaceCaustics,
         _ => PipelineKind::Surface,
     };
     let img = raw.image.unwrap_or(RawImage {
@@ -227,6 +228,54 @@ pub(super) fn build(raw: RawScene, file: &str, base_dir: Option<&std::path::Path
         planes: c.int("underwater.planes", uw.planes, 24, 1, 256)?,
         spacing: c.num("underwater.spacing", uw.spacing, 0.5, 0.0, 1e3, true)?,
         shadow_map: c.int("underwater.shadow_map", uw.shadow_map, 1024, 16, 8192)?,
+        phase_at: match c.choice(
+            "underwater.phase_at",
+            uw.phase_at.as_deref(),
+            "fragment",
+            &["fragment", "vertex"],
+        )? {
+            "vertex" => PhaseAt::Vertex,
+            _ => PhaseAt::Fragment,
+        },
+    };
+    let sc5 = raw.surface_caustics.unwrap_or_default();
+    let surface_caustics = SurfaceCausticsParams {
+        planes: c.int("surface_caustics.planes", sc5.planes, 12, 1, 128)?,
+        spacing: c.num("surface_caustics.spacing", sc5.spacing, 0.05, 0.0, 100.0, true)?,
+        slice_size: c.int("surface_caustics.slice_size", sc5.slice_size, 256, 8, 4096)?,
+        floor_size: c.int("surface_caustics.floor_size", sc5.floor_size, 1024, 8, 8192)?,
+        reflection_planes: c.int("surface_caustics.reflection_planes", sc5.reflection_planes, 16, 1, 128)?,
+        reflected_planes: c.int("surface_caustics.reflected_planes", sc5.reflected_planes, 8, 1, 128)?,
+        reflected_spacing: c.num(
+            "surface_caustics.reflected_spacing",
+            sc5.reflected_spacing,
+            0.1,
+            0.0,
+            100.0,
+            true,
+        )?,
+        shadow_map: c.int("surface_caustics.shadow_map", sc5.shadow_map, 1024, 16, 8192)?,
+    };
+    let n_objects = raw.objects.as_ref().map_or(0, |o| o.len());
+    let animation = match raw.animation {
+        None => None,
+        Some(a) => Some(AnimationSpec {
+            fps: c.num("animation.fps", a.fps, 30.0, 0.0, 1e4, true)?,
+            frames: c.int("animation.frames", a.frames, 120, 1, 1_000_000)?,
+            drop: match a.drop {
+                None => None,
+                Some(d) => {
+                    if n_objects == 0 {
+                        return Err(c.err("animation.drop", "an [[objects]] entry to drop", "no objects"));
+                    }
+                    Some(DropSpec {
+                        object: c.int("animation.drop.object", d.object, 0, 0, n_objects as i64 - 1)?,
+                        height: c.num("animation.drop.height", d.height, 0.5, 0.0, 1e3, true)?,
+                        water_drag: c.num("animation.drop.water_drag", d.water_drag, 6.0, 0.0, 1e4, true)?,
+                    })
+                }
+            },
+        }),
     };
     let mut objects = Vec::new();
     for (i, o) in raw.objects.unwrap_or_default().iter().enumerate() {
@@ -295,6 +344,8 @@ pub(super) fn build(raw: RawScene, file: &str, base_dir: Option<&std::path::Path
         bands: Bands::uniform(n, lo, hi),
         sea_colour,
         underwater,
+        surface_caustics,
+        animation,
         objects,
     })
 }

@@ -103,6 +103,7 @@ pub(super) fn build_surface(c: &Ctx, s: Option<RawSurface>) -> Result<SurfaceSpe
         slope_variance: None,
         waves: None,
         fft: None,
+        ripples: None,
     });
     let min = s.min.unwrap_or([-50.0, -50.0]);
     let max = s.max.unwrap_or([50.0, 50.0]);
@@ -125,9 +126,46 @@ pub(super) fn build_surface(c: &Ctx, s: Option<RawSurface>) -> Result<SurfaceSpe
     ];
     let time = c.num("surface.time", s.time, 0.0, -1e6, 1e6, false)?;
     let slope_variance = c.num("surface.slope_variance", s.slope_variance, 0.0, 0.0, 1.0, false)?;
-    let kind = c.choice("surface.kind", s.kind.as_deref(), "flat", &["flat", "waves", "fft"])?;
+    let kind = c.choice(
+        "surface.kind",
+        s.kind.as_deref(),
+        "flat",
+        &["flat", "waves", "fft", "ripples"],
+    )?;
+    let ripples = match (kind, &s.ripples) {
+        ("ripples", r) => {
+            let r = r.as_ref();
+            Some(RippleSpec {
+                wave_speed: c.num(
+                    "surface.ripples.wave_speed",
+                    r.and_then(|r| r.wave_speed),
+                    0.3,
+                    0.0,
+                    100.0,
+                    true,
+                )?,
+                damping: c.num(
+                    "surface.ripples.damping",
+                    r.and_then(|r| r.damping),
+                    0.5,
+                    0.0,
+                    1e3,
+                    false,
+                )?,
+            })
+        }
+        (_, Some(_)) => {
+            return Err(c.err(
+                "surface.ripples",
+                format!("no [surface.ripples] for kind = \"{kind}\""),
+                "ripples",
+            ))
+        }
+        _ => None,
+    };
     let field = match kind {
-        "flat" => HeightField::Flat,
+        // Ripples start still; the simulation (`surface::ripples`) sets each frame's field.
+        "flat" | "ripples" => HeightField::Flat,
         "waves" => {
             let ws = s.waves.as_ref().filter(|w| !w.is_empty()).ok_or_else(|| {
                 c.err(
@@ -206,6 +244,7 @@ pub(super) fn build_surface(c: &Ctx, s: Option<RawSurface>) -> Result<SurfaceSpe
         cells,
         time,
         slope_variance,
+        ripples,
     })
 }
 

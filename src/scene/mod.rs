@@ -105,6 +105,60 @@ pub struct SurfaceSpec {
     /// Slope variance σ² of facets smaller than a grid cell (Gaussian, Cox–Munk style), which
     /// spread the sun's reflection into glitter; 0 = a mirror that reflects the sun's disc.
     pub slope_variance: f32,
+    /// `kind = "ripples"`: the damped wave equation's parameters (the heights come from
+    /// simulating it up to the frame, `surface::ripples`); None for the other kinds.
+    pub ripples: Option<RippleSpec>,
+}
+
+/// `[surface.ripples]`: h_tt = c² ∇²h − γ h_t on the surface grid.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RippleSpec {
+    /// Wave speed c, m/s (default 0.3).
+    pub wave_speed: f32,
+    /// Damping γ, s⁻¹ (default 0.5).
+    pub damping: f32,
+}
+
+/// `[animation]`: frame rate and length, and an object dropped into the water.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AnimationSpec {
+    /// Frames per second (default 30); frame k is at t = k / fps.
+    pub fps: f32,
+    /// Frames of the whole animation (default 120), what `--frames` defaults to.
+    pub frames: usize,
+    pub drop: Option<DropSpec>,
+}
+
+/// `[animation.drop]`: object `object` falls from `height` metres above its position (where it
+/// comes to rest), entering the water and exciting the ripples.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DropSpec {
+    pub object: usize,
+    pub height: f32,
+    /// Relaxation rate of the sinking speed once in the water, s⁻¹ (default 6).
+    pub water_drag: f32,
+}
+
+/// Parameters of §5 (`[surface_caustics]`), with their defaults.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SurfaceCausticsParams {
+    /// Slabs under the mean surface cutting the objects into sliced object images (default 12).
+    pub planes: usize,
+    /// Their thickness Δ, metres (default 0.05): slab k spans depths [kΔ, (k+1)Δ] and its image
+    /// lies on the mid-plane at (k + ½)Δ, where the illumination volumes are cut.
+    pub spacing: f32,
+    /// Texels per side of a sliced object image (default 256).
+    pub slice_size: usize,
+    /// Texels per side of the floor's image (default 1024).
+    pub floor_size: usize,
+    /// Vertical slabs cutting the parts above the water, for their reflection (default 16).
+    pub reflection_planes: usize,
+    /// Planes of the reflected illumination volumes above the water (default 8) and their
+    /// spacing, metres (default 0.1), for reflective caustics.
+    pub reflected_planes: usize,
+    pub reflected_spacing: f32,
+    /// Shadow-map resolution (default 1024).
+    pub shadow_map: usize,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -234,6 +288,9 @@ pub enum PipelineKind {
     SeaColour,
     /// §4: under water — light shafts and caustics on objects (`underwater`).
     Underwater,
+    /// §5: caustics seen from above — sliced object images, refraction mapping, reflective
+    /// caustics and reflections (`surface_caustics`).
+    SurfaceCaustics,
 }
 
 /// A validated scene.
@@ -252,6 +309,8 @@ pub struct Scene {
     pub bands: Bands,
     pub sea_colour: SeaColourParams,
     pub underwater: UnderwaterParams,
+    pub surface_caustics: SurfaceCausticsParams,
+    pub animation: Option<AnimationSpec>,
     /// Objects in the scene (OBJ models, or the Utah teapot from Newell's patches).
     pub objects: Vec<ObjectSpec>,
 }
@@ -265,6 +324,19 @@ pub struct UnderwaterParams {
     pub spacing: f32,
     /// Shadow-map resolution (default 1024).
     pub shadow_map: usize,
+    /// §4.1: where the shafts' phase function β(α) is evaluated (default per fragment).
+    pub phase_at: PhaseAt,
+}
+
+/// Where the light shafts evaluate the volume scattering function β(α) (`underwater.phase_at`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PhaseAt {
+    /// Per pixel from its viewing direction and the volume's mean beam direction, times the
+    /// interpolated E_⊥ e^{−c l} V (exact along a chord for the mean direction; default).
+    Fragment,
+    /// At the tetrahedron vertices, interpolated with the rest: the thesis's §4.1 as published
+    /// (too bright near the forward peak of a strongly peaked β).
+    Vertex,
 }
 
 /// An object placed in the scene.

@@ -24,6 +24,8 @@ pub static PRESETS: &[Preset] = &[
     preset!("fig3c"),
     preset!("fig8a"),
     preset!("fig8b"),
+    preset!("fig12a"),
+    preset!("fig12b"),
 ];
 
 pub fn find(name: &str) -> Option<&'static Preset> {

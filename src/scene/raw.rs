@@ -18,6 +18,8 @@ pub struct RawScene {
     pub spectrum: Option<RawSpectrum>,
     pub sea_colour: Option<RawSeaColour>,
     pub underwater: Option<RawUnderwater>,
+    pub surface_caustics: Option<RawSurfaceCaustics>,
+    pub animation: Option<RawAnimation>,
     pub objects: Option<Vec<RawObject>>,
 }
 
@@ -27,6 +29,43 @@ pub struct RawUnderwater {
     pub planes: Option<i64>,
     pub spacing: Option<f64>,
     pub shadow_map: Option<i64>,
+    pub phase_at: Option<String>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSurfaceCaustics {
+    pub planes: Option<i64>,
+    pub spacing: Option<f64>,
+    pub slice_size: Option<i64>,
+    pub floor_size: Option<i64>,
+    pub reflection_planes: Option<i64>,
+    pub reflected_planes: Option<i64>,
+    pub reflected_spacing: Option<f64>,
+    pub shadow_map: Option<i64>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawAnimation {
+    pub fps: Option<f64>,
+    pub frames: Option<i64>,
+    pub drop: Option<RawDrop>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawDrop {
+    pub object: Option<i64>,
+    pub height: Option<f64>,
+    pub water_drag: Option<f64>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawRipples {
+    pub wave_speed: Option<f64>,
+    pub damping: Option<f64>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -117,6 +156,7 @@ pub struct RawSurface {
     pub slope_variance: Option<f64>,
     pub waves: Option<Vec<RawWave>>,
     pub fft: Option<RawFft>,
+    pub ripples: Option<RawRipples>,
 }
 
 #[derive(Debug, Default, Deserialize)]

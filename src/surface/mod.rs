@@ -1,5 +1,5 @@
-//! The water surface: height fields (flat, sum of sine waves, Tessendorf FFT ocean)
-//! and their triangulation into the regular-grid mesh that the thesis renders.
+//! The water surface: height fields (flat, sum of sine waves, Tessendorf FFT ocean,
+//! simulated ripples) and their triangulation into the regular-grid mesh that the thesis renders.
 //!
 //! Conventions: z up, the mean water surface is the plane z = 0 and water lies
 //! below it (z < 0). Lengths are metres, times seconds, angles radians. Waves
@@ -9,6 +9,9 @@
 //! * [`waves`]: individual sine waves ([`Wave`]).
 //! * [`fft`]: the statistical FFT ocean ([`FftOcean`], [`FftFrame`]), its own
 //!   radix-2 complex FFT and a seeded random number generator.
+//! * [`ripples`]: the damped wave equation h_tt = c² ∇²h − γ h_t on a grid
+//!   ([`RippleSim`]), excited by a body dropped into the water ([`DropParams`],
+//!   [`RippleAnimation`]; the thesis's figure 12(a)), one [`RippleFrame`] per frame.
 //! * [`mesh`]: [`SurfaceMesh`], the grid triangulation with exact ray casting.
 //!
 //! [`HeightField`] ties the models together behind one `height` /
@@ -19,10 +22,12 @@
 
 pub mod fft;
 pub mod mesh;
+pub mod ripples;
 pub mod waves;
 
 pub use fft::{Complex, FftFrame, FftOcean, FftParams, SplitMix64};
 pub use mesh::{SurfaceHit, SurfaceMesh};
+pub use ripples::{DropParams, RippleAnimation, RippleFrame, RippleParams, RippleSim};
 pub use waves::Wave;
 
 use glam::{Vec2, Vec3};
@@ -90,6 +95,10 @@ pub enum HeightField {
     /// bilinearly interpolated from the periodic grid of the frame at `t`
     /// (the last frame is cached inside the ocean; see [`FftOcean::frame`]).
     Fft(FftOcean),
+    /// One frame of the ripple simulation ([`RippleAnimation::frame`]): bilinear heights
+    /// and interpolated central-difference slopes on its grid, clamped to the edge
+    /// values outside (slope 0). The frame is a snapshot, so `t` is ignored.
+    Ripples(std::sync::Arc<RippleFrame>),
 }
 
 impl HeightField {
@@ -99,6 +108,7 @@ impl HeightField {
             HeightField::Flat => 0.0,
             HeightField::Waves(waves) => waves.iter().map(|w| w.height(x, y, t)).sum(),
             HeightField::Fft(ocean) => ocean.frame(t).height(x, y),
+            HeightField::Ripples(frame) => frame.height(x, y),
         }
     }
 
@@ -110,6 +120,7 @@ impl HeightField {
             HeightField::Flat => Vec2::ZERO,
             HeightField::Waves(waves) => waves.iter().map(|w| w.gradient(x, y, t)).sum(),
             HeightField::Fft(ocean) => ocean.frame(t).gradient(x, y),
+            HeightField::Ripples(frame) => frame.gradient(x, y),
         }
     }
 
@@ -124,6 +135,7 @@ impl HeightField {
         match self {
             HeightField::Flat | HeightField::Fft(_) => Ok(()),
             HeightField::Waves(waves) => waves.iter().try_for_each(Wave::validate),
+            HeightField::Ripples(frame) => frame.validate(),
         }
     }
 }

@@ -1,0 +1,53 @@
+#version 330 core
+// §5.1 sliced object image of slab `tile`: the part of the objects between two sample planes
+// (offsets slab.x..slab.y along frame_n = -z, i.e. depths), seen from above. Radiance
+// (location 0): rho/pi (E + E_a(z)) with the caustic E from the slice's cross-section target:
+// E_h at the point where the refracted sun ray through the object point meets the slab's mid-
+// plane, carried along the ray (x e^{-c dz/|r.z|}), times max(0, -r.n)/|r.z| with r the mean
+// direction of the light there, and the shadow map along the refracted sun. Aux (location 1):
+// (depth of the object point, 1 = covered, 0, 0).
+in vec3 world;
+in vec3 attr_n;
+in vec4 attr_v;
+uniform int tile;
+uniform vec3 frame_n;
+uniform vec2 slab;
+uniform float mid_depth;
+uniform vec3 flat_dir;
+uniform vec2 rect_min;
+uniform vec2 rect_size;
+uniform sampler2D caustic_e;
+uniform sampler2D caustic_dir;
+uniform vec4 attenuation;
+uniform vec4 ambient0;
+uniform vec4 k_d;
+uniform sampler2D water_shadow;
+uniform mat4 water_shadow_matrix;
+uniform vec3 water_shadow_dir;
+uniform float water_shadow_bias;
+layout(location = 0) out vec4 radiance;
+layout(location = 1) out vec4 aux;
+void main() {
+    if (outside_tile(tile)) discard;
+    float depth = -world.z;
+    if (depth < slab.x || depth >= slab.y) discard;
+    // Along the flat-water refracted sun ray from the object point up to the mid-plane.
+    vec3 m = world + flat_dir * ((-mid_depth - world.z) / flat_dir.z);
+    ivec2 size = textureSize(caustic_e, 0);
+    ivec2 px = ivec2(floor((m.xy - rect_min) / rect_size * vec2(size)));
+    vec4 e_h = vec4(0.0);
+    vec3 r = flat_dir;
+    if (all(greaterThanEqual(px, ivec2(0))) && all(lessThan(px, size))) {
+        e_h = texelFetch(caustic_e, px, 0);
+        vec4 d = texelFetch(caustic_dir, px, 0);
+        if (d.w > 0.0) r = normalize(d.xyz / d.w);
+    }
+    vec3 n = normalize(attr_n);
+    if (dot(n, frame_n) > 0.0) n = -n; // two-sided: the side seen from above
+    float v = lit(water_shadow, water_shadow_matrix, water_shadow_dir, water_shadow_bias, world);
+    float path = (mid_depth - depth) / abs(r.z); // < 0 above the mid-plane: light not yet lost
+    vec4 e = e_h * exp(attenuation * path) * (max(0.0, -dot(r, n)) / abs(r.z)) * v;
+    vec4 amb = ambient0 * exp(-k_d * depth);
+    radiance = attr_v.x / PI * (e + amb);
+    aux = vec4(depth, 1.0, 0.0, 0.0);
+}

@@ -1,0 +1,44 @@
+// Looking up the sliced object images (§5.1 refraction mapping, §5.2 reflection mapping),
+// src/surface_caustics/slices.rs. A stack is `count` slabs along the unit axis n, slab j
+// between offsets off0 + j step and off0 + (j + 1) step; its images are tiles of size x size
+// texels stacked vertically in two atlases, `img` (radiance) and `aux` (x: the offset of the
+// object point stored there, y: 1 where the slab holds object surface), over the rectangle
+// rect_min + rect_size in the (u, v) coordinates of the image plane.
+//
+// The ray o + s d meets the slabs in order of offset (d.n > 0). For each slab: take the point
+// where the ray crosses the slab's mid-plane; if the image is covered there, the object part
+// of this slab is what the ray meets — one secant step moves the point to where the ray
+// reaches the stored object offset (kept if still covered). The first covered slab wins.
+bool stack_texel(vec3 p, vec3 u, vec3 v, vec2 rect_min, vec2 rect_size, int size, int j, out ivec2 px) {
+    vec2 uv = (vec2(dot(p, u), dot(p, v)) - rect_min) / rect_size;
+    if (any(lessThan(uv, vec2(0.0))) || any(greaterThanEqual(uv, vec2(1.0)))) return false;
+    px = ivec2(floor(uv * float(size))) + ivec2(0, j * size);
+    return true;
+}
+
+bool trace_stack(sampler2D img, sampler2D aux, vec3 u, vec3 v, vec3 n, vec2 rect_min, vec2 rect_size,
+                 vec2 off0_step, int count, int size, vec3 o, vec3 d, out vec4 radiance, out float dist) {
+    float dn = dot(d, n);
+    if (dn <= 1e-5) return false;
+    float on = dot(o, n);
+    for (int j = 0; j < count; j++) {
+        float mid = off0_step.x + (float(j) + 0.5) * off0_step.y;
+        float s = (mid - on) / dn;
+        if (s <= 0.0) continue;
+        ivec2 px;
+        if (!stack_texel(o + s * d, u, v, rect_min, rect_size, size, j, px)) continue;
+        vec4 a = texelFetch(aux, px, 0);
+        if (a.y < 0.5) continue;
+        float s2 = (a.x - on) / dn;
+        ivec2 px2;
+        if (s2 > 0.0 && stack_texel(o + s2 * d, u, v, rect_min, rect_size, size, j, px2)
+            && texelFetch(aux, px2, 0).y > 0.5) {
+            px = px2;
+            s = s2;
+        }
+        radiance = texelFetch(img, px, 0);
+        dist = s;
+        return true;
+    }
+    return false;
+}

@@ -1,0 +1,253 @@
+//! One frame's CPU data for §5: the surface mesh, the sun's visibility at its vertices, the
+//! refracted and reflected illumination volumes, and which of their cross-sections and
+//! sub-volumes lie near the objects (only those are drawn).
+use glam::{Vec2, Vec3};
+
+use super::model::{self, refracted_sun, Band};
+use super::slices::Stack;
+use crate::illumination::{IlluminationVolumes, SlabSubset, SlabVertices};
+use crate::scene::models::TriangleMesh;
+use crate::scene::Scene;
+use crate::surface::SurfaceMesh;
+use crate::underwater::model::{SceneGeometry, ShadowFrame};
+
+/// Counts for the benchmark and the trace.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FrameStats {
+    pub surface_triangles: usize,
+    pub object_triangles: usize,
+    /// Surface vertices an object hides from the sun.
+    pub blocked_vertices: usize,
+    /// Cross-sections S′ drawn into the slabs (all slabs), and into the floor.
+    pub slab_cross_sections: usize,
+    pub floor_cross_sections: usize,
+    /// Reflected sub-volumes near the objects above the water, and their stencil batches.
+    pub reflected_sub_volumes: usize,
+    pub reflected_batches: usize,
+    pub under_slabs: usize,
+    pub above_slabs: usize,
+}
+
+pub(super) struct Frame {
+    pub mesh: SurfaceMesh,
+    pub objects: TriangleMesh,
+    pub albedo: Vec<f32>,
+    pub floor_depth: Option<f32>,
+    pub under: Stack,
+    pub above: Stack,
+    pub sun_frame: ShadowFrame,
+    pub water_frame: ShadowFrame,
+    pub refl_frame: ShadowFrame,
+    pub flat_dir: Vec3,
+}
+
+/// The sub-volume data the GL passes draw.
+pub(super) struct Volumes {
+    /// Per slab of the refraction stack: its cross-sections S′.
+    pub slabs: Vec<SlabVertices>,
+    pub floor: Option<SlabVertices>,
+    pub reflected: SlabSubset,
+    pub blocked: usize,
+}
+
+impl Frame {
+    pub fn new(scene: &Scene, bands: &[Band], n_path: f32) -> Result<Frame, crate::Error> {
+        let s = &scene.surface;
+        let mesh = SurfaceMesh::build(&s.field, s.time, s.min, s.max, s.cells[0], s.cells[1])?;
+        let geo = SceneGeometry::build(scene)?;
+        let p = &scene.surface_caustics;
+        let under = Stack::refraction(p, &geo.objects);
+        if under.uncovered_depth(&geo.objects) > 0.0 && !geo.objects.positions.is_empty() {
+            log::warn!(
+                "scene `{}`: objects reach {:.3} m below the last of {} slabs × {} m; that part is not sliced",
+                scene.name,
+                under.uncovered_depth(&geo.objects),
+                p.planes,
+                p.spacing
+            );
+        }
+        let aspect = scene.image.width as f32 / scene.image.height as f32;
+        let above = Stack::reflection(p, &geo.objects, scene.camera.frame(aspect).forward);
+        let sun = crate::scene::lighting::Lighting::new(scene).sun_dir;
+        let flat_dir = refracted_sun(sun, n_path);
+        let refl_dir = Vec3::new(-sun.x, -sun.y, sun.z);
+        let bounds = |pred: &dyn Fn(&Vec3) -> bool| {
+            let pts: Vec<Vec3> = geo.objects.positions.iter().copied().filter(|q| pred(q)).collect();
+            (!pts.is_empty()).then(|| {
+                pts.iter().fold(
+                    (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+                    |(lo, hi), q| (lo.min(*q), hi.max(*q)),
+                )
+            })
+        };
+        let sm = p.shadow_map;
+        let floor_depth = model::floor_depth(&scene.bottom, Vec2::ZERO);
+        let _ = bands;
+        Ok(Frame {
+            sun_frame: ShadowFrame::new(-sun, bounds(&|_| true), sm),
+            water_frame: ShadowFrame::new(flat_dir, bounds(&|q| q.z < 0.0), sm),
+            refl_frame: ShadowFrame::new(refl_dir, bounds(&|q| q.z > 0.0), sm),
+            mesh,
+            albedo: geo.object_albedo,
+            objects: geo.objects,
+            floor_depth,
+            under,
+            above,
+            flat_dir,
+        })
+    }
+
+    /// Surface vertices hidden from the sun by an object, from the read-back sun shadow map
+    /// (light-space depth in channel 0 of `map`, `size`² texels).
+    pub fn blocked_vertices(&self, map: &[f32], size: usize) -> Vec<bool> {
+        let sf = &self.sun_frame;
+        self.mesh
+            .positions
+            .iter()
+            .map(|&x| {
+                let uv = sf.uv(x);
+                if !(0.0..1.0).contains(&uv.x) || !(0.0..1.0).contains(&uv.y) {
+                    return false;
+                }
+                let (i, j) = ((uv.x * size as f32) as usize, (uv.y * size as f32) as usize);
+                sf.shadowed(x, map[(j * size + i) * 4])
+            })
+            .collect()
+    }
+
+    /// The volumes of this frame with the blocked vertices dark, culled to what the passes draw.
+    pub fn volumes(&self, scene: &Scene, bands: &[Band], n_path: f32, blocked: &[bool]) -> Volumes {
+        let sun = crate::scene::lighting::Lighting::new(scene).sun_dir;
+        let e: Vec<f32> = bands.iter().map(|b| b.under.e_sun).collect();
+        let n: Vec<f32> = bands.iter().map(|b| b.under.n).collect();
+        let c: Vec<f32> = bands.iter().map(|b| b.under.c).collect();
+        let p = &scene.surface_caustics;
+        let planes = model::illumination_planes(p, self.floor_depth);
+        let mut vols = IlluminationVolumes::build(&self.mesh, sun, &e, n_path, &n, &c, &planes);
+        vols.block_vertices(blocked);
+        let lit = |t: usize| (0..vols.bands()).any(|b| vols.flux(t, b) > 0.0);
+        let tri_bounds = |v: &IlluminationVolumes, t: usize, level: usize| {
+            let pts = v.volume_triangle(t).map(|i| v.level_position(i as usize, level));
+            let lo = pts[0].min(pts[1]).min(pts[2]);
+            let hi = pts[0].max(pts[1]).max(pts[2]);
+            (lo, hi)
+        };
+        let texel = self.under.rect_size.x / self.under.size as f32;
+        let slabs = (0..self.under.count)
+            .map(|k| {
+                let keep: Vec<usize> = (0..vols.volume_count())
+                    .filter(|&t| lit(t))
+                    .filter(|&t| {
+                        let (lo, hi) = tri_bounds(&vols, t, k + 1);
+                        self.under.covers(lo.truncate(), hi.truncate(), 2.0 * texel)
+                    })
+                    .collect();
+                vols.level_triangles(&keep, k + 1)
+            })
+            .collect();
+        let floor = self.floor_depth.and_then(|d| {
+            let level = planes.iter().position(|&q| (q - d).abs() < 1e-6)? + 1;
+            let keep: Vec<usize> = (0..vols.volume_count()).filter(|&t| lit(t)).collect();
+            Some(vols.level_triangles(&keep, level))
+        });
+        let heights = model::reflected_heights(p);
+        let mut refl = IlluminationVolumes::build_reflected(&self.mesh, sun, &e, &n, &heights);
+        refl.block_vertices(blocked);
+        let reflected = match self.above_occupancy() {
+            None => refl.slab_subset(&[]),
+            Some(occ) => {
+                let mut keep = Vec::new();
+                for t in 0..refl.volume_count() {
+                    if !(0..refl.bands()).any(|b| refl.flux(t, b) > 0.0) {
+                        continue;
+                    }
+                    for s in 0..heights.len() {
+                        let c = refl.slab_corners(t, s);
+                        let (a, b) = c.iter().fold((c[0], c[0]), |(a, b), q| (a.min(*q), b.max(*q)));
+                        if occ.touches(a, b) {
+                            keep.push((t, s));
+                        }
+                    }
+                }
+                refl.slab_subset(&keep)
+            }
+        };
+        Volumes {
+            slabs,
+            floor,
+            reflected,
+            blocked: blocked.iter().filter(|&&b| b).count(),
+        }
+    }
+
+    /// Which cells of a 32³ grid over the objects' parts above the water hold object surface.
+    pub fn above_occupancy(&self) -> Option<Occupancy> {
+        let m = &self.objects;
+        let tris: Vec<[Vec3; 3]> = m
+            .indices
+            .chunks_exact(3)
+            .map(|c| [0, 1, 2].map(|i| m.positions[c[i] as usize]))
+            .filter(|t| t.iter().any(|p| p.z > 0.0))
+            .collect();
+        Occupancy::new(&tris, 32)
+    }
+
+    /// The floor image's rectangle: the surface grid's extent.
+    pub fn floor_rect(scene: &Scene) -> (Vec2, Vec2) {
+        (scene.surface.min, scene.surface.max - scene.surface.min)
+    }
+}
+
+/// A conservative occupancy grid of triangles (each marks the cells its bounding box meets):
+/// culls the reflected sub-volumes that cannot meet an object.
+pub(super) struct Occupancy {
+    lo: Vec3,
+    cell: Vec3,
+    n: usize,
+    full: Vec<bool>,
+}
+
+impl Occupancy {
+    fn new(tris: &[[Vec3; 3]], n: usize) -> Option<Occupancy> {
+        let first = tris.first()?[0];
+        let (lo, hi) = tris
+            .iter()
+            .flatten()
+            .fold((first, first), |(l, h), p| (l.min(*p), h.max(*p)));
+        let cell = ((hi - lo) / n as f32).max(Vec3::splat(1e-4));
+        let mut o = Occupancy {
+            lo,
+            cell,
+            n,
+            full: vec![false; n * n * n],
+        };
+        for t in tris {
+            let (a, b) = (t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]));
+            let (i0, i1) = (o.index(a), o.index(b));
+            for z in i0[2]..=i1[2] {
+                for y in i0[1]..=i1[1] {
+                    for x in i0[0]..=i1[0] {
+                        o.full[(z * n + y) * n + x] = true;
+                    }
+                }
+            }
+        }
+        Some(o)
+    }
+
+    fn index(&self, p: Vec3) -> [usize; 3] {
+        let f = ((p - self.lo) / self.cell).floor();
+        [f.x, f.y, f.z].map(|v| (v.max(0.0) as usize).min(self.n - 1))
+    }
+
+    /// Whether the box a..b meets an occupied cell.
+    pub fn touches(&self, a: Vec3, b: Vec3) -> bool {
+        let hi = self.lo + self.cell * self.n as f32;
+        if a.cmpgt(hi).any() || b.cmplt(self.lo).any() {
+            return false;
+        }
+        let (i0, i1) = (self.index(a), self.index(b));
+        let n = self.n;
+        (i0[2]..=i1[2]).any(|z| (i0[1]..=i1[1]).any(|y| (i0[0]..=i1[0]).any(|x| self.full[(z * n + y) * n + x])))
+    }
+}

@@ -1,0 +1,211 @@
+//! §5 — caustics due to water-surface waves seen from above: sliced object images for the
+//! refractive caustics on underwater objects and the refraction mapping that shows them
+//! through the surface (§5.1), reflective caustics on objects above the water by the §4.2
+//! stencil method on *reflected* illumination volumes, and reflections of those objects by
+//! reflection-mapping sliced images of them (§5.2). Iwasaki, Dobashi & Nishita, "A Fast
+//! Rendering Method for Refractive and Reflective Caustics Due to Water Surfaces", Computer
+//! Graphics Forum 22(3), 2003. The light model is [`model`]'s, the slices' frames [`slices`].
+//!
+//! Per frame (`--trace-passes` lists them):
+//! 1. CPU: the surface mesh; `sun shadow map` (objects' depth along the sun, read back): a
+//!    surface vertex an object hides from the sun lets no light in or out
+//!    ([`IlluminationVolumes::block_vertices`]); the refracted volumes cut at the slabs'
+//!    mid-planes and the floor (`illumination`, shared with §4), the reflected volumes cut at
+//!    heights above the water; which cross-sections and sub-volumes lie near the objects.
+//! 2. `water shadow map` (the objects' parts under z = 0 along the mean refracted sun) and
+//!    `reflection shadow map` (parts above z = 0 along the mean reflected sun).
+//!
+//! Per group of four bands:
+//! 3. Refractive caustics into the sliced object images, per slab k (thesis §5.1):
+//!    `slab k: cross-sections S′` — the triangles where the volumes meet the mid-plane,
+//!    additive into the slab's caustic target (E_h, flux-weighted direction); `slab k: sliced
+//!    object image` — the objects between the slab's planes projected from above onto tile k
+//!    of the atlas, each texel the object's radiance lit by the caustic there (see
+//!    `glsl/surface_caustics/object_under.frag`) and its depth. Then `floor: cross-sections`
+//!    and `floor image` (the floor plane is exact, not sliced).
+//! 4. Reflective caustics (§5.2 with §4.2's figure 7): `G-buffer`, `reflective caustics:
+//!    objects' depth`, then per batch of screen-disjoint reflected sub-volumes `… back faces`
+//!    (stencil := 1 behind the object) and `… front faces` (where stencil = 1 in front of it:
+//!    add E_⊥ max(0, −r·n) V, reset the stencil).
+//! 5. `reflection slab j: sliced object image` — the parts above the water between vertical
+//!    planes along the camera's horizontal forward direction, lit by the sun and sky.
+//! 6. `view: objects` (their parts above the water, with the reflective caustics) and `view:
+//!    water surface` — per grid vertex the refracted and reflected viewing rays, per fragment
+//!    their lookup in the stacks (first covered slab along the ray, `stacks.glsl`), composited
+//!    with Fresnel, the water's attenuation and colour, and the sky.
+//!
+//! **Choosing the slice per pixel.** The refracted ray crosses the slabs in depth order; the
+//! first slab whose image is covered where the ray crosses its mid-plane holds what the ray
+//! meets; one secant step then moves the lookup to where the ray reaches the depth stored in
+//! that texel. Steep object faces inside one slab are where this errs: the ray may cross the
+//! slab beside the object at mid-depth while meeting it higher up (or the reverse) — the error
+//! falls with thinner slabs (`tests/surface_caustics.rs` measures it).
+pub mod animate;
+mod frame;
+pub mod model;
+mod passes;
+pub mod slices;
+
+use crate::gl::*;
+use crate::render::{band_groups, Rendered};
+use crate::scene::lighting::Lighting;
+use crate::scene::{Bottom, Scene};
+use model::Band;
+
+/// Per group of four bands: the sky texture and packed uniforms.
+struct Group {
+    sky: Texture2d,
+    n: [f32; 4],
+    c: [f32; 4],
+    k_d: [f32; 4],
+    e_sun: [f32; 4],
+    e_air: [f32; 4],
+    sun_radiance: [f32; 4],
+    ambient0: [f32; 4],
+    water_colour: [f32; 4],
+    floor_albedo: [f32; 4],
+}
+
+struct Programs {
+    depth: Program,
+    cross_section: Program,
+    object_under: Program,
+    floor: Program,
+    object_above: Program,
+    gbuffer: Program,
+    stencil: Program,
+    reflective: Program,
+    object_view: Program,
+    surface: Program,
+}
+
+struct Targets {
+    sun_shadow: FloatTarget,
+    water_shadow: FloatTarget,
+    refl_shadow: FloatTarget,
+    caustic: FloatTarget,
+    under: FloatTarget,
+    floor_caustic: FloatTarget,
+    floor: FloatTarget,
+    above: FloatTarget,
+    gbuffer: FloatTarget,
+    reflective: FloatTarget,
+    radiance: FloatTarget,
+}
+
+/// The §5 pipeline: programs and targets, built once; [`SurfaceCaustics::set_scene`] swaps in
+/// the next frame of an animation.
+pub struct SurfaceCaustics {
+    scene: Scene,
+    light: Lighting,
+    bands: Vec<Band>,
+    n_path: f32,
+    programs: Programs,
+    groups: Vec<Group>,
+    targets: Targets,
+    quad: Geometry,
+}
+
+fn pack(bands: &[Band], g: usize, f: impl Fn(&Band) -> f32) -> [f32; 4] {
+    std::array::from_fn(|k| bands.get(g * 4 + k).map_or(0.0, &f))
+}
+
+fn check_scene(scene: &Scene) -> Result<(), crate::Error> {
+    if scene.camera.position.z <= 0.0 {
+        return Err(crate::Error::Unsupported(format!(
+            "scene `{}`: §5 looks from above the water: camera.position z must be > 0 (got {})",
+            scene.name, scene.camera.position.z
+        )));
+    }
+    match scene.bottom {
+        Bottom::Infinite | Bottom::Constant { .. } => Ok(()),
+        _ => Err(crate::Error::Unsupported(format!(
+            "scene `{}`: pipeline surface_caustics takes bottom.kind = \"constant\" or \"none\"",
+            scene.name
+        ))),
+    }
+}
+
+impl SurfaceCaustics {
+    pub fn new(ctx: &Context, scene: &Scene) -> Result<SurfaceCaustics, crate::Error> {
+        check_scene(scene)?;
+        let light = Lighting::new(scene);
+        let bands = Band::all(scene, &light);
+        let under: Vec<_> = bands.iter().map(|b| b.under.clone()).collect();
+        let n_path = model::path_index(&under);
+        let programs = passes::programs(ctx)?;
+        let mut groups = Vec::new();
+        for (g, lambdas) in band_groups(&scene.bands).iter().enumerate() {
+            groups.push(Group {
+                sky: crate::render::sky_texture(ctx, &light, lambdas)?,
+                n: pack(&bands, g, |b| b.under.n),
+                c: pack(&bands, g, |b| b.under.c),
+                k_d: pack(&bands, g, |b| b.under.k_d),
+                e_sun: pack(&bands, g, |b| b.under.e_sun),
+                e_air: pack(&bands, g, |b| b.e_air),
+                sun_radiance: pack(&bands, g, |b| light.sun_radiance(b.under.lambda)),
+                ambient0: pack(&bands, g, |b| b.under.e_amb0),
+                water_colour: pack(&bands, g, |b| b.water_colour),
+                floor_albedo: pack(&bands, g, |b| b.under.floor_albedo),
+            });
+        }
+        let p = &scene.surface_caustics;
+        let (s, f, sm) = (p.slice_size, p.floor_size, p.shadow_map);
+        let (w, h) = (scene.image.width, scene.image.height);
+        let mrt = |name: &str, w: usize, h: usize| FloatTarget::with_attachments(ctx, name, w, h, 2);
+        let targets = Targets {
+            sun_shadow: FloatTarget::new(ctx, "sun shadow map", sm, sm)?,
+            water_shadow: FloatTarget::new(ctx, "water shadow map", sm, sm)?,
+            refl_shadow: FloatTarget::new(ctx, "reflection shadow map", sm, sm)?,
+            caustic: mrt("slab caustics (E_h, direction)", s, s)?,
+            under: mrt(
+                "sliced object images under the water (radiance, depth)",
+                s,
+                s * p.planes,
+            )?,
+            floor_caustic: mrt("floor caustics (E_h, direction)", f, f)?,
+            floor: mrt("floor image (radiance, depth)", f, f)?,
+            above: mrt(
+                "sliced object images above the water (radiance, offset)",
+                s,
+                s * p.reflection_planes,
+            )?,
+            gbuffer: FloatTarget::new(ctx, "G-buffer (normal, distance)", w, h)?,
+            reflective: FloatTarget::new(ctx, "reflective caustic irradiance", w, h)?,
+            radiance: FloatTarget::new(ctx, "radiance", w, h)?,
+        };
+        Ok(SurfaceCaustics {
+            scene: scene.clone(),
+            light,
+            bands,
+            n_path,
+            programs,
+            groups,
+            targets,
+            quad: Geometry::fullscreen_quad(ctx)?,
+        })
+    }
+
+    /// The next frame: a scene with the same image size, bands and §5 parameters (the surface
+    /// and the objects' placement may change).
+    pub fn set_scene(&mut self, scene: &Scene) -> Result<(), crate::Error> {
+        check_scene(scene)?;
+        let same = scene.image.width == self.scene.image.width
+            && scene.image.height == self.scene.image.height
+            && scene.bands == self.scene.bands
+            && scene.surface_caustics == self.scene.surface_caustics;
+        if !same {
+            return Err(crate::Error::Unsupported(
+                "set_scene: the image size, bands and [surface_caustics] must stay the same".into(),
+            ));
+        }
+        self.scene = scene.clone();
+        Ok(())
+    }
+
+    pub fn render(&self, ctx: &Context) -> Result<Rendered, crate::Error> {
+        Ok(self.render_detail(ctx)?.0)
+    }
+}
+
+pub use frame::FrameStats;

@@ -1,0 +1,119 @@
+//! The scene model of §5, shared by the GPU passes (as uniforms, vertex data and textures) and
+//! the CPU reference (`reference::surface_caustics`, directly). Everything here is the
+//! *physics* both implement; the sliced approximations of the thesis are only on the GPU.
+//!
+//! **Under the water** the light model is §4's (`underwater::model`): the sun's refracted,
+//! attenuated, focused irradiance E_⊥ from the illumination volumes (Fresnel T, e^{−c l}), an
+//! ambient field E_a0 e^{−K |z|} from the sky, and along a path of length l in water
+//! L = L_end e^{−c l} + L_w (1 − e^{−c l}) with L_w = `BandOptics::water_colour(0)`, the
+//! colour of deep water just under the surface. A Lambertian point of albedo ρ and normal n
+//! lit by refracted rays of direction r returns ρ/π (E_⊥ max(0, −r·n) V + E_a(z)), V = 0 where
+//! an object shadows it along r.
+//!
+//! **Above the water** a Lambertian point returns ρ/π (E_sun max(0, n·s) V_s + E_refl + E_air):
+//! direct sun (V_s: shadowed by an object along s), the reflective caustics E_refl (sunlight
+//! reflected by the waves, Fresnel R, no attenuation in air; §5.2), and an ambient sky term
+//! E_air = ½ ∫ L_sky cos θ dω (choice: half the sky's horizontal irradiance for every normal —
+//! a vertical wall sees half the sky; no occlusion by the objects).
+//!
+//! **At the surface** (seen from above, normal n toward the eye, view ray d): the eye gets
+//! R L_reflected + (1 − R)/n² L_water (radiance leaves the denser medium divided by n²,
+//! Nicodemus 1963), with R = Fresnel(−d·n) per band. L_reflected is the object the reflected
+//! ray meets above the water, else the sky at the mirrored ray — with the sun's disc in a
+//! mirror, or the glitter of sub-grid facets (`above_water::physics::glitter`) when the
+//! surface has a slope variance (the glitter is added whether or not an object is in the
+//! mirror). L_water is the refracted ray's: the first object or the floor it meets, through
+//! the water, else deep water L_w.
+//!
+//! **Sunlight reaching the surface** is blocked by the objects above it: a surface vertex
+//! whose ray toward the sun meets an object lets no light in (its transmittance is 0), so the
+//! illumination volumes under an object's shadow are dark.
+use glam::Vec3;
+
+use crate::optics::interface::fresnel_reflectance;
+use crate::scene::lighting::Lighting;
+use crate::scene::{Scene, SurfaceCausticsParams};
+
+pub use crate::underwater::model::{floor_depth, floor_pattern, path_index, BandOptics};
+
+/// What §5 adds to §4's per-band optics.
+#[derive(Clone, Debug)]
+pub struct Band {
+    pub under: BandOptics,
+    /// E_air = ½ ∫ L_sky cos θ dω: ambient irradiance on objects above the water.
+    pub e_air: f32,
+    /// Deep-water radiance just under the surface, L_w (`BandOptics::water_colour(0)`).
+    pub water_colour: f32,
+}
+
+impl Band {
+    pub fn all(scene: &Scene, light: &Lighting) -> Vec<Band> {
+        BandOptics::all(scene, light)
+            .into_iter()
+            .map(|b| Band {
+                e_air: 0.5 * light.sky_integral(b.lambda, |_| 1.0),
+                water_colour: b.water_colour(0.0),
+                under: b,
+            })
+            .collect()
+    }
+
+    /// Radiance of a Lambertian point under the water at height z (< 0): ρ/π (E + E_a(z)),
+    /// E the sun's irradiance on it (E_⊥ max(0, −r·n) V).
+    pub fn under_water(&self, albedo: f32, e_sun: f32, z: f32) -> f32 {
+        albedo / std::f32::consts::PI * (e_sun + self.under.ambient(z))
+    }
+
+    /// Radiance of a Lambertian point above the water: ρ/π (E_sun cos V + E_refl + E_air);
+    /// `e_direct` is E_sun max(0, n·s) V_s.
+    pub fn above_water(&self, albedo: f32, e_direct: f32, e_reflected: f32) -> f32 {
+        albedo / std::f32::consts::PI * (e_direct + e_reflected + self.e_air)
+    }
+
+    /// Radiance after a path of `l` metres through the water from a point of radiance `end`.
+    pub fn through_water(&self, end: f32, l: f32) -> f32 {
+        let t = (-self.under.c * l).exp();
+        end * t + self.water_colour * (1.0 - t)
+    }
+
+    /// Radiance toward the eye at the surface: R L_reflected + (1 − R)/n² L_water, with
+    /// R = Fresnel(cos_i) from air into this band's water.
+    pub fn at_surface(&self, cos_i: f32, reflected: f32, water: f32) -> f32 {
+        let r = fresnel_reflectance(cos_i, 1.0, self.under.n);
+        r * reflected + (1.0 - r) / (self.under.n * self.under.n) * water
+    }
+
+    /// Reflectance R(cos_i) from air into this band's water.
+    pub fn reflectance(&self, cos_i: f32) -> f32 {
+        fresnel_reflectance(cos_i, 1.0, self.under.n)
+    }
+}
+
+/// Slab k of the refraction slices spans depths [kΔ, (k+1)Δ]; this gives (top, bottom) depths.
+pub fn slab_depths(p: &SurfaceCausticsParams, k: usize) -> (f32, f32) {
+    (k as f32 * p.spacing, (k + 1) as f32 * p.spacing)
+}
+
+/// The depths at which the illumination volumes are cut: the slabs' mid-planes (k + ½)Δ, then
+/// the floor's depth when it lies below the last slab (the floor's own image).
+pub fn illumination_planes(p: &SurfaceCausticsParams, floor: Option<f32>) -> Vec<f32> {
+    let mut planes: Vec<f32> = (0..p.planes).map(|k| (k as f32 + 0.5) * p.spacing).collect();
+    if let Some(d) = floor {
+        if d > planes.last().copied().unwrap_or(0.0) + 1e-4 {
+            planes.push(d);
+        }
+    }
+    planes
+}
+
+/// Heights of the reflected illumination volumes' planes above the mean surface: (k + 1) δ.
+pub fn reflected_heights(p: &SurfaceCausticsParams) -> Vec<f32> {
+    (0..p.reflected_planes)
+        .map(|k| (k + 1) as f32 * p.reflected_spacing)
+        .collect()
+}
+
+/// The flat-water refracted sun direction (unit, z < 0), for index `n`.
+pub fn refracted_sun(sun_dir: Vec3, n: f32) -> Vec3 {
+    crate::optics::interface::refract(-sun_dir, Vec3::Z, 1.0 / n).unwrap_or(Vec3::NEG_Z)
+}

@@ -1,0 +1,274 @@
+//! The sliced object images' frames (§5.1, §5.2): where each stack of slabs lies, how a world
+//! point maps to a texel, and the uniforms that `glsl/surface_caustics/slice.vert` (drawing
+//! into a slice) and `stacks.glsl` (looking a slice up from the surface) take.
+//!
+//! A stack is `count` slabs along a unit axis n, slab j between offsets off0 + j·step and
+//! off0 + (j+1)·step (offset = x·n). Its image plane is spanned by unit u, v ⟂ n; each slab's
+//! image covers the same square rectangle of (u, v) with `size`² texels, the slabs' tiles
+//! stacked vertically in one atlas (tile j = rows j·size … (j+1)·size − 1).
+//!
+//! - **Under the water** (refraction mapping): n = −z (offset = depth), u = x, v = y, off0 = 0,
+//!   step = Δ: slab k is the part of the objects between the sample planes at depths kΔ and
+//!   (k+1)Δ, seen from above; its caustic light comes from the illumination volumes cut at the
+//!   mid-plane (k+½)Δ. Only slabs down to the objects' deepest point are drawn.
+//! - **Above the water** (reflection mapping): n = the camera's forward direction made
+//!   horizontal, v = z, u = v × n; the slabs split the objects' parts above z = 0 along n into
+//!   `reflection_planes` equal parts. Seen along n they are what a reflected ray travelling
+//!   away from the camera meets.
+use glam::{Vec2, Vec3};
+
+use crate::gl::Uniform;
+use crate::scene::models::TriangleMesh;
+use crate::scene::SurfaceCausticsParams;
+
+/// Margin around the objects' rectangle, in texels.
+const MARGIN_TEXELS: f32 = 2.0;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stack {
+    pub u: Vec3,
+    pub v: Vec3,
+    pub n: Vec3,
+    pub rect_min: Vec2,
+    /// Side of the square rectangle (both components equal).
+    pub rect_size: Vec2,
+    pub off0: f32,
+    pub step: f32,
+    /// Slabs holding object surface (0: an empty stack, nothing to look up).
+    pub count: usize,
+    /// Texels per side of one slab's image.
+    pub size: usize,
+}
+
+/// Square rectangle covering `lo..hi` with a margin of `MARGIN_TEXELS` texels of `size`.
+fn square(lo: Vec2, hi: Vec2, size: usize) -> (Vec2, Vec2) {
+    let side = (hi - lo).max_element().max(1e-3);
+    let side = side * (1.0 + 2.0 * MARGIN_TEXELS / size as f32);
+    let centre = (lo + hi) * 0.5;
+    (centre - Vec2::splat(side * 0.5), Vec2::splat(side))
+}
+
+impl Stack {
+    fn empty(u: Vec3, v: Vec3, n: Vec3, size: usize) -> Stack {
+        Stack {
+            u,
+            v,
+            n,
+            rect_min: Vec2::ZERO,
+            rect_size: Vec2::ONE,
+            off0: 0.0,
+            step: 1.0,
+            count: 0,
+            size,
+        }
+    }
+
+    /// The refraction stack of the objects' parts under z = 0 (at most `p.planes` slabs;
+    /// parts deeper than planes × spacing are not represented, see [`Stack::uncovered_depth`]).
+    pub fn refraction(p: &SurfaceCausticsParams, objects: &TriangleMesh) -> Stack {
+        let (u, v, n) = (Vec3::X, Vec3::Y, Vec3::NEG_Z);
+        let under: Vec<Vec3> = objects.positions.iter().copied().filter(|q| q.z < 0.0).collect();
+        if under.is_empty() {
+            return Stack::empty(u, v, n, p.slice_size);
+        }
+        let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+        let mut deepest: f32 = 0.0;
+        for q in &under {
+            lo = lo.min(q.truncate());
+            hi = hi.max(q.truncate());
+            deepest = deepest.max(-q.z);
+        }
+        let (rect_min, rect_size) = square(lo, hi, p.slice_size);
+        let count = ((deepest / p.spacing).ceil() as usize).clamp(1, p.planes);
+        Stack {
+            u,
+            v,
+            n,
+            rect_min,
+            rect_size,
+            off0: 0.0,
+            step: p.spacing,
+            count,
+            size: p.slice_size,
+        }
+    }
+
+    /// How far below the stack's last slab the objects reach (0 when they are all covered).
+    pub fn uncovered_depth(&self, objects: &TriangleMesh) -> f32 {
+        let deepest = objects.positions.iter().map(|q| -q.z).fold(0.0, f32::max);
+        (deepest - (self.off0 + self.count as f32 * self.step)).max(0.0)
+    }
+
+    /// The reflection stack of the objects' parts above z = 0, split along the horizontal
+    /// `forward` direction of the camera.
+    pub fn reflection(p: &SurfaceCausticsParams, objects: &TriangleMesh, forward: Vec3) -> Stack {
+        let n = Vec3::new(forward.x, forward.y, 0.0).try_normalize().unwrap_or(Vec3::X);
+        let v = Vec3::Z;
+        let u = v.cross(n);
+        let above: Vec<Vec3> = objects.positions.iter().copied().filter(|q| q.z > 0.0).collect();
+        if above.is_empty() {
+            return Stack::empty(u, v, n, p.slice_size);
+        }
+        let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+        let (mut omin, mut omax) = (f32::INFINITY, f32::NEG_INFINITY);
+        for q in &above {
+            let uv = Vec2::new(q.dot(u), q.z);
+            lo = lo.min(uv);
+            hi = hi.max(uv);
+            omin = omin.min(q.dot(n));
+            omax = omax.max(q.dot(n));
+        }
+        lo.y = 0.0;
+        let (rect_min, rect_size) = square(lo, hi, p.slice_size);
+        let pad = 1e-4 * (omax - omin).max(1e-3);
+        let count = p.reflection_planes;
+        Stack {
+            u,
+            v,
+            n,
+            rect_min,
+            rect_size,
+            off0: omin - pad,
+            step: (omax - omin + 2.0 * pad) / count as f32,
+            count,
+            size: p.slice_size,
+        }
+    }
+
+    /// Offsets [lo, hi) of slab j.
+    pub fn slab(&self, j: usize) -> (f32, f32) {
+        (self.off0 + j as f32 * self.step, self.off0 + (j + 1) as f32 * self.step)
+    }
+
+    /// Offset of slab j's mid-plane.
+    pub fn mid(&self, j: usize) -> f32 {
+        self.off0 + (j as f32 + 0.5) * self.step
+    }
+
+    /// Whether `p`'s (u, v) lies in the rectangle (grown by `grow` metres).
+    pub fn covers(&self, lo: Vec2, hi: Vec2, grow: f32) -> bool {
+        let (a, b) = (self.rect_min - grow, self.rect_min + self.rect_size + grow);
+        lo.x < b.x && lo.y < b.y && hi.x > a.x && hi.y > a.y
+    }
+
+    /// (u, v) of a world point.
+    pub fn uv(&self, p: Vec3) -> Vec2 {
+        Vec2::new(p.dot(self.u), p.dot(self.v))
+    }
+
+    /// Uniforms of `slice.vert` for drawing into tile `tile` of `tiles`.
+    pub fn slice_uniforms(&self, tile: usize, tiles: usize) -> [(&'static str, Uniform<'static>); 8] {
+        let depth = (
+            self.off0 - self.step,
+            self.off0 + (self.count.max(1) + 1) as f32 * self.step,
+        );
+        [
+            ("frame_u", Uniform::Vec3(self.u.to_array())),
+            ("frame_v", Uniform::Vec3(self.v.to_array())),
+            ("frame_n", Uniform::Vec3(self.n.to_array())),
+            ("rect_min", Uniform::Vec2(self.rect_min.to_array())),
+            ("rect_size", Uniform::Vec2(self.rect_size.to_array())),
+            ("offset_range", Uniform::Vec2([depth.0, depth.1])),
+            ("tiles", Uniform::Int(tiles as i32)),
+            ("tile", Uniform::Int(tile as i32)),
+        ]
+    }
+
+    /// Uniforms of `stacks.glsl`'s lookup, named with `names` (the `under_` or `above_` set).
+    pub fn lookup_uniforms(&self, names: &[&'static str; 8]) -> [(&'static str, Uniform<'static>); 8] {
+        [
+            (names[0], Uniform::Vec3(self.u.to_array())),
+            (names[1], Uniform::Vec3(self.v.to_array())),
+            (names[2], Uniform::Vec3(self.n.to_array())),
+            (names[3], Uniform::Vec2(self.rect_min.to_array())),
+            (names[4], Uniform::Vec2(self.rect_size.to_array())),
+            (names[5], Uniform::Vec2([self.off0, self.step])),
+            (names[6], Uniform::Int(self.count as i32)),
+            (names[7], Uniform::Int(self.size as i32)),
+        ]
+    }
+}
+
+/// Uniform names of the two stacks in `surface.frag`.
+pub const UNDER: [&str; 8] = [
+    "under_u",
+    "under_v",
+    "under_n",
+    "under_rect_min",
+    "under_rect_size",
+    "under_off",
+    "under_count",
+    "under_size",
+];
+pub const ABOVE: [&str; 8] = [
+    "above_u",
+    "above_v",
+    "above_n",
+    "above_rect_min",
+    "above_rect_size",
+    "above_off",
+    "above_count",
+    "above_size",
+];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn params() -> SurfaceCausticsParams {
+        SurfaceCausticsParams {
+            planes: 10,
+            spacing: 0.1,
+            slice_size: 64,
+            floor_size: 64,
+            reflection_planes: 4,
+            reflected_planes: 4,
+            reflected_spacing: 0.1,
+            shadow_map: 64,
+        }
+    }
+
+    fn mesh(points: &[Vec3]) -> TriangleMesh {
+        TriangleMesh {
+            positions: points.to_vec(),
+            normals: vec![Vec3::Z; points.len()],
+            indices: vec![],
+        }
+    }
+
+    #[test]
+    fn refraction_stack_covers_the_submerged_part() {
+        let m = mesh(&[
+            Vec3::new(-0.2, 0.1, -0.35),
+            Vec3::new(0.3, 0.4, -0.05),
+            Vec3::new(0.0, 0.0, 0.5),
+        ]);
+        let s = Stack::refraction(&params(), &m);
+        assert_eq!(s.count, 4, "0.35 m deep in 0.1 m slabs");
+        assert!(s.covers(Vec2::new(-0.2, 0.1), Vec2::new(0.3, 0.4), 0.0));
+        assert!(s.rect_min.x < -0.2 && s.rect_min.x + s.rect_size.x > 0.3);
+        assert!(s.rect_min.y < 0.1 && s.rect_min.y + s.rect_size.y > 0.4);
+        assert_eq!(s.slab(2), (0.2, 0.3).into());
+        assert_eq!(s.uncovered_depth(&m), 0.0);
+        let deep = mesh(&[Vec3::new(0.0, 0.0, -1.5)]);
+        let s = Stack::refraction(&params(), &deep);
+        assert_eq!(s.count, 10);
+        assert!((s.uncovered_depth(&deep) - 0.5).abs() < 1e-5);
+    }
+
+    #[test]
+    fn reflection_stack_is_ordered_along_the_view() {
+        let m = mesh(&[
+            Vec3::new(0.0, 1.0, 0.5),
+            Vec3::new(0.0, 2.0, 1.0),
+            Vec3::new(0.0, 1.5, -0.3),
+        ]);
+        let s = Stack::reflection(&params(), &m, Vec3::new(0.0, 1.0, -0.7));
+        assert!((s.n - Vec3::Y).length() < 1e-6);
+        assert_eq!(s.v, Vec3::Z);
+        assert!(s.off0 < 1.0 && s.off0 + 4.0 * s.step > 2.0);
+        assert_eq!(s.count, 4);
+        let empty = Stack::reflection(&params(), &mesh(&[Vec3::new(0.0, 0.0, -1.0)]), Vec3::Y);
+        assert_eq!(empty.count, 0);
+    }
+}
