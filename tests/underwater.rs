@@ -217,13 +217,9 @@ fn ray_hits(o: Vec3, d: Vec3, p: &[Vec3; 3]) -> bool {
 }
 
 /// fig8a at 64×48, GPU vs reference part by part. Measured (llvmpipe): ambient + Snell's
-/// window relative RMSE 6e-5; shafts 0.22 (GPU 19% brighter on average: the strongly peaked
-/// Petzold VSF evaluated at the tetrahedron vertices and interpolated linearly; the vertices
-/// close to the eye's own refracted sun ray, α ≈ 1.5°, carry β tens of times the in-view
-/// values, and the tetrahedra near the eye that hold them fill much of the view. Intrinsic to
-/// the method: with the surface cells and the sample planes both refined 2×, 3×, 4× the
-/// excess is 3.4%, 1.2%, 2.0%, RMSE 0.040, 0.015, 0.018; isotropic water matches, see
-/// `fig8a_isotropic_shafts_match_the_reference`);
+/// window relative RMSE 6e-5; shafts (β per fragment, the default) 0.009, means +0.3% — with
+/// β at the vertices (the thesis) 0.22 and +19%, the forward peak interpolated linearly over
+/// tetrahedra; see `preset_shafts_with_petzold_water_match_the_reference` for the 3% limits;
 /// caustic irradiance: compared per pixel only after box-filtering an 8×-supersampled GPU render
 /// (512×384) down to 64×48. The GPU point-samples E at each pixel centre, the reference averages
 /// the flux over the pixel's footprint; at 64×48 a pixel spans several cells of the caustic
@@ -359,4 +355,184 @@ fn rel_rmse(a: &[f32], b: &[f32]) -> f32 {
     let num: f32 = a.iter().zip(b).map(|(g, r)| (g - r).powi(2)).sum();
     let den: f32 = b.iter().map(|r| r * r).sum();
     (num / den).sqrt()
+}
+
+/// Shafts of a preset at 64×48 with Petzold water, GPU (`phase_at`) against the reference:
+/// (relative RMSE, GPU mean / reference mean).
+fn preset_shafts(name: &str, phase_at: &str) -> (f32, f32) {
+    let path = format!("{}/assets/scenes/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap();
+    let text = text.replacen(
+        "[underwater]\n",
+        &format!("[underwater]\nphase_at = \"{phase_at}\"\n"),
+        1,
+    );
+    let mut scene = Scene::from_toml(&text, &path).unwrap();
+    scene.set_size(64, 48).unwrap();
+    let c = ctx();
+    let (g, _) = Underwater::new(&c, &scene).unwrap().render_parts(&c, SHAFTS).unwrap();
+    let set = Settings {
+        rays_per_m2: 30_000.0,
+        step: 0.05,
+        seed: 3,
+    };
+    let (r, _) = render_with(&scene, set, false, SHAFTS).unwrap();
+    let m = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
+    let out = (rel_rmse(&g.spectral, &r), m(&g.spectral) / m(&r));
+    eprintln!(
+        "{name} phase_at = {phase_at}: relative RMSE {:.4}, means GPU / reference {:.4} (reference mean {:e}, {} objects)",
+        out.0,
+        out.1,
+        m(&r),
+        scene.objects.len()
+    );
+    out
+}
+
+/// The presets' shafts in their Petzold (Jerlov IB) water at 64×48 against the reference, with
+/// β per fragment (the default) and at the vertices (the thesis). Measured (llvmpipe): see the
+/// printed lines and the README's §4 table; the limits are the issue's 3%.
+#[test]
+fn preset_shafts_with_petzold_water_match_the_reference() {
+    for n in ["fig8a", "fig8b"] {
+        let (e, ratio) = preset_shafts(n, "fragment");
+        assert!(e < 0.03, "{n}: per-fragment β, shafts relative RMSE {e}");
+        assert!(
+            (ratio - 1.0).abs() < 0.03,
+            "{n}: per-fragment β, shaft means GPU / reference {ratio}"
+        );
+        // The thesis's vertex evaluation interpolates the forward peak: clearly too bright.
+        let (_, vertex) = preset_shafts(n, "vertex");
+        assert!(vertex > ratio + 0.05, "{n}: vertex β {vertex} vs fragment {ratio}");
+    }
+}
+
+/// `--dump-caustics` under a flat surface: on every sample plane k the irradiance map equals the
+/// closed form E0 cos θs T(θs) exp(−c d_k / cos θt) inside the lit region (the surface grid
+/// shifted by d_k tan θt away from the sun), to float precision; the EXR files hold the same
+/// numbers as the in-memory maps.
+#[test]
+fn dumped_plane_irradiance_matches_the_closed_form() {
+    let scene = flat_scene(CUSTOM, "");
+    let c = ctx();
+    let p = Underwater::new(&c, &scene).unwrap();
+    let (maps, (lo, hi), [w, h]) = p.plane_irradiance(&c).unwrap();
+    assert_eq!(maps.len(), 9);
+    let light = waterlight::scene::lighting::Lighting::new(&scene);
+    let bands = BandOptics::all(&scene, &light);
+    let th = scene.sun.zenith;
+    let texel = (hi - lo) / glam::Vec2::new(w as f32, h as f32);
+    let nb = bands.len();
+    let mut checked = 0;
+    for (k, map) in maps.iter().enumerate() {
+        let d = 0.5 * (k + 1) as f32;
+        for (b, o) in bands.iter().enumerate() {
+            let sin_t = th.sin() / o.n;
+            let cos_t = (1.0 - sin_t * sin_t).sqrt();
+            let want = o.e_sun * th.cos() * (1.0 - fresnel_reflectance(th.cos(), 1.0, o.n)) * (-o.c * d / cos_t).exp();
+            let shift = -d * sin_t / cos_t; // the sun at azimuth 0: light travels toward −x
+            for y in 0..h {
+                for x in 0..w {
+                    let q = glam::Vec2::new(lo.x + (x as f32 + 0.5) * texel.x, hi.y - (y as f32 + 0.5) * texel.y);
+                    let inside = (q.x - shift).abs() < 8.0 - 2.0 * texel.x && q.y.abs() < 8.0 - 2.0 * texel.y;
+                    let outside = (q.x - shift).abs() > 8.0 + 2.0 * texel.x || q.y.abs() > 8.0 + 2.0 * texel.y;
+                    let e = map[(y * w + x) * nb + b];
+                    if inside {
+                        assert!(
+                            (e - want).abs() < 1e-4 * want,
+                            "plane {} band {b} ({x},{y}): {e} vs {want}",
+                            k + 1
+                        );
+                        checked += 1;
+                    } else if outside {
+                        assert!(e == 0.0, "plane {} ({x},{y}) outside the lit region: {e}", k + 1);
+                    }
+                }
+            }
+        }
+    }
+    assert!(checked > 9 * 3 * 3000, "{checked} texels checked");
+    // The files: whole, the same numbers.
+    let dir = std::env::temp_dir().join(format!("waterlight-dump-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    p.dump_caustics(&c, &dir).unwrap();
+    let img = exr::prelude::read_all_flat_layers_from_file(dir.join("plane_03.exr")).unwrap();
+    let layer = &img.layer_data[0];
+    assert_eq!((layer.size.width(), layer.size.height()), (w, h));
+    let names: Vec<String> = layer.channel_data.list.iter().map(|c| c.name.to_string()).collect();
+    for (b, lambda) in scene.bands.centres.iter().enumerate() {
+        let name = format!("E_{lambda:.1}nm");
+        let ch = layer.channel_data.list.iter().find(|c| c.name.to_string() == name);
+        let Some(exr::prelude::FlatSamples::F32(v)) = ch.map(|c| &c.sample_data) else {
+            panic!("plane_03.exr lacks {name}: {names:?}")
+        };
+        assert!(v.iter().enumerate().all(|(i, &e)| e == maps[2][i * nb + b]));
+    }
+    let objects = exr::prelude::read_all_flat_layers_from_file(dir.join("objects.exr")).unwrap();
+    let names: Vec<String> = objects.layer_data[0]
+        .channel_data
+        .list
+        .iter()
+        .map(|c| c.name.to_string())
+        .collect();
+    for n in ["X", "Y", "Z", "covered"] {
+        assert!(names.iter().any(|c| c == n), "objects.exr lacks {n}: {names:?}");
+    }
+    let files = std::fs::read_dir(&dir).unwrap().count();
+    assert_eq!(
+        files,
+        9 + 2,
+        "plane_01..09.exr, planes.json, objects.exr and nothing else"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Flux conservation in the dumped plane maps: with c = 0 under a wavy surface that focuses the
+/// light, Σ E_h × texel area on every plane equals the flux transmitted through the surface,
+/// Σ_volumes Φ · mean T_v (within 1%).
+#[test]
+fn dumped_plane_flux_equals_the_transmitted_flux() {
+    let waves = "[[surface.waves]]\namplitude = 0.05\nwavelength = 3.1\ndirection_deg = 80.0\n\
+                 [[surface.waves]]\namplitude = 0.03\nwavelength = 2.3\ndirection_deg = 20.0\n";
+    let water = "type = \"custom\"\na = 0.0\nb = 0.0\nphase = \"isotropic\"";
+    let mut scene = flat_scene(water, "");
+    scene.surface = Scene::from_toml(
+        &format!(
+            "name = \"w\"\npipeline = \"underwater\"\n[camera]\nposition = [0.0, 0.0, -3.0]\nlook_at = [0.0, 0.0, -4.0]\nup = [0.0, 1.0, 0.0]\n\
+             [surface]\nkind = \"waves\"\nmin = [-8.0, -8.0]\nmax = [8.0, 8.0]\ncells = [32, 32]\n{waves}"
+        ),
+        "waves",
+    )
+    .unwrap()
+    .surface;
+    let c = ctx();
+    let p = Underwater::new(&c, &scene).unwrap();
+    let (maps, (lo, hi), [w, h]) = p.plane_irradiance(&c).unwrap();
+    let texel_area = (hi - lo).x * (hi - lo).y / (w * h) as f32;
+    let vols = p.volumes();
+    let nb = scene.bands.len();
+    for b in 0..nb {
+        let transmitted: f64 = (0..vols.volume_count())
+            .map(|t| {
+                let tv = vols.volume_triangle(t).map(|v| vols.transmittance(v as usize, b));
+                vols.flux(t, b) as f64 * (tv.iter().sum::<f32>() / 3.0) as f64
+            })
+            .sum();
+        for (k, map) in maps.iter().enumerate() {
+            let on_plane: f64 = (0..w * h).map(|i| map[i * nb + b] as f64).sum::<f64>() * texel_area as f64;
+            let ratio = on_plane / transmitted;
+            assert!(
+                (ratio - 1.0).abs() < 0.01,
+                "plane {} band {b}: flux {on_plane} vs {transmitted}",
+                k + 1
+            );
+        }
+    }
+    let clamped = (0..vols.volume_count()).any(|t| (1..vols.level_count()).any(|k| vols.is_clamped(t, k)));
+    let focused =
+        (0..vols.volume_count()).any(|t| vols.signed_area(t, vols.level_count() - 1) < 0.5 * vols.signed_area(t, 0));
+    assert!(
+        focused && !clamped,
+        "the waves should focus (a cross-section halved) without the clamp"
+    );
 }

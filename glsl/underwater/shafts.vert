@@ -1,22 +1,26 @@
 #version 330 core
-// Tetrahedra of the sub-volumes (§4.1): radiance scattered toward the eye at each vertex,
-// beta(alpha) E_perp exp(-c l) x visibility, and the tetrahedron's gradient of it (4 bands).
+// Tetrahedra of the sub-volumes (§4.1): the interpolated quantity Q at each vertex
+// (E_perp exp(-c l) x visibility, times beta(alpha) when phase_at = "vertex"), the
+// tetrahedron's gradient of it (4 bands) and its volume's mean beam direction.
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec4 radiance;
 layout(location = 2) in vec4 grad_x;
 layout(location = 3) in vec4 grad_y;
 layout(location = 4) in vec4 grad_z;
+layout(location = 5) in vec3 beam_dir;
 uniform mat4 view_projection;
 out vec3 world;
 out vec4 l;
 flat out vec4 gx;
 flat out vec4 gy;
 flat out vec4 gz;
+flat out vec3 beam;
 void main() {
     world = position;
     l = radiance;
     gx = grad_x;
     gy = grad_y;
     gz = grad_z;
+    beam = beam_dir;
     gl_Position = view_projection * vec4(position, 1.0);
 }

@@ -11,6 +11,7 @@ use crate::scene::Scene;
 use crate::sea_colour::Scattering;
 use crate::Error;
 
+mod frames;
 mod run;
 pub use run::{reference_image, run, write_side_by_side};
 
@@ -68,6 +69,18 @@ pub enum Command {
         /// §3: write the luminance, VSF, attenuation and scattering maps as EXR into DIR.
         #[arg(long, value_name = "DIR")]
         dump_maps: Option<PathBuf>,
+        /// §4: write the irradiance on every sample plane (plane_NN.exr, planes.json) and on
+        /// the objects as seen (objects.exr, with world positions) as EXR into DIR.
+        #[arg(long, value_name = "DIR")]
+        dump_caustics: Option<PathBuf>,
+        /// §5 animations: render frames A..B (or A..=B) of the scene's [animation]; -o then
+        /// needs a frame-number placeholder, e.g. out/frame_{:04}.png (--exr likewise).
+        #[arg(long, value_name = "A..B", value_parser = frames::parse_frames)]
+        frames: Option<std::ops::Range<usize>>,
+        /// With --frames: render only frames k with k mod n = i (0 <= i < n); every shard gives
+        /// the same files a single run would.
+        #[arg(long, value_name = "i/n", value_parser = frames::parse_shard, requires = "frames")]
+        shard: Option<(usize, usize)>,
     },
     /// Render a scene with the CPU reference (slow, brute force).
     Reference {

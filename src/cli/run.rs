@@ -46,12 +46,29 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             trace_passes,
             scattering,
             dump_maps,
+            dump_caustics,
+            frames,
+            shard,
         } => {
             let scene = scene.load()?;
+            if let Some(range) = frames {
+                return render_frames(&scene, backend, range, shard.unwrap_or((0, 1)), &output, exr.as_deref());
+            }
             check_outputs(&[Some(&output), exr.as_ref(), stats.as_ref(), trace_passes.as_ref()])?;
             if let Some(d) = &dump_maps {
                 if !d.is_dir() {
                     return Err(Error::Usage(format!("--dump-maps {}: not a directory", d.display())));
+                }
+            }
+            if let Some(d) = &dump_caustics {
+                if scene.pipeline != PipelineKind::Underwater {
+                    return Err(Error::Usage("--dump-caustics is for under-water (§4) scenes".into()));
+                }
+                if !d.is_dir() {
+                    return Err(Error::Usage(format!(
+                        "--dump-caustics {}: not a directory",
+                        d.display()
+                    )));
                 }
             }
             let opts = RenderOptions { scattering, dump_maps };
@@ -65,6 +82,9 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             let t1 = Instant::now();
             let r = pipeline.render(&ctx, &opts)?;
             let render_ms = t1.elapsed().as_secs_f64() * 1e3;
+            if let (Some(d), Pipeline::Underwater(p)) = (&dump_caustics, &pipeline) {
+                p.dump_caustics(&ctx, d)?;
+            }
             output::write_png(&output, &r.image, &display_of(&scene))?;
             if let Some(p) = &exr {
                 output::write_exr(p, &r.image)?;
@@ -313,6 +333,11 @@ pub fn reference_image(scene: &Scene, scattering: Scattering, progress: bool) ->
             Ok((spectral_to_image(r.width, r.height, &scene.bands, &total), total))
         }
         PipelineKind::Underwater => crate::reference::underwater::render(scene, progress),
+        PipelineKind::SurfaceCaustics => {
+            let mut scene = scene.clone();
+            crate::surface_caustics::animate::at_time(&mut scene)?;
+            crate::reference::surface_caustics::render(&scene, progress)
+        }
     }
 }
 
@@ -350,5 +375,63 @@ fn check_outputs(paths: &[Option<&PathBuf>]) -> Result<(), Error> {
             )));
         }
     }
+    Ok(())
+}
+
+/// `render --frames`: the shard's frames of an animated §5 scene, each written whole.
+fn render_frames(
+    scene: &Scene,
+    backend: crate::gl::BackendChoice,
+    range: std::ops::Range<usize>,
+    shard: (usize, usize),
+    output: &Path,
+    exr: Option<&Path>,
+) -> Result<(), Error> {
+    use super::frames::{frame_path, shard_frames};
+    if scene.pipeline != PipelineKind::SurfaceCaustics {
+        return Err(Error::Usage(format!(
+            "--frames: scene `{}` is not an animation (pipeline surface_caustics with [animation])",
+            scene.name
+        )));
+    }
+    // Check the patterns before any work.
+    frame_path(output, 0)?;
+    if let Some(e) = exr {
+        frame_path(e, 0)?;
+    }
+    let list = shard_frames(range, shard);
+    let mut anim = crate::surface_caustics::animate::Animation::new(scene)?;
+    let ctx = Context::new(backend)?;
+    let first = anim.scene_at(*list.first().unwrap_or(&0))?;
+    let mut pipeline = crate::surface_caustics::SurfaceCaustics::new(&ctx, &first)?;
+    let bar = indicatif::ProgressBar::new(list.len() as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} frames, {eta} left")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar.set_message(format!("{} shard {}/{}", scene.name, shard.0, shard.1));
+    let display = display_of(scene);
+    let t0 = Instant::now();
+    for &k in &list {
+        let s = anim.scene_at(k)?;
+        pipeline.set_scene(&s)?;
+        let r = pipeline.render(&ctx)?;
+        output::write_png(&frame_path(output, k)?, &r.image, &display)?;
+        if let Some(e) = exr {
+            output::write_exr(&frame_path(e, k)?, &r.image)?;
+        }
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    println!(
+        "rendered {} frames of `{}` (shard {}/{}) on {} in {:.1} s → {}",
+        list.len(),
+        scene.name,
+        shard.0,
+        shard.1,
+        ctx.info().renderer,
+        t0.elapsed().as_secs_f64(),
+        output.display()
+    );
     Ok(())
 }

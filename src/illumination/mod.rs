@@ -233,7 +233,7 @@ impl IlluminationVolumes {
                 area.push(signed_area_xy(p, q, r));
             }
         }
-        let vols = IlluminationVolumes {
+        IlluminationVolumes {
             bands,
             planes: planes.to_vec(),
             tris,
@@ -245,8 +245,7 @@ impl IlluminationVolumes {
             level_len,
             flux,
             area,
-        };
-        vols
+        }
     }
 
     /// Number of wavelength bands.

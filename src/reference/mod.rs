@@ -4,6 +4,7 @@
 pub mod above_water;
 pub mod light_trace;
 pub mod sea_colour;
+pub mod surface_caustics;
 pub mod underwater;
 
 use indicatif::{ProgressBar, ProgressStyle};

@@ -248,7 +248,8 @@ mod tests {
         assert!(s.covers(Vec2::new(-0.2, 0.1), Vec2::new(0.3, 0.4), 0.0));
         assert!(s.rect_min.x < -0.2 && s.rect_min.x + s.rect_size.x > 0.3);
         assert!(s.rect_min.y < 0.1 && s.rect_min.y + s.rect_size.y > 0.4);
-        assert_eq!(s.slab(2), (0.2, 0.3).into());
+        let (lo, hi) = s.slab(2);
+        assert!((lo - 0.2).abs() < 1e-6 && (hi - 0.3).abs() < 1e-6);
         assert_eq!(s.uncovered_depth(&m), 0.0);
         let deep = mesh(&[Vec3::new(0.0, 0.0, -1.5)]);
         let s = Stack::refraction(&params(), &deep);

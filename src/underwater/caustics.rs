@@ -5,65 +5,95 @@
 //! face in step 3 may use the stencil bit that *another* sub-volume's back face set in step 2
 //! (a sub-volume lying wholly in front of the object would then add light there). So a batch
 //! may only hold sub-volumes whose screen footprints never share a pixel. Each sub-volume's
-//! footprint is bounded conservatively by the screen rectangle of its six projected corners,
-//! rounded out to `TILE`-pixel tiles (a sub-volume with a corner behind the eye gets the whole
-//! screen); batches are assigned by stacking: a sub-volume goes into batch k = the highest
-//! batch already using any of its tiles, plus one. Two sub-volumes sharing a tile therefore
-//! never share a batch, and a batch of screen-disjoint sub-volumes gives per pixel exactly what
-//! one sub-volume per pass would. Sub-volumes wholly off screen or carrying no light are
-//! skipped. The stencil is cleared before every batch's step 2, so a sub-volume whose front
-//! faces are clipped by the near plane (the eye inside it) cannot leak its bit into the next.
-use glam::{Vec3, Vec4};
+//! footprint is bounded conservatively by the convex hull of its six projected corners, grown by
+//! one pixel, and the `TILE`-pixel tiles it touches (separating axes: the hull's edges and the
+//! tile's; a sub-volume with a corner behind the eye gets the whole screen). Batches are
+//! assigned first fit: a sub-volume goes into the lowest batch that uses none of its tiles
+//! (a bit set of batches per tile). Two sub-volumes sharing a tile therefore never share a
+//! batch, and a batch of screen-disjoint sub-volumes gives per pixel exactly what one
+//! sub-volume per pass would. Sub-volumes wholly off screen or carrying no light are skipped.
+//! The batches are as many as the deepest pile of footprints on one tile (fig8a at 640×480:
+//! 1597 with bounding rectangles stacked, see the README's §4 timings), and each costs two
+//! passes, so tight footprints are most of the caustics' speed.
+//!
+//! **Stencil.** Step 3 resets the stencil wherever a front face is drawn, and a closed surface
+//! seen from outside covers every pixel of its back faces with front faces, so after a batch
+//! the stencil is 0 again — unless a front face was clipped by the near plane. The stencil is
+//! therefore cleared before step 2 only after a batch holding a sub-volume with a corner
+//! nearer than the near plane (flagged by [`Batch::near`]).
+use glam::{Mat4, Vec2, Vec3, Vec4};
 
 use crate::gl::{Context, Geometry, GlError, Primitive};
 use crate::illumination::{IlluminationVolumes, SlabVertices};
 
 /// Screen tile size for the batching, pixels.
-pub const TILE: usize = 8;
+pub const TILE: usize = 4;
 
-/// Batches of sub-volume indices (`volume * planes + slab`).
-pub fn batches(
-    vols: &IlluminationVolumes,
-    view_projection: glam::Mat4,
-    width: usize,
-    height: usize,
-) -> Vec<Vec<usize>> {
+/// One batch of screen-disjoint sub-volumes.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Batch {
+    /// Sub-volume indices (`volume * planes + slab`).
+    pub slabs: Vec<usize>,
+    /// Whether a sub-volume of the batch reaches nearer than the near plane (its front faces
+    /// may be clipped, leaving stencil bits set: clear after it).
+    pub near: bool,
+}
+
+/// The batches of the lit, visible sub-volumes (module docs).
+pub fn batches(vols: &IlluminationVolumes, view_projection: Mat4, width: usize, height: usize) -> Vec<Batch> {
     let (tx, ty) = (width.div_ceil(TILE), height.div_ceil(TILE));
-    let mut level = vec![0u32; tx * ty];
-    let mut out: Vec<Vec<usize>> = Vec::new();
+    // Per tile, the batches using it: 64 per word.
+    let mut used: Vec<Vec<u64>> = vec![Vec::new(); tx * ty];
+    let mut out: Vec<Batch> = Vec::new();
     let planes = vols.planes().len();
     let bands = vols.bands();
+    let mut tiles = Vec::new();
+    let mut free = Vec::new();
     for t in 0..vols.volume_count() {
         if (0..bands).all(|b| vols.flux(t, b) <= 0.0) {
             continue;
         }
         for s in 0..planes {
-            let Some((x0, y0, x1, y1)) = footprint(&vols.slab_corners(t, s), view_projection, [width, height]) else {
+            let Some(near) = footprint(&vols.slab_corners(t, s), view_projection, [width, height], &mut tiles) else {
                 continue;
             };
-            let mut k = 0;
-            for y in y0..=y1 {
-                for x in x0..=x1 {
-                    k = k.max(level[y * tx + x]);
+            // First fit: the lowest batch none of the tiles uses.
+            free.clear();
+            for &i in &tiles {
+                let u = &used[i];
+                if free.len() < u.len() {
+                    free.resize(u.len(), 0);
+                }
+                for (f, w) in free.iter_mut().zip(u) {
+                    *f |= w;
                 }
             }
-            for y in y0..=y1 {
-                for x in x0..=x1 {
-                    level[y * tx + x] = k + 1;
+            let k = free
+                .iter()
+                .position(|w| *w != u64::MAX)
+                .map_or(64 * free.len(), |i| 64 * i + free[i].trailing_ones() as usize);
+            for &i in &tiles {
+                let u = &mut used[i];
+                if u.len() <= k / 64 {
+                    u.resize(k / 64 + 1, 0);
                 }
+                u[k / 64] |= 1 << (k % 64);
             }
-            if out.len() <= k as usize {
-                out.resize_with(k as usize + 1, Vec::new);
+            if out.len() <= k {
+                out.resize_with(k + 1, Batch::default);
             }
-            out[k as usize].push(t * planes + s);
+            out[k].slabs.push(t * planes + s);
+            out[k].near |= near;
         }
     }
     out
 }
 
-/// Inclusive tile rectangle covering the projected corners; None when off screen.
-fn footprint(corners: &[Vec3; 6], vp: glam::Mat4, size: [usize; 2]) -> Option<(usize, usize, usize, usize)> {
+/// The tiles (`y * tiles_x + x`, into `tiles`) that the projected sub-volume may cover, and
+/// whether it reaches nearer than the near plane; None when off screen.
+fn footprint(corners: &[Vec3; 6], vp: Mat4, size: [usize; 2], tiles: &mut Vec<usize>) -> Option<bool> {
     let (tx, ty) = (size[0].div_ceil(TILE), size[1].div_ceil(TILE));
+    tiles.clear();
     let clip: Vec<Vec4> = corners.iter().map(|p| vp * p.extend(1.0)).collect();
     // Wholly outside one clip plane: invisible.
     for axis in 0..3 {
@@ -71,28 +101,81 @@ fn footprint(corners: &[Vec3; 6], vp: glam::Mat4, size: [usize; 2]) -> Option<(u
             return None;
         }
     }
+    let near = clip.iter().any(|c| c.z < -c.w);
     if clip.iter().any(|c| c.w <= 1e-6) {
-        return Some((0, 0, tx - 1, ty - 1)); // crosses the eye plane: the whole screen
+        tiles.extend(0..tx * ty); // crosses the eye plane: the whole screen
+        return Some(true);
     }
-    let (mut lo, mut hi) = (glam::Vec2::splat(f32::INFINITY), glam::Vec2::splat(f32::NEG_INFINITY));
-    for c in &clip {
-        let n = glam::Vec2::new(c.x, c.y) / c.w;
-        lo = lo.min(n);
-        hi = hi.max(n);
+    // NDC → tile units.
+    let pts: Vec<Vec2> = clip
+        .iter()
+        .map(|c| {
+            let n = Vec2::new(c.x, c.y) / c.w;
+            (n * 0.5 + 0.5) * Vec2::new(size[0] as f32, size[1] as f32) / TILE as f32
+        })
+        .collect();
+    let hull = convex_hull(&pts);
+    let margin = 1.0 / TILE as f32; // one pixel, in tiles
+    let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+    for p in &hull {
+        lo = lo.min(*p);
+        hi = hi.max(*p);
     }
-    // NDC → pixels → tile, clamped to the screen.
-    let to_tile = |v: f32, px: usize, n: usize| {
-        (((v * 0.5 + 0.5) * px as f32 / TILE as f32).floor() as i64).clamp(0, n as i64 - 1) as usize
-    };
-    if hi.x < -1.0 || hi.y < -1.0 || lo.x > 1.0 || lo.y > 1.0 {
+    let clampi = |v: f32, n: usize| (v.floor() as i64).clamp(0, n as i64 - 1) as usize;
+    if hi.x + margin < 0.0 || hi.y + margin < 0.0 || lo.x - margin > tx as f32 || lo.y - margin > ty as f32 {
         return None;
     }
-    Some((
-        to_tile(lo.x, size[0], tx),
-        to_tile(lo.y, size[1], ty),
-        to_tile(hi.x, size[0], tx),
-        to_tile(hi.y, size[1], ty),
-    ))
+    let (x0, x1) = (clampi(lo.x - margin, tx), clampi(hi.x + margin, tx));
+    let (y0, y1) = (clampi(lo.y - margin, ty), clampi(hi.y + margin, ty));
+    // Hull edges as outward half-planes n·p ≤ d (CCW hull), grown by the margin.
+    let edges: Vec<(Vec2, f32)> = (0..hull.len())
+        .filter_map(|i| {
+            let (a, b) = (hull[i], hull[(i + 1) % hull.len()]);
+            let e = b - a;
+            let n = Vec2::new(e.y, -e.x).try_normalize()?;
+            Some((n, n.dot(a) + margin))
+        })
+        .collect();
+    for y in y0..=y1 {
+        for x in x0..=x1 {
+            let (a, b) = (Vec2::new(x as f32, y as f32), Vec2::new(x as f32 + 1.0, y as f32 + 1.0));
+            // The tile is clear of an edge when its corner nearest the edge's inside is outside.
+            let separated = edges.iter().any(|(n, d)| {
+                let nearest = Vec2::new(if n.x > 0.0 { a.x } else { b.x }, if n.y > 0.0 { a.y } else { b.y });
+                n.dot(nearest) > *d
+            });
+            if !separated {
+                tiles.push(y * tx + x);
+            }
+        }
+    }
+    Some(near)
+}
+
+/// Convex hull (counter-clockwise, Andrew's monotone chain) of a few points.
+fn convex_hull(pts: &[Vec2]) -> Vec<Vec2> {
+    let mut p = pts.to_vec();
+    p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    p.dedup();
+    if p.len() < 3 {
+        return p;
+    }
+    let cross = |o: Vec2, a: Vec2, b: Vec2| (a - o).perp_dot(b - o);
+    let mut h: Vec<Vec2> = Vec::with_capacity(2 * p.len());
+    for pass in 0..2 {
+        let start = h.len();
+        for &q in p.iter() {
+            while h.len() >= start + 2 && cross(h[h.len() - 2], h[h.len() - 1], q) <= 0.0 {
+                h.pop();
+            }
+            h.push(q);
+        }
+        h.pop();
+        if pass == 0 {
+            p.reverse();
+        }
+    }
+    h
 }
 
 /// The closed outward surfaces of the sub-volumes `slabs` for band group `group`: per

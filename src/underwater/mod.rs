@@ -29,8 +29,10 @@
 //! 6. `surface from below` (Snell's window, total internal reflection), `objects and floor`
 //!    (ρ/π (E_caustic + E_ambient) e^{−ct} + L_w (1 − e^{−ct})), then the shafts added.
 pub mod caustics;
+mod dump;
 pub mod model;
 mod passes;
+pub mod phase_table;
 pub mod shafts;
 
 use glam::Vec3;
@@ -76,6 +78,8 @@ pub fn volumes(
 /// Per band group: the sky texture and the 4-band uniforms.
 struct Group {
     sky: Texture2d,
+    /// β(α) of the group's bands (`phase_table`), for the shafts' per-fragment phase.
+    phase: Texture2d,
     n: [f32; 4],
     c: [f32; 4],
     k_d: [f32; 4],
@@ -91,6 +95,8 @@ struct Programs {
     caustic: Program,
     shafts: Program,
     composite: Program,
+    /// `--dump-caustics`: cross-sections on a sample plane.
+    plane: Program,
 }
 
 struct Targets {
@@ -211,7 +217,12 @@ impl Underwater {
                 ctx,
                 crate::glsl!("underwater/shafts.vert"),
                 crate::glsl!("underwater/shafts.frag").with_libraries(&[cam]),
-                &[("view_projection", uk), ("gbuffer", UniformKind::Sampler2d)],
+                &[
+                    ("view_projection", uk),
+                    ("gbuffer", UniformKind::Sampler2d),
+                    ("phase_table", UniformKind::Sampler2d),
+                    ("phase_at", UniformKind::Int),
+                ],
             )?,
             composite: program(
                 ctx,
@@ -227,12 +238,29 @@ impl Underwater {
                     ("k_d", UniformKind::Vec4),
                 ],
             )?,
+            plane: Program::new(
+                ctx,
+                crate::glsl!("underwater/plane.vert"),
+                crate::glsl!("underwater/plane.frag"),
+                &[("projection", uk)],
+            )?,
         };
         let z_eye = scene.camera.position.z;
         let mut groups = Vec::new();
         for (g, lambdas) in band_groups(&scene.bands).iter().enumerate() {
             groups.push(Group {
                 sky: crate::render::sky_texture(ctx, &light, lambdas)?,
+                phase: Texture2d::new(
+                    ctx,
+                    phase_table::TEXELS,
+                    1,
+                    TextureFormat::Rgba32f,
+                    crate::gl::objects::Sampling {
+                        linear: false,
+                        repeat_s: false,
+                    },
+                    Some(&phase_table::PhaseTable::new(&bands, g).rgba),
+                )?,
                 n: pack(&bands, g, |b| b.n),
                 c: pack(&bands, g, |b| b.c),
                 k_d: pack(&bands, g, |b| b.k_d),
@@ -300,4 +328,5 @@ impl Underwater {
     }
 }
 
+pub use dump::PLANE_TEXELS_PER_CELL;
 pub use passes::Parts;

@@ -230,7 +230,15 @@ impl Underwater {
                 batches
                     .iter()
                     .map(|b| {
-                        caustics::batch_geometry(ctx, "sub-volume faces", &self.vols, &self.verts, &self.faces, b, gi)
+                        caustics::batch_geometry(
+                            ctx,
+                            "sub-volume faces",
+                            &self.vols,
+                            &self.verts,
+                            &self.faces,
+                            &b.slabs,
+                            gi,
+                        )
                     })
                     .collect::<Result<Vec<_>, _>>()
             })?;
@@ -245,11 +253,15 @@ impl Underwater {
             cu2.push(("gbuffer", Uniform::Texture(t.gbuffer.color())));
             cu2.push(("shadow_map", Uniform::Texture(t.shadow.color())));
             timer.time(ctx, "caustics", || {
-                for geo in &geos {
+                // The stencil is 0 after every batch but one with a near-clipped sub-volume
+                // (`caustics` module docs), and step 1 cleared it.
+                let mut dirty = false;
+                for (geo, b) in geos.iter().zip(&batches) {
                     let clear_stencil = Clear {
-                        stencil: Some(0),
+                        stencil: dirty.then_some(0),
                         ..Clear::NONE
                     };
+                    dirty = b.near;
                     let back = ("caustics: back faces", "§4.2 fig. 7 step 2: stencil 1 where a sub-volume back face lies behind the object (one batch of screen-disjoint sub-volumes)");
                     run(ctx, back, &t.irradiance, clear_stencil, BACK_FACES, &[(&self.programs.caustic, geo, &cu2)])?;
                     let front = ("caustics: front faces", "§4.2 fig. 7 step 3: where stencil = 1 and the front face lies in front, add E_perp max(0, -r.n) V; reset stencil");
@@ -265,7 +277,7 @@ impl Underwater {
             };
             let t0 = std::time::Instant::now();
             let tets = if parts.shafts {
-                let rad = shafts::vertex_radiance(&self.verts, &self.bands, gi, &f, visible);
+                let rad = shafts::vertex_radiance(&self.verts, &self.bands, gi, &f, sc.underwater.phase_at, visible);
                 Some(shafts::tetra_geometry(ctx, &self.vols, &self.verts, &rad)?)
             } else {
                 None
@@ -276,6 +288,9 @@ impl Underwater {
             });
             let mut su: Vec<(&str, Uniform)> = with_cam(&[("view_projection", Uniform::Mat4(vpa))]);
             su.push(("gbuffer", Uniform::Texture(t.gbuffer.color())));
+            su.push(("phase_table", Uniform::Texture(&g.phase)));
+            let vertex_phase = sc.underwater.phase_at == crate::scene::PhaseAt::Vertex;
+            su.push(("phase_at", Uniform::Int(vertex_phase as i32)));
             timer.time(ctx, "shafts", || {
                 let name = ("shafts: tetrahedra", "§4.1: tetrahedra of the sub-volumes, vertex radiance interpolated; back faces +F(t), front faces -F(t) give the integral over each chord (additive)");
                 let draws: Vec<Draw> =

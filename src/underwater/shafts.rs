@@ -6,40 +6,56 @@
 //!     L_x = β(α) E_⊥ e^{−c l} V(x),   cos α = r · ω_eye,
 //! (β the volume scattering function, m⁻¹ sr⁻¹; l = |x − eye|; ω_eye the unit direction from x
 //! to the eye; V the shadow-map visibility of the vertex, 0 or 1), the thesis's
-//! L_{P_i} exp(−c l_i) computed per vertex. Inside a tetrahedron L is the linear interpolant of
-//! its four vertex values, L(x) = L₀ + g·(x − x₀), with the gradient g solved from the four
-//! values here (per band, a flat attribute).
+//! L_{P_i} exp(−c l_i). Inside a tetrahedron the interpolated quantity Q is linear,
+//! Q(x) = Q₀ + g·(x − x₀), with the gradient g solved from the four vertex values here (per
+//! band, a flat attribute). Which Q (`underwater.phase_at`, [`PhaseAt`]):
+//!
+//! - **`"fragment"` (default).** Q = E_⊥ e^{−c l} V at the vertices, and β per fragment: along
+//!   one viewing ray ω_eye = −d is fixed and in the tetrahedron the beam direction is taken as
+//!   its volume's mean direction r̄ (a flat attribute), so β(α) with cos α = −r̄·d is constant
+//!   along the chord and ∫ β Q dt = β ∫ Q dt exactly. β comes from a table over α
+//!   ([`super::phase_table`]). Measured against the reference with Petzold water (fig8a, fig8b)
+//!   this is within a few per cent where the vertex form is ~20% too bright.
+//! - **`"vertex"` (the thesis, §4.1 as published).** Q = L_x, β included at the vertices. A
+//!   strongly forward-peaked β (Petzold: β(1°)/β(10°) ≈ 40) is then interpolated linearly
+//!   between vertices that see the sun at different angles, and a tetrahedron holding a vertex
+//!   near the eye's own refracted sun direction spreads that vertex's peak over its whole
+//!   projection: the shafts come out too bright unless the cells and sample planes are refined.
 //!
 //! **Thickness d_i (GL 3.3 only).** The sum Σ L_i exp(−c l_i) d_i over the tetrahedra along a
 //! pixel's ray is computed exactly for the linear interpolant: along the ray x = o + t d the
-//! radiance is L(t) = L_f + (g·d)(t − t_f), whose antiderivative F(t) = L(t) t − (g·d) t²/2 the
-//! fragment shader evaluates on each face fragment from the interpolated L (the rasteriser's
-//! perspective-correct interpolation is exactly the 3D-linear one on a face). Back faces add
-//! +F(t_back), front faces −F(t_front) (additive blending, no depth test, no culling), so each
-//! tetrahedron contributes ∫ L dt over its chord — the thickness is t_back − t_front implicitly,
-//! with no per-pixel sorting. Faces beyond the scene's distance t_s (G-buffer) are clamped to
-//! it, F(t_s) with L(t_s) = L + (g·d)(t_s − t): objects and the floor end the shafts. A
-//! tetrahedron containing the eye has its front faces clipped; F(0) = 0, so its back faces alone
-//! give ∫₀^{t_back}, exactly. Errors: (1) the linear interpolation of L between vertices
-//! (the discretisation the thesis makes: e^{−c l}, β(α) and the shadow's edge are nonlinear),
-//! (2) shadows resolved per vertex only (a shadow edge is blurred over one sub-volume),
-//! (3) float cancellation in F(t_b) − F(t_f) ~ ε L t (about 10⁻⁵ relative at t = 20 m),
-//! (4) for a tetrahedron crossing the near plane with the eye outside it, the piece between the
-//! eye and the near plane (≤ `near`) is counted from 0.
+//! interpolant is Q(t) = Q_f + (g·d)(t − t_f), whose antiderivative F(t) = Q(t) t − (g·d) t²/2
+//! the fragment shader evaluates on each face fragment from the interpolated Q (the rasteriser's
+//! perspective-correct interpolation is exactly the 3D-linear one on a face), times β for
+//! `"fragment"`. Back faces add +F(t_back), front faces −F(t_front) (additive blending, no depth
+//! test, no culling), so each tetrahedron contributes ∫ L dt over its chord — the thickness is
+//! t_back − t_front implicitly, with no per-pixel sorting. Faces beyond the scene's distance t_s
+//! (G-buffer) are clamped to it, F(t_s) with Q(t_s) = Q + (g·d)(t_s − t): objects and the floor
+//! end the shafts. A tetrahedron containing the eye has its front faces clipped; F(0) = 0, so its
+//! back faces alone give ∫₀^{t_back}, exactly. Errors: (1) the linear interpolation of Q between
+//! vertices (the discretisation the thesis makes: e^{−c l} and the shadow's edge are nonlinear,
+//! and with `"vertex"` β(α) too), (2) shadows resolved per vertex only (a shadow edge is
+//! blurred over one sub-volume), (3) float cancellation in F(t_b) − F(t_f) ~ ε L t (about 10⁻⁵
+//! relative at t = 20 m), (4) for a tetrahedron crossing the near plane with the eye outside it,
+//! the piece between the eye and the near plane (≤ `near`) is counted from 0, (5) with
+//! `"fragment"`, β at the volume's mean beam direction rather than the local interpolated one.
 use glam::{Mat3, Vec3};
 
 use super::model::BandOptics;
 use crate::gl::{Context, Geometry, GlError, Primitive};
 use crate::illumination::{IlluminationVolumes, SlabVertices};
 use crate::scene::camera::CameraFrame;
+use crate::scene::PhaseAt;
 
-/// The scattered radiance toward the eye at every sub-volume vertex, 4 bands of `group` per
-/// vertex (vertex-major, zero past the last band).
+/// The interpolated quantity Q at every sub-volume vertex (module docs): E_⊥ e^{−c l} V for
+/// [`PhaseAt::Fragment`], β(α) E_⊥ e^{−c l} V for [`PhaseAt::Vertex`]; 4 bands of `group`
+/// per vertex (vertex-major, zero past the last band).
 pub fn vertex_radiance(
     verts: &SlabVertices,
     bands: &[BandOptics],
     group: usize,
     eye: &CameraFrame,
+    phase_at: PhaseAt,
     visible: impl Fn(Vec3) -> f32,
 ) -> Vec<[f32; 4]> {
     (0..verts.count)
@@ -60,7 +76,11 @@ pub fn vertex_radiance(
                     let b = group * 4 + k;
                     if b < bands.len() {
                         let e = verts.e_perp[(v * verts.band_groups + group) * 4 + k];
-                        *o = bands[b].iop.vsf(cos_a) * e * (-bands[b].c * l).exp() * vis;
+                        let beta = match phase_at {
+                            PhaseAt::Vertex => bands[b].iop.vsf(cos_a),
+                            PhaseAt::Fragment => 1.0,
+                        };
+                        *o = beta * e * (-bands[b].c * l).exp() * vis;
                     }
                 }
             }
@@ -69,7 +89,8 @@ pub fn vertex_radiance(
         .collect()
 }
 
-/// The tetrahedra as separate vertices (position, L, ∇L as three vec4s) and outward faces.
+/// The tetrahedra as separate vertices (position, Q, ∇Q as three vec4s, the volume's mean
+/// beam direction r̄) and outward faces.
 pub fn tetra_geometry(
     ctx: &Context,
     vols: &IlluminationVolumes,
@@ -84,9 +105,12 @@ pub fn tetra_geometry(
         Vec::with_capacity(16 * n),
         Vec::with_capacity(16 * n),
     );
+    let mut beam = Vec::with_capacity(12 * n);
     let mut idx = Vec::with_capacity(12 * n);
+    // Tetrahedra come 3 per slab in slab order (`volume * planes + slab`).
+    let per_volume = 3 * vols.planes().len();
     let p = |v: u32| Vec3::from_slice(&verts.positions[3 * v as usize..3 * v as usize + 3]);
-    for tet in &tets {
+    for (ti, tet) in tets.iter().enumerate() {
         let rad = tet.map(|v| radiance[v as usize]);
         if rad.iter().all(|r| r.iter().all(|&x| x == 0.0)) {
             continue; // unlit (or wholly shadowed): contributes nothing
@@ -109,7 +133,9 @@ pub fn tetra_geometry(
             }
         }
         let base = (pos.len() / 3) as u32;
+        let r = vols.mean_direction(ti / per_volume);
         for (c, xc) in x.iter().enumerate() {
+            beam.extend(r.to_array());
             pos.extend(xc.to_array());
             l.extend(rad[c]);
             gx.extend(g[0]);
@@ -131,7 +157,14 @@ pub fn tetra_geometry(
         ctx,
         "sub-volume tetrahedra",
         Primitive::Triangles,
-        &[(0, 3, &pos), (1, 4, &l), (2, 4, &gx), (3, 4, &gy), (4, 4, &gz)],
+        &[
+            (0, 3, &pos),
+            (1, 4, &l),
+            (2, 4, &gx),
+            (3, 4, &gy),
+            (4, 4, &gz),
+            (5, 3, &beam),
+        ],
         Some(&idx),
     )
 }

@@ -1,0 +1,101 @@
+//! `render --frames A..B [--shard i/n]`: an animation as a numbered sequence of PNGs.
+//!
+//! Frame k is the scene at t = k / fps (`surface_caustics::animate`), computed from t = 0 by
+//! the same steps whichever frames a process renders, so shard i of n (frames k with
+//! k mod n = i, 0 ≤ i < n) gives exactly the files one process rendering all of them would:
+//! any batch system (GNU parallel, a Slurm array, Kubernetes indexed jobs) can split an
+//! animation by passing its task index as i.
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+use crate::Error;
+
+/// `A..B` (B exclusive) or `A..=B`.
+pub fn parse_frames(s: &str) -> Result<Range<usize>, String> {
+    let bad = || format!("expected frames as A..B or A..=B (e.g. 0..120), found `{s}`");
+    let (a, b, inclusive) = if let Some((a, b)) = s.split_once("..=") {
+        (a, b, true)
+    } else if let Some((a, b)) = s.split_once("..") {
+        (a, b, false)
+    } else {
+        return Err(bad());
+    };
+    let a: usize = a.trim().parse().map_err(|_| bad())?;
+    let b: usize = b.trim().parse().map_err(|_| bad())?;
+    let b = if inclusive { b + 1 } else { b };
+    if b <= a || b - a > 1_000_000 {
+        return Err(format!("frames `{s}`: an empty or absurd range"));
+    }
+    Ok(a..b)
+}
+
+/// `i/n` with 0 ≤ i < n.
+pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+    let bad = || format!("expected a shard as i/n with 0 <= i < n (e.g. 0/4), found `{s}`");
+    let (i, n) = s.split_once('/').ok_or_else(bad)?;
+    let (i, n): (usize, usize) = (
+        i.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    );
+    if n == 0 || i >= n {
+        return Err(bad());
+    }
+    Ok((i, n))
+}
+
+/// The frames of `range` that shard (i, n) renders.
+pub fn shard_frames(range: Range<usize>, shard: (usize, usize)) -> Vec<usize> {
+    range.filter(|k| k % shard.1 == shard.0).collect()
+}
+
+/// The output path of frame k: the pattern's `{}` or `{:0N}` (N digits, zero-padded) replaced
+/// by k. A pattern without a placeholder is refused (every frame would overwrite the last).
+pub fn frame_path(pattern: &Path, k: usize) -> Result<PathBuf, Error> {
+    let s = pattern.to_string_lossy();
+    let usage = || {
+        Error::Usage(format!(
+            "-o {s}: with --frames the output needs a frame-number placeholder, e.g. out/frame_{{:04}}.png"
+        ))
+    };
+    let start = s.find('{').ok_or_else(usage)?;
+    let end = start + s[start..].find('}').ok_or_else(usage)?;
+    let spec = &s[start + 1..end];
+    let num = match spec {
+        "" => k.to_string(),
+        _ => {
+            let width = spec
+                .strip_prefix(":0")
+                .and_then(|w| w.parse::<usize>().ok())
+                .filter(|&w| w <= 12)
+                .ok_or_else(usage)?;
+            format!("{k:0width$}")
+        }
+    };
+    Ok(PathBuf::from(format!("{}{}{}", &s[..start], num, &s[end + 1..])))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_shards_and_paths() {
+        assert_eq!(parse_frames("0..120"), Ok(0..120));
+        assert_eq!(parse_frames("3..=5"), Ok(3..6));
+        assert!(parse_frames("5..5").is_err() && parse_frames("x..3").is_err() && parse_frames("7").is_err());
+        assert_eq!(parse_shard("1/4"), Ok((1, 4)));
+        assert!(parse_shard("4/4").is_err() && parse_shard("1/0").is_err() && parse_shard("a/b").is_err());
+        assert_eq!(shard_frames(0..10, (1, 4)), vec![1, 5, 9]);
+        let all: Vec<usize> = (0..3).flat_map(|i| shard_frames(0..10, (i, 3))).collect();
+        let mut sorted = all.clone();
+        sorted.sort();
+        assert_eq!(sorted, (0..10).collect::<Vec<_>>(), "the shards partition the frames");
+        assert_eq!(
+            frame_path(Path::new("out/frame_{:04}.png"), 7).unwrap(),
+            PathBuf::from("out/frame_0007.png")
+        );
+        assert_eq!(frame_path(Path::new("f{}.png"), 12).unwrap(), PathBuf::from("f12.png"));
+        assert!(frame_path(Path::new("f.png"), 1).is_err());
+        assert!(frame_path(Path::new("f{:x}.png"), 1).is_err());
+    }
+}
