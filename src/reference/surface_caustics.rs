@@ -38,7 +38,6 @@
 //! the light is smooth; focused caustics hold more deposits and are less noisy in relative
 //! terms. Memory: deposits are kept only on objects; the floor has bins over the part the
 //! camera sees (or the points asked for), at most 16 M values.
-mod bvh;
 mod density;
 mod geometry;
 mod shade;

@@ -18,7 +18,7 @@
 //!   visibility by a shadow ray along −r to the surface against the objects, and
 //!   L += β(α) E_⊥ V e^{−c s} Δs. Only depths above the deepest sample plane are lit, as on the
 //!   GPU.
-mod bvh;
+pub(crate) mod bvh;
 
 use glam::{Vec2, Vec3};
 

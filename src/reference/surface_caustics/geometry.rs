@@ -3,7 +3,7 @@
 //! and the floor, the exact plane z = −depth of `Bottom::Constant` (no triangulation).
 use glam::{Vec2, Vec3};
 
-use super::bvh::Bvh;
+use crate::reference::underwater::bvh::Bvh;
 use crate::scene::models::TriangleMesh;
 use crate::scene::{Bottom, Scene, SceneError};
 use crate::underwater::model::SceneGeometry;
