@@ -193,6 +193,11 @@ impl Context {
         self.trace.borrow_mut().as_mut().map(std::mem::take).unwrap_or_default()
     }
 
+    /// Whether passes are being recorded.
+    pub(crate) fn tracing(&self) -> bool {
+        self.trace.borrow().is_some()
+    }
+
     pub(crate) fn record_trace(&self, make: impl FnOnce(usize) -> String) {
         let n = {
             let mut c = self.pass_count.borrow_mut();

@@ -128,6 +128,32 @@ impl Geometry {
         Geometry::new(ctx, "fullscreen quad", Primitive::Triangles, &[(0, 2, &v)], None)
     }
 
+    /// Issues the draw of elements `first..first + count` (indices when indexed, else
+    /// vertices), one instance; the caller (a [`super::Pass`]) has bound program, target and
+    /// state. Out-of-range parts are clamped to the geometry's count.
+    pub(crate) fn draw_range(&self, first: usize, count: usize) {
+        let first = first.min(self.count);
+        let count = count.min(self.count - first);
+        if count == 0 {
+            return;
+        }
+        // SAFETY: the VAO belongs to this context; the range lies inside the buffers.
+        unsafe {
+            self.gl.bind_vertex_array(Some(self.vao));
+            if self.indexed {
+                self.gl.draw_elements(
+                    self.primitive.gl(),
+                    count as i32,
+                    glow::UNSIGNED_INT,
+                    (4 * first) as i32,
+                );
+            } else {
+                self.gl.draw_arrays(self.primitive.gl(), first as i32, count as i32);
+            }
+            self.gl.bind_vertex_array(None);
+        }
+    }
+
     /// Issues the draw; the caller (a [`super::Pass`]) has bound program, target and state.
     pub(crate) fn draw(&self, instances: usize) {
         // SAFETY: the VAO belongs to this context; counts were validated at creation.

@@ -42,6 +42,8 @@ pub struct PassDesc<'a> {
 pub struct Pass<'a> {
     ctx: &'a Context,
     desc: PassDesc<'a>,
+    /// The state now applied (the pass's, or the last [`Pass::set_state`]).
+    state: RenderState,
     draws: Vec<String>,
 }
 
@@ -77,6 +79,7 @@ impl<'a> Pass<'a> {
         desc.state.apply(gl);
         Ok(Pass {
             ctx,
+            state: desc.state,
             desc,
             draws: Vec::new(),
         })
@@ -102,6 +105,57 @@ impl<'a> Pass<'a> {
             program.name
         ));
         Ok(())
+    }
+
+    /// Draws elements `first..first + count` of `geometry` (indices when indexed) with
+    /// `program`: many draws of one uploaded geometry inside one pass (no framebuffer rebind,
+    /// which on llvmpipe flushes and rasterises the scene so far).
+    pub fn draw_range(
+        &mut self,
+        program: &Program,
+        geometry: &Geometry,
+        uniforms: &[(&str, Uniform)],
+        first: usize,
+        count: usize,
+    ) -> Result<(), GlError> {
+        program.bind(uniforms)?;
+        geometry.draw_range(first, count);
+        program.unbind();
+        if self.ctx.tracing() {
+            self.draws.push(format!(
+                "  draw: {} elements {first}..{} of geometry `{}`, program {}",
+                geometry.primitive.name(),
+                first + count,
+                geometry.name,
+                program.name
+            ));
+        }
+        Ok(())
+    }
+
+    /// Changes the render state between draws of the pass (recorded in the trace).
+    pub fn set_state(&mut self, state: RenderState) {
+        state.apply(self.ctx.gl());
+        self.state = state;
+        if self.ctx.tracing() {
+            self.draws.push(format!("  state →\n{}", state.describe()));
+        }
+    }
+
+    /// Clears the stencil to `value` between draws (all stencil bits, no scissor), then
+    /// re-applies the current state.
+    pub fn clear_stencil(&mut self, value: i32) {
+        let gl = self.ctx.gl();
+        // SAFETY: clearing the bound FBO's stencil with its write mask on.
+        unsafe {
+            gl.stencil_mask(0xff);
+            gl.clear_stencil(value);
+            gl.clear(glow::STENCIL_BUFFER_BIT);
+        }
+        self.state.apply(gl);
+        if self.ctx.tracing() {
+            self.draws.push(format!("  clear: stencil {value}"));
+        }
     }
 
     /// Ends the pass: restores the neutral state, records the trace and checks GL errors.

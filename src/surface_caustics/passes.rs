@@ -24,36 +24,6 @@ const fn state(blend: Option<Blend>, depth: Option<CompareFunc>, write: bool, co
 const DEPTH_DRAW: RenderState = state(None, Some(CompareFunc::Less), true, true);
 const ADD: RenderState = state(Some(Blend::ADD), None, false, true);
 
-/// Figure 7 step 2 (on the reflected volumes): back faces set stencil 1 where they fail LESS.
-const BACK_FACES: RenderState = RenderState {
-    stencil: Some(StencilState {
-        func: CompareFunc::Always,
-        reference: 1,
-        mask: 0xff,
-        fail: StencilOp::Keep,
-        depth_fail: StencilOp::Replace,
-        pass: StencilOp::Keep,
-        write_mask: 0xff,
-    }),
-    cull: Some(CullFace::Front),
-    ..state(None, Some(CompareFunc::Less), false, false)
-};
-
-/// Figure 7 step 3: front faces where stencil = 1 and they pass LESS add; stencil reset.
-const FRONT_FACES: RenderState = RenderState {
-    stencil: Some(StencilState {
-        func: CompareFunc::Equal,
-        reference: 1,
-        mask: 0xff,
-        fail: StencilOp::Keep,
-        depth_fail: StencilOp::Zero,
-        pass: StencilOp::Zero,
-        write_mask: 0xff,
-    }),
-    cull: Some(CullFace::Back),
-    ..state(Some(Blend::ADD), Some(CompareFunc::Less), false, true)
-};
-
 type Draw<'a> = (&'a Program, &'a Geometry, &'a [(&'a str, Uniform<'a>)]);
 
 fn run(
@@ -321,62 +291,6 @@ fn group_geometry(
     .map(Some)
 }
 
-/// Screen-disjoint batches of the reflected sub-volumes (§4.2's batching, `underwater::caustics`).
-fn batches(corners: &[[Vec3; 6]], vp: glam::Mat4, w: usize, h: usize) -> Vec<Vec<usize>> {
-    use crate::underwater::caustics::TILE;
-    let (tx, ty) = (w.div_ceil(TILE), h.div_ceil(TILE));
-    let mut level = vec![0u32; tx * ty];
-    let mut out: Vec<Vec<usize>> = Vec::new();
-    for (i, c) in corners.iter().enumerate() {
-        let Some((x0, y0, x1, y1)) = footprint(c, vp, [w, h]) else {
-            continue;
-        };
-        let mut k = 0;
-        for y in y0..=y1 {
-            for x in x0..=x1 {
-                k = k.max(level[y * tx + x]);
-            }
-        }
-        for y in y0..=y1 {
-            for x in x0..=x1 {
-                level[y * tx + x] = k + 1;
-            }
-        }
-        if out.len() <= k as usize {
-            out.resize_with(k as usize + 1, Vec::new);
-        }
-        out[k as usize].push(i);
-    }
-    out
-}
-
-/// Inclusive tile rectangle covering the projected corners; None when off screen (a corner
-/// behind the eye: the whole screen). As `underwater::caustics` bounds its sub-volumes.
-fn footprint(corners: &[Vec3; 6], vp: glam::Mat4, size: [usize; 2]) -> Option<(usize, usize, usize, usize)> {
-    use crate::underwater::caustics::TILE;
-    let (tx, ty) = (size[0].div_ceil(TILE), size[1].div_ceil(TILE));
-    let clip: Vec<glam::Vec4> = corners.iter().map(|p| vp * p.extend(1.0)).collect();
-    if (0..3).any(|a| clip.iter().all(|c| c[a] > c.w) || clip.iter().all(|c| c[a] < -c.w)) {
-        return None;
-    }
-    if clip.iter().any(|c| c.w <= 1e-6) {
-        return Some((0, 0, tx - 1, ty - 1));
-    }
-    let ndc = clip.iter().map(|c| glam::Vec2::new(c.x, c.y) / c.w);
-    let (lo, hi) = ndc.fold((glam::Vec2::INFINITY, glam::Vec2::NEG_INFINITY), |(l, h), n| {
-        (l.min(n), h.max(n))
-    });
-    let tile = |v: f32, px: usize, n: usize| {
-        (((v * 0.5 + 0.5) * px as f32 / TILE as f32).floor() as i64).clamp(0, n as i64 - 1) as usize
-    };
-    Some((
-        tile(lo.x, size[0], tx),
-        tile(lo.y, size[1], ty),
-        tile(hi.x, size[0], tx),
-        tile(hi.y, size[1], ty),
-    ))
-}
-
 impl SurfaceCaustics {
     /// Renders the current scene: the image, and the frame's counts.
     pub fn render_detail(&self, ctx: &Context) -> Result<(Rendered, FrameStats), crate::Error> {
@@ -443,7 +357,7 @@ impl SurfaceCaustics {
             .chunks_exact(18)
             .map(|c| std::array::from_fn(|i| Vec3::new(c[3 * i], c[3 * i + 1], c[3 * i + 2])))
             .collect();
-        let refl_batches = batches(&corners, vp, w, h);
+        let refl_batches = crate::underwater::caustics::batches_of(corners.into_iter().enumerate(), vp, w, h);
         timer.passes.push(PassTime {
             name: "illumination volumes, culling, batching (CPU)".into(),
             ms: t0.elapsed().as_secs_f64() * 1e3,
@@ -688,7 +602,7 @@ impl SurfaceCaustics {
         timer: &mut Timer,
         fr: &Frame,
         vols: &Volumes,
-        batches: &[Vec<usize>],
+        batches: &[crate::underwater::caustics::Batch],
         objects: Option<&Geometry>,
         gi: usize,
     ) -> Result<(), crate::Error> {
@@ -741,40 +655,29 @@ impl SurfaceCaustics {
                 ("light_dir", Uniform::Vec3(Vec3::Z.to_array())),
                 ("clip", Uniform::Int(0)),
             ];
-            for b in batches {
-                let idx: Vec<u32> = b.iter().flat_map(|&i| sub.faces[i * 24..i * 24 + 24].to_vec()).collect();
-                let Some(geo) =
-                    group_geometry(ctx, "reflected sub-volume faces", &sub.vertices, &sub.vertices.e_perp, gi, Some(&idx))?
-                else {
-                    continue;
-                };
-                let clear_stencil = Clear {
-                    stencil: Some(0),
-                    ..Clear::NONE
-                };
-                run(
-                    ctx,
-                    (
-                        "reflective caustics: back faces",
-                        "§5.2 with §4.2 fig. 7 step 2: stencil 1 where a back face of a reflected sub-volume lies behind the object (one batch of screen-disjoint sub-volumes)",
-                    ),
-                    &t.reflective,
-                    clear_stencil,
-                    BACK_FACES,
-                    &[(&pr.stencil, &geo, &su[..])],
-                )?;
-                run(
-                    ctx,
-                    (
-                        "reflective caustics: front faces",
-                        "§5.2 with §4.2 fig. 7 step 3: where stencil = 1 and the front face lies in front, add E_perp max(0, -r.n) V; reset stencil",
-                    ),
-                    &t.reflective,
-                    Clear::NONE,
-                    FRONT_FACES,
-                    &[(&pr.reflective, &geo, &ru[..])],
-                )?;
-            }
+            let Some(batched) = crate::underwater::caustics::batched_geometry(
+                ctx,
+                "reflected sub-volume faces",
+                &sub.vertices,
+                &sub.faces,
+                batches,
+                |i| 6 * i,
+                gi,
+            )?
+            else {
+                return Ok(());
+            };
+            crate::underwater::caustics::stencil_passes(
+                ctx,
+                (
+                    "reflective caustics: back faces, front faces per batch",
+                    "§5.2 with §4.2 fig. 7 steps 2 and 3 per batch of screen-disjoint reflected sub-volumes: back faces set stencil 1 behind the object; front faces where stencil = 1 and in front add E_perp max(0, -r.n) V and reset it",
+                ),
+                &t.reflective,
+                &batched,
+                (&pr.stencil, &su),
+                (&pr.reflective, &ru),
+            )?;
             Ok(())
         })?;
         Ok(())

@@ -21,10 +21,64 @@
 //! the stencil is 0 again — unless a front face was clipped by the near plane. The stencil is
 //! therefore cleared before step 2 only after a batch holding a sub-volume with a corner
 //! nearer than the near plane (flagged by [`Batch::near`]).
+//!
+//! **One pass.** All batches go into one uploaded geometry (their faces batch after batch) and
+//! one GL pass ([`stencil_passes`]): per batch, step 2 and step 3 are two ranged draws with
+//! the render state switched between them. Rebinding the framebuffer per step would make
+//! llvmpipe flush and rasterise each step on its own (~0.6 ms each, whatever its size).
+//! §5's reflective caustics use the same code on the reflected volumes.
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
-use crate::gl::{Context, Geometry, GlError, Primitive};
+use crate::gl::{
+    Blend, Clear, CompareFunc, Context, CullFace, DepthState, FloatTarget, Geometry, GlError, Pass, PassDesc,
+    Primitive, Program, RenderState, StencilOp, StencilState, Uniform,
+};
 use crate::illumination::{IlluminationVolumes, SlabVertices};
+
+const fn depth_only(blend: Option<Blend>, colour: bool) -> RenderState {
+    RenderState {
+        blend,
+        depth: DepthState {
+            test: Some(CompareFunc::Less),
+            write: false,
+        },
+        stencil: None,
+        color_mask: [colour; 4],
+        cull: None,
+    }
+}
+
+/// Figure 7 step 2: back faces, no colour or depth writes, stencil := 1 where they fail LESS
+/// (behind the object surface in the Z-buffer).
+pub const BACK_FACES: RenderState = RenderState {
+    stencil: Some(StencilState {
+        func: CompareFunc::Always,
+        reference: 1,
+        mask: 0xff,
+        fail: StencilOp::Keep,
+        depth_fail: StencilOp::Replace,
+        pass: StencilOp::Keep,
+        write_mask: 0xff,
+    }),
+    cull: Some(CullFace::Front),
+    ..depth_only(None, false)
+};
+
+/// Figure 7 step 3: front faces where stencil = 1 and they pass LESS (in front of the object
+/// surface) add (ONE, ONE); the stencil is reset on pass and on depth fail.
+pub const FRONT_FACES: RenderState = RenderState {
+    stencil: Some(StencilState {
+        func: CompareFunc::Equal,
+        reference: 1,
+        mask: 0xff,
+        fail: StencilOp::Keep,
+        depth_fail: StencilOp::Zero,
+        pass: StencilOp::Zero,
+        write_mask: 0xff,
+    }),
+    cull: Some(CullFace::Back),
+    ..depth_only(Some(Blend::ADD), true)
+};
 
 /// Screen tile size for the batching, pixels.
 pub const TILE: usize = 4;
@@ -41,20 +95,30 @@ pub struct Batch {
 
 /// The batches of the lit, visible sub-volumes (module docs).
 pub fn batches(vols: &IlluminationVolumes, view_projection: Mat4, width: usize, height: usize) -> Vec<Batch> {
+    let planes = vols.planes().len();
+    let bands = vols.bands();
+    let lit = (0..vols.volume_count()).filter(|&t| (0..bands).any(|b| vols.flux(t, b) > 0.0));
+    let items = lit.flat_map(|t| (0..planes).map(move |s| (t * planes + s, vols.slab_corners(t, s))));
+    batches_of(items, view_projection, width, height)
+}
+
+/// The batches of any sub-volumes given as (index, six corners: top triangle, bottom
+/// triangle), in the order given (module docs); off-screen ones are left out.
+pub fn batches_of(
+    items: impl IntoIterator<Item = (usize, [Vec3; 6])>,
+    view_projection: Mat4,
+    width: usize,
+    height: usize,
+) -> Vec<Batch> {
     let (tx, ty) = (width.div_ceil(TILE), height.div_ceil(TILE));
     // Per tile, the batches using it: 64 per word.
     let mut used: Vec<Vec<u64>> = vec![Vec::new(); tx * ty];
     let mut out: Vec<Batch> = Vec::new();
-    let planes = vols.planes().len();
-    let bands = vols.bands();
     let mut tiles = Vec::new();
     let mut free = Vec::new();
-    for t in 0..vols.volume_count() {
-        if (0..bands).all(|b| vols.flux(t, b) <= 0.0) {
-            continue;
-        }
-        for s in 0..planes {
-            let Some(near) = footprint(&vols.slab_corners(t, s), view_projection, [width, height], &mut tiles) else {
+    {
+        for (index, corners) in items {
+            let Some(near) = footprint(&corners, view_projection, [width, height], &mut tiles) else {
                 continue;
             };
             // First fit: the lowest batch none of the tiles uses.
@@ -82,7 +146,7 @@ pub fn batches(vols: &IlluminationVolumes, view_projection: Mat4, width: usize, 
             if out.len() <= k {
                 out.resize_with(k + 1, Batch::default);
             }
-            out[k].slabs.push(t * planes + s);
+            out[k].slabs.push(index);
             out[k].near |= near;
         }
     }
@@ -178,41 +242,103 @@ fn convex_hull(pts: &[Vec2]) -> Vec<Vec2> {
     h
 }
 
-/// The closed outward surfaces of the sub-volumes `slabs` for band group `group`: per
-/// sub-volume its 6 corners (position, ray direction, E_⊥ of 4 bands) and 8 triangles.
-pub fn batch_geometry(
+/// Every batch's sub-volume faces in one uploaded geometry, batch after batch, and each
+/// batch's index range and near flag (for [`stencil_passes`]).
+pub struct Batched {
+    pub geometry: Geometry,
+    /// Per batch: first index and index count (24 a sub-volume).
+    pub ranges: Vec<(usize, usize)>,
+    /// Per batch: [`Batch::near`].
+    pub near: Vec<bool>,
+}
+
+/// The closed outward surfaces of the batches' sub-volumes for band group `group`: per
+/// sub-volume its 6 corners (position, ray direction, E_⊥ of 4 bands) and 8 triangles. `first`
+/// gives a sub-volume's first vertex in `verts` and `faces` its 24 indices (into `verts`);
+/// None when no batch holds a sub-volume.
+pub fn batched_geometry(
     ctx: &Context,
     name: &str,
-    vols: &IlluminationVolumes,
     verts: &SlabVertices,
     faces: &[u32],
-    slabs: &[usize],
+    batches: &[Batch],
+    first: impl Fn(usize) -> usize,
     group: usize,
-) -> Result<Geometry, GlError> {
-    let planes = vols.planes().len();
-    let levels = vols.level_count();
-    let (mut pos, mut dir, mut e) = (Vec::new(), Vec::new(), Vec::new());
-    let mut idx = Vec::with_capacity(24 * slabs.len());
-    for (k, &slab) in slabs.iter().enumerate() {
-        let (t, s) = (slab / planes, slab % planes);
-        let first = ((t * levels + s) * 3) as u32;
-        for v in first as usize..first as usize + 6 {
-            pos.extend_from_slice(&verts.positions[3 * v..3 * v + 3]);
-            dir.extend_from_slice(&verts.directions[3 * v..3 * v + 3]);
-            let at = (v * verts.band_groups + group) * 4;
-            e.extend_from_slice(&verts.e_perp[at..at + 4]);
-        }
-        idx.extend(
-            faces[24 * slab..24 * slab + 24]
-                .iter()
-                .map(|&g| g - first + 6 * k as u32),
-        );
+) -> Result<Option<Batched>, GlError> {
+    let n: usize = batches.iter().map(|b| b.slabs.len()).sum();
+    if n == 0 {
+        return Ok(None);
     }
-    Geometry::new(
+    let (mut pos, mut dir, mut e) = (
+        Vec::with_capacity(18 * n),
+        Vec::with_capacity(18 * n),
+        Vec::with_capacity(24 * n),
+    );
+    let mut idx = Vec::with_capacity(24 * n);
+    let mut ranges = Vec::with_capacity(batches.len());
+    let mut k = 0u32;
+    for b in batches {
+        ranges.push((idx.len(), 24 * b.slabs.len()));
+        for &slab in &b.slabs {
+            let f = first(slab);
+            for v in f..f + 6 {
+                pos.extend_from_slice(&verts.positions[3 * v..3 * v + 3]);
+                dir.extend_from_slice(&verts.directions[3 * v..3 * v + 3]);
+                let at = (v * verts.band_groups + group) * 4;
+                e.extend_from_slice(&verts.e_perp[at..at + 4]);
+            }
+            idx.extend(faces[24 * slab..24 * slab + 24].iter().map(|&g| g - f as u32 + 6 * k));
+            k += 1;
+        }
+    }
+    let geometry = Geometry::new(
         ctx,
         name,
         Primitive::Triangles,
         &[(0, 3, &pos), (1, 3, &dir), (2, 4, &e)],
         Some(&idx),
-    )
+    )?;
+    Ok(Some(Batched {
+        geometry,
+        ranges,
+        near: batches.iter().map(|b| b.near).collect(),
+    }))
+}
+
+/// Figure 7 steps 2 and 3 for every batch, in one pass on `target` (whose depth already holds
+/// the objects, step 1, and whose stencil is 0): per batch the back faces with `back`'s
+/// program and uniforms set stencil 1 behind the objects, then the front faces with `front`'s
+/// add their light where stencil = 1 and reset it. The stencil is cleared after a batch with
+/// a near-clipped sub-volume (module docs).
+pub fn stencil_passes(
+    ctx: &Context,
+    (name, thesis): (&str, &str),
+    target: &FloatTarget,
+    batched: &Batched,
+    back: (&Program, &[(&str, Uniform)]),
+    front: (&Program, &[(&str, Uniform)]),
+) -> Result<(), GlError> {
+    let mut pass = Pass::begin(
+        ctx,
+        PassDesc {
+            name,
+            thesis,
+            target,
+            clear: Clear::NONE,
+            state: BACK_FACES,
+        },
+    )?;
+    let g = &batched.geometry;
+    let mut dirty = false;
+    for (&(first, count), &near) in batched.ranges.iter().zip(&batched.near) {
+        if dirty {
+            pass.clear_stencil(0);
+        }
+        dirty = near;
+        pass.set_state(BACK_FACES);
+        pass.draw_range(back.0, g, back.1, first, count)?;
+        pass.set_state(FRONT_FACES);
+        pass.draw_range(front.0, g, front.1, first, count)?;
+    }
+    pass.end()
 }

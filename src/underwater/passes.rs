@@ -44,37 +44,6 @@ const fn state(blend: Option<Blend>, depth: Option<CompareFunc>, write: bool, co
     }
 }
 
-/// Figure 7 step 2: back faces, no colour or depth writes, stencil := 1 where they fail LESS.
-const BACK_FACES: RenderState = RenderState {
-    stencil: Some(StencilState {
-        func: CompareFunc::Always,
-        reference: 1,
-        mask: 0xff,
-        fail: StencilOp::Keep,
-        depth_fail: StencilOp::Replace,
-        pass: StencilOp::Keep,
-        write_mask: 0xff,
-    }),
-    cull: Some(CullFace::Front),
-    ..state(None, Some(CompareFunc::Less), false, false)
-};
-
-/// Figure 7 step 3: front faces where stencil = 1 and they pass LESS add (ONE, ONE); the
-/// stencil is reset on pass and on depth fail.
-const FRONT_FACES: RenderState = RenderState {
-    stencil: Some(StencilState {
-        func: CompareFunc::Equal,
-        reference: 1,
-        mask: 0xff,
-        fail: StencilOp::Keep,
-        depth_fail: StencilOp::Zero,
-        pass: StencilOp::Zero,
-        write_mask: 0xff,
-    }),
-    cull: Some(CullFace::Back),
-    ..state(Some(Blend::ADD), Some(CompareFunc::Less), false, true)
-};
-
 /// One draw of a pass: program, geometry, uniforms.
 type Draw<'a> = (&'a Program, &'a Geometry, &'a [(&'a str, Uniform<'a>)]);
 /// A draw whose uniforms it owns.
@@ -226,21 +195,18 @@ impl Underwater {
                 );
                 run(ctx, name, &t.irradiance, Clear::ALL, depth_only, &dr)
             })?;
-            let geos = timer.time(ctx, "caustic upload", || {
-                batches
-                    .iter()
-                    .map(|b| {
-                        caustics::batch_geometry(
-                            ctx,
-                            "sub-volume faces",
-                            &self.vols,
-                            &self.verts,
-                            &self.faces,
-                            &b.slabs,
-                            gi,
-                        )
-                    })
-                    .collect::<Result<Vec<_>, _>>()
+            let planes = self.vols.planes().len();
+            let levels = self.vols.level_count();
+            let batched = timer.time(ctx, "caustic upload", || {
+                caustics::batched_geometry(
+                    ctx,
+                    "sub-volume faces",
+                    &self.verts,
+                    &self.faces,
+                    &batches,
+                    |slab| (slab / planes * levels + slab % planes) * 3,
+                    gi,
+                )
             })?;
             let cu = with_cam(&[
                 ("view_projection", Uniform::Mat4(vpa)),
@@ -252,22 +218,19 @@ impl Underwater {
             let mut cu2: Vec<(&str, Uniform)> = cu.clone();
             cu2.push(("gbuffer", Uniform::Texture(t.gbuffer.color())));
             cu2.push(("shadow_map", Uniform::Texture(t.shadow.color())));
-            timer.time(ctx, "caustics", || {
-                // The stencil is 0 after every batch but one with a near-clipped sub-volume
-                // (`caustics` module docs), and step 1 cleared it.
-                let mut dirty = false;
-                for (geo, b) in geos.iter().zip(&batches) {
-                    let clear_stencil = Clear {
-                        stencil: dirty.then_some(0),
-                        ..Clear::NONE
-                    };
-                    dirty = b.near;
-                    let back = ("caustics: back faces", "§4.2 fig. 7 step 2: stencil 1 where a sub-volume back face lies behind the object (one batch of screen-disjoint sub-volumes)");
-                    run(ctx, back, &t.irradiance, clear_stencil, BACK_FACES, &[(&self.programs.caustic, geo, &cu2)])?;
-                    let front = ("caustics: front faces", "§4.2 fig. 7 step 3: where stencil = 1 and the front face lies in front, add E_perp max(0, -r.n) V; reset stencil");
-                    run(ctx, front, &t.irradiance, Clear::NONE, FRONT_FACES, &[(&self.programs.caustic, geo, &cu2)])?;
-                }
-                Ok(())
+            timer.time(ctx, "caustics", || match &batched {
+                Some(b) => caustics::stencil_passes(
+                    ctx,
+                    (
+                        "caustics: back faces, front faces per batch",
+                        "§4.2 fig. 7 steps 2 and 3 per batch of screen-disjoint sub-volumes: back faces set stencil 1 where they lie behind the object; front faces where stencil = 1 and in front add E_perp max(0, -r.n) V and reset it",
+                    ),
+                    &t.irradiance,
+                    b,
+                    (&self.programs.caustic, &cu2),
+                    (&self.programs.caustic, &cu2),
+                ),
+                None => Ok(()),
             })?;
             irr_reads.push(timer.time(ctx, "read back", || t.irradiance.read_rgba(ctx))?);
             // Shafts, §4.1.
