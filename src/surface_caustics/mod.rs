@@ -77,6 +77,7 @@ struct Programs {
     reflective: Program,
     object_view: Program,
     surface: Program,
+    beyond: Program,
 }
 
 struct Targets {

@@ -118,11 +118,8 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
     let water = shadow_uniforms("water");
     let sun = shadow_uniforms("sun");
     let refl = shadow_uniforms("refl");
-    let mut surface_u = vec![
-        ("view_projection", Mat4),
-        ("eye", Vec3),
-        ("forward", Vec3),
-        ("ortho", Int),
+    // water_shade.glsl's uniforms and surface_light.glsl's.
+    let mut shade_u = vec![
         ("n_path", Float),
         ("attenuation", Vec4),
         ("water_colour", Vec4),
@@ -132,13 +129,27 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
         ("floor_rect_min", Vec2),
         ("floor_rect_size", Vec2),
         ("floor_depth", Float),
+        ("floor_albedo", Vec4),
+        ("floor_pattern", Int),
+        ("ambient0", Vec4),
+        ("k_d", Vec4),
         ("above_img", Sampler2d),
         ("above_aux", Sampler2d),
     ];
     for names in [UNDER, ABOVE] {
-        surface_u.extend(names.into_iter().zip([Vec3, Vec3, Vec3, Vec2, Vec2, Vec2, Int, Int]));
+        shade_u.extend(names.into_iter().zip([Vec3, Vec3, Vec3, Vec2, Vec2, Vec2, Int, Int]));
     }
-    surface_u.extend(crate::render::SURFACE_LIGHT_UNIFORMS);
+    shade_u.extend(crate::render::SURFACE_LIGHT_UNIFORMS);
+    let surface_u = with(
+        &[
+            ("view_projection", Mat4),
+            ("eye", Vec3),
+            ("forward", Vec3),
+            ("ortho", Int),
+        ],
+        &[&shade_u],
+    );
+    let beyond_u = with(&CAMERA_UNIFORMS, &[&shade_u]);
     Ok(Programs {
         depth: Program::new(
             ctx,
@@ -247,8 +258,20 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
             crate::glsl!("surface_caustics/surface.frag").with_libraries(&[
                 crate::glsl!("common/surface_light.glsl"),
                 crate::glsl!("surface_caustics/stacks.glsl"),
+                crate::glsl!("surface_caustics/water_shade.glsl"),
             ]),
             &surface_u,
+        )?,
+        beyond: Program::new(
+            ctx,
+            crate::glsl!("common/fullscreen_far.vert"),
+            crate::glsl!("surface_caustics/beyond.frag").with_libraries(&[
+                cam,
+                crate::glsl!("common/surface_light.glsl"),
+                crate::glsl!("surface_caustics/stacks.glsl"),
+                crate::glsl!("surface_caustics/water_shade.glsl"),
+            ]),
+            &beyond_u,
         )?,
     })
 }
@@ -411,10 +434,6 @@ impl SurfaceCaustics {
             ou.extend(shadow_values("sun", &fr.sun_frame, &t.sun_shadow));
             let (floor_min, floor_size) = Frame::floor_rect(sc);
             let mut su = vec![
-                ("view_projection", Uniform::Mat4(vpa)),
-                ("eye", Uniform::Vec3(cf.position.to_array())),
-                ("forward", Uniform::Vec3(cf.forward.to_array())),
-                ("ortho", Uniform::Int(cf.orthographic as i32)),
                 ("n_path", Uniform::Float(self.n_path)),
                 ("attenuation", Uniform::Vec4(g.c)),
                 ("water_colour", Uniform::Vec4(g.water_colour)),
@@ -424,6 +443,10 @@ impl SurfaceCaustics {
                 ("floor_rect_min", Uniform::Vec2(floor_min.to_array())),
                 ("floor_rect_size", Uniform::Vec2(floor_size.to_array())),
                 ("floor_depth", Uniform::Float(fr.floor_depth.unwrap_or(0.0))),
+                ("floor_albedo", Uniform::Vec4(g.floor_albedo)),
+                ("floor_pattern", Uniform::Int(self.floor_pattern())),
+                ("ambient0", Uniform::Vec4(g.ambient0)),
+                ("k_d", Uniform::Vec4(g.k_d)),
                 ("above_img", Uniform::Texture(t.above.color_at(0))),
                 ("above_aux", Uniform::Texture(t.above.color_at(1))),
             ];
@@ -436,20 +459,32 @@ impl SurfaceCaustics {
                 sky: &g.sky,
             };
             su.extend(light.uniforms(&self.light, sc.surface.slope_variance));
+            let mut bu = su.clone();
+            bu.extend(camera_uniforms(&cf, w, h));
+            su.extend([
+                ("view_projection", Uniform::Mat4(vpa)),
+                ("eye", Uniform::Vec3(cf.position.to_array())),
+                ("forward", Uniform::Vec3(cf.forward.to_array())),
+                ("ortho", Uniform::Int(cf.orthographic as i32)),
+            ]);
             timer.time(ctx, "view", || {
-                let mut draws: Vec<Draw> = objects.iter().map(|o| (&pr.object_view, o, &ou[..])).collect();
-                draws.push((&pr.surface, &surface, &su[..]));
-                run(
+                let mut pass = Pass::begin(
                     ctx,
-                    (
-                        "view: objects, water surface",
-                        "§5.1 refraction mapping / §5.2 reflection mapping of the sliced object images; objects above the water with their reflective caustics",
-                    ),
-                    &t.radiance,
-                    Clear::ALL,
-                    DEPTH_DRAW,
-                    &draws,
-                )
+                    PassDesc {
+                        name: "view: objects, water surface, then the sky and the sea beyond the mesh",
+                        thesis: "§5.1 refraction mapping / §5.2 reflection mapping of the sliced object images; objects above the water with their reflective caustics; last, at the far plane where nothing was drawn, the sky and the flat sea z = 0 beyond the mesh with the same mapping",
+                        target: &t.radiance,
+                        clear: Clear::ALL,
+                        state: DEPTH_DRAW,
+                    },
+                )?;
+                for o in objects.iter() {
+                    pass.draw(&pr.object_view, o, &ou, 1)?;
+                }
+                pass.draw(&pr.surface, &surface, &su, 1)?;
+                pass.set_state(state(None, Some(CompareFunc::LessEqual), false, true));
+                pass.draw(&pr.beyond, &self.quad, &bu, 1)?;
+                pass.end()
             })?;
             reads.push(timer.time(ctx, "read back", || t.radiance.read_rgba(ctx))?);
         }
@@ -564,11 +599,7 @@ impl SurfaceCaustics {
                 ADD,
                 &draws,
             )?;
-            let pattern = self
-                .scene
-                .bottom
-                .material()
-                .is_some_and(|(_, p)| p == BottomPattern::Ripples) as i32;
+            let pattern = self.floor_pattern();
             let mut fu = vec![
                 ("rect_min", Uniform::Vec2(rect_min.to_array())),
                 ("rect_size", Uniform::Vec2(rect_size.to_array())),
@@ -681,6 +712,14 @@ impl SurfaceCaustics {
             Ok(())
         })?;
         Ok(())
+    }
+
+    /// 1 when the floor carries sand ripple marks.
+    fn floor_pattern(&self) -> i32 {
+        self.scene
+            .bottom
+            .material()
+            .is_some_and(|(_, p)| p == BottomPattern::Ripples) as i32
     }
 
     fn reflection_slices(
