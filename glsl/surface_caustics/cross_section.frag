@@ -1,14 +1,17 @@
 #version 330 core
 // §5.1: the triangles S' where the illumination volumes meet a sample plane, accumulated with
-// (ONE, ONE) into the slice's caustic target: E_h of four bands (location 0) and the flux-
-// weighted ray direction (location 1: sum of w r, sum of w with w = E_h summed over the bands),
-// from which the object pass takes the mean direction of the light arriving at each texel.
+// (ONE, ONE) into the slab's tile of the caustic atlas: E_h of four bands (location 0) and the
+// flux-weighted ray direction (location 1: sum of w r, sum of w with w = E_h summed over the
+// bands), from which the object pass takes the mean direction of the light arriving at each
+// texel. Fragments past the tile (a triangle reaching beyond the images' rectangle) are dropped.
 in vec3 world;
 in vec3 attr_n;
 in vec4 attr_v;
+uniform int tile;
 layout(location = 0) out vec4 irradiance;
 layout(location = 1) out vec4 direction;
 void main() {
+    if (outside_tile(tile)) discard;
     float w = attr_v.x + attr_v.y + attr_v.z + attr_v.w;
     irradiance = attr_v;
     direction = vec4(normalize(attr_n) * w, w);

@@ -3,7 +3,7 @@
 // (offsets slab.x..slab.y along frame_n = -z, i.e. depths), seen from above. Radiance
 // (location 0): rho/pi (E + E_a(z)) with the caustic E from the slice's cross-section target:
 // E_h at the point where the refracted sun ray through the object point meets the slab's mid-
-// plane, carried along the ray (x e^{-c dz/|r.z|}), times max(0, -r.n)/|r.z| with r the mean
+// plane (this slab's tile of the caustic atlas), carried along the ray (x e^{-c dz/|r.z|}), times max(0, -r.n)/|r.z| with r the mean
 // direction of the light there, and the shadow map along the refracted sun. Aux (location 1):
 // (depth of the object point, 1 = covered, 0, 0).
 in vec3 world;
@@ -33,11 +33,12 @@ void main() {
     if (depth < slab.x || depth >= slab.y) discard;
     // Along the flat-water refracted sun ray from the object point up to the mid-plane.
     vec3 m = world + flat_dir * ((-mid_depth - world.z) / flat_dir.z);
-    ivec2 size = textureSize(caustic_e, 0);
+    ivec2 size = ivec2(tile_px);
     ivec2 px = ivec2(floor((m.xy - rect_min) / rect_size * vec2(size)));
     vec4 e_h = vec4(0.0);
     vec3 r = flat_dir;
     if (all(greaterThanEqual(px, ivec2(0))) && all(lessThan(px, size))) {
+        px.y += tile * tile_px; // this slab's tile of the caustic atlas
         e_h = texelFetch(caustic_e, px, 0);
         vec4 d = texelFetch(caustic_dir, px, 0);
         if (d.w > 0.0) r = normalize(d.xyz / d.w);

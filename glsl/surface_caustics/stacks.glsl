@@ -9,6 +9,7 @@
 // where the ray crosses the slab's mid-plane; if the image is covered there, the object part
 // of this slab is what the ray meets — one secant step moves the point to where the ray
 // reaches the stored object offset (kept if still covered). The first covered slab wins.
+// Slabs the ray crosses outside the images' rectangle are skipped without a lookup.
 bool stack_texel(vec3 p, vec3 u, vec3 v, vec2 rect_min, vec2 rect_size, int size, int j, out ivec2 px) {
     vec2 uv = (vec2(dot(p, u), dot(p, v)) - rect_min) / rect_size;
     if (any(lessThan(uv, vec2(0.0))) || any(greaterThanEqual(uv, vec2(1.0)))) return false;
@@ -21,7 +22,32 @@ bool trace_stack(sampler2D img, sampler2D aux, vec3 u, vec3 v, vec3 n, vec2 rect
     float dn = dot(d, n);
     if (dn <= 1e-5) return false;
     float on = dot(o, n);
-    for (int j = 0; j < count; j++) {
+    // Only the slabs where the ray is over the images' rectangle can hold what it meets: the
+    // interval of s with (o + s d).(u, v) inside the rectangle, as slab indices (with one slab
+    // of margin; an exact skip, not an approximation).
+    vec2 ouv = vec2(dot(o, u), dot(o, v));
+    vec2 duv = vec2(dot(d, u), dot(d, v));
+    vec2 lo = rect_min - ouv;
+    vec2 hi = rect_min + rect_size - ouv;
+    float s_lo = 0.0;
+    float s_hi = 1e30;
+    for (int a = 0; a < 2; a++) {
+        if (abs(duv[a]) < 1e-8) {
+            if (lo[a] > 0.0 || hi[a] < 0.0) return false;
+        } else {
+            float s1 = lo[a] / duv[a];
+            float s2 = hi[a] / duv[a];
+            s_lo = max(s_lo, min(s1, s2));
+            s_hi = min(s_hi, max(s1, s2));
+        }
+    }
+    if (s_lo > s_hi) return false;
+    float j_lo = (on + s_lo * dn - off0_step.x) / off0_step.y;
+    float j_hi = (on + min(s_hi, 1e6) * dn - off0_step.x) / off0_step.y;
+    if (j_hi < -1.0 || j_lo > float(count) + 1.0) return false;
+    int j0 = max(0, int(floor(j_lo)) - 1);
+    int j1 = min(count - 1, int(floor(j_hi)) + 1);
+    for (int j = j0; j <= j1; j++) {
         float mid = off0_step.x + (float(j) + 0.5) * off0_step.y;
         float s = (mid - on) / dn;
         if (s <= 0.0) continue;

@@ -32,6 +32,30 @@ pub struct SlabVertices {
     pub e_perp: Vec<f32>,
 }
 
+impl SlabVertices {
+    /// No vertices, `band_groups` vec4s of bands each.
+    pub fn empty(band_groups: usize) -> SlabVertices {
+        SlabVertices {
+            count: 0,
+            band_groups,
+            positions: Vec::new(),
+            directions: Vec::new(),
+            e_h: Vec::new(),
+            e_perp: Vec::new(),
+        }
+    }
+
+    /// Appends `other`'s vertices (same band groups).
+    pub fn append(&mut self, other: &SlabVertices) {
+        debug_assert_eq!(self.band_groups, other.band_groups);
+        self.count += other.count;
+        self.positions.extend_from_slice(&other.positions);
+        self.directions.extend_from_slice(&other.directions);
+        self.e_h.extend_from_slice(&other.e_h);
+        self.e_perp.extend_from_slice(&other.e_perp);
+    }
+}
+
 impl IlluminationVolumes {
     /// Positions, directions and per-band irradiances of every sub-volume vertex.
     pub fn slab_vertices(&self) -> SlabVertices {

@@ -158,7 +158,7 @@ impl SurfaceCaustics {
             sun_shadow: FloatTarget::new(ctx, "sun shadow map", sm, sm)?,
             water_shadow: FloatTarget::new(ctx, "water shadow map", sm, sm)?,
             refl_shadow: FloatTarget::new(ctx, "reflection shadow map", sm, sm)?,
-            caustic: mrt("slab caustics (E_h, direction)", s, s)?,
+            caustic: mrt("slab caustics (E_h, direction), one tile a slab", s, s * p.planes)?,
             under: mrt(
                 "sliced object images under the water (radiance, depth)",
                 s,

@@ -50,7 +50,7 @@ fn run(
     p.end()
 }
 
-const SLICE_UNIFORMS: [(&str, UniformKind); 8] = [
+const SLICE_UNIFORMS: [(&str, UniformKind); 9] = [
     ("frame_u", UniformKind::Vec3),
     ("frame_v", UniformKind::Vec3),
     ("frame_n", UniformKind::Vec3),
@@ -59,6 +59,7 @@ const SLICE_UNIFORMS: [(&str, UniformKind); 8] = [
     ("offset_range", UniformKind::Vec2),
     ("tiles", UniformKind::Int),
     ("tile", UniformKind::Int),
+    ("clip_slab", UniformKind::Int),
 ];
 
 fn shadow_uniforms(prefix: &str) -> Vec<(&'static str, UniformKind)> {
@@ -160,8 +161,8 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
         cross_section: Program::new(
             ctx,
             slice(),
-            crate::glsl!("surface_caustics/cross_section.frag").with_libraries(&[]),
-            &SLICE_UNIFORMS,
+            crate::glsl!("surface_caustics/cross_section.frag").with_libraries(&[tile]),
+            &with(&[("tile_px", Int)], &[&SLICE_UNIFORMS]),
         )?,
         object_under: Program::new(
             ctx,
@@ -516,32 +517,47 @@ impl SurfaceCaustics {
         let p = &self.scene.surface_caustics;
         let st = &fr.under;
         timer.time(ctx, "refraction slices", || {
-            // Clear every tile once; each slab then draws inside its own tile only.
-            run(
+            // Every slab's cross-sections in one upload, each slab a vertex range.
+            let mut ranges = Vec::with_capacity(st.count);
+            let mut all = SlabVertices::empty(vols.slabs.first().map_or(1, |v| v.band_groups));
+            for v in &vols.slabs[..st.count] {
+                ranges.push((all.count, v.count));
+                all.append(v);
+            }
+            let geo = group_geometry(ctx, "cross-sections S′ of every slab", &all, &all.e_h, gi, None)?;
+            // One pass: slab k's cross-sections into tile k of the caustic atlas.
+            let mut pass = Pass::begin(
                 ctx,
-                ("sliced object images: clear", "§5.1: empty sliced object images"),
-                &t.under,
-                Clear::ALL,
-                DEPTH_DRAW,
-                &[],
+                PassDesc {
+                    name: "slabs: cross-sections S′",
+                    thesis: "§5.1: triangles where the illumination volumes meet each slab's sample plane, intensity E_h (flux conservation, attenuation), additive, slab k into tile k",
+                    target: &t.caustic,
+                    clear: Clear::ALL,
+                    state: ADD,
+                },
+            )?;
+            if let Some(geo) = &geo {
+                for (k, &(first, count)) in ranges.iter().enumerate() {
+                    let mut cu: Vec<(&str, Uniform)> = st.slice_uniforms(k, p.planes).to_vec();
+                    cu.push(("tile_px", Uniform::Int(st.size as i32)));
+                    pass.draw_range(&pr.cross_section, geo, &cu, first, count)?;
+                }
+            }
+            pass.end()?;
+            // One pass: slab k's objects, lit by tile k's caustic, into tile k of the images.
+            let mut pass = Pass::begin(
+                ctx,
+                PassDesc {
+                    name: "slabs: sliced object images",
+                    thesis: "§5.1: the object surface between two sample planes projected onto the plane, lit by the caustic stored there, slab k into tile k",
+                    target: &t.under,
+                    clear: Clear::ALL,
+                    state: DEPTH_DRAW,
+                },
             )?;
             for k in 0..st.count {
-                let geo = group_geometry(ctx, "cross-sections S′", &vols.slabs[k], &vols.slabs[k].e_h, gi, None)?;
-                let cu = st.slice_uniforms(0, 1);
-                let draws: Vec<Draw> = geo.iter().map(|o| (&pr.cross_section, o, &cu[..])).collect();
-                run(
-                    ctx,
-                    (
-                        "slab: cross-sections S′",
-                        "§5.1: triangles where the illumination volumes meet the slab's sample plane, intensity E_h (flux conservation, attenuation), additive",
-                    ),
-                    &t.caustic,
-                    Clear::ALL,
-                    ADD,
-                    &draws,
-                )?;
                 let (lo, hi) = st.slab(k);
-                let mut ou: Vec<(&str, Uniform)> = st.slice_uniforms(k, p.planes).to_vec();
+                let mut ou: Vec<(&str, Uniform)> = st.slab_uniforms(k, p.planes).to_vec();
                 ou.extend([
                     ("tile_px", Uniform::Int(st.size as i32)),
                     ("slab", Uniform::Vec2([lo, hi])),
@@ -554,19 +570,11 @@ impl SurfaceCaustics {
                     ("k_d", Uniform::Vec4(g.k_d)),
                 ]);
                 ou.extend(shadow_values("water", &fr.water_frame, &t.water_shadow));
-                let draws: Vec<Draw> = objects.into_iter().map(|o| (&pr.object_under, o, &ou[..])).collect();
-                run(
-                    ctx,
-                    (
-                        "slab: sliced object image",
-                        "§5.1: the object surface between two sample planes projected onto the plane, lit by the caustic stored there",
-                    ),
-                    &t.under,
-                    Clear::NONE,
-                    DEPTH_DRAW,
-                    &draws,
-                )?;
+                if let Some(o) = objects {
+                    pass.draw(&pr.object_under, o, &ou, 1)?;
+                }
             }
+            pass.end()?;
             Ok(())
         })?;
         timer.time(ctx, "floor image", || {
@@ -586,7 +594,8 @@ impl SurfaceCaustics {
                 count: 1,
                 size: p.floor_size,
             };
-            let cu = frame.slice_uniforms(0, 1);
+            let mut cu: Vec<(&str, Uniform)> = frame.slice_uniforms(0, 1).to_vec();
+            cu.push(("tile_px", Uniform::Int(p.floor_size as i32)));
             let draws: Vec<Draw> = geo.iter().map(|o| (&pr.cross_section, o, &cu[..])).collect();
             run(
                 ctx,
@@ -745,7 +754,7 @@ impl SurfaceCaustics {
             )?;
             for j in 0..st.count {
                 let (lo, hi) = st.slab(j);
-                let mut ou: Vec<(&str, Uniform)> = st.slice_uniforms(j, p.reflection_planes).to_vec();
+                let mut ou: Vec<(&str, Uniform)> = st.slab_uniforms(j, p.reflection_planes).to_vec();
                 ou.extend([
                     ("tile_px", Uniform::Int(st.size as i32)),
                     ("slab", Uniform::Vec2([lo, hi])),

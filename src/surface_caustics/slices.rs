@@ -157,11 +157,28 @@ impl Stack {
     }
 
     /// Uniforms of `slice.vert` for drawing into tile `tile` of `tiles`.
-    pub fn slice_uniforms(&self, tile: usize, tiles: usize) -> [(&'static str, Uniform<'static>); 8] {
+    pub fn slice_uniforms(&self, tile: usize, tiles: usize) -> [(&'static str, Uniform<'static>); 9] {
         let depth = (
             self.off0 - self.step,
             self.off0 + (self.count.max(1) + 1) as f32 * self.step,
         );
+        self.uniforms(tile, tiles, depth, false)
+    }
+
+    /// As [`Stack::slice_uniforms`] for drawing the objects of slab `tile` only: the slab's
+    /// offsets map to the depth range and geometry outside it is clipped by the near and far
+    /// planes (no fragment shaded outside the slab).
+    pub fn slab_uniforms(&self, tile: usize, tiles: usize) -> [(&'static str, Uniform<'static>); 9] {
+        self.uniforms(tile, tiles, self.slab(tile), true)
+    }
+
+    fn uniforms(
+        &self,
+        tile: usize,
+        tiles: usize,
+        depth: (f32, f32),
+        clip: bool,
+    ) -> [(&'static str, Uniform<'static>); 9] {
         [
             ("frame_u", Uniform::Vec3(self.u.to_array())),
             ("frame_v", Uniform::Vec3(self.v.to_array())),
@@ -171,6 +188,7 @@ impl Stack {
             ("offset_range", Uniform::Vec2([depth.0, depth.1])),
             ("tiles", Uniform::Int(tiles as i32)),
             ("tile", Uniform::Int(tile as i32)),
+            ("clip_slab", Uniform::Int(clip as i32)),
         ]
     }
 
