@@ -358,7 +358,7 @@ impl SurfaceCaustics {
             run(ctx, name, target, far, DEPTH_DRAW, &draws)
         };
         let sm = p.shadow_map;
-        let sun_map = timer.time(ctx, "shadow maps", || {
+        timer.time(ctx, "shadow maps", || {
             depth_pass(
                 (
                     "sun shadow map",
@@ -367,9 +367,9 @@ impl SurfaceCaustics {
                 &t.sun_shadow,
                 &fr.sun_frame,
                 0,
-            )?;
-            t.sun_shadow.read_rgba(ctx)
+            )
         })?;
+        let sun_map = timer.time(ctx, "shadow map read back", || t.sun_shadow.read_rgba(ctx))?;
         let t0 = std::time::Instant::now();
         let blocked = fr.blocked_vertices(&sun_map, sm);
         let vols = fr.volumes(sc, &self.bands, self.n_path, &blocked);
@@ -577,12 +577,12 @@ impl SurfaceCaustics {
             pass.end()?;
             Ok(())
         })?;
+        let geo = timer.time(ctx, "floor cross-sections upload", || match &vols.floor {
+            Some(f) => group_geometry(ctx, "floor cross-sections S′", f, &f.e_h, gi, None),
+            None => Ok(None),
+        })?;
         timer.time(ctx, "floor image", || {
             let (rect_min, rect_size) = Frame::floor_rect(&self.scene);
-            let geo = match &vols.floor {
-                Some(f) => group_geometry(ctx, "floor cross-sections S′", f, &f.e_h, gi, None)?,
-                None => None,
-            };
             let frame = super::slices::Stack {
                 u: Vec3::X,
                 v: Vec3::Y,
