@@ -44,6 +44,8 @@ pub mod animate;
 mod frame;
 pub mod model;
 mod passes;
+mod programs;
+mod slabs;
 pub mod slices;
 
 use crate::gl::*;
@@ -134,7 +136,7 @@ impl SurfaceCaustics {
         let bands = Band::all(scene, &light);
         let under: Vec<_> = bands.iter().map(|b| b.under.clone()).collect();
         let n_path = model::path_index(&under);
-        let programs = passes::programs(ctx)?;
+        let programs = programs::programs(ctx)?;
         let mut groups = Vec::new();
         for (g, lambdas) in band_groups(&scene.bands).iter().enumerate() {
             groups.push(Group {

@@ -1,17 +1,17 @@
-//! The GL passes of §5 (the order is in the module docs of [`super`]).
+//! The GL passes of §5 (the order is in the module docs of [`super`]): the frame, shadow
+//! maps, reflective caustics and the view; the slabs' passes are in [`super::slabs`].
 use glam::Vec3;
 
 use super::frame::{Frame, FrameStats, Volumes};
+use super::programs::shadow_values;
 use super::slices::{ABOVE, UNDER};
-use super::{Group, Programs, SurfaceCaustics};
+use super::SurfaceCaustics;
 use crate::gl::*;
-use crate::illumination::SlabVertices;
-use crate::render::{assemble, camera_uniforms, PassTime, Rendered, Timer, CAMERA_UNIFORMS};
+use crate::render::{assemble, camera_uniforms, PassTime, Rendered, Timer};
 use crate::scene::models::TriangleMesh;
-use crate::scene::BottomPattern;
 use crate::underwater::model::ShadowFrame;
 
-const fn state(blend: Option<Blend>, depth: Option<CompareFunc>, write: bool, colour: bool) -> RenderState {
+pub(super) const fn state(blend: Option<Blend>, depth: Option<CompareFunc>, write: bool, colour: bool) -> RenderState {
     RenderState {
         blend,
         depth: DepthState { test: depth, write },
@@ -21,12 +21,12 @@ const fn state(blend: Option<Blend>, depth: Option<CompareFunc>, write: bool, co
     }
 }
 
-const DEPTH_DRAW: RenderState = state(None, Some(CompareFunc::Less), true, true);
-const ADD: RenderState = state(Some(Blend::ADD), None, false, true);
+pub(super) const DEPTH_DRAW: RenderState = state(None, Some(CompareFunc::Less), true, true);
+pub(super) const ADD: RenderState = state(Some(Blend::ADD), None, false, true);
 
-type Draw<'a> = (&'a Program, &'a Geometry, &'a [(&'a str, Uniform<'a>)]);
+pub(super) type Draw<'a> = (&'a Program, &'a Geometry, &'a [(&'a str, Uniform<'a>)]);
 
-fn run(
+pub(super) fn run(
     ctx: &Context,
     (name, thesis): (&str, &str),
     target: &FloatTarget,
@@ -50,233 +50,6 @@ fn run(
     p.end()
 }
 
-const SLICE_UNIFORMS: [(&str, UniformKind); 9] = [
-    ("frame_u", UniformKind::Vec3),
-    ("frame_v", UniformKind::Vec3),
-    ("frame_n", UniformKind::Vec3),
-    ("rect_min", UniformKind::Vec2),
-    ("rect_size", UniformKind::Vec2),
-    ("offset_range", UniformKind::Vec2),
-    ("tiles", UniformKind::Int),
-    ("tile", UniformKind::Int),
-    ("clip_slab", UniformKind::Int),
-];
-
-fn shadow_uniforms(prefix: &str) -> Vec<(&'static str, UniformKind)> {
-    let names: [&'static str; 4] = match prefix {
-        "water" => [
-            "water_shadow",
-            "water_shadow_matrix",
-            "water_shadow_dir",
-            "water_shadow_bias",
-        ],
-        "sun" => ["sun_shadow", "sun_shadow_matrix", "", "sun_shadow_bias"],
-        _ => [
-            "refl_shadow",
-            "refl_shadow_matrix",
-            "refl_shadow_dir",
-            "refl_shadow_bias",
-        ],
-    };
-    let kinds = [
-        UniformKind::Sampler2d,
-        UniformKind::Mat4,
-        UniformKind::Vec3,
-        UniformKind::Float,
-    ];
-    names.into_iter().zip(kinds).filter(|(n, _)| !n.is_empty()).collect()
-}
-
-fn shadow_values<'a>(prefix: &str, f: &ShadowFrame, map: &'a FloatTarget) -> Vec<(&'static str, Uniform<'a>)> {
-    shadow_uniforms(prefix)
-        .into_iter()
-        .map(|(n, k)| {
-            let v = match k {
-                UniformKind::Sampler2d => Uniform::Texture(map.color()),
-                UniformKind::Mat4 => Uniform::Mat4(f.matrix.to_cols_array()),
-                UniformKind::Vec3 => Uniform::Vec3(f.dir.to_array()),
-                _ => Uniform::Float(f.bias),
-            };
-            (n, v)
-        })
-        .collect()
-}
-
-pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
-    use UniformKind::*;
-    let light = crate::glsl!("surface_caustics/light.glsl");
-    let tile = crate::glsl!("surface_caustics/tile.glsl");
-    let cam = crate::glsl!("common/camera.glsl");
-    let view = || crate::glsl!("surface_caustics/view.vert");
-    let slice = || crate::glsl!("surface_caustics/slice.vert");
-    let with = |own: &[(&'static str, UniformKind)], extra: &[&[(&'static str, UniformKind)]]| {
-        let mut v = own.to_vec();
-        for e in extra {
-            v.extend_from_slice(e);
-        }
-        v
-    };
-    let water = shadow_uniforms("water");
-    let sun = shadow_uniforms("sun");
-    let refl = shadow_uniforms("refl");
-    // water_shade.glsl's uniforms and surface_light.glsl's.
-    let mut shade_u = vec![
-        ("n_path", Float),
-        ("attenuation", Vec4),
-        ("water_colour", Vec4),
-        ("under_img", Sampler2d),
-        ("under_aux", Sampler2d),
-        ("floor_img", Sampler2d),
-        ("floor_rect_min", Vec2),
-        ("floor_rect_size", Vec2),
-        ("floor_depth", Float),
-        ("floor_albedo", Vec4),
-        ("floor_pattern", Int),
-        ("ambient0", Vec4),
-        ("k_d", Vec4),
-        ("above_img", Sampler2d),
-        ("above_aux", Sampler2d),
-    ];
-    for names in [UNDER, ABOVE] {
-        shade_u.extend(names.into_iter().zip([Vec3, Vec3, Vec3, Vec2, Vec2, Vec2, Int, Int]));
-    }
-    shade_u.extend(crate::render::SURFACE_LIGHT_UNIFORMS);
-    let surface_u = with(
-        &[
-            ("view_projection", Mat4),
-            ("eye", Vec3),
-            ("forward", Vec3),
-            ("ortho", Int),
-        ],
-        &[&shade_u],
-    );
-    let beyond_u = with(&CAMERA_UNIFORMS, &[&shade_u]);
-    Ok(Programs {
-        depth: Program::new(
-            ctx,
-            view(),
-            crate::glsl!("surface_caustics/depth.frag").with_libraries(&[]),
-            &[("view_projection", Mat4), ("light_dir", Vec3), ("clip", Int)],
-        )?,
-        cross_section: Program::new(
-            ctx,
-            slice(),
-            crate::glsl!("surface_caustics/cross_section.frag").with_libraries(&[tile]),
-            &with(&[("tile_px", Int)], &[&SLICE_UNIFORMS]),
-        )?,
-        object_under: Program::new(
-            ctx,
-            slice(),
-            crate::glsl!("surface_caustics/object_under.frag").with_libraries(&[light, tile]),
-            &with(
-                &[
-                    ("tile_px", Int),
-                    ("slab", Vec2),
-                    ("mid_depth", Float),
-                    ("flat_dir", Vec3),
-                    ("caustic_e", Sampler2d),
-                    ("caustic_dir", Sampler2d),
-                    ("attenuation", Vec4),
-                    ("ambient0", Vec4),
-                    ("k_d", Vec4),
-                ],
-                &[&SLICE_UNIFORMS, &water],
-            ),
-        )?,
-        floor: Program::new(
-            ctx,
-            crate::glsl!("common/fullscreen.vert"),
-            crate::glsl!("surface_caustics/floor.frag").with_libraries(&[light]),
-            &with(
-                &[
-                    ("rect_min", Vec2),
-                    ("rect_size", Vec2),
-                    ("floor_depth", Float),
-                    ("floor_albedo", Vec4),
-                    ("floor_pattern", Int),
-                    ("caustic_e", Sampler2d),
-                    ("ambient0", Vec4),
-                    ("k_d", Vec4),
-                ],
-                &[&water],
-            ),
-        )?,
-        object_above: Program::new(
-            ctx,
-            slice(),
-            crate::glsl!("surface_caustics/object_above.frag").with_libraries(&[light, tile]),
-            &with(
-                &[
-                    ("tile_px", Int),
-                    ("slab", Vec2),
-                    ("sun_dir", Vec3),
-                    ("e_sun", Vec4),
-                    ("e_air", Vec4),
-                ],
-                &[&SLICE_UNIFORMS, &sun],
-            ),
-        )?,
-        gbuffer: Program::new(
-            ctx,
-            view(),
-            crate::glsl!("surface_caustics/gbuffer.frag").with_libraries(&[cam]),
-            &with(&[("view_projection", Mat4)], &[&CAMERA_UNIFORMS]),
-        )?,
-        stencil: Program::new(
-            ctx,
-            crate::glsl!("underwater/caustic.vert"),
-            crate::glsl!("surface_caustics/depth.frag").with_libraries(&[]),
-            &[("view_projection", Mat4), ("light_dir", Vec3), ("clip", Int)],
-        )?,
-        reflective: Program::new(
-            ctx,
-            crate::glsl!("underwater/caustic.vert"),
-            crate::glsl!("surface_caustics/reflective.frag").with_libraries(&[cam, light]),
-            &with(
-                &[("view_projection", Mat4), ("gbuffer", Sampler2d)],
-                &[&CAMERA_UNIFORMS, &refl],
-            ),
-        )?,
-        object_view: Program::new(
-            ctx,
-            view(),
-            crate::glsl!("surface_caustics/object_view.frag").with_libraries(&[light]),
-            &with(
-                &[
-                    ("view_projection", Mat4),
-                    ("eye", Vec3),
-                    ("sun_dir", Vec3),
-                    ("e_sun", Vec4),
-                    ("e_air", Vec4),
-                    ("reflective", Sampler2d),
-                ],
-                &[&sun],
-            ),
-        )?,
-        surface: Program::new(
-            ctx,
-            crate::glsl!("surface_caustics/surface.vert"),
-            crate::glsl!("surface_caustics/surface.frag").with_libraries(&[
-                crate::glsl!("common/surface_light.glsl"),
-                crate::glsl!("surface_caustics/stacks.glsl"),
-                crate::glsl!("surface_caustics/water_shade.glsl"),
-            ]),
-            &surface_u,
-        )?,
-        beyond: Program::new(
-            ctx,
-            crate::glsl!("common/fullscreen_far.vert"),
-            crate::glsl!("surface_caustics/beyond.frag").with_libraries(&[
-                cam,
-                crate::glsl!("common/surface_light.glsl"),
-                crate::glsl!("surface_caustics/stacks.glsl"),
-                crate::glsl!("surface_caustics/water_shade.glsl"),
-            ]),
-            &beyond_u,
-        )?,
-    })
-}
-
 fn mesh_geometry(ctx: &Context, name: &str, m: &TriangleMesh, albedo: &[f32]) -> Result<Geometry, GlError> {
     let pos: Vec<f32> = m.positions.iter().flat_map(|p| p.to_array()).collect();
     let nrm: Vec<f32> = m.normals.iter().flat_map(|p| p.to_array()).collect();
@@ -287,32 +60,6 @@ fn mesh_geometry(ctx: &Context, name: &str, m: &TriangleMesh, albedo: &[f32]) ->
         &[(0, 3, &pos), (1, 3, &nrm), (2, 1, albedo)],
         Some(&m.indices),
     )
-}
-
-/// The vertices of band group `g`: position, direction, E (E_h or E_⊥) as a vec4.
-fn group_geometry(
-    ctx: &Context,
-    name: &str,
-    v: &SlabVertices,
-    e: &[f32],
-    g: usize,
-    indices: Option<&[u32]>,
-) -> Result<Option<Geometry>, GlError> {
-    if v.count == 0 {
-        return Ok(None);
-    }
-    let w = v.band_groups * 4;
-    let eg: Vec<f32> = (0..v.count)
-        .flat_map(|i| e[i * w + g * 4..i * w + g * 4 + 4].to_vec())
-        .collect();
-    Geometry::new(
-        ctx,
-        name,
-        Primitive::Triangles,
-        &[(0, 3, &v.positions), (1, 3, &v.directions), (2, 4, &eg)],
-        indices,
-    )
-    .map(Some)
 }
 
 impl SurfaceCaustics {
@@ -502,140 +249,6 @@ impl SurfaceCaustics {
     }
 
     #[allow(clippy::too_many_arguments)]
-    fn refraction_slices(
-        &self,
-        ctx: &Context,
-        timer: &mut Timer,
-        fr: &Frame,
-        vols: &Volumes,
-        objects: Option<&Geometry>,
-        g: &Group,
-        gi: usize,
-    ) -> Result<(), crate::Error> {
-        let t = &self.targets;
-        let pr = &self.programs;
-        let p = &self.scene.surface_caustics;
-        let st = &fr.under;
-        timer.time(ctx, "refraction slices", || {
-            // Every slab's cross-sections in one upload, each slab a vertex range.
-            let mut ranges = Vec::with_capacity(st.count);
-            let mut all = SlabVertices::empty(vols.slabs.first().map_or(1, |v| v.band_groups));
-            for v in &vols.slabs[..st.count] {
-                ranges.push((all.count, v.count));
-                all.append(v);
-            }
-            let geo = group_geometry(ctx, "cross-sections S′ of every slab", &all, &all.e_h, gi, None)?;
-            // One pass: slab k's cross-sections into tile k of the caustic atlas.
-            let mut pass = Pass::begin(
-                ctx,
-                PassDesc {
-                    name: "slabs: cross-sections S′",
-                    thesis: "§5.1: triangles where the illumination volumes meet each slab's sample plane, intensity E_h (flux conservation, attenuation), additive, slab k into tile k",
-                    target: &t.caustic,
-                    clear: Clear::ALL,
-                    state: ADD,
-                },
-            )?;
-            if let Some(geo) = &geo {
-                for (k, &(first, count)) in ranges.iter().enumerate() {
-                    let mut cu: Vec<(&str, Uniform)> = st.slice_uniforms(k, p.planes).to_vec();
-                    cu.push(("tile_px", Uniform::Int(st.size as i32)));
-                    pass.draw_range(&pr.cross_section, geo, &cu, first, count)?;
-                }
-            }
-            pass.end()?;
-            // One pass: slab k's objects, lit by tile k's caustic, into tile k of the images.
-            let mut pass = Pass::begin(
-                ctx,
-                PassDesc {
-                    name: "slabs: sliced object images",
-                    thesis: "§5.1: the object surface between two sample planes projected onto the plane, lit by the caustic stored there, slab k into tile k",
-                    target: &t.under,
-                    clear: Clear::ALL,
-                    state: DEPTH_DRAW,
-                },
-            )?;
-            for k in 0..st.count {
-                let (lo, hi) = st.slab(k);
-                let mut ou: Vec<(&str, Uniform)> = st.slab_uniforms(k, p.planes).to_vec();
-                ou.extend([
-                    ("tile_px", Uniform::Int(st.size as i32)),
-                    ("slab", Uniform::Vec2([lo, hi])),
-                    ("mid_depth", Uniform::Float(st.mid(k))),
-                    ("flat_dir", Uniform::Vec3(fr.flat_dir.to_array())),
-                    ("caustic_e", Uniform::Texture(t.caustic.color_at(0))),
-                    ("caustic_dir", Uniform::Texture(t.caustic.color_at(1))),
-                    ("attenuation", Uniform::Vec4(g.c)),
-                    ("ambient0", Uniform::Vec4(g.ambient0)),
-                    ("k_d", Uniform::Vec4(g.k_d)),
-                ]);
-                ou.extend(shadow_values("water", &fr.water_frame, &t.water_shadow));
-                if let Some(o) = objects {
-                    pass.draw(&pr.object_under, o, &ou, 1)?;
-                }
-            }
-            pass.end()?;
-            Ok(())
-        })?;
-        let geo = timer.time(ctx, "floor cross-sections upload", || match &vols.floor {
-            Some(f) => group_geometry(ctx, "floor cross-sections S′", f, &f.e_h, gi, None),
-            None => Ok(None),
-        })?;
-        timer.time(ctx, "floor image", || {
-            let (rect_min, rect_size) = Frame::floor_rect(&self.scene);
-            let frame = super::slices::Stack {
-                u: Vec3::X,
-                v: Vec3::Y,
-                n: Vec3::NEG_Z,
-                rect_min,
-                rect_size,
-                off0: 0.0,
-                step: fr.floor_depth.unwrap_or(1.0),
-                count: 1,
-                size: p.floor_size,
-            };
-            let mut cu: Vec<(&str, Uniform)> = frame.slice_uniforms(0, 1).to_vec();
-            cu.push(("tile_px", Uniform::Int(p.floor_size as i32)));
-            let draws: Vec<Draw> = geo.iter().map(|o| (&pr.cross_section, o, &cu[..])).collect();
-            run(
-                ctx,
-                (
-                    "floor: cross-sections S′",
-                    "§5.1: the illumination volumes cut at the floor's depth, additive",
-                ),
-                &t.floor_caustic,
-                Clear::ALL,
-                ADD,
-                &draws,
-            )?;
-            let pattern = self.floor_pattern();
-            let mut fu = vec![
-                ("rect_min", Uniform::Vec2(rect_min.to_array())),
-                ("rect_size", Uniform::Vec2(rect_size.to_array())),
-                ("floor_depth", Uniform::Float(fr.floor_depth.unwrap_or(0.0))),
-                ("floor_albedo", Uniform::Vec4(g.floor_albedo)),
-                ("floor_pattern", Uniform::Int(pattern)),
-                ("caustic_e", Uniform::Texture(t.floor_caustic.color_at(0))),
-                ("ambient0", Uniform::Vec4(g.ambient0)),
-                ("k_d", Uniform::Vec4(g.k_d)),
-            ];
-            fu.extend(shadow_values("water", &fr.water_frame, &t.water_shadow));
-            run(
-                ctx,
-                (
-                    "floor image",
-                    "§5.1: the floor plane's radiance, lit by its caustics, as the last image under the slices",
-                ),
-                &t.floor,
-                Clear::ALL,
-                state(None, None, false, true),
-                &[(&pr.floor, &self.quad, &fu[..])],
-            )
-        })?;
-        Ok(())
-    }
-
-    #[allow(clippy::too_many_arguments)]
     fn reflective_caustics(
         &self,
         ctx: &Context,
@@ -718,64 +331,6 @@ impl SurfaceCaustics {
                 (&pr.stencil, &su),
                 (&pr.reflective, &ru),
             )?;
-            Ok(())
-        })?;
-        Ok(())
-    }
-
-    /// 1 when the floor carries sand ripple marks.
-    fn floor_pattern(&self) -> i32 {
-        self.scene
-            .bottom
-            .material()
-            .is_some_and(|(_, p)| p == BottomPattern::Ripples) as i32
-    }
-
-    fn reflection_slices(
-        &self,
-        ctx: &Context,
-        timer: &mut Timer,
-        fr: &Frame,
-        objects: Option<&Geometry>,
-        g: &Group,
-    ) -> Result<(), crate::Error> {
-        let t = &self.targets;
-        let pr = &self.programs;
-        let p = &self.scene.surface_caustics;
-        let st = &fr.above;
-        timer.time(ctx, "reflection slices", || {
-            run(
-                ctx,
-                ("reflection images: clear", "§5.2: empty sliced object images"),
-                &t.above,
-                Clear::ALL,
-                DEPTH_DRAW,
-                &[],
-            )?;
-            for j in 0..st.count {
-                let (lo, hi) = st.slab(j);
-                let mut ou: Vec<(&str, Uniform)> = st.slab_uniforms(j, p.reflection_planes).to_vec();
-                ou.extend([
-                    ("tile_px", Uniform::Int(st.size as i32)),
-                    ("slab", Uniform::Vec2([lo, hi])),
-                    ("sun_dir", Uniform::Vec3(self.light.sun_dir.to_array())),
-                    ("e_sun", Uniform::Vec4(g.e_sun)),
-                    ("e_air", Uniform::Vec4(g.e_air)),
-                ]);
-                ou.extend(shadow_values("sun", &fr.sun_frame, &t.sun_shadow));
-                let draws: Vec<Draw> = objects.into_iter().map(|o| (&pr.object_above, o, &ou[..])).collect();
-                run(
-                    ctx,
-                    (
-                        "reflection slab: sliced object image",
-                        "§5.2: the objects above the water between two vertical planes, seen along the camera's horizontal direction, for the reflection mapping",
-                    ),
-                    &t.above,
-                    Clear::NONE,
-                    DEPTH_DRAW,
-                    &draws,
-                )?;
-            }
             Ok(())
         })?;
         Ok(())

@@ -1,0 +1,237 @@
+//! The programs of §5 and the uniforms they share.
+use super::slices::{ABOVE, UNDER};
+use super::Programs;
+use crate::gl::*;
+use crate::render::CAMERA_UNIFORMS;
+use crate::underwater::model::ShadowFrame;
+
+pub(super) const SLICE_UNIFORMS: [(&str, UniformKind); 9] = [
+    ("frame_u", UniformKind::Vec3),
+    ("frame_v", UniformKind::Vec3),
+    ("frame_n", UniformKind::Vec3),
+    ("rect_min", UniformKind::Vec2),
+    ("rect_size", UniformKind::Vec2),
+    ("offset_range", UniformKind::Vec2),
+    ("tiles", UniformKind::Int),
+    ("tile", UniformKind::Int),
+    ("clip_slab", UniformKind::Int),
+];
+
+pub(super) fn shadow_uniforms(prefix: &str) -> Vec<(&'static str, UniformKind)> {
+    let names: [&'static str; 4] = match prefix {
+        "water" => [
+            "water_shadow",
+            "water_shadow_matrix",
+            "water_shadow_dir",
+            "water_shadow_bias",
+        ],
+        "sun" => ["sun_shadow", "sun_shadow_matrix", "", "sun_shadow_bias"],
+        _ => [
+            "refl_shadow",
+            "refl_shadow_matrix",
+            "refl_shadow_dir",
+            "refl_shadow_bias",
+        ],
+    };
+    let kinds = [
+        UniformKind::Sampler2d,
+        UniformKind::Mat4,
+        UniformKind::Vec3,
+        UniformKind::Float,
+    ];
+    names.into_iter().zip(kinds).filter(|(n, _)| !n.is_empty()).collect()
+}
+
+pub(super) fn shadow_values<'a>(
+    prefix: &str,
+    f: &ShadowFrame,
+    map: &'a FloatTarget,
+) -> Vec<(&'static str, Uniform<'a>)> {
+    shadow_uniforms(prefix)
+        .into_iter()
+        .map(|(n, k)| {
+            let v = match k {
+                UniformKind::Sampler2d => Uniform::Texture(map.color()),
+                UniformKind::Mat4 => Uniform::Mat4(f.matrix.to_cols_array()),
+                UniformKind::Vec3 => Uniform::Vec3(f.dir.to_array()),
+                _ => Uniform::Float(f.bias),
+            };
+            (n, v)
+        })
+        .collect()
+}
+
+pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
+    use UniformKind::*;
+    let light = crate::glsl!("surface_caustics/light.glsl");
+    let tile = crate::glsl!("surface_caustics/tile.glsl");
+    let cam = crate::glsl!("common/camera.glsl");
+    let view = || crate::glsl!("surface_caustics/view.vert");
+    let slice = || crate::glsl!("surface_caustics/slice.vert");
+    let with = |own: &[(&'static str, UniformKind)], extra: &[&[(&'static str, UniformKind)]]| {
+        let mut v = own.to_vec();
+        for e in extra {
+            v.extend_from_slice(e);
+        }
+        v
+    };
+    let water = shadow_uniforms("water");
+    let sun = shadow_uniforms("sun");
+    let refl = shadow_uniforms("refl");
+    // water_shade.glsl's uniforms and surface_light.glsl's.
+    let mut shade_u = vec![
+        ("n_path", Float),
+        ("attenuation", Vec4),
+        ("water_colour", Vec4),
+        ("under_img", Sampler2d),
+        ("under_aux", Sampler2d),
+        ("floor_img", Sampler2d),
+        ("floor_rect_min", Vec2),
+        ("floor_rect_size", Vec2),
+        ("floor_depth", Float),
+        ("floor_albedo", Vec4),
+        ("floor_pattern", Int),
+        ("ambient0", Vec4),
+        ("k_d", Vec4),
+        ("above_img", Sampler2d),
+        ("above_aux", Sampler2d),
+    ];
+    for names in [UNDER, ABOVE] {
+        shade_u.extend(names.into_iter().zip([Vec3, Vec3, Vec3, Vec2, Vec2, Vec2, Int, Int]));
+    }
+    shade_u.extend(crate::render::SURFACE_LIGHT_UNIFORMS);
+    let surface_u = with(
+        &[
+            ("view_projection", Mat4),
+            ("eye", Vec3),
+            ("forward", Vec3),
+            ("ortho", Int),
+        ],
+        &[&shade_u],
+    );
+    let beyond_u = with(&CAMERA_UNIFORMS, &[&shade_u]);
+    Ok(Programs {
+        depth: Program::new(
+            ctx,
+            view(),
+            crate::glsl!("surface_caustics/depth.frag").with_libraries(&[]),
+            &[("view_projection", Mat4), ("light_dir", Vec3), ("clip", Int)],
+        )?,
+        cross_section: Program::new(
+            ctx,
+            slice(),
+            crate::glsl!("surface_caustics/cross_section.frag").with_libraries(&[tile]),
+            &with(&[("tile_px", Int)], &[&SLICE_UNIFORMS]),
+        )?,
+        object_under: Program::new(
+            ctx,
+            slice(),
+            crate::glsl!("surface_caustics/object_under.frag").with_libraries(&[light, tile]),
+            &with(
+                &[
+                    ("tile_px", Int),
+                    ("slab", Vec2),
+                    ("mid_depth", Float),
+                    ("flat_dir", Vec3),
+                    ("caustic_e", Sampler2d),
+                    ("caustic_dir", Sampler2d),
+                    ("attenuation", Vec4),
+                    ("ambient0", Vec4),
+                    ("k_d", Vec4),
+                ],
+                &[&SLICE_UNIFORMS, &water],
+            ),
+        )?,
+        floor: Program::new(
+            ctx,
+            crate::glsl!("common/fullscreen.vert"),
+            crate::glsl!("surface_caustics/floor.frag").with_libraries(&[light]),
+            &with(
+                &[
+                    ("rect_min", Vec2),
+                    ("rect_size", Vec2),
+                    ("floor_depth", Float),
+                    ("floor_albedo", Vec4),
+                    ("floor_pattern", Int),
+                    ("caustic_e", Sampler2d),
+                    ("ambient0", Vec4),
+                    ("k_d", Vec4),
+                ],
+                &[&water],
+            ),
+        )?,
+        object_above: Program::new(
+            ctx,
+            slice(),
+            crate::glsl!("surface_caustics/object_above.frag").with_libraries(&[light, tile]),
+            &with(
+                &[
+                    ("tile_px", Int),
+                    ("slab", Vec2),
+                    ("sun_dir", Vec3),
+                    ("e_sun", Vec4),
+                    ("e_air", Vec4),
+                ],
+                &[&SLICE_UNIFORMS, &sun],
+            ),
+        )?,
+        gbuffer: Program::new(
+            ctx,
+            view(),
+            crate::glsl!("surface_caustics/gbuffer.frag").with_libraries(&[cam]),
+            &with(&[("view_projection", Mat4)], &[&CAMERA_UNIFORMS]),
+        )?,
+        stencil: Program::new(
+            ctx,
+            crate::glsl!("underwater/caustic.vert"),
+            crate::glsl!("surface_caustics/depth.frag").with_libraries(&[]),
+            &[("view_projection", Mat4), ("light_dir", Vec3), ("clip", Int)],
+        )?,
+        reflective: Program::new(
+            ctx,
+            crate::glsl!("underwater/caustic.vert"),
+            crate::glsl!("surface_caustics/reflective.frag").with_libraries(&[cam, light]),
+            &with(
+                &[("view_projection", Mat4), ("gbuffer", Sampler2d)],
+                &[&CAMERA_UNIFORMS, &refl],
+            ),
+        )?,
+        object_view: Program::new(
+            ctx,
+            view(),
+            crate::glsl!("surface_caustics/object_view.frag").with_libraries(&[light]),
+            &with(
+                &[
+                    ("view_projection", Mat4),
+                    ("eye", Vec3),
+                    ("sun_dir", Vec3),
+                    ("e_sun", Vec4),
+                    ("e_air", Vec4),
+                    ("reflective", Sampler2d),
+                ],
+                &[&sun],
+            ),
+        )?,
+        surface: Program::new(
+            ctx,
+            crate::glsl!("surface_caustics/surface.vert"),
+            crate::glsl!("surface_caustics/surface.frag").with_libraries(&[
+                crate::glsl!("common/surface_light.glsl"),
+                crate::glsl!("surface_caustics/stacks.glsl"),
+                crate::glsl!("surface_caustics/water_shade.glsl"),
+            ]),
+            &surface_u,
+        )?,
+        beyond: Program::new(
+            ctx,
+            crate::glsl!("common/fullscreen_far.vert"),
+            crate::glsl!("surface_caustics/beyond.frag").with_libraries(&[
+                cam,
+                crate::glsl!("common/surface_light.glsl"),
+                crate::glsl!("surface_caustics/stacks.glsl"),
+                crate::glsl!("surface_caustics/water_shade.glsl"),
+            ]),
+            &beyond_u,
+        )?,
+    })
+}

@@ -1,0 +1,231 @@
+//! The slabs' passes of §5: the sliced object images under the water with their caustics
+//! (§5.1), the floor's image, and the vertical slices above the water for the reflection (§5.2).
+use glam::Vec3;
+
+use super::frame::{Frame, Volumes};
+use super::passes::{run, state, Draw, ADD, DEPTH_DRAW};
+use super::programs::shadow_values;
+use super::{Group, SurfaceCaustics};
+use crate::gl::*;
+use crate::illumination::SlabVertices;
+use crate::render::Timer;
+use crate::scene::BottomPattern;
+/// The vertices of band group `g`: position, direction, E (E_h or E_⊥) as a vec4.
+fn group_geometry(
+    ctx: &Context,
+    name: &str,
+    v: &SlabVertices,
+    e: &[f32],
+    g: usize,
+    indices: Option<&[u32]>,
+) -> Result<Option<Geometry>, GlError> {
+    if v.count == 0 {
+        return Ok(None);
+    }
+    let w = v.band_groups * 4;
+    let eg: Vec<f32> = (0..v.count)
+        .flat_map(|i| e[i * w + g * 4..i * w + g * 4 + 4].to_vec())
+        .collect();
+    Geometry::new(
+        ctx,
+        name,
+        Primitive::Triangles,
+        &[(0, 3, &v.positions), (1, 3, &v.directions), (2, 4, &eg)],
+        indices,
+    )
+    .map(Some)
+}
+
+impl SurfaceCaustics {
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn refraction_slices(
+        &self,
+        ctx: &Context,
+        timer: &mut Timer,
+        fr: &Frame,
+        vols: &Volumes,
+        objects: Option<&Geometry>,
+        g: &Group,
+        gi: usize,
+    ) -> Result<(), crate::Error> {
+        let t = &self.targets;
+        let pr = &self.programs;
+        let p = &self.scene.surface_caustics;
+        let st = &fr.under;
+        timer.time(ctx, "refraction slices", || {
+            // Every slab's cross-sections in one upload, each slab a vertex range.
+            let mut ranges = Vec::with_capacity(st.count);
+            let mut all = SlabVertices::empty(vols.slabs.first().map_or(1, |v| v.band_groups));
+            for v in &vols.slabs[..st.count] {
+                ranges.push((all.count, v.count));
+                all.append(v);
+            }
+            let geo = group_geometry(ctx, "cross-sections S′ of every slab", &all, &all.e_h, gi, None)?;
+            // One pass: slab k's cross-sections into tile k of the caustic atlas.
+            let mut pass = Pass::begin(
+                ctx,
+                PassDesc {
+                    name: "slabs: cross-sections S′",
+                    thesis: "§5.1: triangles where the illumination volumes meet each slab's sample plane, intensity E_h (flux conservation, attenuation), additive, slab k into tile k",
+                    target: &t.caustic,
+                    clear: Clear::ALL,
+                    state: ADD,
+                },
+            )?;
+            if let Some(geo) = &geo {
+                for (k, &(first, count)) in ranges.iter().enumerate() {
+                    let mut cu: Vec<(&str, Uniform)> = st.slice_uniforms(k, p.planes).to_vec();
+                    cu.push(("tile_px", Uniform::Int(st.size as i32)));
+                    pass.draw_range(&pr.cross_section, geo, &cu, first, count)?;
+                }
+            }
+            pass.end()?;
+            // One pass: slab k's objects, lit by tile k's caustic, into tile k of the images.
+            let mut pass = Pass::begin(
+                ctx,
+                PassDesc {
+                    name: "slabs: sliced object images",
+                    thesis: "§5.1: the object surface between two sample planes projected onto the plane, lit by the caustic stored there, slab k into tile k",
+                    target: &t.under,
+                    clear: Clear::ALL,
+                    state: DEPTH_DRAW,
+                },
+            )?;
+            for k in 0..st.count {
+                let (lo, hi) = st.slab(k);
+                let mut ou: Vec<(&str, Uniform)> = st.slab_uniforms(k, p.planes).to_vec();
+                ou.extend([
+                    ("tile_px", Uniform::Int(st.size as i32)),
+                    ("slab", Uniform::Vec2([lo, hi])),
+                    ("mid_depth", Uniform::Float(st.mid(k))),
+                    ("flat_dir", Uniform::Vec3(fr.flat_dir.to_array())),
+                    ("caustic_e", Uniform::Texture(t.caustic.color_at(0))),
+                    ("caustic_dir", Uniform::Texture(t.caustic.color_at(1))),
+                    ("attenuation", Uniform::Vec4(g.c)),
+                    ("ambient0", Uniform::Vec4(g.ambient0)),
+                    ("k_d", Uniform::Vec4(g.k_d)),
+                ]);
+                ou.extend(shadow_values("water", &fr.water_frame, &t.water_shadow));
+                if let Some(o) = objects {
+                    pass.draw(&pr.object_under, o, &ou, 1)?;
+                }
+            }
+            pass.end()?;
+            Ok(())
+        })?;
+        let geo = timer.time(ctx, "floor cross-sections upload", || match &vols.floor {
+            Some(f) => group_geometry(ctx, "floor cross-sections S′", f, &f.e_h, gi, None),
+            None => Ok(None),
+        })?;
+        timer.time(ctx, "floor image", || {
+            let (rect_min, rect_size) = Frame::floor_rect(&self.scene);
+            let frame = super::slices::Stack {
+                u: Vec3::X,
+                v: Vec3::Y,
+                n: Vec3::NEG_Z,
+                rect_min,
+                rect_size,
+                off0: 0.0,
+                step: fr.floor_depth.unwrap_or(1.0),
+                count: 1,
+                size: p.floor_size,
+            };
+            let mut cu: Vec<(&str, Uniform)> = frame.slice_uniforms(0, 1).to_vec();
+            cu.push(("tile_px", Uniform::Int(p.floor_size as i32)));
+            let draws: Vec<Draw> = geo.iter().map(|o| (&pr.cross_section, o, &cu[..])).collect();
+            run(
+                ctx,
+                (
+                    "floor: cross-sections S′",
+                    "§5.1: the illumination volumes cut at the floor's depth, additive",
+                ),
+                &t.floor_caustic,
+                Clear::ALL,
+                ADD,
+                &draws,
+            )?;
+            let pattern = self.floor_pattern();
+            let mut fu = vec![
+                ("rect_min", Uniform::Vec2(rect_min.to_array())),
+                ("rect_size", Uniform::Vec2(rect_size.to_array())),
+                ("floor_depth", Uniform::Float(fr.floor_depth.unwrap_or(0.0))),
+                ("floor_albedo", Uniform::Vec4(g.floor_albedo)),
+                ("floor_pattern", Uniform::Int(pattern)),
+                ("caustic_e", Uniform::Texture(t.floor_caustic.color_at(0))),
+                ("ambient0", Uniform::Vec4(g.ambient0)),
+                ("k_d", Uniform::Vec4(g.k_d)),
+            ];
+            fu.extend(shadow_values("water", &fr.water_frame, &t.water_shadow));
+            run(
+                ctx,
+                (
+                    "floor image",
+                    "§5.1: the floor plane's radiance, lit by its caustics, as the last image under the slices",
+                ),
+                &t.floor,
+                Clear::ALL,
+                state(None, None, false, true),
+                &[(&pr.floor, &self.quad, &fu[..])],
+            )
+        })?;
+        Ok(())
+    }
+
+    /// 1 when the floor carries sand ripple marks.
+    pub(super) fn floor_pattern(&self) -> i32 {
+        self.scene
+            .bottom
+            .material()
+            .is_some_and(|(_, p)| p == BottomPattern::Ripples) as i32
+    }
+
+    pub(super) fn reflection_slices(
+        &self,
+        ctx: &Context,
+        timer: &mut Timer,
+        fr: &Frame,
+        objects: Option<&Geometry>,
+        g: &Group,
+    ) -> Result<(), crate::Error> {
+        let t = &self.targets;
+        let pr = &self.programs;
+        let p = &self.scene.surface_caustics;
+        let st = &fr.above;
+        timer.time(ctx, "reflection slices", || {
+            run(
+                ctx,
+                ("reflection images: clear", "§5.2: empty sliced object images"),
+                &t.above,
+                Clear::ALL,
+                DEPTH_DRAW,
+                &[],
+            )?;
+            for j in 0..st.count {
+                let (lo, hi) = st.slab(j);
+                let mut ou: Vec<(&str, Uniform)> = st.slab_uniforms(j, p.reflection_planes).to_vec();
+                ou.extend([
+                    ("tile_px", Uniform::Int(st.size as i32)),
+                    ("slab", Uniform::Vec2([lo, hi])),
+                    ("sun_dir", Uniform::Vec3(self.light.sun_dir.to_array())),
+                    ("e_sun", Uniform::Vec4(g.e_sun)),
+                    ("e_air", Uniform::Vec4(g.e_air)),
+                ]);
+                ou.extend(shadow_values("sun", &fr.sun_frame, &t.sun_shadow));
+                let draws: Vec<Draw> = objects.into_iter().map(|o| (&pr.object_above, o, &ou[..])).collect();
+                run(
+                    ctx,
+                    (
+                        "reflection slab: sliced object image",
+                        "§5.2: the objects above the water between two vertical planes, seen along the camera's horizontal direction, for the reflection mapping",
+                    ),
+                    &t.above,
+                    Clear::NONE,
+                    DEPTH_DRAW,
+                    &draws,
+                )?;
+            }
+            Ok(())
+        })?;
+        Ok(())
+    }
+}
