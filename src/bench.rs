@@ -46,6 +46,9 @@ pub struct BenchRow {
     pub speedup_vs_reference: f64,
     /// GPU vs reference at the reference's size.
     pub relative_rmse: f64,
+    /// The error by part and against the matched comparisons ([`error_breakdown`]), one line
+    /// each.
+    pub error_lines: Vec<String>,
     pub thesis_s: Option<f64>,
     pub thesis_machine: Option<&'static str>,
     pub ratio_to_thesis: Option<f64>,
@@ -145,6 +148,7 @@ pub fn bench(
         reference_ms_full: reference_ms * scale,
         speedup_vs_reference: reference_ms * scale / gpu_median_ms,
         relative_rmse: d.relative_rmse,
+        error_lines: error_breakdown(ctx, &small)?,
         thesis_s: thesis.map(|t| t.0),
         thesis_machine: thesis.map(|t| t.1),
         ratio_to_thesis: thesis.map(|t| gpu_median_ms / 1e3 / t.0),
@@ -189,11 +193,113 @@ impl std::fmt::Display for BenchRow {
             self.reference_size[1],
             self.relative_rmse * 100.0
         )?;
+        for l in &self.error_lines {
+            writeln!(f, "    {l}")?;
+        }
         if let (Some(t), Some(m), Some(r)) = (self.thesis_s, self.thesis_machine, self.ratio_to_thesis) {
             writeln!(f, "  thesis: {t} s ({m}); this run takes {r:.2}× the thesis's time")?;
         }
         Ok(())
     }
+}
+
+/// What the whole-image error is made of, for the pipelines where it mixes parts of very
+/// different accuracy (`scene` at the reference's size):
+///
+/// - §4: GPU vs reference part by part (ambient + Snell's window, shafts, caustics), each as a
+///   share of the whole reference image's norm (the shares' squares add up to the whole
+///   image's) and relative to the part itself; and the caustics again with the GPU
+///   supersampled 8× and box-filtered (the reference averages each pixel's footprint).
+/// - §5: [`crate::reference::surface_caustics::matched_error`]: the caustic irradiance on the
+///   submerged objects and the radiance without sun glints, both box-filtered from 4×4 finer
+///   renders.
+pub fn error_breakdown(ctx: &Context, scene: &Scene) -> Result<Vec<String>, crate::Error> {
+    match scene.pipeline {
+        PipelineKind::Underwater => underwater_breakdown(ctx, scene),
+        PipelineKind::SurfaceCaustics => {
+            use crate::reference::surface_caustics::{matched_error, MatchedSettings};
+            let mut s = scene.clone();
+            crate::surface_caustics::animate::at_time(&mut s)?;
+            let m = matched_error(&s, MatchedSettings::default(), &mut |sc: &Scene| {
+                Ok(crate::surface_caustics::SurfaceCaustics::new(ctx, sc)?
+                    .render(ctx)?
+                    .spectral)
+            })?;
+            let c = &m.caustic;
+            let caustic = if c.pixels > 0 {
+                format!(
+                    "caustic irradiance on the submerged objects: nRMSE {:.1}%, bias {:+.1}% ({} px, 4×4 box-filtered both)",
+                    100.0 * c.nrmse,
+                    100.0 * c.bias,
+                    c.pixels
+                )
+            } else {
+                "caustic irradiance on the submerged objects: no pixel sees them through the water alone".to_string()
+            };
+            Ok(vec![
+                caustic,
+                format!(
+                    "radiance: whole image {:.2}%, without the {} sun-glint pixels {:.1}% (nRMSE, 4×4 box-filtered)",
+                    100.0 * m.image_nrmse,
+                    m.glint_pixels,
+                    100.0 * m.image_nrmse_no_glints
+                ),
+            ])
+        }
+        _ => Ok(Vec::new()),
+    }
+}
+
+fn underwater_breakdown(ctx: &Context, scene: &Scene) -> Result<Vec<String>, crate::Error> {
+    use crate::reference::underwater::{render_with, Settings};
+    use crate::underwater::{Parts, Underwater};
+    let norm = |v: &[f32]| v.iter().map(|x| (*x as f64).powi(2)).sum::<f64>().sqrt();
+    let diff = |a: &[f32], b: &[f32]| norm(&a.iter().zip(b).map(|(x, y)| x - y).collect::<Vec<_>>());
+    let set = Settings::default();
+    let (whole, _) = render_with(scene, set, false, Parts::ALL)?;
+    let whole_norm = norm(&whole).max(1e-30);
+    let p = Underwater::new(ctx, scene)?;
+    let only = |ambient, shafts, caustics| Parts {
+        ambient,
+        shafts,
+        caustics,
+    };
+    let mut lines = Vec::new();
+    for (name, parts) in [
+        ("ambient + Snell's window", only(true, false, false)),
+        ("shafts", only(false, true, false)),
+        ("caustics (point-sampled)", only(false, false, true)),
+    ] {
+        let (g, _) = p.render_parts(ctx, parts)?;
+        let (r, _) = render_with(scene, set, false, parts)?;
+        let d = diff(&g.spectral, &r);
+        lines.push(format!(
+            "{name}: {:.2}% of the whole image ({:.1}% of the part)",
+            100.0 * d / whole_norm,
+            100.0 * d / norm(&r).max(1e-30)
+        ));
+    }
+    // The caustics with the GPU's pixel footprint matched: 8× finer, box-filtered.
+    const SS: usize = 8;
+    let (w, h) = (scene.image.width, scene.image.height);
+    let mut fine = scene.clone();
+    fine.set_size(w * SS, h * SS)?;
+    let (g, _) = Underwater::new(ctx, &fine)?.render_parts(ctx, only(false, false, true))?;
+    let nb = scene.bands.len();
+    let mut boxed = vec![0.0f32; w * h * nb];
+    for (i, v) in g.spectral.iter().enumerate() {
+        let (px, b) = (i / nb, i % nb);
+        let (x, y) = (px % (w * SS) / SS, px / (w * SS) / SS);
+        boxed[(y * w + x) * nb + b] += v / (SS * SS) as f32;
+    }
+    let (r, _) = render_with(scene, set, false, only(false, false, true))?;
+    let d = diff(&boxed, &r);
+    lines.push(format!(
+        "caustics, GPU {SS}× supersampled and box-filtered: {:.2}% of the whole image ({:.1}% of the part)",
+        100.0 * d / whole_norm,
+        100.0 * d / norm(&r).max(1e-30)
+    ));
+    Ok(lines)
 }
 
 /// One row of the §3 convergence table.

@@ -97,6 +97,11 @@ fn flat_floor_matches_the_closed_form() {
 /// A small wavy scene: the teapot on the floor 0.4 m deep (submerged) or, with `z` = −0.15,
 /// standing half out of the water; camera above looking down at 45°.
 fn wavy(teapot_z: f32, planes: usize, spacing: f32) -> Scene {
+    wavy_view(teapot_z, planes, spacing, 40.0, -0.3)
+}
+
+/// [`wavy`] seen with a vertical field of view of `fov` degrees, looking at (0, 0, `look_z`).
+fn wavy_view(teapot_z: f32, planes: usize, spacing: f32, fov: f32, look_z: f32) -> Scene {
     let text = format!(
         r#"
 name = "wavy"
@@ -106,8 +111,8 @@ width = 64
 height = 48
 [camera]
 position = [0.0, -1.1, 1.0]
-look_at = [0.0, 0.0, -0.3]
-fov_deg = 40.0
+look_at = [0.0, 0.0, {look_z}]
+fov_deg = {fov}
 [sun]
 zenith_deg = 30.0
 azimuth_deg = 110.0
@@ -194,9 +199,10 @@ fn vs_reference(scene: &Scene) -> (f32, f32) {
 }
 
 /// The submerged teapot through the waves against ray + light tracing: the mean agrees to
-/// 0.15% (measured), per pixel the caustic network differs by 13–14% (the GPU's network is
-/// sharp where the reference's density estimate blurs it over ~1 cm, and the slices place
-/// steep faces at their slab's mid-plane).
+/// 0.15% (measured), per pixel the radiance differs by 13–14%. Neither the reference's blur nor
+/// its noise causes this (see `caustic_irradiance_matched_comparison`: with both filtered alike
+/// and the reference at r = 2.5 mm the caustic error stays at 37%): it is the refraction
+/// mapping's choice of the point on steep faces and at the sample planes.
 #[test]
 fn submerged_teapot_matches_the_reference() {
     let (rmse, bias) = vs_reference(&wavy(-0.4, 8, 0.05));
@@ -248,4 +254,219 @@ fn animation_frames_are_deterministic() {
         one,
         "same image after other frames"
     );
+}
+
+/// The close-up of the submerged teapot for the matched comparison of the caustic irradiance
+/// ([`waterlight::reference::surface_caustics::matched_error`]'s method): [`wavy`]'s teapot
+/// 0.4 m deep, seen with a 14° field of view at 48 × 36 pixels (each ~8 mm on the teapot), rendered
+/// 4 × 4 times finer (192 × 144).
+fn closeup(planes: usize, spacing: f32) -> Scene {
+    let mut s = wavy_view(-0.4, planes, spacing, 14.0, -0.28);
+    s.set_size(48 * SS, 36 * SS).expect("size");
+    s
+}
+
+const SS: usize = 4;
+
+/// The reference for the matched comparison: 4·10⁶ rays per m² where light reaches the
+/// teapot, r = 5 mm.
+fn matched_reference(seed: u64) -> waterlight::reference::surface_caustics::Settings {
+    waterlight::reference::surface_caustics::Settings {
+        rays_per_m2: 4e6,
+        radius: Some(0.005),
+        seed,
+    }
+}
+
+/// The GPU's caustic irradiance on the objects under the water, per pixel, from two renders
+/// differing only in the objects' albedo (ρ, ρ/2), read with `view`'s exact paths.
+fn gpu_irradiance(scene: &Scene, view: &waterlight::reference::surface_caustics::CausticView) -> Vec<f32> {
+    let ctx = ctx();
+    let render = |s: &Scene| {
+        SurfaceCaustics::new(&ctx, s)
+            .expect("pipeline")
+            .render(&ctx)
+            .expect("render")
+            .spectral
+    };
+    let full = render(scene);
+    let mut dim = scene.clone();
+    for o in &mut dim.objects {
+        o.albedo *= 0.5;
+    }
+    view.gpu_irradiance(&full, &render(&dim), 0.5)
+}
+
+/// (GPU vs the exact reference, GPU vs the reference read where the sliced lookup reads it,
+/// that sliced lookup vs exact): the caustic irradiance box-filtered over 4 × 4 sub-pixels.
+fn matched_errors(
+    scene: &Scene,
+) -> (
+    waterlight::reference::surface_caustics::Compared,
+    waterlight::reference::surface_caustics::Compared,
+    waterlight::reference::surface_caustics::Compared,
+) {
+    use waterlight::reference::surface_caustics as rsc;
+    let view = rsc::caustic_view(scene, matched_reference(1), None).expect("reference");
+    let e = gpu_irradiance(scene, &view);
+    let keep = |i: usize| view.valid(i);
+    (
+        rsc::box_compare(&view, &e, &view.irradiance, SS, &keep),
+        rsc::box_compare(&view, &e, &view.sliced, SS, &keep),
+        rsc::box_compare(&view, &view.sliced, &view.irradiance, SS, &keep),
+    )
+}
+
+/// The caustic irradiance on the submerged teapot (8 slabs × 5 cm, as fig12a), GPU against the
+/// reference under the matched comparison. Error sources, normalised RMSE of the band sums over
+/// the 262 output pixels that see only the teapot (measured):
+///
+/// | comparison | nRMSE | bias |
+/// |---|---|---|
+/// | reference seed 1 vs seed 2 (noise) | 0.56% | 0.00% |
+/// | GPU vs exact, no box filter (1 × 1) | 53.8% | −6.5% |
+/// | GPU vs exact, 2 × 2 / 4 × 4 / 8 × 8 box | 42.5% / 38.3% / 37.5% | −6.0% / −5.1% / −6.0% |
+/// | GPU vs exact, 4 × 4, reference r = 2.5 mm (1.6·10⁷ m⁻²) / 10 mm | 37.6% / 40.0% | |
+/// | the sliced lookup (CPU, exact geometry and light) vs exact, 4 × 4 | 36.8% | −5.8% |
+/// | GPU vs the reference at the sliced lookup's points, 4 × 4 | 7.8% | +0.7% |
+///
+/// So the filter matters only without the box (sharp network, sub-pixel shifts), the
+/// reference's noise and kernel hardly at all, and the error is the refraction mapping's choice
+/// of the point: the GPU reproduces the CPU emulation of its lookup to 7.8% (the rest: the
+/// caustic taken at the mid-plane, the volumes' linear interpolation, texels, the two-sided
+/// normal), while the lookup itself is 37% off. The error image shows bands at the sample
+/// planes (too bright on the lid, too dark on the shoulder below it) and dark speckles on the
+/// steep front of the body where rays fall through the slabs to the shadowed floor or the
+/// teapot's inside bottom. The 3% the issue asks for is not reached; these limits guard what is.
+/// With the slabs' images projected along the camera's mean refracted view instead of straight
+/// down (/tmp/h3_patch.diff of this work; emulate it with `Lookup::Oblique` here) the GPU
+/// measured 9.1% (bias +1.3%) against exact, 9.7% against its emulated lookup.
+#[test]
+fn caustic_irradiance_matched_comparison() {
+    let (exact, sliced, lookup) = matched_errors(&closeup(8, 0.05));
+    eprintln!(
+        "matched: GPU vs exact {:.4} (bias {:.4}, {} px), GPU vs sliced lookup {:.4} (bias {:.4}), lookup vs exact {:.4}",
+        exact.nrmse, exact.bias, exact.pixels, sliced.nrmse, sliced.bias, lookup.nrmse
+    );
+    assert!(exact.pixels > 200, "{} pixels see only the teapot", exact.pixels);
+    assert!(
+        sliced.nrmse < 0.10,
+        "GPU vs its lookup emulated on the CPU: {}",
+        sliced.nrmse
+    );
+    assert!(sliced.bias.abs() < 0.03, "GPU vs its lookup: bias {}", sliced.bias);
+    assert!(exact.nrmse < 0.42, "GPU vs exact: {}", exact.nrmse);
+    assert!(exact.bias.abs() < 0.08, "GPU vs exact: bias {}", exact.bias);
+    assert!(
+        lookup.nrmse > 0.25,
+        "the lookup's error should dominate: {}",
+        lookup.nrmse
+    );
+}
+
+/// The matched error against the number of slabs (teapot 0.4 m deep, the same 0.4 m cut into
+/// 2 × 20 cm, 8 × 5 cm and 32 × 1.25 cm), measured: 35.7%, 38.3%, 17.7% (and 25.9% at 4,
+/// 26.1% at 16). It falls from 2 or 8 slabs to 32 but not steadily: 2 → 8 it grows, as the
+/// lookup's cracks at the sample planes (see `sliced_lookup_converges_when_projected_along_the_view`) take a share of the
+/// pixels that does not shrink with the spacing. The GPU follows its CPU-emulated lookup to
+/// 7.5–7.8% at every count (measured), so the error is the slicing's.
+#[test]
+fn caustic_error_falls_with_more_planes() {
+    let mut e = Vec::new();
+    for (planes, spacing) in [(2, 0.2), (8, 0.05), (32, 0.0125)] {
+        let (exact, sliced, _) = matched_errors(&closeup(planes, spacing));
+        eprintln!(
+            "{planes} slabs: GPU vs exact {:.4}, GPU vs its lookup {:.4}",
+            exact.nrmse, sliced.nrmse
+        );
+        assert!(
+            sliced.nrmse < 0.10,
+            "{planes} slabs: GPU vs its lookup {}",
+            sliced.nrmse
+        );
+        e.push(exact.nrmse);
+    }
+    assert!(e[2] < 0.6 * e[0], "32 slabs {} vs 2 slabs {}", e[2], e[0]);
+    assert!(e[2] < 0.6 * e[1], "32 slabs {} vs 8 slabs {}", e[2], e[1]);
+}
+
+/// The sliced approximation alone (the CPU's exact geometry and light, only the refraction
+/// mapping's choice of the point), the close-up at 2, 8, 32 and 128 slabs over the same 0.4 m,
+/// measured:
+///
+/// | lookup | 2 | 8 | 32 | 128 slabs |
+/// |---|---|---|---|---|
+/// | as on the GPU (images projected straight down) | 35.3% | 36.8% | 16.3% | 13.9% |
+/// | the same, cracks at the planes bridged | 35.3% | 25.0% | 14.3% | 7.6% |
+/// | images projected along the mean refracted view | 11.5% | 5.8% | 3.2% | 2.8% |
+///
+/// Projected straight down, a steep face turned to the eye is a thin ring in its slab's image:
+/// a ray crossing the mid-plane beside it, or crossing a face just under a sample plane (the
+/// face lies in the slab above at the next crossing, in the slab below at this one: a crack),
+/// falls through the object to the shadowed floor or the inside of its bottom, on a share of the
+/// pixels that does not shrink with the spacing, so the error stalls. Projected along the view,
+/// a ray along the projection meets in its slab's image exactly the point it meets, and the error
+/// falls with the spacing, to ≈ 3% (what rays spread about the mean direction leave).
+#[test]
+fn sliced_lookup_converges_when_projected_along_the_view() {
+    use waterlight::reference::surface_caustics as rsc;
+    let err = |planes: usize, lookup: rsc::Lookup| {
+        let s = closeup(planes, 0.4 / planes as f32);
+        let v = rsc::caustic_view_with(&s, matched_reference(1), None, lookup).expect("reference");
+        rsc::box_compare(&v, &v.sliced, &v.irradiance, SS, &|i| v.valid(i)).nrmse
+    };
+    let oblique: Vec<f32> = [2, 8, 32].iter().map(|&p| err(p, rsc::Lookup::Oblique)).collect();
+    let (down8, down128) = (err(8, rsc::Lookup::Gpu), err(128, rsc::Lookup::Gpu));
+    let bridged128 = err(128, rsc::Lookup::Bridged);
+    eprintln!(
+        "projected along the view, 2/8/32 slabs: {oblique:?}; straight down at 8, 128: {down8}, {down128}; bridged at 128: {bridged128}"
+    );
+    for k in 1..oblique.len() {
+        assert!(oblique[k] < 0.7 * oblique[k - 1], "along the view: {oblique:?}");
+    }
+    assert!(oblique[2] < 0.04, "along the view at 32 slabs: {}", oblique[2]);
+    assert!(
+        down8 > 3.0 * oblique[1],
+        "straight down at 8 slabs {down8} vs along the view {}",
+        oblique[1]
+    );
+    assert!(down128 > 0.10, "straight down stalls: {down128} at 128 slabs");
+    assert!(
+        bridged128 < 0.7 * down128,
+        "the cracks: bridged {bridged128} vs {down128} at 128 slabs"
+    );
+}
+
+/// fig12a at 160 × 120 (each pixel rendered 4 × 4, i.e. the preset's 640 × 480), the matched
+/// comparison of `reference::surface_caustics::matched_error` (what the benchmark should print):
+/// measured caustic irradiance on the teapot 37.1% (bias −4.7%, 92 pixels), radiance 0.57% over
+/// the whole image, 18.9% with the 146 glint pixels masked (floor 18.7%, the teapot 24.7%). With
+/// the images projected along the view (/tmp/h3_patch.diff) the caustic error measured 46.3%
+/// (bias −1.9%) here: the ripples' network is finer than the 1.2 cm box, and what the GPU does
+/// besides the lookup dominates; these limits guard the present pipeline, not the 3% goal.
+#[test]
+fn fig12a_matched_error() {
+    use waterlight::reference::surface_caustics as rsc;
+    let mut scene = Scene::load("fig12a").expect("preset");
+    scene.set_size(160, 120).expect("size");
+    waterlight::surface_caustics::animate::at_time(&mut scene).expect("frame");
+    let ctx = ctx();
+    let m = rsc::matched_error(&scene, rsc::MatchedSettings::default(), &mut |s| {
+        Ok(SurfaceCaustics::new(&ctx, s)?.render(&ctx)?.spectral)
+    })
+    .expect("matched error");
+    eprintln!(
+        "fig12a: caustic {:.4} (bias {:.4}, {} px), image {:.4}, without glints {:.4} ({} glint px)",
+        m.caustic.nrmse, m.caustic.bias, m.caustic.pixels, m.image_nrmse, m.image_nrmse_no_glints, m.glint_pixels
+    );
+    eprintln!("fig12a: radiance without glints by kind: {:?}", m.image_by_kind);
+    assert!(m.caustic.pixels > 60, "{} pixels", m.caustic.pixels);
+    assert!(m.caustic.nrmse < 0.42, "caustic irradiance: {}", m.caustic.nrmse);
+    assert!(m.caustic.bias.abs() < 0.08, "caustic bias: {}", m.caustic.bias);
+    assert!(
+        m.image_nrmse_no_glints < 0.22,
+        "radiance without glints: {}",
+        m.image_nrmse_no_glints
+    );
+    assert!(m.glint_pixels < 400, "{} glint pixels", m.glint_pixels);
 }

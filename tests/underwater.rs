@@ -292,7 +292,10 @@ fn fig8a_small_matches_the_reference() {
 /// (a = 0.05, b = 0.02): the vertex radiance is then smooth and the shafts match the reference
 /// closely, pinning down E_⊥ (foci clamps included), shadows and the tetrahedra's chord
 /// integrals apart from the Petzold peak's interpolation. Measured (llvmpipe): relative RMSE
-/// 0.0173, means within 0.45%; asserted with margin: RMSE < 0.03, means within 2%.
+/// 0.0173, means within 0.45% against the former fixed-step reference; 0.0159, +0.43% against
+/// the exact chords (0.0060, +0.14% with the shafts' per-slab flux-conserving factor, see
+/// [`along_beam_shafts_converge_to_the_exact_chord_reference`]); asserted with margin: RMSE <
+/// 0.012, means within 0.5%.
 #[test]
 fn fig8a_isotropic_shafts_match_the_reference() {
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenes/fig8a.toml")).unwrap();
@@ -313,10 +316,10 @@ fn fig8a_isotropic_shafts_match_the_reference() {
     let (r, _) = render_with(&scene, set, false, SHAFTS).unwrap();
     let m = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
     let e = rel_rmse(&g.spectral, &r);
-    assert!(e < 0.03, "isotropic shafts relative RMSE {e}");
+    assert!(e < 0.012, "isotropic shafts relative RMSE {e}");
     let ratio = m(&g.spectral) / m(&r);
     assert!(
-        (ratio - 1.0).abs() < 0.02,
+        (ratio - 1.0).abs() < 0.005,
         "isotropic shaft means: GPU / reference {ratio}"
     );
 }
@@ -536,3 +539,315 @@ fn dumped_plane_flux_equals_the_transmitted_flux() {
         "the waves should focus (a cross-section halved) without the clamp"
     );
 }
+
+/// fig8a's surface and water depth seen along the beams: the eye 1 m above the sand (no
+/// objects), 21° up with a 76° field of view, the sun at zenith 45° ahead, isotropic custom water
+/// (a = 0.05, b = 0.02), 32×24. The viewing rays run within a few tens of degrees of the
+/// refracted beams, so each pixel integrates E_⊥ along one beam over metres, where a view
+/// across the beams averages many volumes.
+fn along_beam_scene(planes_scale: usize) -> Scene {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenes/fig8a.toml")).unwrap();
+    let mut text = text
+        .replace(
+            "type = \"jerlov\"\njerlov = \"IB\"",
+            "type = \"custom\"\na = 0.05\nb = 0.02\nphase = \"isotropic\"",
+        )
+        .replace("position = [0.0, -3.0, -4.2]", "position = [0.0, -3.0, -5.0]")
+        .replace("look_at = [0.0, 6.0, -2.0]", "look_at = [0.0, 6.0, -1.55]")
+        .replace("fov_deg = 60.0", "fov_deg = 76.0")
+        .replace("zenith_deg = 35.0", "zenith_deg = 45.0")
+        .replace(
+            "planes = 13\nspacing = 0.5",
+            &format!(
+                "planes = {}\nspacing = {}",
+                13 * planes_scale,
+                0.5 / planes_scale as f32
+            ),
+        );
+    let objects = text.find("[[objects]]").expect("fig8a has an object");
+    let end = text[objects..].find("[spectrum]").map(|i| objects + i).unwrap();
+    text.replace_range(objects..end, "");
+    for key in ["-1.55", "fov_deg = 76", "zenith_deg = 45", "phase = \"isotropic\""] {
+        assert!(text.contains(key), "fig8a's text changed: {key}");
+    }
+    let mut scene = Scene::from_toml(&text, "fig8a seen along the beams").unwrap();
+    assert!(scene.objects.is_empty());
+    scene.set_size(32, 24).unwrap();
+    scene
+}
+
+/// The along-beam view (see [`along_beam_scene`]): the reference's exact chords have converged,
+/// and the GPU's error is its sample-plane spacing. Measured (llvmpipe, 32×24):
+///
+/// - reference, exact chords: steps 0.05 vs 0.0125 m differ by 1e-5 relative RMSE; the former
+///   fixed-step midpoint march (step 0.05, 0.025, 0.0125, 0.00625, 0.003125 m) differed from one
+///   step to the next by 13%, 5.5%, 4.6%, 1.8% and its finest agrees with the chords (means within
+///   0.01%): a focus narrows a volume to millimetres, which a fixed step hits or misses by chance.
+/// - GPU with the preset's planes (13 × 0.5 m): relative RMSE 0.163 against the converged
+///   reference, mean +5.8%; with 2×, 4×, 8× the planes: 0.061, 0.034, 0.018 (means +1.8%,
+///   +0.7%, +0.2%) — before `underwater::shafts::flux_conserving_factor`: the linear
+///   interpolation of E_⊥ ∝ 1/A(d) between the planes gave each slab more than its volume's
+///   flux (A(d) · lerp(1/A) ≥ 1 by the AM–HM inequality, focusing and defocusing alike). With
+///   the per-slab factor: the preset's planes 0.0311 (mean +0.61%), 4× the planes 0.0127
+///   (+0.14%).
+///
+/// Asserted: the reference converged (< 1e-3); the GPU's error falls to under half with 4× the
+/// planes, and stays under 0.04 (mean within 1%) with the preset's, under 0.02 (0.5%) with 4×.
+#[test]
+fn along_beam_shafts_converge_to_the_exact_chord_reference() {
+    let scene = along_beam_scene(1);
+    let set = |step| Settings {
+        rays_per_m2: 1.0,
+        step,
+        seed: 1,
+    };
+    let (r, _) = render_with(&scene, set(0.05), false, SHAFTS).unwrap();
+    let (r_fine, _) = render_with(&scene, set(0.0125), false, SHAFTS).unwrap();
+    let conv = rel_rmse(&r, &r_fine);
+    assert!(conv < 1e-3, "reference: steps 0.05 vs 0.0125 m differ by {conv}");
+    let m = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
+    let c = ctx();
+    let mut errors = Vec::new();
+    for scale in [1, 4] {
+        let (g, _) = Underwater::new(&c, &along_beam_scene(scale))
+            .unwrap()
+            .render_parts(&c, SHAFTS)
+            .unwrap();
+        let (e, ratio) = (rel_rmse(&g.spectral, &r), m(&g.spectral) / m(&r));
+        eprintln!("along the beams, planes ×{scale}: relative RMSE {e:.4}, means GPU / reference {ratio:.4}");
+        errors.push((e, ratio));
+    }
+    let ((e1, m1), (e4, m4)) = (errors[0], errors[1]);
+    assert!(
+        e1 < 0.04 && (m1 - 1.0).abs() < 0.01,
+        "preset planes: RMSE {e1}, mean ratio {m1}"
+    );
+    assert!(
+        e4 < 0.02 && (m4 - 1.0).abs() < 0.005,
+        "4× planes: RMSE {e4}, mean ratio {m4}"
+    );
+    assert!(e4 < 0.5 * e1, "the error should be the plane spacing's: {e1} → {e4}");
+}
+
+/// A preset at 64×48 with `planes_scale` × its sample planes (the same depth range).
+fn preset_scene(name: &str, planes_scale: usize) -> Scene {
+    let mut scene = Scene::load(name).unwrap();
+    scene.set_size(64, 48).unwrap();
+    scene.underwater.planes *= planes_scale;
+    scene.underwater.spacing /= planes_scale as f32;
+    scene
+}
+
+/// The stencil caustics (figure 7) against the volume model they discretise, point for point:
+/// `reference::underwater::volume_caustics` evaluates Σ E_⊥(P) max(0, −r·n) V(P) exactly at each
+/// pixel's primary hit P (E_⊥ at P's own depth, shadow rays), so neither the pixel footprint
+/// (the light-traced reference averages over it), nor its noise, nor the volume model's own
+/// error (against light tracing: [`volume_model_floor_caustics_match_light_tracing`]) enters.
+/// Measured (llvmpipe, 64×48, preset planes): fig8a relative RMSE 0.532, means 0.903; fig8b
+/// 0.531, 0.914. Erratic with the surfaces' depth relative to the planes (fig8a's floor at
+/// 5.98 / 6.0 / 6.02 m: 0.069 / 0.53 / 0.18 with the preset's planes, 0.52 / 0.53 / 0.77 with
+/// 2×, 0.050 / 0.089 / 0.23 with 4×) — not a discretisation that converges: the GPU interpolates
+/// E_⊥ on the front face F where the *viewing* ray enters the sub-volume (on a side face,
+/// linearly between two levels whose cross-sections may differ ten-fold) and carries it to P with
+/// e^{−c Δz/|r.z|} only, whereas F and P lie on different beams and the area changes between
+/// them; and a floor lying on a sample plane z-fights with the faces there (22 lit floor pixels
+/// left black at 64×48). Asserted as a guard against regressions only (RMSE < 0.6, means within
+/// 12%); evaluating the volume model at P in the front-face shader would make this float-exact.
+#[test]
+fn preset_caustics_match_the_volume_model() {
+    let c = ctx();
+    let m = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
+    for name in ["fig8a", "fig8b"] {
+        let want = waterlight::reference::underwater::volume_caustics(&preset_scene(name, 1)).unwrap();
+        let scene = preset_scene(name, 1);
+        let (_, e) = Underwater::new(&c, &scene).unwrap().render_parts(&c, CAUSTICS).unwrap();
+        let (err, ratio) = (rel_rmse(&e, &want), m(&e) / m(&want));
+        eprintln!("{name}: caustic irradiance vs the volume model: relative RMSE {err:.4}, means {ratio:.4}");
+        assert!(err < 0.6, "{name}: relative RMSE {err}");
+        assert!((ratio - 1.0).abs() < 0.12, "{name}: means GPU / volume model {ratio}");
+    }
+}
+
+/// Whole image and parts of a preset at 64×48 against the reference, with the caustics
+/// compared through the same filter: the GPU's caustic radiance rendered 8× supersampled and
+/// box-filtered to the reference's pixels (whose light tracing averages over each pixel's
+/// footprint). Returns (whole image point-sampled, whole image matched, caustic radiance
+/// matched, caustic means matched GPU / reference, reference noise of the caustics), all
+/// relative RMSE against the reference's whole image except the caustics' (against its own).
+fn preset_error_budget(name: &str) -> (f32, f32, f32, f32, f32) {
+    let scene = preset_scene(name, 1);
+    let c = ctx();
+    let p = Underwater::new(&c, &scene).unwrap();
+    let ambient = Parts {
+        ambient: true,
+        caustics: false,
+        shafts: false,
+    };
+    let set = |seed| Settings {
+        rays_per_m2: 20_000.0,
+        step: 0.05,
+        seed,
+    };
+    let (all, _) = p.render_parts(&c, Parts::ALL).unwrap();
+    let (ga, _) = p.render_parts(&c, ambient).unwrap();
+    let (gs, _) = p.render_parts(&c, SHAFTS).unwrap();
+    let (ra, _) = render_with(&scene, set(1), false, ambient).unwrap();
+    let (rs, _) = render_with(&scene, set(1), false, SHAFTS).unwrap();
+    let (rc, _) = render_with(&scene, set(1), false, CAUSTICS).unwrap();
+    let (rc2, _) = render_with(&scene, set(2), false, CAUSTICS).unwrap();
+    const SS: usize = 8;
+    let mut fine = scene.clone();
+    fine.set_size(64 * SS, 48 * SS).unwrap();
+    let (g, _) = Underwater::new(&c, &fine).unwrap().render_parts(&c, CAUSTICS).unwrap();
+    let nb = scene.bands.len();
+    let mut gc = vec![0.0f32; 64 * 48 * nb];
+    for (i, v) in g.spectral.iter().enumerate() {
+        let (px, b) = (i / nb, i % nb);
+        let (x, y) = (px % (64 * SS) / SS, px / (64 * SS) / SS);
+        gc[(y * 64 + x) * nb + b] += v / (SS * SS) as f32;
+    }
+    let sum = |a: &[f32], b: &[f32], c: &[f32]| -> Vec<f32> { (0..a.len()).map(|i| a[i] + b[i] + c[i]).collect() };
+    let reference = sum(&ra, &rs, &rc);
+    let matched = sum(&ga.spectral, &gs.spectral, &gc);
+    let m = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
+    let out = (
+        rel_rmse(&all.spectral, &reference),
+        rel_rmse(&matched, &reference),
+        rel_rmse(&gc, &rc),
+        m(&gc) / m(&rc),
+        rel_rmse(&rc, &rc2) / 2f32.sqrt(),
+    );
+    eprintln!(
+        "{name} 64×48 against the reference: whole image {:.4} point-sampled, {:.4} with the caustics matched; \
+         ambient {:.2e}, shafts {:.4}; caustic radiance (matched) {:.4}, means {:.4}, reference noise {:.4}",
+        out.0,
+        out.1,
+        rel_rmse(&ga.spectral, &ra),
+        rel_rmse(&gs.spectral, &rs),
+        out.2,
+        out.3,
+        out.4
+    );
+    out
+}
+
+/// The volume model itself against light tracing, both box-filtered over the same cells of the
+/// floor's plane (fig8a's sample plane 12 at 6 m, where the floor lies; no objects: the plane
+/// maps ignore them): `plane_irradiance`'s E_h averaged over 4 × 4 texels (one surface cell,
+/// 0.3125 m) against `light_trace::caustics_on_plane` on the same cells (400 rays a cell).
+/// Measured: means GPU / light tracing 1.0077, relative RMSE 0.50 per cell (0.91 on 2 × 2
+/// texels, 1.73 per texel), light tracing's noise 0.007 (two seeds): the flux is right, but the
+/// caustic network's lines — sharper than a cell — lie and peak differently when each surface
+/// triangle's light is spread uniformly over its cross-section (flux / area) than when each ray is
+/// refracted by the interpolated normal. This, not the GPU's rasterisation, bounds what any
+/// per-pixel caustic comparison can show at the presets' surface grid.
+#[test]
+fn volume_model_floor_caustics_match_light_tracing() {
+    let scene = preset_scene("fig8a", 1);
+    let c = ctx();
+    let p = Underwater::new(&c, &scene).unwrap();
+    let (maps, (lo, hi), [mw, mh]) = p.plane_irradiance(&c).unwrap();
+    let k = 11;
+    assert!(
+        (scene.underwater.spacing * (k + 1) as f32 - 6.0).abs() < 1e-6,
+        "plane 12 at the floor's depth"
+    );
+    let light = waterlight::scene::lighting::Lighting::new(&scene);
+    let bands = BandOptics::all(&scene, &light);
+    let nb = bands.len();
+    let (mesh, _) = waterlight::underwater::volumes(&scene, &bands, &light).unwrap();
+    let agg = waterlight::underwater::PLANE_TEXELS_PER_CELL;
+    let (cw, ch) = (mw / agg, mh / agg);
+    let texel = (hi - lo) / glam::Vec2::new(mw as f32, mh as f32);
+    // The cells' rows from the top (hi.y) down, as the maps' rows.
+    let (cmin, cmax) = (
+        glam::Vec2::new(lo.x, hi.y - (ch * agg) as f32 * texel.y),
+        glam::Vec2::new(lo.x + (cw * agg) as f32 * texel.x, hi.y),
+    );
+    let trace = |seed| {
+        waterlight::reference::light_trace::caustics_on_plane(
+            &mesh,
+            light.sun_dir,
+            &bands.iter().map(|b| b.e_sun).collect::<Vec<_>>(),
+            waterlight::underwater::model::path_index(&bands),
+            &bands.iter().map(|b| b.n).collect::<Vec<_>>(),
+            &bands.iter().map(|b| b.c).collect::<Vec<_>>(),
+            6.0,
+            cmin,
+            cmax,
+            cw,
+            ch,
+            400,
+            seed,
+        )
+    };
+    let (lt, lt2) = (trace(5), trace(6));
+    let (mut g, mut r, mut r2) = (Vec::new(), Vec::new(), Vec::new());
+    for b in 0..nb {
+        for j in 0..ch {
+            for i in 0..cw {
+                let mut sum = 0.0;
+                for jj in 0..agg {
+                    for ii in 0..agg {
+                        let row = ch * agg - 1 - (j * agg + jj); // light tracing's row j from the bottom
+                        sum += maps[k][(row * mw + i * agg + ii) * nb + b];
+                    }
+                }
+                g.push(sum / (agg * agg) as f32);
+                r.push(lt[b][j * cw + i]);
+                r2.push(lt2[b][j * cw + i]);
+            }
+        }
+    }
+    let m = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
+    let (err, ratio, noise) = (rel_rmse(&g, &r), m(&g) / m(&r), rel_rmse(&r, &r2) / 2f32.sqrt());
+    eprintln!(
+        "fig8a floor plane, per surface cell: relative RMSE {err:.4}, means {ratio:.4}, light-tracing noise {noise:.4}"
+    );
+    assert!(noise < 0.02, "light tracing's noise {noise}");
+    assert!((ratio - 1.0).abs() < 0.02, "means volume model / light tracing {ratio}");
+    assert!(err < 0.6, "per-cell relative RMSE {err}");
+}
+
+/// fig8a's error budget at 64×48 (see [`preset_error_budget`]); limits and measured values at
+/// [`LIMIT_8A`]. Only the ambient light and the shafts are within the issue's 3% per pixel; the
+/// whole image is within 3% only where the caustics are a small share of it (fig8b).
+#[test]
+fn fig8a_error_budget() {
+    let (point, matched, caustic, means, noise) = preset_error_budget("fig8a");
+    assert!(noise < 0.01, "reference caustic noise {noise}");
+    assert!(
+        matched < LIMIT_8A.0 && point < LIMIT_8A.1,
+        "whole image: matched {matched}, point {point}"
+    );
+    assert!(
+        caustic < LIMIT_8A.2 && (means - 1.0).abs() < LIMIT_8A.3,
+        "caustics: {caustic}, means {means}"
+    );
+}
+
+/// fig8b's error budget at 64×48 (see [`preset_error_budget`]).
+#[test]
+fn fig8b_error_budget() {
+    let (point, matched, caustic, means, noise) = preset_error_budget("fig8b");
+    assert!(noise < 0.01, "reference caustic noise {noise}");
+    assert!(
+        matched < LIMIT_8B.0 && point < LIMIT_8B.1,
+        "whole image: matched {matched}, point {point}"
+    );
+    assert!(
+        caustic < LIMIT_8B.2 && (means - 1.0).abs() < LIMIT_8B.3,
+        "caustics: {caustic}, means {means}"
+    );
+}
+
+/// fig8a's limits: (whole image matched, point-sampled, caustic radiance matched, |caustic
+/// means − 1|). Measured: 0.0632, 0.1690, 0.5880, 0.142 (GPU 14% dark, the teapot's caustics:
+/// see [`preset_caustics_match_the_volume_model`]); ambient 6.4e-5, shafts 0.0087, reference
+/// noise 0.0044. At 80×60 (the benchmark's size): whole image 0.086 point-sampled, 0.035 matched,
+/// of which the caustics 0.086 and 0.035, the shafts 0.004, the ambient 1e-4 (‖Δ_part‖ over the
+/// reference's whole image).
+const LIMIT_8A: (f32, f32, f32, f32) = (0.075, 0.20, 0.65, 0.17);
+/// fig8b's limits, as [`LIMIT_8A`]. Measured: 0.0206, 0.1580, 0.2441, 0.015; ambient 6.5e-5,
+/// shafts 0.0087, reference noise 0.0033. At 80×60: whole image 0.080 point-sampled, 0.038 matched.
+const LIMIT_8B: (f32, f32, f32, f32) = (0.03, 0.19, 0.30, 0.04);

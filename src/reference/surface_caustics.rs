@@ -38,8 +38,15 @@
 //! the light is smooth; focused caustics hold more deposits and are less noisy in relative
 //! terms. Memory: deposits are kept only on objects; the floor has bins over the part the
 //! camera sees (or the points asked for), at most 16 M values.
+//!
+//! **Matched comparison** ([`matched_error`], `matched`): the GPU's caustic irradiance on the
+//! objects under the water, read from two GPU renders that differ only in the objects' albedo,
+//! against this reference with a 5 mm kernel, both box-filtered over 4 × 4 sub-pixels; with the
+//! refraction mapping's lookup emulated on exact geometry ([`CausticView::sliced`]) to tell the
+//! slicing's error from the rest, and the radiance error with the sun's glints masked.
 mod density;
 mod geometry;
+mod matched;
 mod shade;
 #[cfg(test)]
 mod tests;
@@ -58,6 +65,11 @@ use crate::surface_caustics::model::{self, Band};
 use density::{FloorBins, PhotonGrid};
 use geometry::{floor_hit, ObjectHit, Objects};
 use trace::Tracer;
+
+pub use matched::{
+    box_compare, caustic_view, caustic_view_with, matched_error, CausticView, Compared, Lookup, Matched,
+    MatchedSettings,
+};
 
 /// Deposits in a disc of radius r on a surface under unfocused light, by default.
 pub const TARGET_DEPOSITS: f32 = 100.0;
@@ -289,7 +301,31 @@ impl<'a> Context<'a> {
 
     /// Light tracing with `set`, floor bins over the bounding box of `floor_pts`.
     fn estimate(&self, set: Settings, floor_pts: &[Vec2], threads: usize) -> Estimates {
-        let grid = RayGrid::over_mesh(&self.mesh, set.rays_per_m2, set.seed);
+        self.estimate_in(set, None, floor_pts, threads)
+    }
+
+    /// [`Context::estimate`] with the launch grid over `region` (min, max on z = 0, clipped to
+    /// the mesh) instead of the whole mesh: only light entering the water there is traced.
+    fn estimate_in(
+        &self,
+        set: Settings,
+        region: Option<(Vec2, Vec2)>,
+        floor_pts: &[Vec2],
+        threads: usize,
+    ) -> Estimates {
+        let mut grid = RayGrid::over_mesh(&self.mesh, set.rays_per_m2, set.seed);
+        if let Some((lo, hi)) = region {
+            let (lo, hi) = (lo.max(self.mesh.min), hi.min(self.mesh.max).max(lo.max(self.mesh.min)));
+            let per_m = set.rays_per_m2.max(0.0).sqrt();
+            let size = hi - lo;
+            grid = RayGrid {
+                min: lo,
+                max: hi,
+                nx: ((size.x * per_m).ceil() as usize).max(1),
+                ny: ((size.y * per_m).ceil() as usize).max(1),
+                seed: set.seed,
+            };
+        }
         let ray_flux: Vec<f32> = self
             .bands
             .iter()

@@ -14,7 +14,10 @@
 //! sub-volume per pass would. Sub-volumes wholly off screen or carrying no light are skipped.
 //! The batches are as many as the deepest pile of footprints on one tile (fig8a at 640×480:
 //! 1597 with bounding rectangles stacked, see the README's §4 timings), and each costs two
-//! passes, so tight footprints are most of the caustics' speed.
+//! passes, so tight footprints are most of the caustics' speed. The §4 pipeline batches only
+//! the sub-volumes that [`super::cull`] finds able to light an object point (its surface
+//! depth range over the footprint overlaps the sub-volume's): fig8a, 8 364 sub-volumes of
+//! 119 808 in 227 batches.
 //!
 //! **Stencil.** Step 3 resets the stencil wherever a front face is drawn, and a closed surface
 //! seen from outside covers every pixel of its back faces with front faces, so after a batch
@@ -110,52 +113,75 @@ pub fn batches_of(
     width: usize,
     height: usize,
 ) -> Vec<Batch> {
-    let (tx, ty) = (width.div_ceil(TILE), height.div_ceil(TILE));
-    // Per tile, the batches using it: 64 per word.
-    let mut used: Vec<Vec<u64>> = vec![Vec::new(); tx * ty];
-    let mut out: Vec<Batch> = Vec::new();
+    let mut batcher = Batcher::new(width, height);
     let mut tiles = Vec::new();
-    let mut free = Vec::new();
-    {
-        for (index, corners) in items {
-            let Some(near) = footprint(&corners, view_projection, [width, height], &mut tiles) else {
-                continue;
-            };
-            // First fit: the lowest batch none of the tiles uses.
-            free.clear();
-            for &i in &tiles {
-                let u = &used[i];
-                if free.len() < u.len() {
-                    free.resize(u.len(), 0);
-                }
-                for (f, w) in free.iter_mut().zip(u) {
-                    *f |= w;
-                }
-            }
-            let k = free
-                .iter()
-                .position(|w| *w != u64::MAX)
-                .map_or(64 * free.len(), |i| 64 * i + free[i].trailing_ones() as usize);
-            for &i in &tiles {
-                let u = &mut used[i];
-                if u.len() <= k / 64 {
-                    u.resize(k / 64 + 1, 0);
-                }
-                u[k / 64] |= 1 << (k % 64);
-            }
-            if out.len() <= k {
-                out.resize_with(k + 1, Batch::default);
-            }
-            out[k].slabs.push(index);
-            out[k].near |= near;
+    for (index, corners) in items {
+        if let Some(near) = footprint(&corners, view_projection, [width, height], &mut tiles) {
+            batcher.push(index, &tiles, near);
         }
     }
-    out
+    batcher.finish()
+}
+
+/// First-fit assignment of sub-volumes to batches by the tiles of their footprints (module
+/// docs); [`batches_of`] and the depth-culled batching of [`super::cull`] share it.
+pub(super) struct Batcher {
+    /// Per tile, the batches using it: 64 per word.
+    used: Vec<Vec<u64>>,
+    out: Vec<Batch>,
+    free: Vec<u64>,
+}
+
+impl Batcher {
+    pub(super) fn new(width: usize, height: usize) -> Batcher {
+        let (tx, ty) = (width.div_ceil(TILE), height.div_ceil(TILE));
+        Batcher {
+            used: vec![Vec::new(); tx * ty],
+            out: Vec::new(),
+            free: Vec::new(),
+        }
+    }
+
+    /// Puts sub-volume `index` (footprint `tiles`, [`Batch::near`] flag `near`) into the lowest
+    /// batch that uses none of its tiles.
+    pub(super) fn push(&mut self, index: usize, tiles: &[usize], near: bool) {
+        let (used, free) = (&mut self.used, &mut self.free);
+        free.clear();
+        for &i in tiles {
+            let u = &used[i];
+            if free.len() < u.len() {
+                free.resize(u.len(), 0);
+            }
+            for (f, w) in free.iter_mut().zip(u) {
+                *f |= w;
+            }
+        }
+        let k = free
+            .iter()
+            .position(|w| *w != u64::MAX)
+            .map_or(64 * free.len(), |i| 64 * i + free[i].trailing_ones() as usize);
+        for &i in tiles {
+            let u = &mut used[i];
+            if u.len() <= k / 64 {
+                u.resize(k / 64 + 1, 0);
+            }
+            u[k / 64] |= 1 << (k % 64);
+        }
+        if self.out.len() <= k {
+            self.out.resize_with(k + 1, Batch::default);
+        }
+        self.out[k].slabs.push(index);
+        self.out[k].near |= near;
+    }
+
+    pub(super) fn finish(self) -> Vec<Batch> {
+        self.out
+    }
 }
 
 /// The tiles (`y * tiles_x + x`, into `tiles`) that the projected sub-volume may cover, and
 /// whether it reaches nearer than the near plane; None when off screen.
-fn footprint(corners: &[Vec3; 6], vp: Mat4, size: [usize; 2], tiles: &mut Vec<usize>) -> Option<bool> {
+pub(super) fn footprint(corners: &[Vec3], vp: Mat4, size: [usize; 2], tiles: &mut Vec<usize>) -> Option<bool> {
     let (tx, ty) = (size[0].div_ceil(TILE), size[1].div_ceil(TILE));
     tiles.clear();
     let clip: Vec<Vec4> = corners.iter().map(|p| vp * p.extend(1.0)).collect();

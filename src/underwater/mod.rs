@@ -12,7 +12,10 @@
 //! 1. `shadow map` (once): the objects' light-space depth s = r̄·x, orthographic along the mean
 //!    refracted sun ray r̄ ([`model::ShadowFrame`]); read back for the shaft vertices.
 //! 2. `G-buffer: normals, distance` (once): objects and floor, the normal facing the eye and the
-//!    distance t along the viewing ray.
+//!    distance t along the viewing ray; read back for [`cull`]: per 4-pixel tile the range of
+//!    the surfaces' view depth, against which the sub-volumes that cannot light an object
+//!    point are left out of the caustics (exactly: they would add 0), and the caustics'
+//!    batches are made; the shafts leave out what is off screen.
 //!
 //! Per group of four bands:
 //! 3. `G-buffer: albedo`.
@@ -29,6 +32,7 @@
 //! 6. `surface from below` (Snell's window, total internal reflection), `objects and floor`
 //!    (ρ/π (E_caustic + E_ambient) e^{−ct} + L_w (1 − e^{−ct})), then the shafts added.
 pub mod caustics;
+pub mod cull;
 mod dump;
 pub mod model;
 mod passes;

@@ -1,5 +1,5 @@
 //! The passes of the under-water view (see the module docs of [`super`] for the order).
-use super::{caustics, shafts, Group, Underwater};
+use super::{caustics, cull, shafts, Group, Underwater};
 use crate::gl::*;
 use crate::render::{assemble, Rendered, Timer};
 use crate::scene::BottomPattern;
@@ -145,17 +145,24 @@ impl Underwater {
             );
             run(ctx, name, &t.gbuffer, Clear::ALL, DEPTH_DRAW, &dr)
         })?;
-        let batches = if parts.caustics {
-            let t0 = std::time::Instant::now();
-            let b = caustics::batches(&self.vols, vp, w, h);
-            timer.passes.push(crate::render::PassTime {
-                name: "caustic batching (CPU)".into(),
-                ms: t0.elapsed().as_secs_f64() * 1e3,
-            });
-            b
+        // Conservative culling against the scene depth (super::cull).
+        let gbuffer = timer.time(ctx, "G-buffer read back", || t.gbuffer.read_rgba(ctx))?;
+        let t0 = std::time::Instant::now();
+        let culled = if parts.caustics || parts.shafts {
+            let depth = cull::DepthTiles::from_gbuffer(&gbuffer, w, h, &f);
+            cull::cull(&self.vols, vp, &f, (w, h), &depth, parts.caustics)
         } else {
-            Vec::new()
+            cull::Culled {
+                batches: Vec::new(),
+                shafts: Vec::new(),
+            }
         };
+        drop(gbuffer);
+        timer.passes.push(crate::render::PassTime {
+            name: "culling, caustic batching (CPU)".into(),
+            ms: t0.elapsed().as_secs_f64() * 1e3,
+        });
+        let batches = culled.batches;
         let sm = sc.underwater.shadow_map;
         let visible = |x: glam::Vec3| {
             let uv = sf.uv(x);
@@ -240,8 +247,30 @@ impl Underwater {
             };
             let t0 = std::time::Instant::now();
             let tets = if parts.shafts {
-                let rad = shafts::vertex_radiance(&self.verts, &self.bands, gi, &f, sc.underwater.phase_at, visible);
-                Some(shafts::tetra_geometry(ctx, &self.vols, &self.verts, &rad)?)
+                // Vertex (volume · levels + level) · 3 + corner bounds the slabs level − 1 and level.
+                let levels = self.vols.level_count();
+                let keep = &culled.shafts;
+                let needed = |v: usize| {
+                    let (t, k) = (v / 3 / levels, v / 3 % levels);
+                    (k < planes && keep[t * planes + k]) || (k > 0 && keep[t * planes + k - 1])
+                };
+                let rad = shafts::vertex_radiance(
+                    &self.verts,
+                    &self.bands,
+                    gi,
+                    &f,
+                    sc.underwater.phase_at,
+                    visible,
+                    needed,
+                );
+                Some(shafts::tetra_geometry(
+                    ctx,
+                    &self.vols,
+                    &self.verts,
+                    &rad,
+                    &culled.shafts,
+                    vp,
+                )?)
             } else {
                 None
             };

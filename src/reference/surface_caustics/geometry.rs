@@ -75,6 +75,11 @@ impl Objects {
         })
     }
 
+    /// The objects' vertices.
+    pub fn positions(&self) -> impl Iterator<Item = Vec3> + '_ {
+        self.mesh.positions.iter().copied()
+    }
+
     /// Whether anything lies on the ray for t in (t_min, t_max).
     pub fn blocks(&self, o: Vec3, d: Vec3, t_min: f32, t_max: f32) -> bool {
         self.bvh.intersect(o, d, t_min, t_max).is_some()

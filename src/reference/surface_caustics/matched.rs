@@ -1,0 +1,619 @@
+//! A like-for-like measure of the §5 GPU's caustic irradiance on the objects under the water.
+//!
+//! The GPU gives only radiance, and a per-pixel comparison of radiance mixes every part of the
+//! pipeline (sky, reflections, sun glints, the water's colour) with the caustic light, while a
+//! per-pixel comparison of a sharp caustic network is dominated by sub-millimetre shifts of its
+//! fold lines. Here:
+//!
+//! - **The GPU's caustic irradiance, as it shows it at each pixel**, comes from two GPU renders
+//!   that differ only in the objects' albedo (ρ and a ρ, a = [`MatchedSettings::albedo_ratio`]):
+//!   through the surface a pixel seeing an object has L = A + g ρ/ρ₀ (E + E_a), g = (1 − R)/n²
+//!   e^{−c l} ρ₀/π, with everything else (reflection, glints, the water's colour, the floor) in
+//!   A. So E_gpu = (L_ρ − L_aρ) / ((1 − a) g) − E_a, with g, E_a (the ambient at the point's
+//!   depth) and the pixel's classification from the reference's exact viewing ray
+//!   ([`CausticView`]). A pixel where the GPU's slices put the floor or another part of the
+//!   object has L_ρ − L_aρ of that point instead: the refraction mapping's errors (steep faces
+//!   between the planes) show as caustic-irradiance errors, as they show in the image.
+//!   Pixels whose mirrored ray meets an object (its radiance changes with ρ too) are left out.
+//! - **The same filter on both**: the images are rendered `supersample`² times finer and both
+//!   irradiances box-filtered over each output pixel (object space: about the pixel's
+//!   footprint, ~1–2 cm in the tests); only output pixels whose sub-pixels all see an object
+//!   under the water (in the reference) count. The reference should use a density-estimation
+//!   radius well under that footprint, so its own blur matters little: a small radius with
+//!   enough rays, which [`caustic_view`] makes affordable by launching rays only where light
+//!   can reach the objects.
+//! - **The measure**: normalised RMSE sqrt(Σ (E_gpu − E_ref)² / Σ E_ref²) of the band sums over
+//!   the counted pixels (not per pixel relative: shadowed pixels have E → 0), and the mean bias
+//!   Σ E_gpu / Σ E_ref − 1.
+//!
+//! - **The slicing alone**: [`CausticView::sliced`] is the reference's irradiance at the point the
+//!   refraction mapping's lookup picks on exact geometry ([`Lookup`]: as `stacks.glsl` has it,
+//!   or variants), so GPU vs `sliced` is what the GPU does besides the lookup and `sliced` vs
+//!   exact is the slicing's error.
+//!
+//! [`matched_error`] also gives the radiance error with the sun's glints masked (the pixels
+//! whose exact mirrored ray falls within 0.5° of the sun's disc, or where the sub-grid glitter
+//! is over a quarter of the radiance, grown by one output pixel): a few glint pixels hold most of
+//! Σ L² and make the whole-image relative RMSE meaningless for these scenes.
+use glam::{Vec2, Vec3};
+
+use super::{threads, Below, Context, PixelKind, Seen, Settings, KINDS};
+use crate::above_water::physics::glitter;
+use crate::optics::interface::{reflect, refract};
+use crate::scene::Scene;
+
+/// The reference's view of the caustic light on the objects under the water, per pixel (row 0
+/// at the top; `bands` values per pixel where it says per band).
+#[derive(Clone, Debug)]
+pub struct CausticView {
+    pub width: usize,
+    pub height: usize,
+    pub bands: usize,
+    pub kind: Vec<PixelKind>,
+    /// The reference's radiance per band (with only the light launched over `region`: the
+    /// floor and the reflected caustics are incomplete unless it covers the mesh).
+    pub radiance: Vec<f32>,
+    /// E_c per band at the object point seen through the surface (`ObjectBelow`, else 0).
+    pub irradiance: Vec<f32>,
+    /// Per band, ∂L/∂E at that point: (1 − R)/n² e^{−c l} ρ/π (`ObjectBelow`, else 0).
+    pub gain: Vec<f32>,
+    /// Per band, the ambient irradiance E_a(z) at that point (`ObjectBelow`, else 0).
+    pub ambient: Vec<f32>,
+    /// The object point seen through the surface and its unit normal (toward the eye's
+    /// side; `ObjectBelow`, else NaN).
+    pub point: Vec<Vec3>,
+    pub normal: Vec<Vec3>,
+    /// The exact mirrored ray meets an object (the pixel's radiance depends on its albedo
+    /// through the reflection too).
+    pub mirror_object: Vec<bool>,
+    /// A sun glint: the mirrored ray within 0.5° of the sun's disc, or glitter over a quarter
+    /// of the radiance.
+    pub glint: Vec<bool>,
+    /// Per band, the reference's E_c at the point the refraction mapping of the scene's sliced
+    /// object images picks (`sliced_lookup`: exact everywhere but for the choice of the point),
+    /// minus E_a where the lookup misses the object (as the GPU's two-albedo difference reads a
+    /// point of the floor); `ObjectBelow`, else 0.
+    pub sliced: Vec<f32>,
+    /// The lookup picked no object point (the ray went on to the floor).
+    pub sliced_miss: Vec<bool>,
+    /// Distance from the point the lookup picks to the point the exact ray meets, metres
+    /// (`ObjectBelow` and picked, else NaN).
+    pub sliced_offset: Vec<f32>,
+    /// The density-estimation radius used, metres.
+    pub radius: f32,
+    /// The launch region (min, max on z = 0).
+    pub region: (Vec2, Vec2),
+}
+
+/// The rectangle on z = 0 through which sunlight can reach the objects' parts under the
+/// water: each vertex traced back up the flat-water refracted sun, grown by its depth times
+/// the tangent of the steepest slope of the mesh (a refracted ray turns by less than the
+/// slope), plus 2 cm and twice the radius. None without objects under the water.
+fn under_region(ctx: &Context, r: f32) -> Option<(Vec2, Vec2)> {
+    let s = ctx.light.sun_dir.normalize();
+    let t = refract(-s, Vec3::Z, 1.0 / ctx.n_path).filter(|t| t.z < 0.0)?;
+    let min_nz = ctx
+        .mesh
+        .normals
+        .iter()
+        .map(|n| n.normalize_or(Vec3::Z).z)
+        .fold(1.0f32, f32::min);
+    let tan = (1.0 - min_nz * min_nz).max(0.0).sqrt() / min_nz.max(0.05);
+    let mut lo = Vec2::INFINITY;
+    let mut hi = Vec2::NEG_INFINITY;
+    for p in ctx.objects.positions().filter(|p| p.z < 0.0) {
+        let q = (p - t * (p.z / t.z)).truncate();
+        let m = -p.z * tan + 0.02 + 2.0 * r;
+        lo = lo.min(q - Vec2::splat(m));
+        hi = hi.max(q + Vec2::splat(m));
+    }
+    lo.cmple(hi).all().then_some((lo, hi))
+}
+
+/// The reference with `set`, rays launched only over `region` (None: where light can reach the
+/// objects under the water; the floor's and the reflected caustics are then incomplete and
+/// left at 0), and per pixel what the caustic comparison needs.
+pub fn caustic_view(scene: &Scene, set: Settings, region: Option<(Vec2, Vec2)>) -> Result<CausticView, crate::Error> {
+    caustic_view_with(scene, set, region, Lookup::Gpu)
+}
+
+/// Which refraction-mapping lookup [`CausticView::sliced`] emulates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Lookup {
+    /// `stacks.glsl` as it is: the first slab covered at its mid-plane crossing, one secant step.
+    Gpu,
+    /// The same, bridging the cracks at the sample planes (see `sliced_lookup_at`).
+    Bridged,
+    /// The GPU's lookup with the slabs' images projected along the camera's mean refracted
+    /// viewing direction (refract(forward, +z)) instead of straight down: faces turned to the
+    /// eye are seen in the images as the rays see them.
+    Oblique,
+}
+
+/// [`caustic_view`] with the sliced lookup `lookup`.
+pub fn caustic_view_with(
+    scene: &Scene,
+    set: Settings,
+    region: Option<(Vec2, Vec2)>,
+    lookup: Lookup,
+) -> Result<CausticView, crate::Error> {
+    let bridge = lookup == Lookup::Bridged;
+
+    let ctx = Context::new(scene)?;
+    let (w, h) = (scene.image.width, scene.image.height);
+    let nb = ctx.bands.len();
+    let r = set.radius();
+    let aspect = w as f32 / h as f32;
+    let forward = scene.camera.frame(aspect).forward;
+    let proj = match lookup {
+        Lookup::Oblique => refract(forward, Vec3::Z, 1.0 / ctx.n_path)
+            .filter(|t| t.z < -0.05)
+            .unwrap_or(Vec3::NEG_Z),
+        _ => Vec3::NEG_Z,
+    };
+    let region = region
+        .or_else(|| under_region(&ctx, r))
+        .unwrap_or((ctx.mesh.min, ctx.mesh.min));
+    let est = ctx.estimate_in(set, Some(region), &[], threads());
+    let sun = ctx.light.sun_dir.normalize();
+    let cos_glint = (ctx.light.sun_cos_radius().acos() + 0.5f32.to_radians()).cos();
+    let sigma2 = scene.surface.slope_variance;
+    let p = &scene.surface_caustics;
+    let deepest = ctx.objects.positions().map(|q| -q.z).fold(0.0f32, f32::max);
+    let slabs = ((deepest / p.spacing).ceil() as usize).clamp(1, p.planes.max(1));
+    // Per pixel: radiance, E, gain, ambient, sliced (nb each), point, normal (3 each), kind,
+    // flags.
+    let per = 5 * nb + 9;
+    let packed = crate::reference::parallel_rows(w, h, per, false, |y, row| {
+        let mut scratch = vec![0.0; nb];
+        for x in 0..w {
+            let (o, d) = scene.camera.ray(x as f32, y as f32, w, h);
+            let px = &mut row[x * per..(x + 1) * per];
+            let (l, rest) = px.split_at_mut(nb);
+            let (e, rest) = rest.split_at_mut(nb);
+            let (g, rest) = rest.split_at_mut(nb);
+            let (a, rest) = rest.split_at_mut(nb);
+            let (sl, rest) = rest.split_at_mut(nb);
+            let kind = ctx.shade(&est, o, d, l, e, &mut scratch);
+            rest[..6].fill(f32::NAN);
+            rest[8] = f32::NAN;
+            rest[6] = kind as u8 as f32;
+            rest[7] = 0.0;
+            let Seen::Surface { hit, n, below } = ctx.look(o, d) else {
+                continue;
+            };
+            let mut m = reflect(d, n);
+            m.z = m.z.abs();
+            let m = m.normalize();
+            let mirror = ctx.objects.hit(hit.position, m, 1e-4, f32::INFINITY).is_some();
+            let cos_i = -d.dot(n);
+            let glint = !mirror
+                && if sigma2 > 0.0 {
+                    let lsum: f32 = l.iter().sum();
+                    let gl: f32 = ctx
+                        .bands
+                        .iter()
+                        .map(|b| glitter(-d, n, sun, sigma2, b.under.e_sun, b.under.n))
+                        .sum();
+                    gl > 0.25 * lsum
+                } else {
+                    m.dot(sun) >= cos_glint
+                };
+            let mut miss = false;
+            if let Below::Object(oh) = below {
+                let t = refract(d, n, 1.0 / ctx.n_path).unwrap_or(d);
+                match sliced_lookup(&ctx, hit.position, t, p.spacing, slabs, bridge, proj) {
+                    Some((q, qn)) => {
+                        rest[8] = (q - oh.p).length();
+                        est.under.irradiance(q, qn, sl)
+                    }
+                    None => {
+                        miss = true;
+                        for (v, band) in sl.iter_mut().zip(&ctx.bands) {
+                            *v = -band.under.ambient(oh.p.z);
+                        }
+                    }
+                }
+                for (b, band) in ctx.bands.iter().enumerate() {
+                    let rr = band.reflectance(cos_i);
+                    let nn = band.under.n;
+                    g[b] = (1.0 - rr) / (nn * nn) * (-band.under.c * oh.t).exp() * oh.albedo / std::f32::consts::PI;
+                    a[b] = band.under.ambient(oh.p.z);
+                }
+                rest[..3].copy_from_slice(&oh.p.to_array());
+                rest[3..6].copy_from_slice(&oh.ng.to_array());
+            } else {
+                e.fill(0.0);
+            }
+            rest[7] = (glint as u8 | (mirror as u8) << 1 | (miss as u8) << 2) as f32;
+        }
+    });
+    let mut v = CausticView {
+        width: w,
+        height: h,
+        bands: nb,
+        kind: Vec::with_capacity(w * h),
+        radiance: Vec::with_capacity(w * h * nb),
+        irradiance: Vec::with_capacity(w * h * nb),
+        gain: Vec::with_capacity(w * h * nb),
+        ambient: Vec::with_capacity(w * h * nb),
+        point: Vec::with_capacity(w * h),
+        normal: Vec::with_capacity(w * h),
+        mirror_object: Vec::with_capacity(w * h),
+        glint: Vec::with_capacity(w * h),
+        sliced: Vec::with_capacity(w * h * nb),
+        sliced_miss: Vec::with_capacity(w * h),
+        sliced_offset: Vec::with_capacity(w * h),
+        radius: r,
+        region,
+    };
+    for px in packed.chunks_exact(per) {
+        let (l, rest) = px.split_at(nb);
+        let (e, rest) = rest.split_at(nb);
+        let (g, rest) = rest.split_at(nb);
+        let (a, rest) = rest.split_at(nb);
+        let (sl, rest) = rest.split_at(nb);
+        v.sliced.extend_from_slice(sl);
+        v.radiance.extend_from_slice(l);
+        v.irradiance.extend_from_slice(e);
+        v.gain.extend_from_slice(g);
+        v.ambient.extend_from_slice(a);
+        v.point.push(Vec3::new(rest[0], rest[1], rest[2]));
+        v.normal.push(Vec3::new(rest[3], rest[4], rest[5]));
+        v.kind.push(KINDS[rest[6] as usize]);
+        let f = rest[7] as u8;
+        v.glint.push(f & 1 != 0);
+        v.mirror_object.push(f & 2 != 0);
+        v.sliced_miss.push(f & 4 != 0);
+        v.sliced_offset.push(rest[8]);
+    }
+    Ok(v)
+}
+
+/// The refraction mapping of `surface_caustics` (`glsl/surface_caustics/stacks.glsl`) on exact
+/// geometry: the slabs of `spacing` between horizontal planes, each image the objects' surface
+/// between its planes seen from straight above (what a ray cast down from the slab's top plane
+/// meets before its bottom plane; no texels). The refracted ray from `o` along `t` takes the
+/// first slab covered where it crosses the slab's mid-plane, then one secant step to where it
+/// reaches the depth stored there (kept if still covered). Gives the stored point and its
+/// normal (turned up, the side seen from above), None when no slab is covered.
+///
+/// With `bridge`, a slab not covered at the crossing also looks at the slab above it at the
+/// same point, and takes its surface if the ray has passed below it there: without it a
+/// surface crossed just under a sample plane and facing the eye lies above the ray's crossing
+/// of the next mid-plane and below its crossing of this one, so neither slab is covered and the
+/// ray falls through the object to whatever lies beneath (the floor, or the inside of the
+/// object's bottom), on a share of the pixels that does not shrink with the spacing. The
+/// bridge makes the error fall steadily with more planes but takes the wrong surface where a
+/// ray went in through a steep wall under an overhang (biased bright at few planes): a
+/// diagnostic of the cracks, not a fix.
+///
+/// `proj` is the direction the slabs' images are projected along (unit, going down): −z as on
+/// the GPU, or (`Lookup::Oblique`) the camera's mean refracted viewing direction.
+fn sliced_lookup_at(
+    ctx_objects: &dyn Fn(Vec3, Vec3, f32) -> Option<(Vec3, Vec3)>,
+    o: Vec3,
+    t: Vec3,
+    spacing: f32,
+    slabs: usize,
+    bridge: bool,
+    proj: Vec3,
+) -> Option<(Vec3, Vec3)> {
+    // What the slab whose top plane is at depth `top` stores where `q` projects.
+    let stored = |q: Vec3, top: f32| {
+        let start = q + proj * ((-top - q.z) / proj.z);
+        ctx_objects(start, proj, spacing / -proj.z)
+    };
+    let dn = -t.z;
+    if dn <= 1e-5 {
+        return None;
+    }
+    let on = -o.z;
+    for j in 0..slabs {
+        let mid = (j as f32 + 0.5) * spacing;
+        let s = (mid - on) / dn;
+        if s <= 0.0 {
+            continue;
+        }
+        let top = j as f32 * spacing;
+        let at = |s: f32| stored(o + t * s, top);
+        let Some(first) = at(s) else {
+            if bridge && j > 0 {
+                if let Some(prev) = stored(o + t * s, (j as f32 - 1.0) * spacing) {
+                    if -prev.0.z <= mid {
+                        return Some(prev);
+                    }
+                }
+            }
+            continue;
+        };
+        let s2 = (-first.0.z - on) / dn;
+        if s2 > 0.0 {
+            if let Some(second) = at(s2) {
+                return Some(second);
+            }
+        }
+        return Some(first);
+    }
+    None
+}
+
+/// [`sliced_lookup_at`] against the reference's objects.
+fn sliced_lookup(
+    ctx: &Context,
+    o: Vec3,
+    t: Vec3,
+    spacing: f32,
+    slabs: usize,
+    bridge: bool,
+    proj: Vec3,
+) -> Option<(Vec3, Vec3)> {
+    let cast = |start: Vec3, dir: Vec3, t_max: f32| {
+        let h = ctx.objects.hit(start, dir, 0.0, t_max)?;
+        Some((h.p, h.ng)) // ng is turned toward the start: the side seen along `proj`
+    };
+    sliced_lookup_at(&cast, o, t, spacing, slabs, bridge, proj)
+}
+
+impl CausticView {
+    /// Whether pixel i takes part in the caustic comparison: an object under the water seen
+    /// through the surface, with no object in the mirror.
+    pub fn valid(&self, i: usize) -> bool {
+        self.kind[i] == PixelKind::ObjectBelow
+            && !self.mirror_object[i]
+            && self.gain[i * self.bands..(i + 1) * self.bands].iter().all(|&g| g > 0.0)
+    }
+
+    /// The GPU's caustic irradiance per pixel and band from two GPU renders (spectral
+    /// radiance) with the objects' albedo ρ (`full`) and `ratio` ρ (`scaled`); 0 where the
+    /// pixel is not [`CausticView::valid`].
+    pub fn gpu_irradiance(&self, full: &[f32], scaled: &[f32], ratio: f32) -> Vec<f32> {
+        let nb = self.bands;
+        let mut out = vec![0.0; self.width * self.height * nb];
+        for i in 0..self.width * self.height {
+            if !self.valid(i) {
+                continue;
+            }
+            for b in 0..nb {
+                let k = i * nb + b;
+                out[k] = (full[k] - scaled[k]) / ((1.0 - ratio) * self.gain[k]) - self.ambient[k];
+            }
+        }
+        out
+    }
+
+    /// Blurs a per-pixel, per-band quantity on the objects with the reference's kernel in
+    /// object space: each valid pixel becomes the Epanechnikov-weighted mean (radius `r`) of
+    /// the valid pixels within `window` pixels whose points lie within r and whose normals face
+    /// the same way (n·n' > 0.5), as the density estimate gathers deposits. Meaningful when
+    /// the pixels' footprint is well under r.
+    pub fn object_blur(&self, values: &[f32], r: f32, window: usize) -> Vec<f32> {
+        let (w, h, nb) = (self.width, self.height, self.bands);
+        let mut out = vec![0.0; values.len()];
+        let win = window as i64;
+        for y in 0..h as i64 {
+            for x in 0..w as i64 {
+                let i = (y as usize) * w + x as usize;
+                if !self.valid(i) {
+                    continue;
+                }
+                let (p, n) = (self.point[i], self.normal[i]);
+                let mut acc = vec![0.0f64; nb];
+                let mut ws = 0.0f64;
+                for yy in (y - win).max(0)..(y + win + 1).min(h as i64) {
+                    for xx in (x - win).max(0)..(x + win + 1).min(w as i64) {
+                        let j = yy as usize * w + xx as usize;
+                        if !self.valid(j) || self.normal[j].dot(n) <= 0.5 {
+                            continue;
+                        }
+                        let q2 = (self.point[j] - p).length_squared() / (r * r);
+                        if q2 >= 1.0 {
+                            continue;
+                        }
+                        let k = (1.0 - q2) as f64;
+                        ws += k;
+                        for b in 0..nb {
+                            acc[b] += k * values[j * nb + b] as f64;
+                        }
+                    }
+                }
+                for b in 0..nb {
+                    out[i * nb + b] = (acc[b] / ws.max(1e-30)) as f32;
+                }
+            }
+        }
+        out
+    }
+}
+
+/// Error of `a` against `b` (per pixel and band, band sums compared).
+#[derive(Clone, Debug, Default)]
+pub struct Compared {
+    /// sqrt(Σ (a − b)² / Σ b²) over the counted pixels.
+    pub nrmse: f32,
+    /// Σ a / Σ b − 1.
+    pub bias: f32,
+    /// Per-pixel relative RMSE sqrt(mean ((a − b)/b)²) over the counted pixels with b > 0.
+    pub rel_rmse: f32,
+    /// Counted (output) pixels.
+    pub pixels: usize,
+    /// Per output pixel (row 0 at the top): (a − b) / mean b, NaN where not counted.
+    pub error: Vec<f32>,
+    pub width: usize,
+    pub height: usize,
+}
+
+/// Box-filters `a` and `b` (`view`'s resolution, `bands` values a pixel) over `ss`×`ss` blocks
+/// and compares the band sums over the blocks whose pixels are all `keep`.
+pub fn box_compare(view: &CausticView, a: &[f32], b: &[f32], ss: usize, keep: &dyn Fn(usize) -> bool) -> Compared {
+    let (w, h, nb) = (view.width / ss, view.height / ss, view.bands);
+    let mut pairs = Vec::new();
+    let mut idx = Vec::new();
+    for y in 0..h {
+        'px: for x in 0..w {
+            let (mut sa, mut sb) = (0.0f64, 0.0f64);
+            for yy in y * ss..(y + 1) * ss {
+                for xx in x * ss..(x + 1) * ss {
+                    let i = yy * view.width + xx;
+                    if !keep(i) {
+                        continue 'px;
+                    }
+                    sa += a[i * nb..(i + 1) * nb].iter().map(|&v| v as f64).sum::<f64>();
+                    sb += b[i * nb..(i + 1) * nb].iter().map(|&v| v as f64).sum::<f64>();
+                }
+            }
+            let k = (ss * ss) as f64;
+            pairs.push((sa / k, sb / k));
+            idx.push(y * w + x);
+        }
+    }
+    let (mut se, mut sb2, mut sa, mut sb, mut rel, mut nrel) = (0.0, 0.0, 0.0, 0.0, 0.0, 0usize);
+    for &(x, y) in &pairs {
+        se += (x - y) * (x - y);
+        sb2 += y * y;
+        sa += x;
+        sb += y;
+        if y > 0.0 {
+            rel += ((x - y) / y).powi(2);
+            nrel += 1;
+        }
+    }
+    let mean = sb / pairs.len().max(1) as f64;
+    let mut error = vec![f32::NAN; w * h];
+    for (&(x, y), &i) in pairs.iter().zip(&idx) {
+        error[i] = ((x - y) / mean.max(1e-30)) as f32;
+    }
+    Compared {
+        nrmse: (se / sb2.max(1e-30)).sqrt() as f32,
+        bias: (sa / sb.max(1e-30) - 1.0) as f32,
+        rel_rmse: (rel / nrel.max(1) as f64).sqrt() as f32,
+        pixels: pairs.len(),
+        error,
+        width: w,
+        height: h,
+    }
+}
+
+/// Settings of [`matched_error`].
+#[derive(Clone, Copy, Debug)]
+pub struct MatchedSettings {
+    /// Sub-pixels per output pixel along each axis (the box filter's width).
+    pub supersample: usize,
+    /// The reference's sampling (rays launched only where light reaches the objects under the
+    /// water, see [`caustic_view`]); a radius well under the output pixels' footprint.
+    pub reference: Settings,
+    /// The second GPU render's albedo, as a fraction of the objects' (0 < a < 1).
+    pub albedo_ratio: f32,
+    /// The reference for the radiance comparison (rays over the whole mesh: the floor's and
+    /// the reflected caustics need them).
+    pub image_reference: Settings,
+}
+
+impl Default for MatchedSettings {
+    /// 4×4 sub-pixels, 4·10⁶ rays per m² near the objects with r = 5 mm, a = 0.5; the image
+    /// reference with 10⁶ rays per m² (r = 5.6 mm).
+    fn default() -> MatchedSettings {
+        MatchedSettings {
+            supersample: 4,
+            reference: Settings {
+                rays_per_m2: 4e6,
+                radius: Some(0.005),
+                seed: 1,
+            },
+            albedo_ratio: 0.5,
+            image_reference: Settings {
+                rays_per_m2: 1e6,
+                radius: None,
+                seed: 1,
+            },
+        }
+    }
+}
+
+/// The matched comparison of the GPU against the reference (see the module's docs).
+#[derive(Clone, Debug)]
+pub struct Matched {
+    /// The caustic irradiance on the objects under the water, box-filtered on both sides.
+    pub caustic: Compared,
+    /// Radiance (band sums), box-filtered, every output pixel: sqrt(Σ d² / Σ L_ref²).
+    pub image_nrmse: f32,
+    /// The same without the glint pixels (grown by one output pixel).
+    pub image_nrmse_no_glints: f32,
+    /// Output pixels masked as glints.
+    pub glint_pixels: usize,
+    /// The radiance error without glints by what the output pixels' sub-pixels all see (in the
+    /// reference): (kind, nRMSE, pixels), for the kinds present.
+    pub image_by_kind: Vec<(PixelKind, f32, usize)>,
+    /// The reference's density-estimation radius, metres.
+    pub radius: f32,
+}
+
+/// Renders `scene` `supersample`² times finer with `gpu` (spectral radiance per pixel, row 0 at
+/// the top) twice — the objects' albedo as given and scaled by `albedo_ratio` — traces the
+/// reference at the same resolution, and compares (see the module's docs). `gpu` is given the
+/// scene to render; with a §5 pipeline: `SurfaceCaustics::new(ctx, s)?.render(ctx)?.spectral`.
+pub fn matched_error(
+    scene: &Scene,
+    set: MatchedSettings,
+    gpu: &mut dyn FnMut(&Scene) -> Result<Vec<f32>, crate::Error>,
+) -> Result<Matched, crate::Error> {
+    let ss = set.supersample.max(1);
+    let mut fine = scene.clone();
+    fine.set_size(scene.image.width * ss, scene.image.height * ss)?;
+    let view = caustic_view(&fine, set.reference, None)?;
+    let full = gpu(&fine)?;
+    let mut dim = fine.clone();
+    for o in &mut dim.objects {
+        o.albedo *= set.albedo_ratio;
+    }
+    let scaled = gpu(&dim)?;
+    let e_gpu = view.gpu_irradiance(&full, &scaled, set.albedo_ratio);
+    let caustic = box_compare(&view, &e_gpu, &view.irradiance, ss, &|i| view.valid(i));
+    let image = super::render_with(&fine, set.image_reference, false)?;
+    let image_nrmse = box_compare(&view, &full, &image.spectral, ss, &|_| true).nrmse;
+    // Glints, grown by one output pixel.
+    let (w, h) = (scene.image.width, scene.image.height);
+    let mut g = vec![false; w * h];
+    for (i, &gl) in view.glint.iter().enumerate() {
+        if gl {
+            let (x, y) = ((i % fine.image.width) / ss, (i / fine.image.width) / ss);
+            if x < w && y < h {
+                g[y * w + x] = true;
+            }
+        }
+    }
+    let grown: Vec<bool> = (0..w * h)
+        .map(|i| {
+            let (x, y) = ((i % w) as i64, (i / w) as i64);
+            (-1..=1).any(|dy| {
+                (-1..=1).any(|dx| {
+                    let (xx, yy) = (x + dx, y + dy);
+                    xx >= 0 && yy >= 0 && xx < w as i64 && yy < h as i64 && g[yy as usize * w + xx as usize]
+                })
+            })
+        })
+        .collect();
+    let fw = fine.image.width;
+    let masked = box_compare(&view, &full, &image.spectral, ss, &|i| {
+        let (x, y) = ((i % fw) / ss, (i / fw) / ss);
+        !grown[y * w + x]
+    });
+    let mut image_by_kind = Vec::new();
+    for k in KINDS {
+        let c = box_compare(&view, &full, &image.spectral, ss, &|i| {
+            let (x, y) = ((i % fw) / ss, (i / fw) / ss);
+            !grown[y * w + x] && image.kind[i] == k
+        });
+        if c.pixels > 0 {
+            image_by_kind.push((k, c.nrmse, c.pixels));
+        }
+    }
+    Ok(Matched {
+        image_by_kind,
+        caustic,
+        image_nrmse,
+        image_nrmse_no_glints: masked.nrmse,
+        glint_pixels: grown.iter().filter(|&&b| b).count(),
+        radius: view.radius,
+    })
+}

@@ -1,0 +1,152 @@
+//! Conservative culling of the sub-volumes for §4's caustics (figure 7) and shafts (§4.1): only
+//! geometry that cannot change a pixel is left out, so the images are those of drawing every
+//! sub-volume up to the order of the float sums (fig8a, fig8b: 3·10⁻⁹ relative RMSE, 10⁻⁵
+//! at most on a pixel).
+//!
+//! **Scene depth per tile.** The G-buffer (normals, distance t along the viewing ray) is drawn
+//! before the caustics and the shafts; it is read back once and, per [`TILE`]-pixel tile of
+//! the batching ([`super::caustics`]), the nearest and farthest *view depth* z = (x − eye)·f̂
+//! of the objects and floor over the tile's pixels is kept (z = t (d·f̂) for the pixel's ray
+//! d; f̂ the camera's forward axis; pixels with t = 0 see no object or floor and are left
+//! out). Along one viewing ray z grows with t, so a
+//! point lies in front of the pixel's surface exactly when its z is smaller. A sub-volume's
+//! points have z between the smallest and largest z of its six corners (z is linear, the
+//! sub-volume lies in the convex hull of its corners), and it covers no pixel outside its
+//! footprint ([`super::caustics`]: the convex hull of its projected corners grown by a pixel,
+//! as tiles; the whole screen when a corner lies behind the eye). Both bounds are widened by
+//! [`MARGIN_REL`] |z| + [`MARGIN_ABS`] against the rounding of the G-buffer's t and of the
+//! Z-buffer.
+//!
+//! - **Caustics.** A sub-volume lights a pixel only where the pixel's object point lies inside
+//!   it: figure 7's step 2 sets the stencil only where a back face lies behind the object, and
+//!   step 3 adds light only where a front face lies in front of it. If the object points of
+//!   every footprint tile are all nearer than the sub-volume's nearest corner, or all farther
+//!   than its farthest, or the tile has none, no pixel gets light from it (a front face nearer
+//!   than the object would need a back face behind it, and conversely) and it is not drawn.
+//!   Fewer sub-volumes also pile up less on a tile, so there are fewer batches (module docs of
+//!   [`super::caustics`]).
+//! - **Shafts.** Only sub-volumes wholly off screen (the footprint's clip-plane test) are left
+//!   out here, and tetrahedra wholly outside one clip plane in
+//!   [`super::shafts::tetra_geometry`]: they draw no fragment, so the image is bit for bit the
+//!   same. Depth culling is *not* applied to the shafts: a sub-volume behind the scene over its
+//!   whole footprint adds F(t_s) on its back faces and −F(t_s) on its front faces (faces are
+//!   clamped to the scene distance), 0 in real arithmetic, but these terms are ~Q t_s and the
+//!   per-pixel sum cancels them only to its rounding, so leaving them out moved fig8a by
+//!   1.9·10⁻⁶ relative RMSE (1.2·10⁻⁵ and 1.8% on some pixels with 25 sample planes, where thin
+//!   tetrahedra have large ∇Q) while saving 1% of the tetrahedra (655 of 65 218 sub-volumes).
+//!
+//! Sub-volumes carrying no light (flux 0 in every band) are skipped as before: their caustics
+//! add 0 and their shaft radiance is 0 at every vertex.
+use glam::{Mat4, Vec3};
+
+use super::caustics::{footprint, Batch, Batcher, TILE};
+use crate::illumination::IlluminationVolumes;
+use crate::scene::camera::CameraFrame;
+
+/// Relative widening of the depth bounds (module docs).
+pub const MARGIN_REL: f32 = 1e-3;
+/// Absolute widening of the depth bounds, metres.
+pub const MARGIN_ABS: f32 = 1e-3;
+
+/// Per tile the nearest and farthest view depth of the scene surfaces (module docs).
+pub struct DepthTiles {
+    /// Nearest surface view depth over the tile's pixels (+∞ when none).
+    near: Vec<f32>,
+    /// Farthest surface view depth over the tile's pixels (−∞ when none).
+    far: Vec<f32>,
+}
+
+impl DepthTiles {
+    /// From the read-back G-buffer (RGBA per pixel, t in w, row 0 at the bottom, `width` ×
+    /// `height`) of the camera `cam`.
+    pub fn from_gbuffer(gbuffer: &[f32], width: usize, height: usize, cam: &CameraFrame) -> DepthTiles {
+        let (tx, ty) = (width.div_ceil(TILE), height.div_ceil(TILE));
+        let mut out = DepthTiles {
+            near: vec![f32::INFINITY; tx * ty],
+            far: vec![f32::NEG_INFINITY; tx * ty],
+        };
+        for y in 0..height {
+            // camera_ray in glsl/common/camera.glsl: pixel centres, NDC y up as GL rows.
+            let ny = (y as f32 + 0.5) / height as f32 * 2.0 - 1.0;
+            for x in 0..width {
+                let t = gbuffer[(y * width + x) * 4 + 3];
+                let tile = (y / TILE) * tx + x / TILE;
+                if t <= 0.0 {
+                    continue; // no object or floor: the ray ends at the water surface
+                }
+                let z = if cam.orthographic {
+                    t
+                } else {
+                    let nx = (x as f32 + 0.5) / width as f32 * 2.0 - 1.0;
+                    let (ox, oy) = (nx * cam.half[0], ny * cam.half[1]);
+                    // d·f̂ for d = normalize(f̂ + ox r̂ + oy û), r̂ ⟂ û ⟂ f̂.
+                    t / (1.0 + ox * ox + oy * oy).sqrt()
+                };
+                out.near[tile] = out.near[tile].min(z);
+                out.far[tile] = out.far[tile].max(z);
+            }
+        }
+        out
+    }
+}
+
+/// The sub-volumes that can add to the image.
+pub struct Culled {
+    /// The caustics' batches of the sub-volumes that can light an object point (module docs).
+    pub batches: Vec<Batch>,
+    /// Per sub-volume (`volume * planes + slab`): whether its shaft tetrahedra can add to a
+    /// pixel (lit and not wholly off screen).
+    pub shafts: Vec<bool>,
+}
+
+/// Culls and batches the lit sub-volumes of `vols` for the view `view_projection` of camera
+/// `cam`, `width` × `height` pixels, against the scene depth `depth` (module docs). `caustics`:
+/// whether to batch for the caustics at all.
+pub fn cull(
+    vols: &IlluminationVolumes,
+    view_projection: Mat4,
+    cam: &CameraFrame,
+    (width, height): (usize, usize),
+    depth: &DepthTiles,
+    caustics: bool,
+) -> Culled {
+    let planes = vols.planes().len();
+    let bands = vols.bands();
+    let mut batcher = Batcher::new(width, height);
+    let mut shafts = vec![false; vols.slab_count()];
+    let mut tiles = Vec::new();
+    let z_of = |p: Vec3| (p - cam.position).dot(cam.forward);
+    for t in 0..vols.volume_count() {
+        if !(0..bands).any(|b| vols.flux(t, b) > 0.0) {
+            continue;
+        }
+        for s in 0..planes {
+            let corners = vols.slab_corners(t, s);
+            let Some(near) = footprint(&corners, view_projection, [width, height], &mut tiles) else {
+                continue;
+            };
+            let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+            for p in corners {
+                let z = z_of(p);
+                lo = lo.min(z);
+                hi = hi.max(z);
+            }
+            lo -= MARGIN_REL * lo.abs() + MARGIN_ABS;
+            hi += MARGIN_REL * hi.abs() + MARGIN_ABS;
+            let index = t * planes + s;
+            shafts[index] = true; // on screen (module docs: no depth culling for the shafts)
+            if caustics && tiles.iter().any(|&i| depth.near[i] <= hi && depth.far[i] >= lo) {
+                batcher.push(index, &tiles, near);
+            }
+        }
+    }
+    let batches = batcher.finish();
+    log::debug!(
+        "cull: {} of {} sub-volumes kept for the shafts, {} for the caustics in {} batches",
+        shafts.iter().filter(|&&k| k).count(),
+        vols.slab_count(),
+        batches.iter().map(|b| b.slabs.len()).sum::<usize>(),
+        batches.len()
+    );
+    Culled { batches, shafts }
+}
