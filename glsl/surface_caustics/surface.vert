@@ -1,6 +1,7 @@
 #version 330 core
 // The water surface seen from above (§5): at every grid point P_S the viewing ray is refracted
-// (index n_path, the band mean) and reflected at the vertex normal; the rays are interpolated.
+// (index n_path, the band mean) at the vertex normal and interpolated (the thesis's per-vertex
+// refraction mapping); the reflected ray is formed per fragment from the interpolated normal.
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
 layout(location = 2) in float albedo;
@@ -12,7 +13,6 @@ uniform float n_path;
 out vec3 world;
 out vec3 nrm;
 out vec3 refr;
-out vec3 refl;
 void main() {
     world = position;
     nrm = normal;
@@ -21,7 +21,5 @@ void main() {
     if (dot(n, d) > 0.0) n = -n;
     refr = refract(d, n, 1.0 / n_path);
     if (dot(refr, refr) == 0.0) refr = reflect(d, n);
-    refl = reflect(d, n);
-    refl.z = abs(refl.z);
     gl_Position = view_projection * vec4(position, 1.0);
 }
