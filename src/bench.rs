@@ -1,6 +1,7 @@
 //! `waterlight bench`: per preset, the GPU method's median time over several runs with the
 //! per-pass breakdown, the precomputation, the CPU reference's time measured in the same run
-//! (at a reduced size, scaled to the full size by pixel count), their ratio, the error against
+//! (at a reduced size, scaled to the full size by pixel count; §5's at the full size), their
+//! ratio, the error against
 //! the reference, and the thesis's reported time with the ratio to it.
 use std::time::Instant;
 
@@ -122,6 +123,13 @@ pub fn bench(
             }
         }
     }
+    // §5's reference costs little per pixel next to its light tracing, which does not depend on
+    // the image size: scaling a small render's time by pixel count would overstate it, so it
+    // runs at the full size.
+    let reference_size = match scene.pipeline {
+        PipelineKind::SurfaceCaustics => (scene.image.width, scene.image.height),
+        _ => reference_size,
+    };
     let mut small = scene.clone();
     small.set_size(reference_size.0, reference_size.1)?;
     let gpu_small = Pipeline::new(ctx, &small)?.render(ctx, &opts)?;
@@ -175,17 +183,28 @@ impl std::fmt::Display for BenchRow {
         for (n, ms) in &self.passes {
             writeln!(f, "    {n:<52} {ms:9.1} ms")?;
         }
-        writeln!(
-            f,
-            "  CPU reference: {:.1} s at {}×{} → {:.1} s at {}×{} (by pixel count); GPU is {:.0}× faster",
-            self.reference_ms_measured / 1e3,
-            self.reference_size[0],
-            self.reference_size[1],
-            self.reference_ms_full / 1e3,
-            self.width,
-            self.height,
-            self.speedup_vs_reference
-        )?;
+        if self.reference_size == [self.width, self.height] {
+            writeln!(
+                f,
+                "  CPU reference: {:.1} s at {}×{}; GPU is {:.0}× faster",
+                self.reference_ms_measured / 1e3,
+                self.width,
+                self.height,
+                self.speedup_vs_reference
+            )?;
+        } else {
+            writeln!(
+                f,
+                "  CPU reference: {:.1} s at {}×{} → {:.1} s at {}×{} (by pixel count); GPU is {:.0}× faster",
+                self.reference_ms_measured / 1e3,
+                self.reference_size[0],
+                self.reference_size[1],
+                self.reference_ms_full / 1e3,
+                self.width,
+                self.height,
+                self.speedup_vs_reference
+            )?;
+        }
         writeln!(
             f,
             "  GPU vs reference at {}×{}: relative RMSE {:.2}%",
@@ -204,7 +223,7 @@ impl std::fmt::Display for BenchRow {
 }
 
 /// What the whole-image error is made of, for the pipelines where it mixes parts of very
-/// different accuracy (`scene` at the reference's size):
+/// different accuracy (`scene` at the reference's size; §5 at 160 pixels across):
 ///
 /// - §4: GPU vs reference part by part (ambient + Snell's window, shafts, caustics), each as a
 ///   share of the whole reference image's norm (the shares' squares add up to the whole
@@ -218,7 +237,9 @@ pub fn error_breakdown(ctx: &Context, scene: &Scene) -> Result<Vec<String>, crat
         PipelineKind::Underwater => underwater_breakdown(ctx, scene),
         PipelineKind::SurfaceCaustics => {
             use crate::reference::surface_caustics::{matched_error, MatchedSettings};
+            // 160 × 120 output pixels (rendered 4×4 finer): enough pixels on the submerged objects.
             let mut s = scene.clone();
+            s.set_size(160, 160 * scene.image.height / scene.image.width.max(1))?;
             crate::surface_caustics::animate::at_time(&mut s)?;
             let m = matched_error(&s, MatchedSettings::default(), &mut |sc: &Scene| {
                 Ok(crate::surface_caustics::SurfaceCaustics::new(ctx, sc)?

@@ -470,3 +470,39 @@ fn fig12a_matched_error() {
     );
     assert!(m.glint_pixels < 400, "{} glint pixels", m.glint_pixels);
 }
+
+/// fig12b's waves and view, the statue removed and the floor 30 m down (its light all but
+/// absorbed): what is left is the reflection mapping of the sky on the waves, the sun's
+/// reflection, and the flat sea beyond the mesh to the horizon with the sky above it. Both
+/// sides see the same mesh, normals and sky, so they agree closely. Measured (llvmpipe,
+/// 160×120): relative RMSE 3.1e-4; before the reference let the sea beyond the mesh reach past
+/// the far plane, a band of pixels under the horizon was black there (RMSE ≫ 1%). Asserted:
+/// per-pixel relative RMSE < 2e-3, and no pixel black on either side.
+#[test]
+fn waves_and_the_sea_beyond_the_mesh_match_the_reference() {
+    let mut scene = Scene::load("fig12b").unwrap();
+    scene.objects.clear();
+    if let waterlight::scene::Bottom::Constant { depth, .. } = &mut scene.bottom {
+        *depth = 30.0;
+    } else {
+        panic!("fig12b's floor changed");
+    }
+    scene.set_size(160, 120).unwrap();
+    let c = ctx();
+    let gpu = SurfaceCaustics::new(&c, &scene).unwrap().render(&c).unwrap();
+    let (_, r) = waterlight::reference::surface_caustics::render(&scene, false).unwrap();
+    let nb = scene.bands.len();
+    let (e, _) = rel_rmse(&gpu.spectral, &r, nb);
+    assert!(e < 2e-3, "relative RMSE {e}");
+    // Sky above the horizon, water under it: no pixel is black (the sea beyond the far plane,
+    // just under the horizon, included).
+    let row_dark = |v: &[f32], y: usize| {
+        (0..160)
+            .filter(|&x| v[(y * 160 + x) * nb..][..nb].iter().all(|&l| l <= 0.0))
+            .count()
+    };
+    for y in 0..120 {
+        assert_eq!(row_dark(&r, y), 0, "reference row {y} has black pixels");
+        assert_eq!(row_dark(&gpu.spectral, y), 0, "GPU row {y} has black pixels");
+    }
+}

@@ -150,15 +150,17 @@ pub fn render_with(scene: &Scene, set: Settings, progress: bool) -> Result<Outpu
     let ctx = Context::new(scene)?;
     let (w, h) = (scene.image.width, scene.image.height);
     let nb = ctx.bands.len();
-    // The floor the camera sees through the surface, for the bins.
+    // The floor the camera sees through the surface mesh, for the bins (not through the flat
+    // sea beyond it, which reaches the horizon: no sun ray is traced there).
     let seen = crate::reference::parallel_rows(w, h, 2, false, |y, row| {
         for x in 0..w {
             let (o, d) = scene.camera.ray(x as f32, y as f32, w, h);
             let q = match ctx.look(o, d) {
                 Seen::Surface {
+                    hit,
                     below: Below::Floor { p, .. },
                     ..
-                } => p.truncate(),
+                } if hit.inside_mesh => p.truncate(),
                 _ => Vec2::NAN,
             };
             row[2 * x..2 * x + 2].copy_from_slice(&[q.x, q.y]);
@@ -374,7 +376,9 @@ impl<'a> Context<'a> {
                 inside_mesh: false,
             })
         };
-        let surf = self.mesh.intersect(o, d, 0.0).or_else(gap).filter(|s| s.t <= far);
+        // The mesh within the far plane; beyond its border the sea continues to the horizon
+        // (as the GPU's background pass draws it, unclipped by the far plane).
+        let surf = self.mesh.intersect(o, d, 0.0).filter(|s| s.t <= far).or_else(gap);
         if let Some(h) = self.objects.hit(o, d, 0.0, surf.map_or(far, |s| s.t)) {
             return Seen::Above(h);
         }
