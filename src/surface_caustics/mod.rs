@@ -9,37 +9,49 @@
 //! Per frame (`--trace-passes` lists them):
 //! 1. CPU: the surface mesh; `sun shadow map` (objects' depth along the sun, read back): a
 //!    surface vertex an object hides from the sun lets no light in or out
-//!    ([`IlluminationVolumes::block_vertices`]); the refracted volumes cut at the slabs'
+//!    ([`crate::illumination::IlluminationVolumes::block_vertices`]); the refracted volumes cut at the slabs'
 //!    mid-planes and the floor (`illumination`, shared with §4), the reflected volumes cut at
 //!    heights above the water; which cross-sections and sub-volumes lie near the objects.
 //! 2. `water shadow map` (the objects' parts under z = 0 along the mean refracted sun) and
 //!    `reflection shadow map` (parts above z = 0 along the mean reflected sun).
 //!
 //! Per group of four bands:
-//! 3. Refractive caustics into the sliced object images, per slab k (thesis §5.1):
-//!    `slab k: cross-sections S′` — the triangles where the volumes meet the mid-plane,
-//!    additive into the slab's caustic target (E_h, flux-weighted direction); `slab k: sliced
-//!    object image` — the objects between the slab's planes projected from above onto tile k
-//!    of the atlas, each texel the object's radiance lit by the caustic there (see
-//!    `glsl/surface_caustics/object_under.frag`) and its depth. Then `floor: cross-sections`
-//!    and `floor image` (the floor plane is exact, not sliced).
+//! 3. Refractive caustics into the sliced object images (thesis §5.1), two passes for all
+//!    slabs: `slabs: cross-sections S′` — for each slab k the triangles where the volumes
+//!    meet its mid-plane, additive into tile k of the caustic atlas (E_h, flux-weighted
+//!    direction; one upload, a vertex range per slab); `slabs: sliced object images` — for each
+//!    slab k the objects projected from above onto tile k of the image atlas, clipped to the
+//!    slab by the near and far planes (the slab's offsets are the depth range), each texel the
+//!    object's radiance lit by the caustic there (`glsl/surface_caustics/object_under.frag`)
+//!    and its depth. Then `floor: cross-sections` and `floor image` (the floor plane is exact,
+//!    not sliced).
 //! 4. Reflective caustics (§5.2 with §4.2's figure 7): `G-buffer`, `reflective caustics:
-//!    objects' depth`, then per batch of screen-disjoint reflected sub-volumes `… back faces`
-//!    (stencil := 1 behind the object) and `… front faces` (where stencil = 1 in front of it:
-//!    add E_⊥ max(0, −r·n) V, reset the stencil).
-//! 5. `reflection slab j: sliced object image` — the parts above the water between vertical
-//!    planes along the camera's horizontal forward direction, lit by the sun and sky.
-//! 6. `view: objects` (their parts above the water, with the reflective caustics) and `view:
-//!    water surface` — per grid vertex the refracted and reflected viewing rays, per fragment
-//!    their lookup in the stacks (first covered slab along the ray, `stacks.glsl`), composited
-//!    with Fresnel, the water's attenuation and colour, and the sky.
+//!    objects' depth`, then in one pass, per batch of screen-disjoint reflected sub-volumes,
+//!    back faces (stencil := 1 behind the object) and front faces (where stencil = 1 in front
+//!    of it: add E_⊥ max(0, −r·n) V, reset the stencil) — `underwater::caustics::stencil_passes`.
+//! 5. `reflection slabs` — the parts above the water between vertical planes along the
+//!    camera's horizontal forward direction, lit by the sun and sky, clipped to their slab.
+//! 6. `view` — the objects (their parts above the water, with the reflective caustics), the
+//!    water surface (per grid vertex the refracted viewing ray, per fragment the reflected one
+//!    from the interpolated normal; their lookups in the stacks, first covered slab along the
+//!    ray, `stacks.glsl`, skipping the slabs the ray crosses outside the images' rectangle;
+//!    composited with Fresnel, the water's attenuation and colour, and the sky), and last, at
+//!    the far plane where nothing was drawn, the sky and the flat sea z = 0 beyond the mesh
+//!    with the same mapping (`beyond.frag`; the floor beyond its image is lit by the ambient
+//!    light only, as in the reference: no sun ray is traced there).
 //!
 //! **Choosing the slice per pixel.** The refracted ray crosses the slabs in depth order; the
 //! first slab whose image is covered where the ray crosses its mid-plane holds what the ray
 //! meets; one secant step then moves the lookup to where the ray reaches the depth stored in
-//! that texel. Steep object faces inside one slab are where this errs: the ray may cross the
-//! slab beside the object at mid-depth while meeting it higher up (or the reverse) — the error
-//! falls with thinner slabs (`tests/surface_caustics.rs` measures it).
+//! that texel. Steep object faces inside one slab are where this errs: projected straight down
+//! (the thesis's images) a steep face turned toward the eye is a thin ring in its slab's image,
+//! and a ray crossing the mid-plane beside the ring, or crossing a face just under a plane
+//! ("cracks" between slabs), falls through to what lies behind. Measured against exact ray
+//! tracing with exact light (`reference::surface_caustics::matched`, a submerged teapot
+//! close-up): 36% at 2 slabs, 38% at 8, 18% at 32 — slowly, not steadily; images projected
+//! along the mean refracted view would converge (CPU emulation: 11.5%, 5.8%, 3.2%)
+//! (`tests/surface_caustics.rs`: `caustic_error_falls_with_more_planes`,
+//! `sliced_lookup_converges_when_projected_along_the_view`).
 pub mod animate;
 mod frame;
 pub mod model;

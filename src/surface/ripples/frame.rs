@@ -2,7 +2,7 @@
 
 use super::*;
 
-/// One frame of ripple heights on the sample grid, for [`super::HeightField::Ripples`].
+/// One frame of ripple heights on the sample grid, for [`crate::surface::HeightField::Ripples`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct RippleFrame {
     /// Samples along x (cells + 1, ≥ 2).
