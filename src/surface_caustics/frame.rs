@@ -122,56 +122,64 @@ impl Frame {
         let n: Vec<f32> = bands.iter().map(|b| b.under.n).collect();
         let c: Vec<f32> = bands.iter().map(|b| b.under.c).collect();
         let p = &scene.surface_caustics;
-        let planes = model::illumination_planes(p, self.floor_depth);
-        let mut vols = IlluminationVolumes::build(&self.mesh, sun, &e, n_path, &n, &c, &planes);
-        vols.block_vertices(blocked);
-        let lit = |t: usize| (0..vols.bands()).any(|b| vols.flux(t, b) > 0.0);
-        let tri_bounds = |v: &IlluminationVolumes, t: usize, level: usize| {
-            let pts = v.volume_triangle(t).map(|i| v.level_position(i as usize, level));
-            let lo = pts[0].min(pts[1]).min(pts[2]);
-            let hi = pts[0].max(pts[1]).max(pts[2]);
-            (lo, hi)
-        };
-        let texel = self.under.rect_size.x / self.under.size as f32;
-        let slabs = (0..self.under.count)
-            .map(|k| {
-                let keep: Vec<usize> = (0..vols.volume_count())
-                    .filter(|&t| lit(t))
-                    .filter(|&t| {
-                        let (lo, hi) = tri_bounds(&vols, t, k + 1);
-                        self.under.covers(lo.truncate(), hi.truncate(), 2.0 * texel)
-                    })
-                    .collect();
-                vols.level_triangles(&keep, k + 1)
-            })
-            .collect();
-        let floor = self.floor_depth.and_then(|d| {
-            let level = planes.iter().position(|&q| (q - d).abs() < 1e-6)? + 1;
-            let keep: Vec<usize> = (0..vols.volume_count()).filter(|&t| lit(t)).collect();
-            Some(vols.level_triangles(&keep, level))
-        });
-        let heights = model::reflected_heights(p);
-        let mut refl = IlluminationVolumes::build_reflected(&self.mesh, sun, &e, &n, &heights);
-        refl.block_vertices(blocked);
-        let reflected = match self.above_occupancy() {
-            None => refl.slab_subset(&[]),
-            Some(occ) => {
-                let mut keep = Vec::new();
-                for t in 0..refl.volume_count() {
-                    if !(0..refl.bands()).any(|b| refl.flux(t, b) > 0.0) {
-                        continue;
-                    }
-                    for s in 0..heights.len() {
-                        let c = refl.slab_corners(t, s);
-                        let (a, b) = c.iter().fold((c[0], c[0]), |(a, b), q| (a.min(*q), b.max(*q)));
-                        if occ.touches(a, b) {
-                            keep.push((t, s));
+        // The reflected volumes on a second thread while this one builds the refracted ones
+        // (independent; the GPU is idle meanwhile, and the result does not depend on it).
+        let (slabs, floor, reflected) = std::thread::scope(|scope| {
+            let reflected = scope.spawn(|| {
+                let heights = model::reflected_heights(p);
+                let mut refl = IlluminationVolumes::build_reflected(&self.mesh, sun, &e, &n, &heights);
+                refl.block_vertices(blocked);
+                let reflected = match self.above_occupancy() {
+                    None => refl.slab_subset(&[]),
+                    Some(occ) => {
+                        let mut keep = Vec::new();
+                        for t in 0..refl.volume_count() {
+                            if !(0..refl.bands()).any(|b| refl.flux(t, b) > 0.0) {
+                                continue;
+                            }
+                            for s in 0..heights.len() {
+                                let c = refl.slab_corners(t, s);
+                                let (a, b) = c.iter().fold((c[0], c[0]), |(a, b), q| (a.min(*q), b.max(*q)));
+                                if occ.touches(a, b) {
+                                    keep.push((t, s));
+                                }
+                            }
                         }
+                        refl.slab_subset(&keep)
                     }
-                }
-                refl.slab_subset(&keep)
-            }
-        };
+                };
+                reflected
+            });
+            let planes = model::illumination_planes(p, self.floor_depth);
+            let mut vols = IlluminationVolumes::build(&self.mesh, sun, &e, n_path, &n, &c, &planes);
+            vols.block_vertices(blocked);
+            let lit = |t: usize| (0..vols.bands()).any(|b| vols.flux(t, b) > 0.0);
+            let tri_bounds = |v: &IlluminationVolumes, t: usize, level: usize| {
+                let pts = v.volume_triangle(t).map(|i| v.level_position(i as usize, level));
+                let lo = pts[0].min(pts[1]).min(pts[2]);
+                let hi = pts[0].max(pts[1]).max(pts[2]);
+                (lo, hi)
+            };
+            let texel = self.under.rect_size.x / self.under.size as f32;
+            let slabs = (0..self.under.count)
+                .map(|k| {
+                    let keep: Vec<usize> = (0..vols.volume_count())
+                        .filter(|&t| lit(t))
+                        .filter(|&t| {
+                            let (lo, hi) = tri_bounds(&vols, t, k + 1);
+                            self.under.covers(lo.truncate(), hi.truncate(), 2.0 * texel)
+                        })
+                        .collect();
+                    vols.level_triangles(&keep, k + 1)
+                })
+                .collect();
+            let floor = self.floor_depth.and_then(|d| {
+                let level = planes.iter().position(|&q| (q - d).abs() < 1e-6)? + 1;
+                let keep: Vec<usize> = (0..vols.volume_count()).filter(|&t| lit(t)).collect();
+                Some(vols.level_triangles(&keep, level))
+            });
+            (slabs, floor, reflected.join().expect("reflected volumes thread"))
+        });
         Volumes {
             slabs,
             floor,
