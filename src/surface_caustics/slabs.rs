@@ -163,7 +163,9 @@ impl SurfaceCaustics {
                     "§5.1: the floor plane's radiance, lit by its caustics, as the last image under the slices",
                 ),
                 &t.floor,
-                Clear::ALL,
+                // The full-screen quad writes every texel: no clear needed (llvmpipe clears
+                // RGBA32F texel by texel).
+                Clear::NONE,
                 state(None, None, false, true),
                 &[(&pr.floor, &self.quad, &fu[..])],
             )
