@@ -643,16 +643,16 @@ fn preset_scene(name: &str, planes_scale: usize) -> Scene {
 /// pixel's primary hit P (E_⊥ at P's own depth, shadow rays), so neither the pixel footprint
 /// (the light-traced reference averages over it), nor its noise, nor the volume model's own
 /// error (against light tracing: [`volume_model_floor_caustics_match_light_tracing`]) enters.
-/// Measured (llvmpipe, 64×48, preset planes): fig8a relative RMSE 0.532, means 0.903; fig8b
-/// 0.531, 0.914. Erratic with the surfaces' depth relative to the planes (fig8a's floor at
-/// 5.98 / 6.0 / 6.02 m: 0.069 / 0.53 / 0.18 with the preset's planes, 0.52 / 0.53 / 0.77 with
-/// 2×, 0.050 / 0.089 / 0.23 with 4×) — not a discretisation that converges: the GPU interpolates
-/// E_⊥ on the front face F where the *viewing* ray enters the sub-volume (on a side face,
-/// linearly between two levels whose cross-sections may differ ten-fold) and carries it to P with
-/// e^{−c Δz/|r.z|} only, whereas F and P lie on different beams and the area changes between
-/// them; and a floor lying on a sample plane z-fights with the faces there (22 lit floor pixels
-/// left black at 64×48). Asserted as a guard against regressions only (RMSE < 0.6, means within
-/// 12%); evaluating the volume model at P in the front-face shader would make this float-exact.
+/// The front-face shader evaluates the same model at P (`underwater::caustics`, "Shading at
+/// P"), so most pixels agree to float rounding (median 1.4e-7 relative); what is left is
+/// which pixels a sub-volume lights. Measured (llvmpipe, 64×48, preset planes, the floor on
+/// plane 12): fig8a relative RMSE 0.0214, means 0.9936; fig8b 0.0157, 1.0022 (was 0.53 with E
+/// interpolated on the front face). Left: the shadow map against the shadow rays (fig8a: 16
+/// pixels at the teapot's contact shadow; without visibility 0 there), and P in the slivers
+/// between a sub-volume's triangulated side faces and the exact (ruled) volume boundary or in
+/// the wrongly wound part of a slab holding a focus (an hourglass), which no sub-volume's faces
+/// find: single pixels, fig8a with the floor at 5.98 / 6.02 m 0.065 / 0.28 (one focal pixel
+/// 30 against 47 is 95% of it), the same with 2× and 4× planes.
 #[test]
 fn preset_caustics_match_the_volume_model() {
     let c = ctx();
@@ -663,8 +663,8 @@ fn preset_caustics_match_the_volume_model() {
         let (_, e) = Underwater::new(&c, &scene).unwrap().render_parts(&c, CAUSTICS).unwrap();
         let (err, ratio) = (rel_rmse(&e, &want), m(&e) / m(&want));
         eprintln!("{name}: caustic irradiance vs the volume model: relative RMSE {err:.4}, means {ratio:.4}");
-        assert!(err < 0.6, "{name}: relative RMSE {err}");
-        assert!((ratio - 1.0).abs() < 0.12, "{name}: means GPU / volume model {ratio}");
+        assert!(err < 0.03, "{name}: relative RMSE {err}");
+        assert!((ratio - 1.0).abs() < 0.02, "{name}: means GPU / volume model {ratio}");
     }
 }
 
@@ -842,12 +842,20 @@ fn fig8b_error_budget() {
 }
 
 /// fig8a's limits: (whole image matched, point-sampled, caustic radiance matched, |caustic
-/// means − 1|). Measured: 0.0632, 0.1690, 0.5880, 0.142 (GPU 14% dark, the teapot's caustics:
-/// see [`preset_caustics_match_the_volume_model`]); ambient 6.4e-5, shafts 0.0087, reference
+/// means − 1|). Measured: 0.0635, 0.1955, 0.5910, 0.139 (GPU 14% dark, the teapot's caustics;
+/// the GPU now evaluates the volume model at P — 2% from it, see
+/// [`preset_caustics_match_the_volume_model`] — so this is the volume model's own error against
+/// light tracing, see [`volume_model_floor_caustics_match_light_tracing`]; with E interpolated on
+/// the front faces 0.0632, 0.1690, 0.5880, 0.142); ambient 6.4e-5, shafts 0.0087, reference
 /// noise 0.0044. At 80×60 (the benchmark's size): whole image 0.086 point-sampled, 0.035 matched,
 /// of which the caustics 0.086 and 0.035, the shafts 0.004, the ambient 1e-4 (‖Δ_part‖ over the
 /// reference's whole image).
 const LIMIT_8A: (f32, f32, f32, f32) = (0.075, 0.20, 0.65, 0.17);
-/// fig8b's limits, as [`LIMIT_8A`]. Measured: 0.0206, 0.1580, 0.2441, 0.015; ambient 6.5e-5,
+/// fig8b's limits, as [`LIMIT_8A`]. Measured: 0.0254, 0.1856, 0.3028, 0.0026 (with E interpolated
+/// on the front faces 0.0206, 0.1580, 0.2441, 0.015); ambient 6.5e-5,
 /// shafts 0.0087, reference noise 0.0033. At 80×60: whole image 0.080 point-sampled, 0.038 matched.
-const LIMIT_8B: (f32, f32, f32, f32) = (0.03, 0.19, 0.30, 0.04);
+/// The caustic limit was 0.30 over the face-interpolated 0.2441; evaluating the volume model at P
+/// (the GPU now within 1.6% of it, [`preset_caustics_match_the_volume_model`]) removed an error
+/// that had partly cancelled the model's own against light tracing, so the limit now sits over
+/// the model's 0.3028 (a GPU exactly equal to the model measures 0.300).
+const LIMIT_8B: (f32, f32, f32, f32) = (0.03, 0.19, 0.33, 0.04);

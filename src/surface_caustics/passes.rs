@@ -316,6 +316,7 @@ impl SurfaceCaustics {
                 batches,
                 |i| 6 * i,
                 gi,
+                None,
             )?
             else {
                 return Ok(());

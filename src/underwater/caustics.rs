@@ -25,6 +25,33 @@
 //! therefore cleared before step 2 only after a batch holding a sub-volume with a corner
 //! nearer than the near plane (flagged by [`Batch::near`]).
 //!
+//! **Shading at P.** The stencil only decides *which* pixels a sub-volume lights; the value
+//! added there is the volume model (`illumination`, flux conservation) evaluated at the
+//! pixel's object point P, as `reference::underwater::volume_caustics` does, not at the front
+//! face F where the viewing ray enters the sub-volume (F and P lie on different beams, and the
+//! cross-section's area changes between them: 53% relative RMSE against the model at P on
+//! fig8a). Every corner of a sub-volume carries its [`SlabTerms`] as flat attributes: per
+//! corner v of the volume's triangle the surface point o_v of its ray, the ray r_v and
+//! K_v = Φ T_v / |r_v.z|, the focusing clamp's floor A_min and the slab's plane heights.
+//! `glsl/underwater/caustic.frag` reads P from the G-buffer and, at P's height z, forms the
+//! cross-section x_v = o_v + r_v (z − o_v.z) / r_v.z, P's barycentric weights λ_v in it (P
+//! outside: no light) and E_⊥(P) = Σ λ_v K_v e^{−c l_v} / max(|A(z)|, A_min), l_v the path
+//! length along ray v, × max(0, −r·n) (r = Σ λ_v r_v) × the shadow-map visibility.
+//! Each P belongs to exactly one slab of a volume: the one whose (top, bottom] height range
+//! holds z. So that a surface lying *on* a sample plane (fig8a's floor on plane 12) is found
+//! although it z-fights with the faces there, the faces on a sample plane are moved out of
+//! their slab by [`OVERLAP`] along the rays (both slabs' stencils then cover it, the height
+//! test gives it to one; before, 22 floor pixels of fig8a at 64×48 stayed black and others got
+//! both slabs' light). Where one of the two slabs at a plane holds a focus (an hourglass,
+//! wound as its larger part, so its faces do not find points in its other part) and is wound
+//! wrongly at the plane, the boundary is moved [`OVERLAP`] / 2 into it, so that points on the
+//! plane go to the slab whose faces find them. Against the model at P (fig8a, fig8b at 64×48):
+//! 2.1% and 1.6% relative RMSE, the shadow map against shadow rays and single pixels in the
+//! slivers between the triangulated side faces and the exact (ruled) volume boundary, or in an
+//! hourglass's wrongly wound part. §5's reflective caustics (`surface_caustics::passes`) pass
+//! no terms: their faces stay on the planes and `reflective.frag` shades with E_⊥
+//! interpolated on the face.
+//!
 //! **One pass.** All batches go into one uploaded geometry (their faces batch after batch) and
 //! one GL pass ([`stencil_passes`]): per batch, step 2 and step 3 are two ranged draws with
 //! the render state switched between them. Rebinding the framebuffer per step would make
@@ -36,7 +63,7 @@ use crate::gl::{
     Blend, Clear, CompareFunc, Context, CullFace, DepthState, FloatTarget, Geometry, GlError, Pass, PassDesc,
     Primitive, Program, RenderState, StencilOp, StencilState, Uniform,
 };
-use crate::illumination::{IlluminationVolumes, SlabVertices};
+use crate::illumination::{clamp_area, IlluminationVolumes, SlabVertices, BAND_GROUP};
 
 const fn depth_only(blend: Option<Blend>, colour: bool) -> RenderState {
     RenderState {
@@ -278,10 +305,93 @@ pub struct Batched {
     pub near: Vec<bool>,
 }
 
+/// What `glsl/underwater/caustic.frag` needs to evaluate the volume model at an object point
+/// P inside one sub-volume (module docs, "Shading at P"), for one band group: per corner v of
+/// its volume its ray's surface point o_v and unit direction r_v, and the flux term
+/// K_v = Φ T_v / |r_v.z| (4 bands); the focusing clamp's floor
+/// A_min = [`AREA_CLAMP`](crate::illumination::AREA_CLAMP) |A_h(surface)|
+/// (`illumination::clamp_area`); and the heights z of the sample planes bounding the slab
+/// (top, bottom; the first slab's top, the surface, as [`NO_PLANE`] above it — a slab of
+/// reflected volumes, going up, has its top below its bottom).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SlabTerms {
+    pub origin: [Vec3; 3],
+    pub ray: [Vec3; 3],
+    pub flux: [[f32; 4]; 3],
+    pub area_min: f32,
+    pub levels: [f32; 2],
+}
+
+/// How far the faces of a sub-volume on a sample plane are moved out along the rays (metres)
+/// for the stencil passes, so that a surface lying on the plane is inside both slabs there
+/// (module docs, "Shading at P"); well inside the culling's depth margins
+/// ([`super::cull::MARGIN_ABS`]).
+pub const OVERLAP: f32 = 2e-4;
+
+/// |z| of [`SlabTerms::levels`]' top when the slab's top is the surface, not a plane.
+pub const NO_PLANE: f32 = 1e30;
+
+/// The distance from the surface of the boundary between slabs `k` − 1 and `k` of volume `t`
+/// in [`SlabTerms::levels`]: the sample plane d_k, unless one of the two slabs is an hourglass
+/// (a focus inside it) whose winding is wrong at the plane while the other's is right; then
+/// [`OVERLAP`] / 2 into the hourglass, so that an object point on the plane goes to the slab
+/// whose faces find it (module docs, "Shading at P").
+fn boundary(vols: &IlluminationVolumes, t: usize, k: usize) -> f32 {
+    let d = vols.planes()[k - 1];
+    if k == vols.planes().len() {
+        return d;
+    }
+    let sign = if vols.signed_area(t, k) < 0.0 { -1 } else { 1 };
+    let above = vols.slab_orientation(t, k - 1) == sign;
+    let below = vols.slab_orientation(t, k) == sign;
+    match (above, below) {
+        (false, true) => d - 0.5 * OVERLAP,
+        (true, false) => d + 0.5 * OVERLAP,
+        _ => d,
+    }
+}
+
+/// The [`SlabTerms`] of slab `s` of volume `t` of `vols` for band group `group` (bands
+/// 4 g .. 4 g + 4, 0 past the last band).
+pub fn slab_terms(vols: &IlluminationVolumes, t: usize, s: usize, group: usize) -> SlabTerms {
+    let v = vols.volume_triangle(t).map(|i| i as usize);
+    let mut flux = [[0.0; 4]; 3];
+    for (c, &vc) in v.iter().enumerate() {
+        let rz = vols.ray_direction(vc).z.abs();
+        for (i, k) in flux[c].iter_mut().enumerate() {
+            let b = group * BAND_GROUP + i;
+            if b < vols.bands() {
+                *k = vols.flux(t, b) * vols.transmittance(vc, b) / rz;
+            }
+        }
+    }
+    // Refracted rays go down to z = −d, reflected ones up to z = +d.
+    let side = if vols.ray_direction(v[0]).z < 0.0 { -1.0 } else { 1.0 };
+    let top = if s == 0 {
+        -side * NO_PLANE
+    } else {
+        side * boundary(vols, t, s)
+    };
+    SlabTerms {
+        origin: v.map(|i| vols.level_position(i, 0)),
+        ray: v.map(|i| vols.ray_direction(i)),
+        flux,
+        // clamp_area(A, A_top) = max(|A|, AREA_CLAMP |A_top|, MIN_POSITIVE).
+        area_min: clamp_area(0.0, vols.signed_area(t, 0)),
+        levels: [top, side * boundary(vols, t, s + 1)],
+    }
+}
+
 /// The closed outward surfaces of the batches' sub-volumes for band group `group`: per
 /// sub-volume its 6 corners (position, ray direction, E_⊥ of 4 bands) and 8 triangles. `first`
 /// gives a sub-volume's first vertex in `verts` and `faces` its 24 indices (into `verts`);
-/// None when no batch holds a sub-volume.
+/// None when no batch holds a sub-volume. With `terms` (sub-volume index → its
+/// [`SlabTerms`]) every corner also carries its slab's terms, the same on all six (flat
+/// attributes 3..=13 of `caustic.vert`, for the shading at P), and the corners on a sample
+/// plane are moved out of the slab by [`OVERLAP`] along their rays (module docs); without,
+/// those attributes are left unset (§5's reflective caustics shade with the interpolated E_⊥)
+/// and the corners stay.
+#[allow(clippy::too_many_arguments)]
 pub fn batched_geometry(
     ctx: &Context,
     name: &str,
@@ -290,6 +400,7 @@ pub fn batched_geometry(
     batches: &[Batch],
     first: impl Fn(usize) -> usize,
     group: usize,
+    terms: Option<&dyn Fn(usize) -> SlabTerms>,
 ) -> Result<Option<Batched>, GlError> {
     let n: usize = batches.iter().map(|b| b.slabs.len()).sum();
     if n == 0 {
@@ -300,6 +411,13 @@ pub fn batched_geometry(
         Vec::with_capacity(18 * n),
         Vec::with_capacity(24 * n),
     );
+    let m = if terms.is_some() { 6 * n } else { 0 };
+    // Per corner: o_v (3 × vec3), r_v (3 × vec3), K_v (3 × vec4), A_min, the slab's levels.
+    let mut origin: [Vec<f32>; 3] = std::array::from_fn(|_| Vec::with_capacity(3 * m));
+    let mut ray: [Vec<f32>; 3] = std::array::from_fn(|_| Vec::with_capacity(3 * m));
+    let mut flux: [Vec<f32>; 3] = std::array::from_fn(|_| Vec::with_capacity(4 * m));
+    let mut area_min = Vec::with_capacity(m);
+    let mut levels = Vec::with_capacity(2 * m);
     let mut idx = Vec::with_capacity(24 * n);
     let mut ranges = Vec::with_capacity(batches.len());
     let mut k = 0u32;
@@ -307,23 +425,50 @@ pub fn batched_geometry(
         ranges.push((idx.len(), 24 * b.slabs.len()));
         for &slab in &b.slabs {
             let f = first(slab);
+            let vt = terms.map(|terms| terms(slab));
             for v in f..f + 6 {
-                pos.extend_from_slice(&verts.positions[3 * v..3 * v + 3]);
-                dir.extend_from_slice(&verts.directions[3 * v..3 * v + 3]);
+                let mut p = Vec3::from_slice(&verts.positions[3 * v..3 * v + 3]);
+                let r = Vec3::from_slice(&verts.directions[3 * v..3 * v + 3]);
+                if let Some(vt) = &vt {
+                    // Out of the slab along the ray: back up at the top, on at the bottom
+                    // (the first slab's top is the surface itself).
+                    if v >= f + 3 {
+                        p += OVERLAP * r;
+                    } else if vt.levels[0].abs() < NO_PLANE {
+                        p -= OVERLAP * r;
+                    }
+                }
+                pos.extend(p.to_array());
+                dir.extend(r.to_array());
                 let at = (v * verts.band_groups + group) * 4;
                 e.extend_from_slice(&verts.e_perp[at..at + 4]);
+            }
+            if let Some(vt) = vt {
+                for _ in 0..6 {
+                    for c in 0..3 {
+                        origin[c].extend(vt.origin[c].to_array());
+                        ray[c].extend(vt.ray[c].to_array());
+                        flux[c].extend(vt.flux[c]);
+                    }
+                    area_min.push(vt.area_min);
+                    levels.extend(vt.levels);
+                }
             }
             idx.extend(faces[24 * slab..24 * slab + 24].iter().map(|&g| g - f as u32 + 6 * k));
             k += 1;
         }
     }
-    let geometry = Geometry::new(
-        ctx,
-        name,
-        Primitive::Triangles,
-        &[(0, 3, &pos), (1, 3, &dir), (2, 4, &e)],
-        Some(&idx),
-    )?;
+    let mut attributes: Vec<(u32, i32, &[f32])> = vec![(0, 3, &pos), (1, 3, &dir), (2, 4, &e)];
+    if terms.is_some() {
+        for c in 0..3 {
+            attributes.push((3 + c as u32, 3, &origin[c]));
+            attributes.push((6 + c as u32, 3, &ray[c]));
+            attributes.push((9 + c as u32, 4, &flux[c]));
+        }
+        attributes.push((12, 1, &area_min));
+        attributes.push((13, 2, &levels));
+    }
+    let geometry = Geometry::new(ctx, name, Primitive::Triangles, &attributes, Some(&idx))?;
     Ok(Some(Batched {
         geometry,
         ranges,

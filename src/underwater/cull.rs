@@ -15,7 +15,8 @@
 //! footprint ([`super::caustics`]: the convex hull of its projected corners grown by a pixel,
 //! as tiles; the whole screen when a corner lies behind the eye). Both bounds are widened by
 //! [`MARGIN_REL`] |z| + [`MARGIN_ABS`] against the rounding of the G-buffer's t and of the
-//! Z-buffer.
+//! Z-buffer; they also cover the caustics' faces moved out of their slab by
+//! [`super::caustics::OVERLAP`] (0.2 mm along the rays, well under a pixel laterally).
 //!
 //! - **Caustics.** A sub-volume lights a pixel only where the pixel's object point lies inside
 //!   it: figure 7's step 2 sets the stencil only where a back face lies behind the object, and

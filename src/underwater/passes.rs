@@ -213,6 +213,7 @@ impl Underwater {
                     &batches,
                     |slab| (slab / planes * levels + slab % planes) * 3,
                     gi,
+                    Some(&|slab| caustics::slab_terms(&self.vols, slab / planes, slab % planes, gi)),
                 )
             })?;
             let cu = with_cam(&[
