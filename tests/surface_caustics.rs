@@ -506,3 +506,43 @@ fn waves_and_the_sea_beyond_the_mesh_match_the_reference() {
         assert_eq!(row_dark(&gpu.spectral, y), 0, "GPU row {y} has black pixels");
     }
 }
+
+/// fig12b's statue where the camera sees it directly above the water, against ray + light
+/// tracing: direct sun (shadow map), sky, and the reflective caustics (§5.2: the reflected
+/// volumes with §4.2's stencil passes, the volume model evaluated at the object point as in §4;
+/// the reference traces the reflected sun rays and estimates their density on the statue).
+/// Measured (llvmpipe, 160×120, 1e6 rays/m²): per-pixel relative RMSE 0.132, mean −1.5% over
+/// 1153 pixels; with E interpolated on the front faces (the thesis's form, before the shading at
+/// P) 0.438 and +2.9% — and the whole image at 320×240 went from 27.8% to 15.1% relative RMSE.
+/// Asserted: RMSE < 0.16, means within 2.5%, > 1000 pixels.
+#[test]
+fn fig12b_statue_above_water_matches_the_reference() {
+    use waterlight::reference::surface_caustics::{render_with, PixelKind, Settings};
+    let mut scene = Scene::load("fig12b").unwrap();
+    scene.set_size(160, 120).unwrap();
+    let c = ctx();
+    let gpu = SurfaceCaustics::new(&c, &scene).unwrap().render(&c).unwrap();
+    let set = Settings {
+        rays_per_m2: 1e6,
+        radius: None,
+        seed: 1,
+    };
+    let r = render_with(&scene, set, false).unwrap();
+    let nb = scene.bands.len();
+    let keep = |v: &[f32]| -> Vec<f32> {
+        v.chunks(nb)
+            .zip(&r.kind)
+            .filter(|(_, k)| **k == PixelKind::ObjectAbove)
+            .flat_map(|(p, _)| p.to_vec())
+            .collect()
+    };
+    let (g, rr) = (keep(&gpu.spectral), keep(&r.spectral));
+    let (rmse, bias) = rel_rmse(&g, &rr, nb);
+    eprintln!(
+        "fig12b statue above water: {} px, per-pixel relative RMSE {rmse}, mean bias {bias}",
+        g.len() / nb
+    );
+    assert!(g.len() / nb > 1000, "{} pixels", g.len() / nb);
+    assert!(bias.abs() < 0.025, "mean differs by {bias}");
+    assert!(rmse < 0.16, "per-pixel relative RMSE {rmse}");
+}

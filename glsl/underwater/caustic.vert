@@ -1,13 +1,12 @@
 #version 330 core
-// Sub-volume faces for the stencil caustics of §4.2 (figure 7), §4 and §5.2 alike.
-// Per corner: its position, ray and interpolated E_perp (world, ray, e: what §5.2's
-// reflective.frag shades with). §4's caustic.frag instead evaluates the volume model at the
-// object point P, from its volume's terms that every corner of a sub-volume carries alike and
-// that pass on flat (src/underwater/caustics.rs, VolumeTerms): per corner v of the volume's
-// triangle the surface point o_v of its ray, the unit ray r_v and the flux term
-// K_v = Phi T_v / |r_v.z| (4 bands), the focusing clamp's floor A_min and the z of the slab's
-// bounding sample planes. §5.2 leaves locations 3..13 unset (their generic values;
-// reflective.frag does not read them).
+// Sub-volume faces for the stencil caustics of §4.2 (figure 7), §4 and §5.2 alike (refracted
+// and reflected volumes). Per corner: its position, ray and interpolated E_perp (world, ray,
+// e: the face's own values, the thesis's form). caustic.frag evaluates the volume model at the
+// object point P instead, from its volume's terms that every corner of a sub-volume carries
+// alike and that pass on flat (src/underwater/caustics.rs, SlabTerms): per corner v of the
+// volume's triangle the surface point o_v of its ray, the unit ray r_v and the flux term
+// K_v = Phi T_v / |r_v.z| (4 bands; R instead of T for reflected volumes), the focusing
+// clamp's floor A_min and the z of the slab's bounding planes.
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 direction;  // the vertex's refracted ray (unit)
 layout(location = 2) in vec4 e_perp;     // beam irradiance perpendicular to the ray, 4 bands

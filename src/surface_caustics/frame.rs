@@ -47,6 +47,11 @@ pub(super) struct Volumes {
     pub slabs: Vec<SlabVertices>,
     pub floor: Option<SlabVertices>,
     pub reflected: SlabSubset,
+    /// The reflected volumes the subset was cut from, and per sub-volume of the subset its
+    /// (volume, slab): the terms of the shading at the object point
+    /// (`underwater::caustics::slab_terms`).
+    pub reflected_volumes: IlluminationVolumes,
+    pub reflected_keys: Vec<(usize, usize)>,
     pub blocked: usize,
 }
 
@@ -129,8 +134,8 @@ impl Frame {
                 let heights = model::reflected_heights(p);
                 let mut refl = IlluminationVolumes::build_reflected(&self.mesh, sun, &e, &n, &heights);
                 refl.block_vertices(blocked);
-                let reflected = match self.above_occupancy() {
-                    None => refl.slab_subset(&[]),
+                let keep = match self.above_occupancy() {
+                    None => Vec::new(),
                     Some(occ) => {
                         let mut keep = Vec::new();
                         for t in 0..refl.volume_count() {
@@ -145,10 +150,10 @@ impl Frame {
                                 }
                             }
                         }
-                        refl.slab_subset(&keep)
+                        keep
                     }
                 };
-                reflected
+                (refl.slab_subset(&keep), keep, refl)
             });
             let planes = model::illumination_planes(p, self.floor_depth);
             let mut vols = IlluminationVolumes::build(&self.mesh, sun, &e, n_path, &n, &c, &planes);
@@ -180,10 +185,13 @@ impl Frame {
             });
             (slabs, floor, reflected.join().expect("reflected volumes thread"))
         });
+        let (reflected, reflected_keys, reflected_volumes) = reflected;
         Volumes {
             slabs,
             floor,
             reflected,
+            reflected_volumes,
+            reflected_keys,
             blocked: blocked.iter().filter(|&&b| b).count(),
         }
     }

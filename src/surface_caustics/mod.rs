@@ -29,9 +29,9 @@
 //!    objects' depth`, then in one pass, per batch of screen-disjoint reflected sub-volumes,
 //!    back faces (stencil := 1 behind the object) and front faces (where stencil = 1 in front
 //!    of it: add E_⊥ max(0, −r·n) V, reset the stencil) — `underwater::caustics::stencil_passes`.
-//!    E_⊥ is interpolated on the front face (the thesis's form); §4 evaluates its volumes'
-//!    model at the object point instead (`underwater::caustics`, "Shading at P"), not yet
-//!    done for the reflected volumes.
+//!    The value added is the reflected volume's model evaluated at the object point, as in
+//!    §4 (`underwater::caustics`, "Shading at P"; `glsl/underwater/caustic.frag` with no
+//!    attenuation in air and the reflection shadow map), not E_⊥ interpolated on the face.
 //! 5. `reflection slabs` — the parts above the water between vertical planes along the
 //!    camera's horizontal forward direction, lit by the sun and sky, clipped to their slab.
 //! 6. `view` — the objects (their parts above the water, with the reflective caustics), the

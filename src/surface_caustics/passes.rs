@@ -302,12 +302,21 @@ impl SurfaceCaustics {
                 ("gbuffer", Uniform::Texture(t.gbuffer.color())),
             ];
             ru.extend(cam);
-            ru.extend(shadow_values("refl", &fr.refl_frame, &t.refl_shadow));
+            let rf = &fr.refl_frame;
+            ru.extend([
+                ("shadow_map", Uniform::Texture(t.refl_shadow.color())),
+                ("shadow_matrix", Uniform::Mat4(rf.matrix.to_cols_array())),
+                ("light_dir", Uniform::Vec3(rf.dir.to_array())),
+                ("shadow_bias", Uniform::Float(rf.bias)),
+                ("attenuation", Uniform::Vec4([0.0; 4])), // no attenuation in air
+            ]);
             let su = [
                 ("view_projection", Uniform::Mat4(vpa)),
                 ("light_dir", Uniform::Vec3(Vec3::Z.to_array())),
                 ("clip", Uniform::Int(0)),
             ];
+            let (rv, keys) = (&vols.reflected_volumes, &vols.reflected_keys);
+            let terms = |i: usize| crate::underwater::caustics::slab_terms(rv, keys[i].0, keys[i].1, gi);
             let Some(batched) = crate::underwater::caustics::batched_geometry(
                 ctx,
                 "reflected sub-volume faces",
@@ -316,7 +325,7 @@ impl SurfaceCaustics {
                 batches,
                 |i| 6 * i,
                 gi,
-                None,
+                Some(&terms),
             )?
             else {
                 return Ok(());

@@ -77,7 +77,6 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
     };
     let water = shadow_uniforms("water");
     let sun = shadow_uniforms("sun");
-    let refl = shadow_uniforms("refl");
     // water_shade.glsl's uniforms and surface_light.glsl's.
     let mut shade_u = vec![
         ("n_path", Float),
@@ -187,13 +186,23 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
             crate::glsl!("surface_caustics/depth.frag").with_libraries(&[]),
             &[("view_projection", Mat4), ("light_dir", Vec3), ("clip", Int)],
         )?,
+        // §4's front-face shader: the volume model at the object point P (for the reflected
+        // volumes with no attenuation in air and the reflection shadow map).
         reflective: Program::new(
             ctx,
             crate::glsl!("underwater/caustic.vert"),
-            crate::glsl!("surface_caustics/reflective.frag").with_libraries(&[cam, light]),
+            crate::glsl!("underwater/caustic.frag").with_libraries(&[cam]),
             &with(
-                &[("view_projection", Mat4), ("gbuffer", Sampler2d)],
-                &[&CAMERA_UNIFORMS, &refl],
+                &[
+                    ("view_projection", Mat4),
+                    ("gbuffer", Sampler2d),
+                    ("shadow_map", Sampler2d),
+                    ("shadow_matrix", Mat4),
+                    ("light_dir", Vec3),
+                    ("shadow_bias", Float),
+                    ("attenuation", Vec4),
+                ],
+                &[&CAMERA_UNIFORMS],
             ),
         )?,
         object_view: Program::new(

@@ -48,9 +48,10 @@
 //! plane go to the slab whose faces find them. Against the model at P (fig8a, fig8b at 64×48):
 //! 2.1% and 1.6% relative RMSE, the shadow map against shadow rays and single pixels in the
 //! slivers between the triangulated side faces and the exact (ruled) volume boundary, or in an
-//! hourglass's wrongly wound part. §5's reflective caustics (`surface_caustics::passes`) pass
-//! no terms: their faces stay on the planes and `reflective.frag` shades with E_⊥
-//! interpolated on the face.
+//! hourglass's wrongly wound part. §5's reflective caustics (`surface_caustics::passes`) use
+//! the same terms and shader on the reflected volumes (no attenuation in air, the reflection
+//! shadow map): fig12b's statue above the water against the reference went from 0.44 to 0.13
+//! per-pixel relative RMSE.
 //!
 //! **One pass.** All batches go into one uploaded geometry (their faces batch after batch) and
 //! one GL pass ([`stencil_passes`]): per batch, step 2 and step 3 are two ranged draws with
@@ -389,7 +390,7 @@ pub fn slab_terms(vols: &IlluminationVolumes, t: usize, s: usize, group: usize) 
 /// [`SlabTerms`]) every corner also carries its slab's terms, the same on all six (flat
 /// attributes 3..=13 of `caustic.vert`, for the shading at P), and the corners on a sample
 /// plane are moved out of the slab by [`OVERLAP`] along their rays (module docs); without,
-/// those attributes are left unset (§5's reflective caustics shade with the interpolated E_⊥)
+/// those attributes are left unset (a shader shading with the interpolated E_⊥)
 /// and the corners stay.
 #[allow(clippy::too_many_arguments)]
 pub fn batched_geometry(
