@@ -134,7 +134,8 @@ pub fn bench(
     small.set_size(reference_size.0, reference_size.1)?;
     let gpu_small = Pipeline::new(ctx, &small)?.render(ctx, &opts)?;
     let t0 = Instant::now();
-    let (reference, _) = crate::cli::reference_image(&small, crate::sea_colour::Scattering::Double, false)?;
+    let (reference, reference_spectral) =
+        crate::cli::reference_image(&small, crate::sea_colour::Scattering::Double, false)?;
     let reference_ms = t0.elapsed().as_secs_f64() * 1e3;
     let d = compare(&gpu_small.image, &reference)?;
     let scale = (scene.image.width * scene.image.height) as f64 / (reference_size.0 * reference_size.1) as f64;
@@ -156,7 +157,7 @@ pub fn bench(
         reference_ms_full: reference_ms * scale,
         speedup_vs_reference: reference_ms * scale / gpu_median_ms,
         relative_rmse: d.relative_rmse,
-        error_lines: error_breakdown(ctx, &small)?,
+        error_lines: error_breakdown(ctx, &small, &reference_spectral)?,
         thesis_s: thesis.map(|t| t.0),
         thesis_machine: thesis.map(|t| t.1),
         ratio_to_thesis: thesis.map(|t| gpu_median_ms / 1e3 / t.0),
@@ -223,7 +224,8 @@ impl std::fmt::Display for BenchRow {
 }
 
 /// What the whole-image error is made of, for the pipelines where it mixes parts of very
-/// different accuracy (`scene` at the reference's size; §5 at 160 pixels across):
+/// different accuracy (`scene` at the reference's size, `reference` its whole reference image,
+/// spectral; §5 at 160 pixels across):
 ///
 /// - §4: GPU vs reference part by part (ambient + Snell's window, shafts, caustics), each as a
 ///   share of the whole reference image's norm (the shares' squares add up to the whole
@@ -232,9 +234,9 @@ impl std::fmt::Display for BenchRow {
 /// - §5: [`crate::reference::surface_caustics::matched_error`]: the caustic irradiance on the
 ///   submerged objects and the radiance without sun glints, both box-filtered from 4×4 finer
 ///   renders.
-pub fn error_breakdown(ctx: &Context, scene: &Scene) -> Result<Vec<String>, crate::Error> {
+pub fn error_breakdown(ctx: &Context, scene: &Scene, reference: &[f32]) -> Result<Vec<String>, crate::Error> {
     match scene.pipeline {
-        PipelineKind::Underwater => underwater_breakdown(ctx, scene),
+        PipelineKind::Underwater => underwater_breakdown(ctx, scene, reference),
         PipelineKind::SurfaceCaustics => {
             use crate::reference::surface_caustics::{matched_error, MatchedSettings};
             // 160 × 120 output pixels (rendered 4×4 finer): enough pixels on the submerged objects.
@@ -271,14 +273,13 @@ pub fn error_breakdown(ctx: &Context, scene: &Scene) -> Result<Vec<String>, crat
     }
 }
 
-fn underwater_breakdown(ctx: &Context, scene: &Scene) -> Result<Vec<String>, crate::Error> {
+fn underwater_breakdown(ctx: &Context, scene: &Scene, whole: &[f32]) -> Result<Vec<String>, crate::Error> {
     use crate::reference::underwater::{render_with, Settings};
     use crate::underwater::{Parts, Underwater};
     let norm = |v: &[f32]| v.iter().map(|x| (*x as f64).powi(2)).sum::<f64>().sqrt();
     let diff = |a: &[f32], b: &[f32]| norm(&a.iter().zip(b).map(|(x, y)| x - y).collect::<Vec<_>>());
     let set = Settings::default();
-    let (whole, _) = render_with(scene, set, false, Parts::ALL)?;
-    let whole_norm = norm(&whole).max(1e-30);
+    let whole_norm = norm(whole).max(1e-30);
     let p = Underwater::new(ctx, scene)?;
     let only = |ambient, shafts, caustics| Parts {
         ambient,

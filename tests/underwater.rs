@@ -814,29 +814,26 @@ fn volume_model_floor_caustics_match_light_tracing() {
 /// whole image is within 3% only where the caustics are a small share of it (fig8b).
 #[test]
 fn fig8a_error_budget() {
-    let (point, matched, caustic, means, noise) = preset_error_budget("fig8a");
-    assert!(noise < 0.01, "reference caustic noise {noise}");
-    assert!(
-        matched < LIMIT_8A.0 && point < LIMIT_8A.1,
-        "whole image: matched {matched}, point {point}"
-    );
-    assert!(
-        caustic < LIMIT_8A.2 && (means - 1.0).abs() < LIMIT_8A.3,
-        "caustics: {caustic}, means {means}"
-    );
+    assert_error_budget("fig8a", LIMIT_8A);
 }
 
 /// fig8b's error budget at 64×48 (see [`preset_error_budget`]).
 #[test]
 fn fig8b_error_budget() {
-    let (point, matched, caustic, means, noise) = preset_error_budget("fig8b");
+    assert_error_budget("fig8b", LIMIT_8B);
+}
+
+/// The preset's [`preset_error_budget`] within `limits` (whole image matched, point-sampled,
+/// caustic radiance matched, |caustic means − 1|), the reference's caustic noise under 1%.
+fn assert_error_budget(name: &str, limits: (f32, f32, f32, f32)) {
+    let (point, matched, caustic, means, noise) = preset_error_budget(name);
     assert!(noise < 0.01, "reference caustic noise {noise}");
     assert!(
-        matched < LIMIT_8B.0 && point < LIMIT_8B.1,
+        matched < limits.0 && point < limits.1,
         "whole image: matched {matched}, point {point}"
     );
     assert!(
-        caustic < LIMIT_8B.2 && (means - 1.0).abs() < LIMIT_8B.3,
+        caustic < limits.2 && (means - 1.0).abs() < limits.3,
         "caustics: {caustic}, means {means}"
     );
 }

@@ -189,3 +189,32 @@ impl<'a> Pass<'a> {
         self.ctx.check_errors(&format!("pass `{}`", d.name))
     }
 }
+
+/// One draw of a pass: program, geometry, uniforms.
+pub type Draw<'a> = (&'a Program, &'a Geometry, &'a [(&'a str, Uniform<'a>)]);
+
+/// A whole pass: begin (bind `target`, `clear`, apply `state`), one instance of each draw in
+/// order, end. `(name, thesis)` name the pass and the thesis step it implements.
+pub fn run(
+    ctx: &Context,
+    (name, thesis): (&str, &str),
+    target: &FloatTarget,
+    clear: Clear,
+    state: RenderState,
+    draws: &[Draw],
+) -> Result<(), GlError> {
+    let mut p = Pass::begin(
+        ctx,
+        PassDesc {
+            name,
+            thesis,
+            target,
+            clear,
+            state,
+        },
+    )?;
+    for (prog, geo, u) in draws {
+        p.draw(prog, geo, u, 1)?;
+    }
+    p.end()
+}

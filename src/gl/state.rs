@@ -163,6 +163,18 @@ pub struct RenderState {
 }
 
 impl RenderState {
+    /// No stencil, no culling: `blend`, the depth test `depth` (None: off) with depth writes
+    /// `write`, and all colour channels written or none (`colour`).
+    pub const fn plain(blend: Option<Blend>, depth: Option<CompareFunc>, write: bool, colour: bool) -> RenderState {
+        RenderState {
+            blend,
+            depth: DepthState { test: depth, write },
+            stencil: None,
+            color_mask: [colour; 4],
+            cull: None,
+        }
+    }
+
     /// Opaque drawing with no depth or stencil: a full-screen image pass.
     pub const OVERWRITE: RenderState = RenderState {
         blend: None,

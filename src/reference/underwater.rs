@@ -100,14 +100,8 @@ pub fn render_with(
         albedo.extend(std::iter::repeat_n(-1.0, f.positions.len()));
         all.append(f);
     }
-    let tri = |m: &crate::scene::models::TriangleMesh| -> Vec<[Vec3; 3]> {
-        m.indices
-            .chunks_exact(3)
-            .map(|c| [0, 1, 2].map(|k| m.positions[c[k] as usize]))
-            .collect()
-    };
-    let scene_bvh = Bvh::new(tri(&all));
-    let object_bvh = Bvh::new(tri(&geo.objects));
+    let scene_bvh = Bvh::new(all.triangles().collect());
+    let object_bvh = Bvh::new(geo.objects.triangles().collect());
     let cam = &scene.camera;
     // Primary hits.
     let visible: Vec<Option<Visible>> = (0..w * h)
@@ -406,14 +400,8 @@ pub fn volume_caustics(scene: &Scene) -> Result<Vec<f32>, crate::Error> {
     if let Some(f) = &geo.floor {
         all.append(f);
     }
-    let tri = |m: &crate::scene::models::TriangleMesh| -> Vec<[Vec3; 3]> {
-        m.indices
-            .chunks_exact(3)
-            .map(|c| [0, 1, 2].map(|k| m.positions[c[k] as usize]))
-            .collect()
-    };
-    let scene_bvh = Bvh::new(tri(&all));
-    let object_bvh = Bvh::new(tri(&geo.objects));
+    let scene_bvh = Bvh::new(all.triangles().collect());
+    let object_bvh = Bvh::new(geo.objects.triangles().collect());
     let finder = VolumeFinder::new(&vols, &mesh, bands.iter().map(|b| b.c).collect());
     let cam = &scene.camera;
     let row = |y: usize, out: &mut [f32]| {

@@ -49,6 +49,13 @@ impl TriangleMesh {
         self.indices.len() / 3
     }
 
+    /// The triangles' corner positions, in index order.
+    pub fn triangles(&self) -> impl Iterator<Item = [Vec3; 3]> + '_ {
+        self.indices
+            .chunks_exact(3)
+            .map(|c| [0, 1, 2].map(|k| self.positions[c[k] as usize]))
+    }
+
     /// Axis-aligned bounds (min, max).
     pub fn bounds(&self) -> (Vec3, Vec3) {
         let init = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));

@@ -199,12 +199,7 @@ impl Frame {
     /// Which cells of a 32³ grid over the objects' parts above the water hold object surface.
     pub fn above_occupancy(&self) -> Option<Occupancy> {
         let m = &self.objects;
-        let tris: Vec<[Vec3; 3]> = m
-            .indices
-            .chunks_exact(3)
-            .map(|c| [0, 1, 2].map(|i| m.positions[c[i] as usize]))
-            .filter(|t| t.iter().any(|p| p.z > 0.0))
-            .collect();
+        let tris: Vec<[Vec3; 3]> = m.triangles().filter(|t| t.iter().any(|p| p.z > 0.0)).collect();
         Occupancy::new(&tris, 32)
     }
 

@@ -8,59 +8,11 @@ use super::slices::{ABOVE, UNDER};
 use super::SurfaceCaustics;
 use crate::gl::*;
 use crate::render::{assemble, camera_uniforms, PassTime, Rendered, Timer};
-use crate::scene::models::TriangleMesh;
 use crate::underwater::model::ShadowFrame;
+use crate::underwater::{mesh_arrays_geometry, mesh_geometry};
 
-pub(super) const fn state(blend: Option<Blend>, depth: Option<CompareFunc>, write: bool, colour: bool) -> RenderState {
-    RenderState {
-        blend,
-        depth: DepthState { test: depth, write },
-        stencil: None,
-        color_mask: [colour; 4],
-        cull: None,
-    }
-}
-
-pub(super) const DEPTH_DRAW: RenderState = state(None, Some(CompareFunc::Less), true, true);
-pub(super) const ADD: RenderState = state(Some(Blend::ADD), None, false, true);
-
-pub(super) type Draw<'a> = (&'a Program, &'a Geometry, &'a [(&'a str, Uniform<'a>)]);
-
-pub(super) fn run(
-    ctx: &Context,
-    (name, thesis): (&str, &str),
-    target: &FloatTarget,
-    clear: Clear,
-    st: RenderState,
-    draws: &[Draw],
-) -> Result<(), GlError> {
-    let mut p = Pass::begin(
-        ctx,
-        PassDesc {
-            name,
-            thesis,
-            target,
-            clear,
-            state: st,
-        },
-    )?;
-    for (prog, geo, u) in draws {
-        p.draw(prog, geo, u, 1)?;
-    }
-    p.end()
-}
-
-fn mesh_geometry(ctx: &Context, name: &str, m: &TriangleMesh, albedo: &[f32]) -> Result<Geometry, GlError> {
-    let pos: Vec<f32> = m.positions.iter().flat_map(|p| p.to_array()).collect();
-    let nrm: Vec<f32> = m.normals.iter().flat_map(|p| p.to_array()).collect();
-    Geometry::new(
-        ctx,
-        name,
-        Primitive::Triangles,
-        &[(0, 3, &pos), (1, 3, &nrm), (2, 1, albedo)],
-        Some(&m.indices),
-    )
-}
+pub(super) const DEPTH_DRAW: RenderState = RenderState::plain(None, Some(CompareFunc::Less), true, true);
+pub(super) const ADD: RenderState = RenderState::plain(Some(Blend::ADD), None, false, true);
 
 impl SurfaceCaustics {
     /// Renders the current scene: the image, and the frame's counts.
@@ -79,12 +31,9 @@ impl SurfaceCaustics {
             0 => None,
             _ => Some(mesh_geometry(ctx, "objects", &fr.objects, &fr.albedo)?),
         };
-        let surf = TriangleMesh {
-            positions: fr.mesh.positions.clone(),
-            normals: fr.mesh.normals.clone(),
-            indices: fr.mesh.indices.clone(),
-        };
-        let surface = mesh_geometry(ctx, "water surface mesh", &surf, &vec![0.0; surf.positions.len()])?;
+        let m = &fr.mesh;
+        let zero = vec![0.0; m.positions.len()];
+        let surface = mesh_arrays_geometry(ctx, "water surface mesh", &m.positions, &m.normals, &m.indices, &zero)?;
         timer.passes.push(PassTime {
             name: "surface mesh, objects (CPU) + upload".into(),
             ms: t0.elapsed().as_secs_f64() * 1e3,
@@ -230,7 +179,7 @@ impl SurfaceCaustics {
                     pass.draw(&pr.object_view, o, &ou, 1)?;
                 }
                 pass.draw(&pr.surface, &surface, &su, 1)?;
-                pass.set_state(state(None, Some(CompareFunc::LessEqual), false, true));
+                pass.set_state(RenderState::plain(None, Some(CompareFunc::LessEqual), false, true));
                 pass.draw(&pr.beyond, &self.quad, &bu, 1)?;
                 pass.end()
             })?;
@@ -293,7 +242,7 @@ impl SurfaceCaustics {
                 ),
                 &t.reflective,
                 Clear::ALL,
-                state(None, Some(CompareFunc::Less), true, false),
+                RenderState::plain(None, Some(CompareFunc::Less), true, false),
                 &draws,
             )?;
             let sub = &vols.reflected;

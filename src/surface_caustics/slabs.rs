@@ -3,7 +3,7 @@
 use glam::Vec3;
 
 use super::frame::{Frame, Volumes};
-use super::passes::{run, state, Draw, ADD, DEPTH_DRAW};
+use super::passes::{ADD, DEPTH_DRAW};
 use super::programs::shadow_values;
 use super::{Group, SurfaceCaustics};
 use crate::gl::*;
@@ -166,7 +166,7 @@ impl SurfaceCaustics {
                 // The full-screen quad writes every texel: no clear needed (llvmpipe clears
                 // RGBA32F texel by texel).
                 Clear::NONE,
-                state(None, None, false, true),
+                RenderState::plain(None, None, false, true),
                 &[(&pr.floor, &self.quad, &fu[..])],
             )
         })?;

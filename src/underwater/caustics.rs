@@ -61,23 +61,10 @@
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
 use crate::gl::{
-    Blend, Clear, CompareFunc, Context, CullFace, DepthState, FloatTarget, Geometry, GlError, Pass, PassDesc,
-    Primitive, Program, RenderState, StencilOp, StencilState, Uniform,
+    Blend, Clear, CompareFunc, Context, CullFace, FloatTarget, Geometry, GlError, Pass, PassDesc, Primitive, Program,
+    RenderState, StencilOp, StencilState, Uniform,
 };
 use crate::illumination::{clamp_area, IlluminationVolumes, SlabVertices, BAND_GROUP};
-
-const fn depth_only(blend: Option<Blend>, colour: bool) -> RenderState {
-    RenderState {
-        blend,
-        depth: DepthState {
-            test: Some(CompareFunc::Less),
-            write: false,
-        },
-        stencil: None,
-        color_mask: [colour; 4],
-        cull: None,
-    }
-}
 
 /// Figure 7 step 2: back faces, no colour or depth writes, stencil := 1 where they fail LESS
 /// (behind the object surface in the Z-buffer).
@@ -92,7 +79,7 @@ pub const BACK_FACES: RenderState = RenderState {
         write_mask: 0xff,
     }),
     cull: Some(CullFace::Front),
-    ..depth_only(None, false)
+    ..RenderState::plain(None, Some(CompareFunc::Less), false, false)
 };
 
 /// Figure 7 step 3: front faces where stencil = 1 and they pass LESS (in front of the object
@@ -108,7 +95,7 @@ pub const FRONT_FACES: RenderState = RenderState {
         write_mask: 0xff,
     }),
     cull: Some(CullFace::Back),
-    ..depth_only(Some(Blend::ADD), true)
+    ..RenderState::plain(Some(Blend::ADD), Some(CompareFunc::Less), false, true)
 };
 
 /// Screen tile size for the batching, pixels.

@@ -34,46 +34,10 @@ impl Parts {
     };
 }
 
-const fn state(blend: Option<Blend>, depth: Option<CompareFunc>, write: bool, colour: bool) -> RenderState {
-    RenderState {
-        blend,
-        depth: DepthState { test: depth, write },
-        stencil: None,
-        color_mask: [colour; 4],
-        cull: None,
-    }
-}
-
-/// One draw of a pass: program, geometry, uniforms.
-type Draw<'a> = (&'a Program, &'a Geometry, &'a [(&'a str, Uniform<'a>)]);
 /// A draw whose uniforms it owns.
 type OwnedDraw<'a> = (&'a Program, &'a Geometry, Vec<(&'a str, Uniform<'a>)>);
 
-const DEPTH_DRAW: RenderState = state(None, Some(CompareFunc::Less), true, true);
-
-fn run(
-    ctx: &Context,
-    (name, thesis): (&str, &str),
-    target: &FloatTarget,
-    clear: Clear,
-    st: RenderState,
-    draws: &[Draw],
-) -> Result<(), GlError> {
-    let mut p = Pass::begin(
-        ctx,
-        PassDesc {
-            name,
-            thesis,
-            target,
-            clear,
-            state: st,
-        },
-    )?;
-    for (prog, geo, u) in draws {
-        p.draw(prog, geo, u, 1)?;
-    }
-    p.end()
-}
+const DEPTH_DRAW: RenderState = RenderState::plain(None, Some(CompareFunc::Less), true, true);
 
 impl Underwater {
     /// Renders the parts `parts`; also returns the caustic irradiance on the visible objects
@@ -194,7 +158,7 @@ impl Underwater {
             // Caustics, figure 7.
             let d = scene_draws(&scene_u(0, vpa, g), true);
             let dr: Vec<_> = d.iter().map(|(p, g, u)| (*p, *g, u.as_slice())).collect();
-            let depth_only = state(None, Some(CompareFunc::Less), true, false);
+            let depth_only = RenderState::plain(None, Some(CompareFunc::Less), true, false);
             timer.time(ctx, "caustics", || {
                 let name = (
                     "caustics: objects' depth",
@@ -288,7 +252,7 @@ impl Underwater {
                 let name = ("shafts: tetrahedra", "§4.1: tetrahedra of the sub-volumes, vertex radiance interpolated; back faces +F(t), front faces -F(t) give the integral over each chord (additive)");
                 let draws: Vec<Draw> =
                     tets.iter().map(|g| (&self.programs.shafts, g, su.as_slice())).collect();
-                run(ctx, name, &t.shafts, zero, state(Some(Blend::ADD), None, false, true), &draws)
+                run(ctx, name, &t.shafts, zero, RenderState::plain(Some(Blend::ADD), None, false, true), &draws)
             })?;
             // Composition.
             let a = parts.ambient as i32 as f32;

@@ -35,11 +35,7 @@ impl Objects {
     pub fn new(scene: &Scene) -> Result<Objects, crate::Error> {
         let g = SceneGeometry::build(scene)?;
         let m = g.objects;
-        let tris = m
-            .indices
-            .chunks_exact(3)
-            .map(|c| [0, 1, 2].map(|k| m.positions[c[k] as usize]))
-            .collect();
+        let tris = m.triangles().collect();
         let top = m.positions.iter().map(|p| p.z).fold(f32::NEG_INFINITY, f32::max);
         Ok(Objects {
             bvh: Bvh::new(tris),
