@@ -123,9 +123,13 @@ pub fn bench(
             }
         }
     }
-    // §5's reference costs little per pixel next to its light tracing, which does not depend on
-    // the image size: scaling a small render's time by pixel count would overstate it, so it
-    // runs at the full size.
+    // Scaling by pixel count estimates the reference at the full size with the noise a pixel it
+    // has at the reduced size: §3's cost is all per pixel; §4's is mostly its light tracing
+    // (40 000 rays/m², ~19 s for fig8a at any size), whose rays must grow with the pixel count
+    // to keep a pixel's caustic noise (0.35% of the caustics at 80×60; ×8 at 640×480 with the
+    // same rays). §5's reference estimates the caustic density over a fixed radius (10⁵
+    // rays/m²), not per pixel, and costs little per pixel, so scaling a small render's time would
+    // overstate it: it runs at the full size.
     let reference_size = match scene.pipeline {
         PipelineKind::SurfaceCaustics => (scene.image.width, scene.image.height),
         _ => reference_size,
@@ -196,7 +200,7 @@ impl std::fmt::Display for BenchRow {
         } else {
             writeln!(
                 f,
-                "  CPU reference: {:.1} s at {}×{} → {:.1} s at {}×{} (by pixel count); GPU is {:.0}× faster",
+                "  CPU reference: {:.1} s at {}×{} → {:.1} s at {}×{} (by pixel count: at equal noise a pixel); GPU is {:.0}× faster",
                 self.reference_ms_measured / 1e3,
                 self.reference_size[0],
                 self.reference_size[1],

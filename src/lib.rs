@@ -28,6 +28,7 @@ pub mod gl;
 pub mod illumination;
 pub mod optics;
 pub mod output;
+pub mod parallel;
 pub mod reference;
 pub mod render;
 pub mod scene;

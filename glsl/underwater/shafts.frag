@@ -1,7 +1,9 @@
 #version 330 core
 // Light shafts by front/back faces (src/underwater/shafts.rs): along a viewing ray the
 // interpolant in a tetrahedron is linear in t, Q(t) = Q_face + (g . d)(t - t_face), so
-// F(t) = Q(t) t - (g . d) t^2 / 2 is an antiderivative and the chord's integral is
+// F(t) = Q(t) (t - t0) - (g . d) (t - t0)^2 / 2 is an antiderivative for any t0 common to a
+// tetrahedron's faces along the ray (below: terms of its size, not its distance) and the
+// chord's integral is
 // F(t_back) - F(t_front): back faces add +F, front faces add -F. Both are clamped at the
 // scene's distance t_s (objects and floor end the shafts). phase_at = 0 ("fragment"): F is
 // multiplied by beta(alpha), alpha the angle between the volume's mean beam direction and the
@@ -11,22 +13,19 @@ in vec4 l;
 flat in vec4 gx;
 flat in vec4 gy;
 flat in vec4 gz;
-flat in vec3 beam;
+flat in vec4 beam;
 uniform sampler2D gbuffer;
 uniform sampler2D phase_table;   // 1 x N: beta(alpha_i), alpha_i = pi (i / (N - 1))^2, 4 bands
 uniform int phase_at;            // 0: per fragment, 1: at the vertices (the thesis)
 out vec4 colour;
 
-const float PI = 3.14159265358979;
-
-// Mirrors PhaseTable::lookup: linear between the two texels around sqrt(alpha / pi) (N - 1).
+// Mirrors PhaseTable::lookup: linear between the two texels around u (N - 1) (one filtered
+// fetch), where u = sqrt(sin(alpha / 2)) = sqrt(|r - to_eye| / 2) for unit r and to_eye (no atan, no acos:
+// |r - to_eye| keeps its absolute precision at the forward peak).
 vec4 beta(vec3 r, vec3 to_eye) {
-    float alpha = atan(length(cross(r, to_eye)), dot(r, to_eye));
-    int n = textureSize(phase_table, 0).x;
-    float x = sqrt(clamp(alpha, 0.0, PI) / PI) * float(n - 1);
-    int i = min(int(floor(x)), n - 2);
-    float f = x - float(i);
-    return mix(texelFetch(phase_table, ivec2(i, 0), 0), texelFetch(phase_table, ivec2(i + 1, 0), 0), f);
+    float n = float(textureSize(phase_table, 0).x);
+    float x = sqrt(0.5 * length(r - to_eye)) * (n - 1.0);
+    return texture(phase_table, vec2((x + 0.5) / n, 0.5));
 }
 
 void main() {
@@ -40,7 +39,12 @@ void main() {
         lt += gd * (ts - t);
         t = ts;
     }
-    vec4 f = lt * t - 0.5 * gd * t * t;
-    if (phase_at == 0) f *= beta(normalize(beam), -d);
+    // t0: the sub-volume's (beam.w, 0 for one the near plane clips), or t_s where the scene
+    // lies nearer (the same for every face of a tetrahedron along this ray): then faces beyond
+    // t_s give F(t_s) = 0 exactly instead of terms extrapolated to t_s that must cancel.
+    float t0 = ts > 0.0 ? min(ts, beam.w) : beam.w;
+    float u = t - t0;
+    vec4 f = lt * u - 0.5 * gd * u * u;
+    if (phase_at == 0) f *= beta(beam.xyz, -d);
     colour = gl_FrontFacing ? -f : f;
 }

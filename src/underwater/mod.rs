@@ -274,7 +274,7 @@ impl Underwater {
                     1,
                     TextureFormat::Rgba32f,
                     crate::gl::objects::Sampling {
-                        linear: false,
+                        linear: true,
                         repeat_s: false,
                     },
                     Some(&phase_table::PhaseTable::new(&bands, g).rgba),

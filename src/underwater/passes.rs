@@ -228,16 +228,9 @@ impl Underwater {
                     visible,
                     needed,
                 );
-                Some(shafts::tetra_geometry(
-                    ctx,
-                    &self.vols,
-                    &self.verts,
-                    &rad,
-                    &culled.shafts,
-                    vp,
-                )?)
+                shafts::tetra_geometry(ctx, &self.vols, &self.verts, &rad, &culled.shafts, vp, &f)?
             } else {
-                None
+                Vec::new()
             };
             timer.passes.push(crate::render::PassTime {
                 name: "shaft vertex radiance (CPU) + upload".into(),

@@ -24,8 +24,9 @@
 //!
 //! **Thickness d_i (GL 3.3 only).** The sum Σ L_i exp(−c l_i) d_i over the tetrahedra along a
 //! pixel's ray is computed exactly for the linear interpolant: along the ray x = o + t d the
-//! interpolant is Q(t) = Q_f + (g·d)(t − t_f), whose antiderivative F(t) = Q(t) t − (g·d) t²/2
-//! the fragment shader evaluates on each face fragment from the interpolated Q (the rasteriser's
+//! interpolant is Q(t) = Q_f + (g·d)(t − t_f), whose antiderivative F(t) = Q(t)(t − t₀) −
+//! (g·d)(t − t₀)²/2 (any t₀ common to the tetrahedron's faces on the ray) the fragment shader
+//! evaluates on each face fragment from the interpolated Q (the rasteriser's
 //! perspective-correct interpolation is exactly the 3D-linear one on a face), times β for
 //! `"fragment"`. Back faces add +F(t_back), front faces −F(t_front) (additive blending, no depth
 //! test, no culling), so each tetrahedron contributes ∫ L dt over its chord — the thickness is
@@ -39,9 +40,10 @@
 //! [`flux_conserving_factor`] corrects per sub-volume: a view along the beams went from 16% to
 //! 3.1% relative RMSE with the presets' planes, fig8a and fig8b's Petzold shafts from 0.86% to
 //! 0.82%), (2) shadows resolved per vertex only (a shadow edge is
-//! blurred over one sub-volume), (3) float cancellation in F(t_b) − F(t_f) ~ ε L t (about 10⁻⁵
-//! relative at t = 20 m; the order in which faces are blended changes the result at that
-//! level), (4) for a tetrahedron crossing the near plane with the eye outside it,
+//! blurred over one sub-volume), (3) float cancellation in F(t_b) − F(t_f), kept small by
+//! the reference distance t₀ (terms ~ε Q × the sub-volume's size, not its distance; faces
+//! beyond the scene add exactly 0 where t₀ = t_s; [`reference_distance`]); the order in which
+//! faces are blended changes the result at the 10⁻⁶ level, (4) for a tetrahedron crossing the near plane with the eye outside it,
 //! the piece between the eye and the near plane (≤ `near`) is counted from 0, (5) with
 //! `"fragment"`, β at the volume's mean beam direction rather than the local interpolated one.
 //!
@@ -50,12 +52,15 @@
 //! crosses. [`tetra_geometry`] leaves out the tetrahedra of sub-volumes that [`super::cull`]
 //! finds wholly off screen and tetrahedra wholly outside one clip plane (no fragment either
 //! way, so the image is unchanged bit for bit; see there why there is no depth culling here):
-//! fig8a draws 193 421 of 359 424. Not done: drawing a face shared by two tetrahedra of one
-//! volume once, as F(0, ∇Q_A − ∇Q_B) = F_A − F_B (F is linear in Q and ∇Q; 9 faces a
-//! sub-volume instead of 12, the shafts ~20% faster): it is exact in real arithmetic, but the
-//! per-pixel sum is a difference of terms ~Q t, so regrouping it moves the image by the
-//! method's own rounding (5·10⁻⁶ relative RMSE on fig8a, and up to 11% on a few pixels of a
-//! coarse grid where a sliver tetrahedron has |∇Q| ~ 10³ m⁻¹).
+//! fig8a draws 193 421 of 359 424. A face two tetrahedra of one sub-volume share is drawn once
+//! ([`tetra_geometry`]): 10 faces a sub-volume instead of 12 (fig8a: 128 322 shared faces).
+//! Where a slab holds a focus the prism twists, its tetrahedra overlap and a "shared" face has
+//! both on one side: those stay two faces (merging them there was the 11%-on-a-few-pixels
+//! error of an earlier attempt; `face_sums_equal_the_chord_integrals` has such slabs).
+//! Measured (fig8a, 640×480, llvmpipe, bench medians): shafts 1.93 s → 1.72 s with β
+//! indexed by √(|r − ω|/2) (no atan), → 1.65 s with one filtered fetch, → ~1.35 s with the
+//! shared faces drawn once; the image moved by 5·10⁻⁶ relative RMSE. Of the ~1.35 s, ~0.25 s
+//! is per triangle (the time at 160×120) and the rest per fragment.
 //! The vertices' Q is only evaluated where a drawn tetrahedron uses them.
 use glam::{Mat3, Mat4, Vec3};
 
@@ -75,41 +80,44 @@ pub fn vertex_radiance(
     group: usize,
     eye: &CameraFrame,
     phase_at: PhaseAt,
-    visible: impl Fn(Vec3) -> f32,
-    needed: impl Fn(usize) -> bool,
+    visible: impl Fn(Vec3) -> f32 + Sync,
+    needed: impl Fn(usize) -> bool + Sync,
 ) -> Vec<[f32; 4]> {
-    (0..verts.count)
-        .map(|v| {
-            if !needed(v) {
-                return [0.0; 4];
-            }
-            let x = Vec3::from_slice(&verts.positions[3 * v..3 * v + 3]);
-            let r = Vec3::from_slice(&verts.directions[3 * v..3 * v + 3]);
-            let (to_eye, l) = if eye.orthographic {
-                (-eye.forward, (x - eye.position).dot(eye.forward).max(0.0))
-            } else {
-                let d = eye.position - x;
-                (d.normalize_or(Vec3::Z), d.length())
-            };
-            let vis = visible(x);
-            let mut out = [0.0; 4];
-            if vis > 0.0 {
-                let cos_a = r.dot(to_eye).clamp(-1.0, 1.0);
-                for (k, o) in out.iter_mut().enumerate() {
-                    let b = group * 4 + k;
-                    if b < bands.len() {
-                        let e = verts.e_perp[(v * verts.band_groups + group) * 4 + k];
-                        let beta = match phase_at {
-                            PhaseAt::Vertex => bands[b].iop.vsf(cos_a),
-                            PhaseAt::Fragment => 1.0,
-                        };
-                        *o = beta * e * (-bands[b].c * l).exp() * vis;
+    let parts = crate::parallel::map_ranges(verts.count, 4096, |range| {
+        range
+            .map(|v| {
+                if !needed(v) {
+                    return [0.0; 4];
+                }
+                let x = Vec3::from_slice(&verts.positions[3 * v..3 * v + 3]);
+                let r = Vec3::from_slice(&verts.directions[3 * v..3 * v + 3]);
+                let (to_eye, l) = if eye.orthographic {
+                    (-eye.forward, (x - eye.position).dot(eye.forward).max(0.0))
+                } else {
+                    let d = eye.position - x;
+                    (d.normalize_or(Vec3::Z), d.length())
+                };
+                let vis = visible(x);
+                let mut out = [0.0; 4];
+                if vis > 0.0 {
+                    let cos_a = r.dot(to_eye).clamp(-1.0, 1.0);
+                    for (k, o) in out.iter_mut().enumerate() {
+                        let b = group * 4 + k;
+                        if b < bands.len() {
+                            let e = verts.e_perp[(v * verts.band_groups + group) * 4 + k];
+                            let beta = match phase_at {
+                                PhaseAt::Vertex => bands[b].iop.vsf(cos_a),
+                                PhaseAt::Fragment => 1.0,
+                            };
+                            *o = beta * e * (-bands[b].c * l).exp() * vis;
+                        }
                     }
                 }
-            }
-            out
-        })
-        .collect()
+                out
+            })
+            .collect::<Vec<_>>()
+    });
+    parts.concat()
 }
 
 /// A tetrahedron to draw: its GL vertex indices, Q at them, ∇Q (rows x, y, z; 4 bands) and its
@@ -129,28 +137,48 @@ struct Arrays {
     gx: Vec<f32>,
     gy: Vec<f32>,
     gz: Vec<f32>,
+    /// The volume's mean beam direction r̄ and the sub-volume's reference distance t₀.
     beam: Vec<f32>,
     idx: Vec<u32>,
 }
 
 impl Arrays {
-    /// Appends a vertex at `x` with Q `q`, gradient `g` and beam direction `r`; its index.
-    fn vertex(&mut self, x: Vec3, q: [f32; 4], g: &[[f32; 4]; 3], r: Vec3) -> u32 {
+    fn with_capacity(vertices: usize, indices: usize) -> Arrays {
+        Arrays {
+            pos: Vec::with_capacity(3 * vertices),
+            q: Vec::with_capacity(4 * vertices),
+            gx: Vec::with_capacity(4 * vertices),
+            gy: Vec::with_capacity(4 * vertices),
+            gz: Vec::with_capacity(4 * vertices),
+            beam: Vec::with_capacity(4 * vertices),
+            idx: Vec::with_capacity(indices),
+        }
+    }
+
+    /// Appends a vertex at `x` with Q `q`, gradient `g`, beam direction and t₀ `beam`; its index.
+    fn vertex(&mut self, x: Vec3, q: [f32; 4], g: &[[f32; 4]; 3], beam: [f32; 4]) -> u32 {
         let i = (self.pos.len() / 3) as u32;
         self.pos.extend(x.to_array());
         self.q.extend(q);
         self.gx.extend(g[0]);
         self.gy.extend(g[1]);
         self.gz.extend(g[2]);
-        self.beam.extend(r.to_array());
+        self.beam.extend(beam);
         i
     }
 }
 
-/// The tetrahedra as separate vertices (position, Q, ∇Q as three vec4s, the volume's mean
-/// beam direction r̄) and outward faces. Only tetrahedra that can add to a pixel are drawn
-/// ([`super::cull`]): of the sub-volumes with `keep[volume * planes + slab]`, those not wholly
-/// outside one clip plane of `view_projection`, not unlit and not degenerate.
+/// The tetrahedra as vertices (position, Q, ∇Q as three vec4s, the volume's mean beam
+/// direction r̄ with the sub-volume's t₀) and outward faces. Only tetrahedra that can add to a
+/// pixel are drawn ([`super::cull`]): of the sub-volumes with `keep[volume * planes + slab]`,
+/// those not wholly outside one clip plane of `view_projection`, not unlit and not degenerate.
+///
+/// A face shared by two drawn tetrahedra A and B of one sub-volume is drawn once, oriented
+/// outward of A, as F(Q_A − Q_B, ∇Q_A − ∇Q_B) = F_A − F_B: F is linear in (Q, ∇Q) for a
+/// common t₀, and Q_A = Q_B on the face (the same vertex values), so its vertices carry Q = 0
+/// and the gradients' difference. A sub-volume's three tetrahedra share two faces: 10 faces
+/// are drawn instead of 12, and the shared ones are the prism's two diagonal cuts, as large as
+/// its sides (fig8a 640×480: shafts −20%).
 pub fn tetra_geometry(
     ctx: &Context,
     vols: &IlluminationVolumes,
@@ -158,60 +186,169 @@ pub fn tetra_geometry(
     radiance: &[[f32; 4]],
     keep: &[bool],
     view_projection: Mat4,
-) -> Result<Geometry, GlError> {
-    let tets = vols.tetrahedra();
-    let n = tets.len();
-    let mut out = Arrays::default();
-    // Tetrahedra come 3 per slab in slab order (`volume * planes + slab`).
-    let per_volume = 3 * vols.planes().len();
-    let p = |v: u32| Vec3::from_slice(&verts.positions[3 * v as usize..3 * v as usize + 3]);
-    let mut drawn = 0;
-    let mut factor = (usize::MAX, 1.0);
-    for (ti, tet) in tets.iter().enumerate() {
-        if factor.0 != ti / 3 && keep[ti / 3] {
-            let planes = vols.planes().len();
-            factor = (ti / 3, flux_conserving_factor(vols, ti / 3 / planes, ti / 3 % planes));
-        }
-        let Some(x) = tet_of(tet, ti, radiance, factor.1, keep, view_projection, &p) else {
-            continue;
-        };
-        let base = vertices(&x, &mut out, vols.mean_direction(ti / per_volume), &p);
-        for f in x.faces {
-            out.idx.extend(f.map(|c| base + c as u32));
-        }
-        drawn += 1;
-    }
-    log::debug!("shafts: {drawn} of {n} tetrahedra drawn");
-    Geometry::new(
-        ctx,
-        "sub-volume tetrahedra",
-        Primitive::Triangles,
-        &[
-            (0, 3, &out.pos),
-            (1, 4, &out.q),
-            (2, 4, &out.gx),
-            (3, 4, &out.gy),
-            (4, 4, &out.gz),
-            (5, 3, &out.beam),
-        ],
-        Some(&out.idx),
-    )
+    eye: &CameraFrame,
+) -> Result<Vec<Geometry>, GlError> {
+    let parts = tetra_arrays(vols, verts, radiance, keep, view_projection, eye);
+    // One geometry a part (a draw each) rather than one joined copy of ~100 MB.
+    parts
+        .iter()
+        .filter(|a| !a.idx.is_empty())
+        .map(|a| {
+            Geometry::new(
+                ctx,
+                "sub-volume tetrahedra",
+                Primitive::Triangles,
+                &[
+                    (0, 3, &a.pos),
+                    (1, 4, &a.q),
+                    (2, 4, &a.gx),
+                    (3, 4, &a.gy),
+                    (4, 4, &a.gz),
+                    (5, 4, &a.beam),
+                ],
+                Some(&a.idx),
+            )
+        })
+        .collect()
 }
 
-/// Tetrahedron `ti` (GL vertex indices `tet`) when it can add to a pixel: its Q, ∇Q and
+/// The vertex arrays and faces of [`tetra_geometry`], in parts (one a core, sub-volumes in
+/// order).
+fn tetra_arrays(
+    vols: &IlluminationVolumes,
+    verts: &SlabVertices,
+    radiance: &[[f32; 4]],
+    keep: &[bool],
+    view_projection: Mat4,
+    eye: &CameraFrame,
+) -> Vec<Arrays> {
+    let tets = vols.tetrahedra();
+    let n = tets.len();
+    // Tetrahedra come 3 per slab in slab order (`volume * planes + slab`).
+    let planes = vols.planes().len();
+    let per_volume = 3 * planes;
+    let p = |v: u32| Vec3::from_slice(&verts.positions[3 * v as usize..3 * v as usize + 3]);
+    // Sub-volumes in one contiguous range a core; each range's arrays, then joined in order.
+    let parts = crate::parallel::map_ranges(n / 3, 2048, |range| {
+        let mut out = Arrays::with_capacity(range.len() * 18, range.len() * 30);
+        let (mut drawn, mut merged) = (0, 0);
+        for sv in range {
+            let prism = &tets[3 * sv..3 * sv + 3];
+            if !keep[sv] {
+                continue; // wholly off screen (super::cull)
+            }
+            let factor = flux_conserving_factor(vols, sv / planes, sv % planes);
+            let x: Vec<Option<Tet>> = prism
+                .iter()
+                .map(|tet| tet_of(tet, radiance, factor, view_projection, &p))
+                .collect();
+            if x.iter().all(Option::is_none) {
+                continue;
+            }
+            let r = vols.mean_direction(3 * sv / per_volume);
+            let beam = [r.x, r.y, r.z, reference_distance(prism, eye, view_projection, &p)];
+            // Faces shared by two drawn tetrahedra: (owner a, its face, the other b).
+            let mut shared: Vec<(usize, usize, usize)> = Vec::new();
+            for a in 0..3 {
+                for b in a + 1..3 {
+                    let (Some(ta), Some(tb)) = (&x[a], &x[b]) else { continue };
+                    for (fa, face) in ta.faces.iter().enumerate() {
+                        let key = sorted(face.map(|c| ta.corners[c]));
+                        let Some(fb) = tb.faces.iter().find(|f| sorted(f.map(|c| tb.corners[c])) == key) else {
+                            continue;
+                        };
+                        // Only where A and B lie on the face's two sides (outward normals opposed):
+                        // in a slab holding a focus the prism twists and its tetrahedra overlap.
+                        let normal = |t: &Tet, f: &[usize; 3]| {
+                            let [i, j, k] = f.map(|c| p(t.corners[c]));
+                            (j - i).cross(k - i)
+                        };
+                        if normal(ta, face).dot(normal(tb, fb)) < 0.0 {
+                            shared.push((a, fa, b));
+                        }
+                    }
+                }
+            }
+            let is_shared = |t: usize, tet: &Tet, f: &[usize; 3]| {
+                let key = sorted(f.map(|c| tet.corners[c]));
+                shared.iter().any(|&(a, fa, b)| {
+                    let owner = x[a].as_ref().expect("drawn");
+                    (t == a || t == b) && sorted(owner.faces[fa].map(|c| owner.corners[c])) == key
+                })
+            };
+            for (t, tet) in x.iter().enumerate() {
+                let Some(tet) = tet else { continue };
+                let base = vertices(tet, &mut out, beam, &p);
+                for f in &tet.faces {
+                    if !is_shared(t, tet, f) {
+                        out.idx.extend(f.map(|c| base + c as u32));
+                    }
+                }
+                drawn += 1;
+            }
+            for &(a, fa, b) in &shared {
+                let (ta, tb) = (x[a].as_ref().expect("drawn"), x[b].as_ref().expect("drawn"));
+                let mut dg = ta.g;
+                for (row, rb) in dg.iter_mut().zip(tb.g) {
+                    for (v, vb) in row.iter_mut().zip(rb) {
+                        *v -= vb;
+                    }
+                }
+                let face = ta.faces[fa].map(|c| out.vertex(p(ta.corners[c]), [0.0; 4], &dg, beam));
+                out.idx.extend(face);
+                merged += 1;
+            }
+        }
+        (out, drawn, merged)
+    });
+    let drawn: usize = parts.iter().map(|p| p.1).sum();
+    let merged: usize = parts.iter().map(|p| p.2).sum();
+    log::debug!("shafts: {drawn} of {n} tetrahedra drawn, {merged} shared faces drawn once");
+    parts.into_iter().map(|p| p.0).collect()
+}
+
+/// A face's vertex indices in ascending order (to find a face two tetrahedra share).
+fn sorted(mut f: [u32; 3]) -> [u32; 3] {
+    f.sort_unstable();
+    f
+}
+
+/// The reference distance t₀ of a sub-volume's antiderivative F(t) = Q(t)(t − t₀) −
+/// (∇Q·d)(t − t₀)²/2 (glsl/underwater/shafts.frag): any t₀ common to a tetrahedron's faces
+/// gives the same chord integral F(t_back) − F(t_front), and one near the sub-volume keeps the
+/// terms ~Q × its size instead of ~Q × its distance (the per-pixel sum is a difference of
+/// them: float cancellation ε Q t² |∇Q| / |∫Q|). The distance from the eye to the prism's
+/// centroid; 0 where a corner lies in front of the near plane (or behind the eye), where
+/// clipping removes front faces and the back faces alone must give ∫₀^{t_back}, F(0) = 0.
+fn reference_distance(prism: &[[u32; 4]], eye: &CameraFrame, view_projection: Mat4, p: &impl Fn(u32) -> Vec3) -> f32 {
+    let corners = prism.iter().flatten().map(|&v| p(v));
+    let mut sum = Vec3::ZERO;
+    let mut count = 0.0;
+    for c in corners {
+        let h = view_projection * c.extend(1.0);
+        if h.z < -h.w {
+            return 0.0;
+        }
+        sum += c;
+        count += 1.0;
+    }
+    let centre = sum / count;
+    if eye.orthographic {
+        (centre - eye.position).dot(eye.forward)
+    } else {
+        (centre - eye.position).length()
+    }
+}
+
+/// The tetrahedron with GL vertex indices `tet` when it can add to a pixel: its Q, ∇Q and
 /// outward faces ([`tetra_geometry`]).
 fn tet_of(
     tet: &[u32; 4],
-    ti: usize,
     radiance: &[[f32; 4]],
     factor: f32,
-    keep: &[bool],
     view_projection: Mat4,
     p: &impl Fn(u32) -> Vec3,
 ) -> Option<Tet> {
-    if !keep[ti / 3] {
-        return None; // wholly off screen (super::cull)
-    }
     // Q × the sub-volume's flux-conserving factor (flux_conserving_factor).
     let rad = tet.map(|v| radiance[v as usize].map(|q| q * factor));
     if rad.iter().all(|r| r.iter().all(|&x| x == 0.0)) {
@@ -255,11 +392,11 @@ fn tet_of(
     })
 }
 
-/// Appends the four vertices of `tet` (beam direction `r`); the first one's index.
-fn vertices(tet: &Tet, out: &mut Arrays, r: Vec3, p: &impl Fn(u32) -> Vec3) -> u32 {
-    let first = out.vertex(p(tet.corners[0]), tet.q[0], &tet.g, r);
+/// Appends the four vertices of `tet` (beam direction and t₀ `beam`); the first one's index.
+fn vertices(tet: &Tet, out: &mut Arrays, beam: [f32; 4], p: &impl Fn(u32) -> Vec3) -> u32 {
+    let first = out.vertex(p(tet.corners[0]), tet.q[0], &tet.g, beam);
     for c in 1..4 {
-        out.vertex(p(tet.corners[c]), tet.q[c], &tet.g, r);
+        out.vertex(p(tet.corners[c]), tet.q[c], &tet.g, beam);
     }
     first
 }
@@ -280,10 +417,14 @@ pub fn flux_conserving_factor(vols: &IlluminationVolumes, t: usize, s: usize) ->
     use crate::illumination::{clamp_area, signed_area_xy};
     let tri = vols.volume_triangle(t).map(|v| v as usize);
     let top = vols.signed_area(t, 0);
-    let area = |u: f32| {
+    let signed = |u: f32| {
         let p = tri.map(|v| vols.level_position(v, s).lerp(vols.level_position(v, s + 1), u));
-        signed_area_xy(p[0], p[1], p[2]).abs()
+        signed_area_xy(p[0], p[1], p[2])
     };
+    // The signed area is the quadratic through its values at u = 0, ½, 1.
+    let (s0, sh, s1) = (signed(0.0), signed(0.5), signed(1.0));
+    let (c1, c2) = (4.0 * sh - 3.0 * s0 - s1, 2.0 * (s0 + s1) - 4.0 * sh);
+    let area = |u: f32| (s0 + u * (c1 + u * c2)).abs();
     let m = clamp_area(0.0, top); // the clamp's floor
     let (a0, a1) = (vols.effective_area(t, s), vols.effective_area(t, s + 1));
     // Midpoint rule on 64 sub-intervals: both integrands are smooth but for |A|'s kink at a focus.
@@ -300,5 +441,165 @@ pub fn flux_conserving_factor(vols: &IlluminationVolumes, t: usize, s: usize) ->
         f
     } else {
         1.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::camera::{Camera, Projection};
+    use crate::surface::{HeightField, SurfaceMesh, Wave};
+    use glam::Vec2;
+
+    /// The faces' sum ±F along a ray, as the rasteriser and shafts.frag make it (no scene, no β):
+    /// every face the ray crosses, Q and ∇Q barycentric on it, back faces +F, front faces −F.
+    fn face_sum(parts: &[Arrays], o: Vec3, d: Vec3) -> f64 {
+        parts.iter().map(|a| part_face_sum(a, o, d)).sum()
+    }
+
+    fn part_face_sum(a: &Arrays, o: Vec3, d: Vec3) -> f64 {
+        let p = |i: u32| Vec3::from_slice(&a.pos[3 * i as usize..3 * i as usize + 3]);
+        let mut sum = 0.0f64;
+        for f in a.idx.chunks(3) {
+            let [v0, v1, v2] = [f[0], f[1], f[2]].map(p);
+            let (e1, e2) = (v1 - v0, v2 - v0);
+            let n = e1.cross(e2);
+            let den = -d.dot(n);
+            if den.abs() < 1e-12 {
+                continue;
+            }
+            let w = o - v0;
+            let t = w.dot(n) / den;
+            let b1 = -d.dot(w.cross(e2)) / den;
+            let b2 = -d.dot(e1.cross(w)) / den;
+            if t <= 0.0 || b1 < 0.0 || b2 < 0.0 || b1 + b2 > 1.0 {
+                continue;
+            }
+            let i = f[0] as usize;
+            let q =
+                (1.0 - b1 - b2) * a.q[4 * f[0] as usize] + b1 * a.q[4 * f[1] as usize] + b2 * a.q[4 * f[2] as usize];
+            let gd = a.gx[4 * i] * d.x + a.gy[4 * i] * d.y + a.gz[4 * i] * d.z;
+            let u = (t - a.beam[4 * i + 3]) as f64;
+            let val = q as f64 * u - 0.5 * gd as f64 * u * u;
+            // Outward normal toward the eye (den > 0 means n · d < 0): a front face.
+            sum += if den > 0.0 { -val } else { val };
+        }
+        sum
+    }
+
+    /// The exact integral along the ray of the piecewise-linear Q of every drawn tetrahedron.
+    fn exact(vols: &IlluminationVolumes, verts: &SlabVertices, rad: &[[f32; 4]], vp: Mat4, o: Vec3, d: Vec3) -> f64 {
+        let p = |v: u32| Vec3::from_slice(&verts.positions[3 * v as usize..3 * v as usize + 3]);
+        let planes = vols.planes().len();
+        let mut sum = 0.0;
+        for (ti, tet) in vols.tetrahedra().iter().enumerate() {
+            let factor = flux_conserving_factor(vols, ti / 3 / planes, ti / 3 % planes);
+            let Some(x) = tet_of(tet, rad, factor, vp, &p) else {
+                continue;
+            };
+            let c = tet.map(p);
+            let (mut t0, mut t1) = (0.0f32, f32::INFINITY);
+            for f in x.faces {
+                let n = (c[f[1]] - c[f[0]]).cross(c[f[2]] - c[f[0]]);
+                let (num, den) = ((c[f[0]] - o).dot(n), d.dot(n));
+                if den.abs() < 1e-12 {
+                    if num < 0.0 {
+                        t1 = -1.0;
+                    }
+                } else if den > 0.0 {
+                    t1 = t1.min(num / den);
+                } else {
+                    t0 = t0.max(num / den);
+                }
+            }
+            if t1 > t0 {
+                let q = |t: f32| {
+                    let y = o + d * t - c[0];
+                    x.q[0][0] + x.g[0][0] * y.x + x.g[1][0] * y.y + x.g[2][0] * y.z
+                };
+                sum += 0.5 * (q(t0) + q(t1)) as f64 * (t1 - t0) as f64;
+            }
+        }
+        sum
+    }
+
+    /// Drawing the faces two tetrahedra share once (F(0, ∇Q_A − ∇Q_B)) and the sub-volumes' t₀
+    /// leave each ray's sum equal to the exact integral of the linear interpolant.
+    #[test]
+    fn face_sums_equal_the_chord_integrals() {
+        // Foci from about 1 m down (1 / (A k² (1 − 1/n))): slabs below twist.
+        let wave = Wave {
+            amplitude: 0.1,
+            wavelength: 1.0,
+            direction: 0.4,
+            phase: 0.3,
+        };
+        let mesh = SurfaceMesh::build(
+            &HeightField::Waves(vec![wave]),
+            0.0,
+            Vec2::new(-1.0, -1.0),
+            Vec2::new(1.0, 1.0),
+            8,
+            8,
+        )
+        .unwrap();
+        let sun = Vec3::new(0.3, 0.2, 0.93).normalize();
+        let vols = IlluminationVolumes::build(
+            &mesh,
+            sun,
+            &[1.0],
+            1.334,
+            &[1.334],
+            &[0.1],
+            &[0.5, 1.0, 1.5, 2.0, 2.5, 3.0],
+        );
+        let twisted = |t: usize, s: usize| vols.signed_area(t, s) * vols.signed_area(t, s + 1) < 0.0;
+        assert!(
+            (0..vols.volume_count()).any(|t| (1..6).any(|s| twisted(t, s))),
+            "a focus"
+        );
+        let verts = vols.slab_vertices();
+        // An arbitrary smooth field: Q at a vertex from its position.
+        let rad: Vec<[f32; 4]> = (0..verts.count)
+            .map(|v| {
+                let x = Vec3::from_slice(&verts.positions[3 * v..3 * v + 3]);
+                [1.0 + 0.5 * (3.0 * x.x).sin() + 0.3 * x.z, 0.0, 0.0, 0.0]
+            })
+            .collect();
+        let keep = vec![true; vols.volume_count() * vols.planes().len()];
+        let camera = Camera {
+            projection: Projection::Perspective { fov_y: 1.2 },
+            position: Vec3::new(0.2, -3.0, -1.4),
+            look_at: Vec3::new(0.0, 0.0, -0.8),
+            up: Vec3::Z,
+            near: 0.05,
+            far: 50.0,
+        };
+        let (eye, vp) = (camera.frame(1.0), camera.view_projection(1.0));
+        let a = tetra_arrays(&vols, &verts, &rad, &keep, vp, &eye);
+        assert!(
+            a.iter().all(|a| a.beam.chunks(4).all(|b| b[3] > 1.0)),
+            "t0 of every sub-volume its centre's distance"
+        );
+        let mut worst = 0.0f64;
+        for k in 0..50 {
+            let f = k as f32 / 50.0;
+            let target = Vec3::new(
+                -0.8 + 1.6 * f,
+                0.5 * (7.0 * f).sin(),
+                -0.2 - 2.6 * (3.0 * f).cos().abs(),
+            );
+            let d = (target - eye.position).normalize();
+            let (got, want) = (
+                face_sum(&a, eye.position, d),
+                exact(&vols, &verts, &rad, vp, eye.position, d),
+            );
+            worst = worst.max((got - want).abs() / want.abs().max(1e-3));
+        }
+        eprintln!(
+            "worst relative difference {worst}, {} faces",
+            a.iter().map(|a| a.idx.len() / 3).sum::<usize>()
+        );
+        assert!(worst < 1e-3, "worst relative difference {worst}");
     }
 }
