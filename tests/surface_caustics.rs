@@ -198,26 +198,27 @@ fn vs_reference(scene: &Scene) -> (f32, f32) {
     rel_rmse(&gpu.spectral, &r.spectral, nb)
 }
 
-/// The submerged teapot through the waves against ray + light tracing: the mean agrees to
-/// 0.15% (measured), per pixel the radiance differs by 13–14%. Neither the reference's blur nor
-/// its noise causes this (see `caustic_irradiance_matched_comparison`: with both filtered alike
-/// and the reference at r = 2.5 mm the caustic error stays at 37%): it is the refraction
-/// mapping's choice of the point on steep faces and at the sample planes.
+/// The submerged teapot through the waves against ray + light tracing, measured: the mean
+/// agrees to 0.11%, per pixel the radiance differs by 4.2% (14.3% with the slabs' images
+/// projected straight down, where the refraction mapping took the wrong point on steep faces
+/// and at the sample planes; see `caustic_irradiance_matched_comparison`).
 #[test]
 fn submerged_teapot_matches_the_reference() {
     let (rmse, bias) = vs_reference(&wavy(-0.4, 8, 0.05));
     eprintln!("submerged teapot: per-pixel relative RMSE {rmse}, mean bias {bias}");
     assert!(bias.abs() < 0.01, "mean differs by {bias}");
-    assert!(rmse < 0.16, "per-pixel relative RMSE {rmse}");
+    assert!(rmse < 0.07, "per-pixel relative RMSE {rmse}");
 }
 
-/// The teapot half out of the water: direct view, reflection, shadow on the water.
+/// The teapot half out of the water: direct view, reflection, shadow on the water. Measured:
+/// per-pixel relative RMSE 6.4%, mean bias −0.09% (13.0% with the images projected straight
+/// down).
 #[test]
 fn emerging_teapot_matches_the_reference() {
     let (rmse, bias) = vs_reference(&wavy(-0.15, 8, 0.05));
     eprintln!("emerging teapot: per-pixel relative RMSE {rmse}, mean bias {bias}");
     assert!(bias.abs() < 0.01, "mean differs by {bias}");
-    assert!(rmse < 0.16, "per-pixel relative RMSE {rmse}");
+    assert!(rmse < 0.09, "per-pixel relative RMSE {rmse}");
 }
 
 /// Frame k of the drop is the same whichever frames were computed before (what `--shard`
@@ -298,7 +299,9 @@ fn gpu_irradiance(scene: &Scene, view: &waterlight::reference::surface_caustics:
 }
 
 /// (GPU vs the exact reference, GPU vs the reference read where the sliced lookup reads it,
-/// that sliced lookup vs exact): the caustic irradiance box-filtered over 4 × 4 sub-pixels.
+/// that sliced lookup vs exact): the caustic irradiance box-filtered over 4 × 4 sub-pixels. The
+/// lookup is emulated as the GPU has it: images projected along the mean refracted view, the
+/// cracks at the planes bridged from the lower half of the slab above (`Lookup::ObliqueBridged`).
 fn matched_errors(
     scene: &Scene,
 ) -> (
@@ -307,7 +310,8 @@ fn matched_errors(
     waterlight::reference::surface_caustics::Compared,
 ) {
     use waterlight::reference::surface_caustics as rsc;
-    let view = rsc::caustic_view(scene, matched_reference(1), None).expect("reference");
+    let view =
+        rsc::caustic_view_with(scene, matched_reference(1), None, rsc::Lookup::ObliqueBridged).expect("reference");
     let e = gpu_irradiance(scene, &view);
     let keep = |i: usize| view.valid(i);
     (
@@ -318,29 +322,22 @@ fn matched_errors(
 }
 
 /// The caustic irradiance on the submerged teapot (8 slabs × 5 cm, as fig12a), GPU against the
-/// reference under the matched comparison. Error sources, normalised RMSE of the band sums over
-/// the 262 output pixels that see only the teapot (measured):
+/// reference under the matched comparison, normalised RMSE of the band sums over the 262
+/// output pixels that see only the teapot, 4 × 4 box (measured):
 ///
-/// | comparison | nRMSE | bias |
+/// | comparison | images along the refracted view | straight down (before) |
 /// |---|---|---|
-/// | reference seed 1 vs seed 2 (noise) | 0.56% | 0.00% |
-/// | GPU vs exact, no box filter (1 × 1) | 53.8% | −6.5% |
-/// | GPU vs exact, 2 × 2 / 4 × 4 / 8 × 8 box | 42.5% / 38.3% / 37.5% | −6.0% / −5.1% / −6.0% |
-/// | GPU vs exact, 4 × 4, reference r = 2.5 mm (1.6·10⁷ m⁻²) / 10 mm | 37.6% / 40.0% | |
-/// | the sliced lookup (CPU, exact geometry and light) vs exact, 4 × 4 | 36.8% | −5.8% |
-/// | GPU vs the reference at the sliced lookup's points, 4 × 4 | 7.8% | +0.7% |
+/// | GPU vs exact | 8.6% (bias +1.4%) | 38.3% (bias −5.1%) |
+/// | the sliced lookup (CPU, exact geometry and light) vs exact | 5.2% | 36.8% |
+/// | GPU vs the reference at the sliced lookup's points | 6.9% (bias +2.4%) | 7.8% |
 ///
-/// So the filter matters only without the box (sharp network, sub-pixel shifts), the
-/// reference's noise and kernel hardly at all, and the error is the refraction mapping's choice
-/// of the point: the GPU reproduces the CPU emulation of its lookup to 7.8% (the rest: the
-/// caustic taken at the mid-plane, the volumes' linear interpolation, texels, the two-sided
-/// normal), while the lookup itself is 37% off. The error image shows bands at the sample
-/// planes (too bright on the lid, too dark on the shoulder below it) and dark speckles on the
-/// steep front of the body where rays fall through the slabs to the shadowed floor or the
-/// teapot's inside bottom. The 3% the issue asks for is not reached; these limits guard what is.
-/// With the slabs' images projected along the camera's mean refracted view instead of straight
-/// down (/tmp/h3_patch.diff of this work; emulate it with `Lookup::Oblique` here) the GPU
-/// measured 9.1% (bias +1.3%) against exact, 9.7% against its emulated lookup.
+/// Straight down (measured then: reference seed 1 vs 2 0.56%; no box 53.8%, 2 × 2 / 8 × 8 box
+/// 42.5% / 37.5%; reference r = 2.5 mm / 10 mm 37.6% / 40.0%) the error was the lookup's
+/// choice of the point: steep faces are thin rings in their slab's image and rays slip through
+/// at the planes. Projected along the view the lookup is within 5.2% of exact and the GPU
+/// follows it to 6.9% (the rest: the caustic taken at the mid-plane, the volumes' linear
+/// interpolation, texels, the shadow map). The 3% the issue asks for is not reached; these
+/// limits guard what is.
 #[test]
 fn caustic_irradiance_matched_comparison() {
     let (exact, sliced, lookup) = matched_errors(&closeup(8, 0.05));
@@ -350,26 +347,21 @@ fn caustic_irradiance_matched_comparison() {
     );
     assert!(exact.pixels > 200, "{} pixels see only the teapot", exact.pixels);
     assert!(
-        sliced.nrmse < 0.10,
+        sliced.nrmse < 0.09,
         "GPU vs its lookup emulated on the CPU: {}",
         sliced.nrmse
     );
     assert!(sliced.bias.abs() < 0.03, "GPU vs its lookup: bias {}", sliced.bias);
-    assert!(exact.nrmse < 0.42, "GPU vs exact: {}", exact.nrmse);
-    assert!(exact.bias.abs() < 0.08, "GPU vs exact: bias {}", exact.bias);
-    assert!(
-        lookup.nrmse > 0.25,
-        "the lookup's error should dominate: {}",
-        lookup.nrmse
-    );
+    assert!(exact.nrmse < 0.12, "GPU vs exact: {}", exact.nrmse);
+    assert!(exact.bias.abs() < 0.03, "GPU vs exact: bias {}", exact.bias);
+    assert!(lookup.nrmse < 0.08, "the lookup vs exact: {}", lookup.nrmse);
 }
 
 /// The matched error against the number of slabs (teapot 0.4 m deep, the same 0.4 m cut into
-/// 2 × 20 cm, 8 × 5 cm and 32 × 1.25 cm), measured: 35.7%, 38.3%, 17.7% (and 25.9% at 4,
-/// 26.1% at 16). It falls from 2 or 8 slabs to 32 but not steadily: 2 → 8 it grows, as the
-/// lookup's cracks at the sample planes (see `sliced_lookup_converges_when_projected_along_the_view`) take a share of the
-/// pixels that does not shrink with the spacing. The GPU follows its CPU-emulated lookup to
-/// 7.5–7.8% at every count (measured), so the error is the slicing's.
+/// 2 × 20 cm, 8 × 5 cm and 32 × 1.25 cm), measured: 14.5%, 8.6%, 5.8%, falling steadily with
+/// the images projected along the refracted view (straight down it was 35.7%, 38.3%, 17.7%:
+/// the lookup's cracks at the sample planes took a share of the pixels that did not shrink with
+/// the spacing). The GPU follows its CPU-emulated lookup to 8.4%, 6.9%, 5.8% (measured).
 #[test]
 fn caustic_error_falls_with_more_planes() {
     let mut e = Vec::new();
@@ -386,8 +378,9 @@ fn caustic_error_falls_with_more_planes() {
         );
         e.push(exact.nrmse);
     }
-    assert!(e[2] < 0.6 * e[0], "32 slabs {} vs 2 slabs {}", e[2], e[0]);
-    assert!(e[2] < 0.6 * e[1], "32 slabs {} vs 8 slabs {}", e[2], e[1]);
+    assert!(e[1] < 0.8 * e[0], "8 slabs {} vs 2 slabs {}", e[1], e[0]);
+    assert!(e[2] < 0.8 * e[1], "32 slabs {} vs 8 slabs {}", e[2], e[1]);
+    assert!(e[2] < 0.08, "32 slabs: {}", e[2]);
 }
 
 /// The sliced approximation alone (the CPU's exact geometry and light, only the refraction
@@ -396,9 +389,9 @@ fn caustic_error_falls_with_more_planes() {
 ///
 /// | lookup | 2 | 8 | 32 | 128 slabs |
 /// |---|---|---|---|---|
-/// | as on the GPU (images projected straight down) | 35.3% | 36.8% | 16.3% | 13.9% |
+/// | images projected straight down (the thesis's) | 35.3% | 36.8% | 16.3% | 13.9% |
 /// | the same, cracks at the planes bridged | 35.3% | 25.0% | 14.3% | 7.6% |
-/// | images projected along the mean refracted view | 11.5% | 5.8% | 3.2% | 2.8% |
+/// | images projected along the mean refracted view (the GPU's) | 11.5% | 5.8% | 3.2% | 2.8% |
 ///
 /// Projected straight down, a steep face turned to the eye is a thin ring in its slab's image:
 /// a ray crossing the mid-plane beside it, or crossing a face just under a sample plane (the
@@ -439,11 +432,15 @@ fn sliced_lookup_converges_when_projected_along_the_view() {
 
 /// fig12a at 160 × 120 (each pixel rendered 4 × 4, i.e. the preset's 640 × 480), the matched
 /// comparison of `reference::surface_caustics::matched_error` (what the benchmark should print):
-/// measured caustic irradiance on the teapot 37.1% (bias −4.7%, 92 pixels), radiance 0.57% over
-/// the whole image, 18.9% with the 146 glint pixels masked (floor 18.7%, the teapot 24.7%). With
-/// the images projected along the view (/tmp/h3_patch.diff) the caustic error measured 46.3%
-/// (bias −1.9%) here: the ripples' network is finer than the 1.2 cm box, and what the GPU does
-/// besides the lookup dominates; these limits guard the present pipeline, not the 3% goal.
+/// measured caustic irradiance on the teapot 23.0% (bias −4.2%, 92 pixels), radiance 0.57% over
+/// the whole image, 18.8% with the 146 glint pixels masked (floor 18.7%, the teapot 16.3%);
+/// straight down it was 37.1% (bias −4.7%; the teapot's radiance 24.7%). The lookup itself is
+/// within 5.6% of exact here (28% straight down); the rest is the GPU's texels: the ripples
+/// focus a network finer than the 1.35 mm texels on the lid (half of the light counted), point-
+/// sampled in the caustic atlas and the images, so the error depends on where the texel grid
+/// falls: moving the images' rectangle by ¼, ½, ¾ texel gives 43%, 33%, 32% (mean over the
+/// four 32.9%; straight down, before, 37%, 32%, 37%, 36%, mean 35.5%). These limits guard the
+/// present pipeline and texel grid, not the 3% goal.
 #[test]
 fn fig12a_matched_error() {
     use waterlight::reference::surface_caustics as rsc;
@@ -461,7 +458,7 @@ fn fig12a_matched_error() {
     );
     eprintln!("fig12a: radiance without glints by kind: {:?}", m.image_by_kind);
     assert!(m.caustic.pixels > 60, "{} pixels", m.caustic.pixels);
-    assert!(m.caustic.nrmse < 0.42, "caustic irradiance: {}", m.caustic.nrmse);
+    assert!(m.caustic.nrmse < 0.30, "caustic irradiance: {}", m.caustic.nrmse);
     assert!(m.caustic.bias.abs() < 0.08, "caustic bias: {}", m.caustic.bias);
     assert!(
         m.image_nrmse_no_glints < 0.22,

@@ -1,16 +1,22 @@
 #version 330 core
 // §5.1 sliced object image of slab `tile`: the part of the objects between two sample planes
-// (offsets slab.x..slab.y along frame_n = -z, i.e. depths), seen from above. Radiance
-// (location 0): rho/pi (E + E_a(z)) with the caustic E from the slice's cross-section target:
-// E_h at the point where the refracted sun ray through the object point meets the slab's mid-
-// plane (this slab's tile of the caustic atlas), carried along the ray (x e^{-c dz/|r.z|}), times max(0, -r.n)/|r.z| with r the mean
-// direction of the light there, and the shadow map along the refracted sun. Aux (location 1):
-// (depth of the object point, 1 = covered, 0, 0).
+// (offsets slab.x..slab.y along frame_n = -z, i.e. depths), seen along proj_dir (the refracted
+// view; the image plane's (frame_u, frame_v) is oblique, src/surface_caustics/slices.rs).
+// Radiance (location 0): rho/pi (E + E_a(z)) with the caustic E from the slice's cross-section
+// target: E_h at the point m where the refracted sun ray through the object point meets the
+// slab's mid-plane (this slab's tile of the caustic atlas, drawn with the same (u, v), so
+// looked up at (m.u, m.v)), carried along the ray (x e^{-c dz/|r.z|}), times
+// max(0, -r.n)/|r.z| with r the mean direction of the light there, and the shadow map along
+// the refracted sun, read at the point moved 2 shadow texels along its normal (without it,
+// faces lit at grazing angles shadow themselves: fig12a's caustic bias -11% -> -5%). Aux
+// (location 1): (depth of the object point, 1 = covered, 0, 0).
 in vec3 world;
 in vec3 attr_n;
 in vec4 attr_v;
 uniform int tile;
-uniform vec3 frame_n;
+uniform vec3 frame_u;
+uniform vec3 frame_v;
+uniform vec3 proj_dir;
 uniform vec2 slab;
 uniform float mid_depth;
 uniform vec3 flat_dir;
@@ -34,7 +40,7 @@ void main() {
     // Along the flat-water refracted sun ray from the object point up to the mid-plane.
     vec3 m = world + flat_dir * ((-mid_depth - world.z) / flat_dir.z);
     ivec2 size = ivec2(tile_px);
-    ivec2 px = ivec2(floor((m.xy - rect_min) / rect_size * vec2(size)));
+    ivec2 px = ivec2(floor((vec2(dot(m, frame_u), dot(m, frame_v)) - rect_min) / rect_size * vec2(size)));
     vec4 e_h = vec4(0.0);
     vec3 r = flat_dir;
     if (all(greaterThanEqual(px, ivec2(0))) && all(lessThan(px, size))) {
@@ -44,8 +50,10 @@ void main() {
         if (d.w > 0.0) r = normalize(d.xyz / d.w);
     }
     vec3 n = normalize(attr_n);
-    if (dot(n, frame_n) > 0.0) n = -n; // two-sided: the side seen from above
-    float v = lit(water_shadow, water_shadow_matrix, water_shadow_dir, water_shadow_bias, world);
+    if (dot(n, proj_dir) > 0.0) n = -n; // two-sided: the side seen along the projection
+    // water_shadow_bias = 2 texels + 1 mm (ShadowFrame::new): offset by the 2 texels.
+    vec3 at = world + n * (water_shadow_bias - 1e-3);
+    float v = lit(water_shadow, water_shadow_matrix, water_shadow_dir, water_shadow_bias, at);
     float path = (mid_depth - depth) / abs(r.z); // < 0 above the mid-plane: light not yet lost
     vec4 e = e_h * exp(attenuation * path) * (max(0.0, -dot(r, n)) / abs(r.z)) * v;
     vec4 amb = ambient0 * exp(-k_d * depth);

@@ -9,7 +9,13 @@
 // where the ray crosses the slab's mid-plane; if the image is covered there, the object part
 // of this slab is what the ray meets — one secant step moves the point to where the ray
 // reaches the stored object offset (kept if still covered). The first covered slab wins.
+// With `bridge` (the refraction stack), a slab not covered at the crossing also looks at the
+// slab above at the same point and takes its surface if that lies in the slab's lower half and
+// the ray has passed below it (offset <= this mid-plane's): a surface the ray crosses just
+// under a sample plane, at a slant to the images' projection, is otherwise in neither slab
+// where the ray crosses their mid-planes (a "crack"; dark dots on fig12b's legs).
 // Slabs the ray crosses outside the images' rectangle are skipped without a lookup.
+// (u, v) = (x.u, x.v) need not be orthonormal: the refraction stack's is an oblique projection.
 bool stack_texel(vec3 p, vec3 u, vec3 v, vec2 rect_min, vec2 rect_size, int size, int j, out ivec2 px) {
     vec2 uv = (vec2(dot(p, u), dot(p, v)) - rect_min) / rect_size;
     if (any(lessThan(uv, vec2(0.0))) || any(greaterThanEqual(uv, vec2(1.0)))) return false;
@@ -18,7 +24,8 @@ bool stack_texel(vec3 p, vec3 u, vec3 v, vec2 rect_min, vec2 rect_size, int size
 }
 
 bool trace_stack(sampler2D img, sampler2D aux, vec3 u, vec3 v, vec3 n, vec2 rect_min, vec2 rect_size,
-                 vec2 off0_step, int count, int size, vec3 o, vec3 d, out vec4 radiance, out float dist) {
+                 vec2 off0_step, int count, int size, bool bridge, vec3 o, vec3 d, out vec4 radiance,
+                 out float dist) {
     float dn = dot(d, n);
     if (dn <= 1e-5) return false;
     float on = dot(o, n);
@@ -54,7 +61,21 @@ bool trace_stack(sampler2D img, sampler2D aux, vec3 u, vec3 v, vec3 n, vec2 rect
         ivec2 px;
         if (!stack_texel(o + s * d, u, v, rect_min, rect_size, size, j, px)) continue;
         vec4 a = texelFetch(aux, px, 0);
-        if (a.y < 0.5) continue;
+        if (a.y < 0.5) {
+            // The crack at the plane above: the slab above holds, at the same point, a surface
+            // in its lower half that the ray has already passed below (offset <= this
+            // mid-plane's): take it.
+            ivec2 pb;
+            if (bridge && j > 0 && stack_texel(o + s * d, u, v, rect_min, rect_size, size, j - 1, pb)) {
+                vec4 b = texelFetch(aux, pb, 0);
+                if (b.y > 0.5 && b.x <= mid && b.x >= mid - off0_step.y) {
+                    radiance = texelFetch(img, pb, 0);
+                    dist = max((b.x - on) / dn, 0.0);
+                    return true;
+                }
+            }
+            continue;
+        }
         float s2 = (a.x - on) / dn;
         ivec2 px2;
         if (s2 > 0.0 && stack_texel(o + s2 * d, u, v, rect_min, rect_size, size, j, px2)

@@ -44,7 +44,7 @@ vec4 shade_water(vec3 world, vec3 d, vec3 n, vec3 t, vec3 r) {
     vec4 l_end;
     float dist;
     bool hit = trace_stack(under_img, under_aux, under_u, under_v, under_n, under_rect_min, under_rect_size,
-                           under_off, under_count, under_size, world, t, l_end, dist);
+                           under_off, under_count, under_size, true, world, t, l_end, dist);
     if (!hit && floor_depth > 0.0 && t.z < 0.0) {
         float s = (-floor_depth - world.z) / t.z;
         vec3 q = world + s * t;
@@ -69,7 +69,7 @@ vec4 shade_water(vec3 world, vec3 d, vec3 n, vec3 t, vec3 r) {
     // Above the water.
     vec4 l_obj;
     bool seen = trace_stack(above_img, above_aux, above_u, above_v, above_n, above_rect_min, above_rect_size,
-                            above_off, above_count, above_size, world, r, l_obj, dist);
+                            above_off, above_count, above_size, false, world, r, l_obj, dist);
     vec4 l_refl;
     if (seen) {
         l_refl = R * l_obj + (slope_variance > 0.0 ? glitter(-d, n) : vec4(0.0));

@@ -61,7 +61,11 @@ impl Frame {
         let mesh = SurfaceMesh::build(&s.field, s.time, s.min, s.max, s.cells[0], s.cells[1])?;
         let geo = SceneGeometry::build(scene)?;
         let p = &scene.surface_caustics;
-        let under = Stack::refraction(p, &geo.objects);
+        let aspect = scene.image.width as f32 / scene.image.height as f32;
+        let forward = scene.camera.frame(aspect).forward;
+        let sun = crate::scene::lighting::Lighting::new(scene).sun_dir;
+        let flat_dir = refracted_sun(sun, n_path);
+        let under = Stack::refraction(p, &geo.objects, Stack::refraction_direction(forward, n_path), flat_dir);
         if under.uncovered_depth(&geo.objects) > 0.0 && !geo.objects.positions.is_empty() {
             log::warn!(
                 "scene `{}`: objects reach {:.3} m below the last of {} slabs × {} m; that part is not sliced",
@@ -71,10 +75,7 @@ impl Frame {
                 p.spacing
             );
         }
-        let aspect = scene.image.width as f32 / scene.image.height as f32;
-        let above = Stack::reflection(p, &geo.objects, scene.camera.frame(aspect).forward);
-        let sun = crate::scene::lighting::Lighting::new(scene).sun_dir;
-        let flat_dir = refracted_sun(sun, n_path);
+        let above = Stack::reflection(p, &geo.objects, forward);
         let refl_dir = Vec3::new(-sun.x, -sun.y, sun.z);
         let bounds = |pred: &dyn Fn(&Vec3) -> bool| {
             let pts: Vec<Vec3> = geo.objects.positions.iter().copied().filter(|q| pred(q)).collect();
@@ -159,8 +160,11 @@ impl Frame {
             let mut vols = IlluminationVolumes::build(&self.mesh, sun, &e, n_path, &n, &c, &planes);
             vols.block_vertices(blocked);
             let lit = |t: usize| (0..vols.bands()).any(|b| vols.flux(t, b) > 0.0);
+            // A cross-section's box in the refraction stack's (u, v) (where slice.vert draws it).
             let tri_bounds = |v: &IlluminationVolumes, t: usize, level: usize| {
-                let pts = v.volume_triangle(t).map(|i| v.level_position(i as usize, level));
+                let pts = v
+                    .volume_triangle(t)
+                    .map(|i| self.under.uv(v.level_position(i as usize, level)));
                 let lo = pts[0].min(pts[1]).min(pts[2]);
                 let hi = pts[0].max(pts[1]).max(pts[2]);
                 (lo, hi)
@@ -172,7 +176,7 @@ impl Frame {
                         .filter(|&t| lit(t))
                         .filter(|&t| {
                             let (lo, hi) = tri_bounds(&vols, t, k + 1);
-                            self.under.covers(lo.truncate(), hi.truncate(), 2.0 * texel)
+                            self.under.covers(lo, hi, 2.0 * texel)
                         })
                         .collect();
                     vols.level_triangles(&keep, k + 1)

@@ -46,15 +46,18 @@
 //! **Choosing the slice per pixel.** The refracted ray crosses the slabs in depth order; the
 //! first slab whose image is covered where the ray crosses its mid-plane holds what the ray
 //! meets; one secant step then moves the lookup to where the ray reaches the depth stored in
-//! that texel. Steep object faces inside one slab are where this errs: projected straight down
-//! (the thesis's images) a steep face turned toward the eye is a thin ring in its slab's image,
-//! and a ray crossing the mid-plane beside the ring, or crossing a face just under a plane
-//! ("cracks" between slabs), falls through to what lies behind. Measured against exact ray
-//! tracing with exact light (`reference::surface_caustics::matched`, a submerged teapot
-//! close-up): 36% at 2 slabs, 38% at 8, 18% at 32 — slowly, not steadily; images projected
-//! along the mean refracted view would converge (CPU emulation: 11.5%, 5.8%, 3.2%)
-//! (`tests/surface_caustics.rs`: `caustic_error_falls_with_more_planes`,
-//! `sliced_lookup_converges_when_projected_along_the_view`).
+//! that texel. The images are projected along the camera's mean refracted viewing direction
+//! (`slices::Stack::refraction`; depth still the offset), not straight down as the thesis's:
+//! straight down a steep face turned toward the eye is a thin ring in its slab's image, and a
+//! ray crossing the mid-plane beside the ring, or crossing a face just under a plane ("cracks"
+//! between slabs), falls through to what lies behind; along the view a ray meets in its slab's
+//! image the point it meets. Measured against exact ray tracing with exact light
+//! (`reference::surface_caustics::matched`, a submerged teapot close-up): 14.5% at 2 slabs,
+//! 8.6% at 8, 5.8% at 32, falling steadily (straight down it was 36%, 38%, 18%; the lookup alone,
+//! CPU-emulated: 11.5%, 5.8%, 3.2%) (`tests/surface_caustics.rs`:
+//! `caustic_error_falls_with_more_planes`, `sliced_lookup_converges_when_projected_along_the_view`).
+//! A ray crossing a surface just under a sample plane at a slant to the projection is bridged
+//! from the slab above (`stacks.glsl`).
 pub mod animate;
 mod frame;
 pub mod model;

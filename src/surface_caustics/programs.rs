@@ -132,6 +132,7 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
                     ("slab", Vec2),
                     ("mid_depth", Float),
                     ("flat_dir", Vec3),
+                    ("proj_dir", Vec3),
                     ("caustic_e", Sampler2d),
                     ("caustic_dir", Sampler2d),
                     ("attenuation", Vec4),

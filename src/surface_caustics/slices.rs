@@ -7,10 +7,18 @@
 //! image covers the same square rectangle of (u, v) with `size`² texels, the slabs' tiles
 //! stacked vertically in one atlas (tile j = rows j·size … (j+1)·size − 1).
 //!
-//! - **Under the water** (refraction mapping): n = −z (offset = depth), u = x, v = y, off0 = 0,
-//!   step = Δ: slab k is the part of the objects between the sample planes at depths kΔ and
-//!   (k+1)Δ, seen from above; its caustic light comes from the illumination volumes cut at the
-//!   mid-plane (k+½)Δ. Only slabs down to the objects' deepest point are drawn.
+//! - **Under the water** (refraction mapping): n = −z (offset = depth), off0 = 0, step = Δ: slab
+//!   k is the part of the objects between the sample planes at depths kΔ and (k+1)Δ; its
+//!   caustic light comes from the illumination volumes cut at the mid-plane (k+½)Δ. Only slabs
+//!   down to the objects' deepest point are drawn. The images are projected along `proj`, the
+//!   camera's forward direction refracted by the flat surface (−z where that does not go down
+//!   by more than 0.05, as the thesis's straight-down images): u = (1, 0, −p_x/p_z), v = (0, 1,
+//!   −p_y/p_z), so (q·u, q·v) is where the line through q along `proj` meets z = 0 (an oblique
+//!   projection; u, v are neither unit nor ⟂ n). A refracted viewing ray runs nearly along
+//!   `proj`, so a face turned to the eye is seen in its slab's image as the ray sees it, where
+//!   straight down a steep face is a thin ring the rays slip past at the planes. The rectangle
+//!   holds the submerged surface's (u, v) and the caustic lookups of `object_under.frag` (taken
+//!   up to Δ/2 away along the refracted sun, at the slab's mid-plane).
 //! - **Above the water** (reflection mapping): n = the camera's forward direction made
 //!   horizontal, v = z, u = v × n; the slabs split the objects' parts above z = 0 along n into
 //!   `reflection_planes` equal parts. Seen along n they are what a reflected ray travelling
@@ -26,9 +34,13 @@ const MARGIN_TEXELS: f32 = 2.0;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Stack {
+    /// Image-plane axes: a point's (u, v) is (x·u, x·v).
     pub u: Vec3,
     pub v: Vec3,
     pub n: Vec3,
+    /// The direction the images are projected along (unit; the side of a surface seen in an
+    /// image is the one facing −proj): the refracted view under the water, n above it.
+    pub proj: Vec3,
     pub rect_min: Vec2,
     /// Side of the square rectangle (both components equal).
     pub rect_size: Vec2,
@@ -49,11 +61,12 @@ fn square(lo: Vec2, hi: Vec2, size: usize) -> (Vec2, Vec2) {
 }
 
 impl Stack {
-    fn empty(u: Vec3, v: Vec3, n: Vec3, size: usize) -> Stack {
+    fn empty(u: Vec3, v: Vec3, n: Vec3, proj: Vec3, size: usize) -> Stack {
         Stack {
             u,
             v,
             n,
+            proj,
             rect_min: Vec2::ZERO,
             rect_size: Vec2::ONE,
             off0: 0.0,
@@ -63,27 +76,53 @@ impl Stack {
         }
     }
 
+    /// The direction the refraction stack's images are projected along: the camera's
+    /// `forward` refracted into the water (index ratio 1/`n_path`), −z where it would not go
+    /// down by more than 0.05 (the same rule as `reference::surface_caustics::Lookup::Oblique`).
+    pub fn refraction_direction(forward: Vec3, n_path: f32) -> Vec3 {
+        crate::optics::interface::refract(forward.normalize(), Vec3::Z, 1.0 / n_path)
+            .filter(|t| t.z < -0.05)
+            .unwrap_or(Vec3::NEG_Z)
+    }
+
     /// The refraction stack of the objects' parts under z = 0 (at most `p.planes` slabs;
-    /// parts deeper than planes × spacing are not represented, see [`Stack::uncovered_depth`]).
-    pub fn refraction(p: &SurfaceCausticsParams, objects: &TriangleMesh) -> Stack {
-        let (u, v, n) = (Vec3::X, Vec3::Y, Vec3::NEG_Z);
-        let under: Vec<Vec3> = objects.positions.iter().copied().filter(|q| q.z < 0.0).collect();
+    /// parts deeper than planes × spacing are not represented, see [`Stack::uncovered_depth`]),
+    /// its images projected along `proj` (unit, going down: [`Stack::refraction_direction`]),
+    /// with room for caustic lookups along the refracted sun `sun` (unit, going down).
+    pub fn refraction(p: &SurfaceCausticsParams, objects: &TriangleMesh, proj: Vec3, sun: Vec3) -> Stack {
+        let n = Vec3::NEG_Z;
+        let u = Vec3::new(1.0, 0.0, -proj.x / proj.z);
+        let v = Vec3::new(0.0, 1.0, -proj.y / proj.z);
+        // The submerged surface: the vertices under z = 0 and where edges cross z = 0.
+        let mut under: Vec<Vec3> = objects.positions.iter().copied().filter(|q| q.z < 0.0).collect();
+        for t in objects.triangles() {
+            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                if (a.z < 0.0) != (b.z < 0.0) {
+                    under.push(a + (b - a) * (a.z / (a.z - b.z)));
+                }
+            }
+        }
         if under.is_empty() {
-            return Stack::empty(u, v, n, p.slice_size);
+            return Stack::empty(u, v, n, proj, p.slice_size);
         }
         let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
         let mut deepest: f32 = 0.0;
         for q in &under {
-            lo = lo.min(q.truncate());
-            hi = hi.max(q.truncate());
+            let uv = Vec2::new(q.dot(u), q.dot(v));
+            lo = lo.min(uv);
+            hi = hi.max(uv);
             deepest = deepest.max(-q.z);
         }
-        let (rect_min, rect_size) = square(lo, hi, p.slice_size);
+        // A point up to Δ/2 from its slab's mid-plane looks its caustic up where the refracted
+        // sun through it meets that plane: (u, v) moved by up to Δ/2 |s_xy/s_z − p_xy/p_z|.
+        let reach = (sun.truncate() / sun.z - proj.truncate() / proj.z).abs() * (0.5 * p.spacing);
+        let (rect_min, rect_size) = square(lo - reach, hi + reach, p.slice_size);
         let count = ((deepest / p.spacing).ceil() as usize).clamp(1, p.planes);
         Stack {
             u,
             v,
             n,
+            proj,
             rect_min,
             rect_size,
             off0: 0.0,
@@ -107,7 +146,7 @@ impl Stack {
         let u = v.cross(n);
         let above: Vec<Vec3> = objects.positions.iter().copied().filter(|q| q.z > 0.0).collect();
         if above.is_empty() {
-            return Stack::empty(u, v, n, p.slice_size);
+            return Stack::empty(u, v, n, n, p.slice_size);
         }
         let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
         let (mut omin, mut omax) = (f32::INFINITY, f32::NEG_INFINITY);
@@ -126,6 +165,7 @@ impl Stack {
             u,
             v,
             n,
+            proj: n,
             rect_min,
             rect_size,
             off0: omin - pad,
@@ -261,7 +301,7 @@ mod tests {
             Vec3::new(0.3, 0.4, -0.05),
             Vec3::new(0.0, 0.0, 0.5),
         ]);
-        let s = Stack::refraction(&params(), &m);
+        let s = Stack::refraction(&params(), &m, Vec3::NEG_Z, Vec3::NEG_Z);
         assert_eq!(s.count, 4, "0.35 m deep in 0.1 m slabs");
         assert!(s.covers(Vec2::new(-0.2, 0.1), Vec2::new(0.3, 0.4), 0.0));
         assert!(s.rect_min.x < -0.2 && s.rect_min.x + s.rect_size.x > 0.3);
@@ -270,9 +310,37 @@ mod tests {
         assert!((lo - 0.2).abs() < 1e-6 && (hi - 0.3).abs() < 1e-6);
         assert_eq!(s.uncovered_depth(&m), 0.0);
         let deep = mesh(&[Vec3::new(0.0, 0.0, -1.5)]);
-        let s = Stack::refraction(&params(), &deep);
+        let s = Stack::refraction(&params(), &deep, Vec3::NEG_Z, Vec3::NEG_Z);
         assert_eq!(s.count, 10);
         assert!((s.uncovered_depth(&deep) - 0.5).abs() < 1e-5);
+    }
+
+    #[test]
+    fn refraction_stack_projects_along_the_refracted_view() {
+        let forward = Vec3::new(0.0, 1.0, -1.0).normalize();
+        let proj = Stack::refraction_direction(forward, 1.34);
+        assert!(proj.y > 0.4 && proj.y < 0.6 && proj.z < -0.8, "{proj}");
+        // Looking up: no refracted view under the water, straight down.
+        let up = Vec3::new(0.0, 0.6, 0.8);
+        assert_eq!(Stack::refraction_direction(up, 1.34), Vec3::NEG_Z);
+        let m = mesh(&[Vec3::new(0.0, 0.0, -0.1), Vec3::new(0.0, 0.2, -0.4)]);
+        let s = Stack::refraction(&params(), &m, proj, Vec3::NEG_Z);
+        // Points on one line along proj share their (u, v): where it meets z = 0.
+        let q = Vec3::new(0.1, 0.05, -0.3);
+        let (a, b) = (s.uv(q), s.uv(q + proj * 0.2));
+        assert!((a - b).length() < 1e-6);
+        let top = q - proj * (q.z / proj.z);
+        assert!((a - top.truncate()).length() < 1e-6 && top.z.abs() < 1e-6);
+        for p in &m.positions {
+            assert!(s.covers(s.uv(*p), s.uv(*p), 0.0));
+        }
+        // Room for the caustic lookups along the refracted sun, Δ/2 = 0.05 from the points.
+        let sun = Vec3::new(0.3, 0.0, -1.0).normalize();
+        let lit = Stack::refraction(&params(), &m, proj, sun);
+        let reach = Vec2::new(0.05 * 0.3, 0.05 * proj.y / -proj.z);
+        for p in &m.positions {
+            assert!(lit.covers(s.uv(*p) - reach, s.uv(*p) + reach, 0.0));
+        }
     }
 
     #[test]

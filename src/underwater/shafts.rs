@@ -43,9 +43,10 @@
 //! blurred over one sub-volume), (3) float cancellation in F(t_b) − F(t_f), kept small by
 //! the reference distance t₀ (terms ~ε Q × the sub-volume's size, not its distance; faces
 //! beyond the scene add exactly 0 where t₀ = t_s; [`reference_distance`]); the order in which
-//! faces are blended changes the result at the 10⁻⁶ level, (4) for a tetrahedron crossing the near plane with the eye outside it,
-//! the piece between the eye and the near plane (≤ `near`) is counted from 0, (5) with
-//! `"fragment"`, β at the volume's mean beam direction rather than the local interpolated one.
+//! faces are blended changes the result at the 10⁻⁶ level, (4) for a tetrahedron crossing
+//! the near plane with the eye outside it, the piece between the eye and the near plane
+//! (≤ `near`) is counted from 0, (5) with `"fragment"`, β at the volume's mean beam direction
+//! rather than the local interpolated one.
 //!
 //! **Work (exact savings only).** The pass is bound by its fragments (llvmpipe: ~75% of the
 //! render's CPU time is the rasteriser threads' shader code), several per tetrahedron a ray
@@ -228,7 +229,7 @@ fn tetra_arrays(
     let planes = vols.planes().len();
     let per_volume = 3 * planes;
     let p = |v: u32| Vec3::from_slice(&verts.positions[3 * v as usize..3 * v as usize + 3]);
-    // Sub-volumes in one contiguous range a core; each range's arrays, then joined in order.
+    // Sub-volumes in one contiguous range a core, each range its own arrays (uploaded apart).
     let parts = crate::parallel::map_ranges(n / 3, 2048, |range| {
         let mut out = Arrays::with_capacity(range.len() * 18, range.len() * 30);
         let (mut drawn, mut merged) = (0, 0);

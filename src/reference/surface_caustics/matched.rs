@@ -27,9 +27,9 @@
 //!   Σ E_gpu / Σ E_ref − 1.
 //!
 //! - **The slicing alone**: [`CausticView::sliced`] is the reference's irradiance at the point the
-//!   refraction mapping's lookup picks on exact geometry ([`Lookup`]: as `stacks.glsl` has it,
-//!   or variants), so GPU vs `sliced` is what the GPU does besides the lookup and `sliced` vs
-//!   exact is the slicing's error.
+//!   refraction mapping's lookup picks on exact geometry ([`Lookup`]: as the GPU has it,
+//!   `Lookup::ObliqueBridged`, or variants), so GPU vs `sliced` is what the GPU does besides the
+//!   lookup and `sliced` vs exact is the slicing's error.
 //!
 //! [`matched_error`] also gives the radiance error with the sun's glints masked (the pixels
 //! whose exact mirrored ray falls within 0.5° of the sun's disc, or where the sub-grid glitter
@@ -120,14 +120,20 @@ pub fn caustic_view(scene: &Scene, set: Settings, region: Option<(Vec2, Vec2)>) 
 /// Which refraction-mapping lookup [`CausticView::sliced`] emulates.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Lookup {
-    /// `stacks.glsl` as it is: the first slab covered at its mid-plane crossing, one secant step.
+    /// `stacks.glsl`'s lookup (the first slab covered at its mid-plane crossing, one secant
+    /// step) in the thesis's images, projected straight down (the GPU's before it projected
+    /// them along the view).
     Gpu,
     /// The same, bridging the cracks at the sample planes (see `sliced_lookup_at`).
     Bridged,
-    /// The GPU's lookup with the slabs' images projected along the camera's mean refracted
-    /// viewing direction (refract(forward, +z)) instead of straight down: faces turned to the
-    /// eye are seen in the images as the rays see them.
+    /// The lookup with the slabs' images projected along the camera's mean refracted viewing
+    /// direction (refract(forward, +z)) instead of straight down, as the GPU has them
+    /// (`surface_caustics::slices::Stack::refraction`): faces turned to the eye are seen in the
+    /// images as the rays see them.
     Oblique,
+    /// [`Lookup::Oblique`] with the cracks at the sample planes bridged from the lower half of
+    /// the slab above (see `sliced_lookup_at`): the GPU's lookup.
+    ObliqueBridged,
 }
 
 /// [`caustic_view`] with the sliced lookup `lookup`.
@@ -137,7 +143,11 @@ pub fn caustic_view_with(
     region: Option<(Vec2, Vec2)>,
     lookup: Lookup,
 ) -> Result<CausticView, crate::Error> {
-    let bridge = lookup == Lookup::Bridged;
+    let bridge = match lookup {
+        Lookup::Bridged => Some(1.0),
+        Lookup::ObliqueBridged => Some(0.5),
+        _ => None,
+    };
 
     let ctx = Context::new(scene)?;
     let (w, h) = (scene.image.width, scene.image.height);
@@ -146,7 +156,7 @@ pub fn caustic_view_with(
     let aspect = w as f32 / h as f32;
     let forward = scene.camera.frame(aspect).forward;
     let proj = match lookup {
-        Lookup::Oblique => refract(forward, Vec3::Z, 1.0 / ctx.n_path)
+        Lookup::Oblique | Lookup::ObliqueBridged => refract(forward, Vec3::Z, 1.0 / ctx.n_path)
             .filter(|t| t.z < -0.05)
             .unwrap_or(Vec3::NEG_Z),
         _ => Vec3::NEG_Z,
@@ -278,15 +288,19 @@ pub fn caustic_view_with(
 /// reaches the depth stored there (kept if still covered). Gives the stored point and its
 /// normal (turned up, the side seen from above), None when no slab is covered.
 ///
-/// With `bridge`, a slab not covered at the crossing also looks at the slab above it at the
-/// same point, and takes its surface if the ray has passed below it there: without it a
+/// With `bridge` = Some(f), a slab not covered at the crossing also looks at the slab above it
+/// at the same point, and takes its surface if the ray has passed below it there and it lies
+/// in the lowest f × spacing of that slab (`Lookup::Bridged`: f = 1, `Lookup::ObliqueBridged`
+/// and `stacks.glsl`: f = ½): without it a
 /// surface crossed just under a sample plane and facing the eye lies above the ray's crossing
 /// of the next mid-plane and below its crossing of this one, so neither slab is covered and the
 /// ray falls through the object to whatever lies beneath (the floor, or the inside of the
 /// object's bottom), on a share of the pixels that does not shrink with the spacing. The
 /// bridge makes the error fall steadily with more planes but takes the wrong surface where a
-/// ray went in through a steep wall under an overhang (biased bright at few planes): a
-/// diagnostic of the cracks, not a fix.
+/// ray went in through a steep wall under an overhang (biased bright at few planes): straight
+/// down a diagnostic of the cracks, not a fix. With the images projected along the view and
+/// f = ½ (the GPU's) it is a small gain (close-up at 8 slabs 5.8% → 5.2% against exact; f = 1
+/// made it 6.9%).
 ///
 /// `proj` is the direction the slabs' images are projected along (unit, going down): −z as on
 /// the GPU, or (`Lookup::Oblique`) the camera's mean refracted viewing direction.
@@ -296,7 +310,7 @@ fn sliced_lookup_at(
     t: Vec3,
     spacing: f32,
     slabs: usize,
-    bridge: bool,
+    bridge: Option<f32>,
     proj: Vec3,
 ) -> Option<(Vec3, Vec3)> {
     // What the slab whose top plane is at depth `top` stores where `q` projects.
@@ -318,9 +332,9 @@ fn sliced_lookup_at(
         let top = j as f32 * spacing;
         let at = |s: f32| stored(o + t * s, top);
         let Some(first) = at(s) else {
-            if bridge && j > 0 {
+            if let (Some(reach), true) = (bridge, j > 0) {
                 if let Some(prev) = stored(o + t * s, (j as f32 - 1.0) * spacing) {
-                    if -prev.0.z <= mid {
+                    if -prev.0.z <= mid && -prev.0.z >= top - reach * spacing {
                         return Some(prev);
                     }
                 }
@@ -345,7 +359,7 @@ fn sliced_lookup(
     t: Vec3,
     spacing: f32,
     slabs: usize,
-    bridge: bool,
+    bridge: Option<f32>,
     proj: Vec3,
 ) -> Option<(Vec3, Vec3)> {
     let cast = |start: Vec3, dir: Vec3, t_max: f32| {
