@@ -73,7 +73,7 @@ pub enum Command {
         /// the objects as seen (objects.exr, with world positions) as EXR into DIR.
         #[arg(long, value_name = "DIR")]
         dump_caustics: Option<PathBuf>,
-        /// §5 animations: render frames A..B (or A..=B) of the scene's [animation]; -o then
+        /// §5 animations: render frames A..B (or A..=B) of the scene's `[animation]` table; -o then
         /// needs a frame-number placeholder, e.g. out/frame_{:04}.png (--exr likewise).
         #[arg(long, value_name = "A..B", value_parser = frames::parse_frames)]
         frames: Option<std::ops::Range<usize>>,

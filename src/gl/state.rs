@@ -1,4 +1,4 @@
-//! The whole render state of a pass. Every pass states all of it; [`RenderState::apply`] sets
+//! The whole render state of a pass. Every pass states all of it; `RenderState::apply` sets
 //! every piece (nothing is inherited from the pass before), and [`RenderState::describe`] writes
 //! the same values for `--trace-passes`, so the trace cannot drift from what runs.
 use std::fmt::Write;

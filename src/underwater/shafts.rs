@@ -42,7 +42,7 @@
 //! 0.82%), (2) shadows resolved per vertex only (a shadow edge is
 //! blurred over one sub-volume), (3) float cancellation in F(t_b) − F(t_f), kept small by
 //! the reference distance t₀ (terms ~ε Q × the sub-volume's size, not its distance; faces
-//! beyond the scene add exactly 0 where t₀ = t_s; [`reference_distance`]); the order in which
+//! beyond the scene add exactly 0 where t₀ = t_s; `reference_distance`); the order in which
 //! faces are blended changes the result at the 10⁻⁶ level, (4) for a tetrahedron crossing
 //! the near plane with the eye outside it, the piece between the eye and the near plane
 //! (≤ `near`) is counted from 0, (5) with `"fragment"`, β at the volume's mean beam direction

@@ -213,7 +213,7 @@ impl RippleSim {
         self.time
     }
 
-    /// Current heights hⁿ, metres, index j·(cells[0] + 1) + i.
+    /// Current heights hⁿ, metres, index `j·(cells[0] + 1) + i`.
     pub fn heights(&self) -> &[f32] {
         &self.h
     }
