@@ -15,7 +15,7 @@
 //! Shared physics: [`optics`] (Snell, Fresnel, water IOPs, phase functions, spectra → colour,
 //! sun and sky) and [`surface`] (height fields and the grid mesh). Scenes: [`scene`]. Output:
 //! [`output`] (PNG display-referred, EXR scene-referred, JSON stats). Ground truth:
-//! [`reference`](mod@reference).
+//! [`reference`](mod@reference). CPU work split over the cores: [`parallel`].
 //!
 //! Coordinates: z up, the mean water surface is z = 0, water below. Units: metres, m⁻¹,
 //! nanometres, W m⁻² nm⁻¹ (irradiance) and W m⁻² sr⁻¹ nm⁻¹ (spectral radiance).
