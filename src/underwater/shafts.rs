@@ -131,7 +131,6 @@ struct Tet {
 }
 
 /// The vertex arrays of [`tetra_geometry`].
-#[derive(Default)]
 struct Arrays {
     pos: Vec<f32>,
     q: Vec<f32>,
@@ -227,7 +226,6 @@ fn tetra_arrays(
     let n = tets.len();
     // Tetrahedra come 3 per slab in slab order (`volume * planes + slab`).
     let planes = vols.planes().len();
-    let per_volume = 3 * planes;
     let p = |v: u32| Vec3::from_slice(&verts.positions[3 * v as usize..3 * v as usize + 3]);
     // Sub-volumes in one contiguous range a core, each range its own arrays (uploaded apart).
     let parts = crate::parallel::map_ranges(n / 3, 2048, |range| {
@@ -246,16 +244,18 @@ fn tetra_arrays(
             if x.iter().all(Option::is_none) {
                 continue;
             }
-            let r = vols.mean_direction(3 * sv / per_volume);
+            let r = vols.mean_direction(sv / planes);
             let beam = [r.x, r.y, r.z, reference_distance(prism, eye, view_projection, &p)];
-            // Faces shared by two drawn tetrahedra: (owner a, its face, the other b).
+            // Faces shared by two drawn tetrahedra: (owner a, its face, the other b), and which
+            // faces of each tetrahedron are drawn as one of those instead of on their own.
             let mut shared: Vec<(usize, usize, usize)> = Vec::new();
+            let mut merged_face = [[false; 4]; 3];
             for a in 0..3 {
                 for b in a + 1..3 {
                     let (Some(ta), Some(tb)) = (&x[a], &x[b]) else { continue };
                     for (fa, face) in ta.faces.iter().enumerate() {
                         let key = sorted(face.map(|c| ta.corners[c]));
-                        let Some(fb) = tb.faces.iter().find(|f| sorted(f.map(|c| tb.corners[c])) == key) else {
+                        let Some(fb) = tb.faces.iter().position(|f| sorted(f.map(|c| tb.corners[c])) == key) else {
                             continue;
                         };
                         // Only where A and B lie on the face's two sides (outward normals opposed):
@@ -264,25 +264,20 @@ fn tetra_arrays(
                             let [i, j, k] = f.map(|c| p(t.corners[c]));
                             (j - i).cross(k - i)
                         };
-                        if normal(ta, face).dot(normal(tb, fb)) < 0.0 {
+                        if normal(ta, face).dot(normal(tb, &tb.faces[fb])) < 0.0 {
                             shared.push((a, fa, b));
+                            merged_face[a][fa] = true;
+                            merged_face[b][fb] = true;
                         }
                     }
                 }
             }
-            let is_shared = |t: usize, tet: &Tet, f: &[usize; 3]| {
-                let key = sorted(f.map(|c| tet.corners[c]));
-                shared.iter().any(|&(a, fa, b)| {
-                    let owner = x[a].as_ref().expect("drawn");
-                    (t == a || t == b) && sorted(owner.faces[fa].map(|c| owner.corners[c])) == key
-                })
-            };
             for (t, tet) in x.iter().enumerate() {
                 let Some(tet) = tet else { continue };
                 let base = vertices(tet, &mut out, beam, &p);
-                for f in &tet.faces {
-                    if !is_shared(t, tet, f) {
-                        out.idx.extend(f.map(|c| base + c as u32));
+                for (f, face) in tet.faces.iter().enumerate() {
+                    if !merged_face[t][f] {
+                        out.idx.extend(face.map(|c| base + c as u32));
                     }
                 }
                 drawn += 1;
@@ -318,9 +313,10 @@ fn sorted(mut f: [u32; 3]) -> [u32; 3] {
 /// (∇Q·d)(t − t₀)²/2 (glsl/underwater/shafts.frag): any t₀ common to a tetrahedron's faces
 /// gives the same chord integral F(t_back) − F(t_front), and one near the sub-volume keeps the
 /// terms ~Q × its size instead of ~Q × its distance (the per-pixel sum is a difference of
-/// them: float cancellation ε Q t² |∇Q| / |∫Q|). The distance from the eye to the prism's
-/// centroid; 0 where a corner lies in front of the near plane (or behind the eye), where
-/// clipping removes front faces and the back faces alone must give ∫₀^{t_back}, F(0) = 0.
+/// them: float cancellation ε Q t² |∇Q| / |∫Q|). The distance from the eye to the mean of the
+/// sub-volume's tetrahedron corners; 0 where a corner lies in front of the near plane (or
+/// behind the eye), where clipping removes front faces and the back faces alone must give
+/// ∫₀^{t_back}, F(0) = 0.
 fn reference_distance(prism: &[[u32; 4]], eye: &CameraFrame, view_projection: Mat4, p: &impl Fn(u32) -> Vec3) -> f32 {
     let corners = prism.iter().flatten().map(|&v| p(v));
     let mut sum = Vec3::ZERO;
@@ -446,161 +442,5 @@ pub fn flux_conserving_factor(vols: &IlluminationVolumes, t: usize, s: usize) ->
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::scene::camera::{Camera, Projection};
-    use crate::surface::{HeightField, SurfaceMesh, Wave};
-    use glam::Vec2;
-
-    /// The faces' sum ±F along a ray, as the rasteriser and shafts.frag make it (no scene, no β):
-    /// every face the ray crosses, Q and ∇Q barycentric on it, back faces +F, front faces −F.
-    fn face_sum(parts: &[Arrays], o: Vec3, d: Vec3) -> f64 {
-        parts.iter().map(|a| part_face_sum(a, o, d)).sum()
-    }
-
-    fn part_face_sum(a: &Arrays, o: Vec3, d: Vec3) -> f64 {
-        let p = |i: u32| Vec3::from_slice(&a.pos[3 * i as usize..3 * i as usize + 3]);
-        let mut sum = 0.0f64;
-        for f in a.idx.chunks(3) {
-            let [v0, v1, v2] = [f[0], f[1], f[2]].map(p);
-            let (e1, e2) = (v1 - v0, v2 - v0);
-            let n = e1.cross(e2);
-            let den = -d.dot(n);
-            if den.abs() < 1e-12 {
-                continue;
-            }
-            let w = o - v0;
-            let t = w.dot(n) / den;
-            let b1 = -d.dot(w.cross(e2)) / den;
-            let b2 = -d.dot(e1.cross(w)) / den;
-            if t <= 0.0 || b1 < 0.0 || b2 < 0.0 || b1 + b2 > 1.0 {
-                continue;
-            }
-            let i = f[0] as usize;
-            let q =
-                (1.0 - b1 - b2) * a.q[4 * f[0] as usize] + b1 * a.q[4 * f[1] as usize] + b2 * a.q[4 * f[2] as usize];
-            let gd = a.gx[4 * i] * d.x + a.gy[4 * i] * d.y + a.gz[4 * i] * d.z;
-            let u = (t - a.beam[4 * i + 3]) as f64;
-            let val = q as f64 * u - 0.5 * gd as f64 * u * u;
-            // Outward normal toward the eye (den > 0 means n · d < 0): a front face.
-            sum += if den > 0.0 { -val } else { val };
-        }
-        sum
-    }
-
-    /// The exact integral along the ray of the piecewise-linear Q of every drawn tetrahedron.
-    fn exact(vols: &IlluminationVolumes, verts: &SlabVertices, rad: &[[f32; 4]], vp: Mat4, o: Vec3, d: Vec3) -> f64 {
-        let p = |v: u32| Vec3::from_slice(&verts.positions[3 * v as usize..3 * v as usize + 3]);
-        let planes = vols.planes().len();
-        let mut sum = 0.0;
-        for (ti, tet) in vols.tetrahedra().iter().enumerate() {
-            let factor = flux_conserving_factor(vols, ti / 3 / planes, ti / 3 % planes);
-            let Some(x) = tet_of(tet, rad, factor, vp, &p) else {
-                continue;
-            };
-            let c = tet.map(p);
-            let (mut t0, mut t1) = (0.0f32, f32::INFINITY);
-            for f in x.faces {
-                let n = (c[f[1]] - c[f[0]]).cross(c[f[2]] - c[f[0]]);
-                let (num, den) = ((c[f[0]] - o).dot(n), d.dot(n));
-                if den.abs() < 1e-12 {
-                    if num < 0.0 {
-                        t1 = -1.0;
-                    }
-                } else if den > 0.0 {
-                    t1 = t1.min(num / den);
-                } else {
-                    t0 = t0.max(num / den);
-                }
-            }
-            if t1 > t0 {
-                let q = |t: f32| {
-                    let y = o + d * t - c[0];
-                    x.q[0][0] + x.g[0][0] * y.x + x.g[1][0] * y.y + x.g[2][0] * y.z
-                };
-                sum += 0.5 * (q(t0) + q(t1)) as f64 * (t1 - t0) as f64;
-            }
-        }
-        sum
-    }
-
-    /// Drawing the faces two tetrahedra share once (F(0, ∇Q_A − ∇Q_B)) and the sub-volumes' t₀
-    /// leave each ray's sum equal to the exact integral of the linear interpolant.
-    #[test]
-    fn face_sums_equal_the_chord_integrals() {
-        // Foci from about 1 m down (1 / (A k² (1 − 1/n))): slabs below twist.
-        let wave = Wave {
-            amplitude: 0.1,
-            wavelength: 1.0,
-            direction: 0.4,
-            phase: 0.3,
-        };
-        let mesh = SurfaceMesh::build(
-            &HeightField::Waves(vec![wave]),
-            0.0,
-            Vec2::new(-1.0, -1.0),
-            Vec2::new(1.0, 1.0),
-            8,
-            8,
-        )
-        .unwrap();
-        let sun = Vec3::new(0.3, 0.2, 0.93).normalize();
-        let vols = IlluminationVolumes::build(
-            &mesh,
-            sun,
-            &[1.0],
-            1.334,
-            &[1.334],
-            &[0.1],
-            &[0.5, 1.0, 1.5, 2.0, 2.5, 3.0],
-        );
-        let twisted = |t: usize, s: usize| vols.signed_area(t, s) * vols.signed_area(t, s + 1) < 0.0;
-        assert!(
-            (0..vols.volume_count()).any(|t| (1..6).any(|s| twisted(t, s))),
-            "a focus"
-        );
-        let verts = vols.slab_vertices();
-        // An arbitrary smooth field: Q at a vertex from its position.
-        let rad: Vec<[f32; 4]> = (0..verts.count)
-            .map(|v| {
-                let x = Vec3::from_slice(&verts.positions[3 * v..3 * v + 3]);
-                [1.0 + 0.5 * (3.0 * x.x).sin() + 0.3 * x.z, 0.0, 0.0, 0.0]
-            })
-            .collect();
-        let keep = vec![true; vols.volume_count() * vols.planes().len()];
-        let camera = Camera {
-            projection: Projection::Perspective { fov_y: 1.2 },
-            position: Vec3::new(0.2, -3.0, -1.4),
-            look_at: Vec3::new(0.0, 0.0, -0.8),
-            up: Vec3::Z,
-            near: 0.05,
-            far: 50.0,
-        };
-        let (eye, vp) = (camera.frame(1.0), camera.view_projection(1.0));
-        let a = tetra_arrays(&vols, &verts, &rad, &keep, vp, &eye);
-        assert!(
-            a.iter().all(|a| a.beam.chunks(4).all(|b| b[3] > 1.0)),
-            "t0 of every sub-volume its centre's distance"
-        );
-        let mut worst = 0.0f64;
-        for k in 0..50 {
-            let f = k as f32 / 50.0;
-            let target = Vec3::new(
-                -0.8 + 1.6 * f,
-                0.5 * (7.0 * f).sin(),
-                -0.2 - 2.6 * (3.0 * f).cos().abs(),
-            );
-            let d = (target - eye.position).normalize();
-            let (got, want) = (
-                face_sum(&a, eye.position, d),
-                exact(&vols, &verts, &rad, vp, eye.position, d),
-            );
-            worst = worst.max((got - want).abs() / want.abs().max(1e-3));
-        }
-        eprintln!(
-            "worst relative difference {worst}, {} faces",
-            a.iter().map(|a| a.idx.len() / 3).sum::<usize>()
-        );
-        assert!(worst < 1e-3, "worst relative difference {worst}");
-    }
-}
+#[path = "shafts_tests.rs"]
+mod tests;
