@@ -98,6 +98,8 @@ struct Programs {
     surface: Program,
     caustic: Program,
     shafts: Program,
+    /// Faces between two neighbouring sub-volumes, drawn once (`shafts::tetra_geometry`).
+    shafts_pair: Program,
     composite: Program,
     /// `--dump-caustics`: cross-sections on a sample plane.
     plane: Program,
@@ -187,6 +189,13 @@ impl Underwater {
         let geo = SceneGeometry::build(scene)?;
         let cam = crate::glsl!("common/camera.glsl");
         let uk = UniformKind::Mat4;
+        let shafts_common = crate::glsl!("underwater/shafts_common.glsl");
+        let shaft_uniforms = &[
+            ("view_projection", uk),
+            ("gbuffer", UniformKind::Sampler2d),
+            ("phase_table", UniformKind::Sampler2d),
+            ("phase_at", UniformKind::Int),
+        ];
         let programs = Programs {
             scene: program(
                 ctx,
@@ -234,13 +243,14 @@ impl Underwater {
             shafts: program(
                 ctx,
                 crate::glsl!("underwater/shafts.vert"),
-                crate::glsl!("underwater/shafts.frag").with_libraries(&[cam]),
-                &[
-                    ("view_projection", uk),
-                    ("gbuffer", UniformKind::Sampler2d),
-                    ("phase_table", UniformKind::Sampler2d),
-                    ("phase_at", UniformKind::Int),
-                ],
+                crate::glsl!("underwater/shafts.frag").with_libraries(&[cam, shafts_common]),
+                shaft_uniforms,
+            )?,
+            shafts_pair: program(
+                ctx,
+                crate::glsl!("underwater/shafts_pair.vert"),
+                crate::glsl!("underwater/shafts_pair.frag").with_libraries(&[cam, shafts_common]),
+                shaft_uniforms,
             )?,
             composite: program(
                 ctx,

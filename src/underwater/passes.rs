@@ -230,7 +230,10 @@ impl Underwater {
                 );
                 shafts::tetra_geometry(ctx, &self.vols, &self.verts, &rad, &culled.shafts, vp, &f)?
             } else {
-                Vec::new()
+                shafts::TetraGeometry {
+                    single: Vec::new(),
+                    pairs: Vec::new(),
+                }
             };
             timer.passes.push(crate::render::PassTime {
                 name: "shaft vertex radiance (CPU) + upload".into(),
@@ -243,8 +246,9 @@ impl Underwater {
             su.push(("phase_at", Uniform::Int(vertex_phase as i32)));
             timer.time(ctx, "shafts", || {
                 let name = ("shafts: tetrahedra", "§4.1: tetrahedra of the sub-volumes, vertex radiance interpolated; back faces +F(t), front faces -F(t) give the integral over each chord (additive)");
-                let draws: Vec<Draw> =
-                    tets.iter().map(|g| (&self.programs.shafts, g, su.as_slice())).collect();
+                let single = tets.single.iter().map(|g| (&self.programs.shafts, g, su.as_slice()));
+                let pairs = tets.pairs.iter().map(|g| (&self.programs.shafts_pair, g, su.as_slice()));
+                let draws: Vec<Draw> = single.chain(pairs).collect();
                 run(ctx, name, &t.shafts, zero, RenderState::plain(Some(Blend::ADD), None, false, true), &draws)
             })?;
             // Composition.

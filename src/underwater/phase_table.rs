@@ -4,7 +4,7 @@
 //! Texel i holds β at the scattering angle α_i with sin(α_i / 2) = u², u = i / (N − 1): the map
 //! puts the texels densest at the forward peak (α ≈ 2u² there: Δα = 1.2 × 10⁻⁷ rad at 0, 0.0015°
 //! at Petzold's first tabulated angle 0.1°; 3.6° at 180°, where β is flat). The shader
-//! (`glsl/underwater/shafts.frag`) finds u from the unit beam direction r and the unit direction
+//! (`glsl/underwater/shafts_common.glsl`) finds u from the unit beam direction r and the unit direction
 //! to the eye ω as u = √(|r − ω| / 2), since |r − ω| = 2 sin(α/2): one length and one square
 //! root a fragment, where α = atan(|r × ω|, r · ω) cost the shafts ~20% of their time (fig8a
 //! 640×480: 1.93 s with the atan, measured 2026-12-13). |r − ω| keeps its absolute precision

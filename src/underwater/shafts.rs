@@ -53,15 +53,23 @@
 //! crosses. [`tetra_geometry`] leaves out the tetrahedra of sub-volumes that [`super::cull`]
 //! finds wholly off screen and tetrahedra wholly outside one clip plane (no fragment either
 //! way, so the image is unchanged bit for bit; see there why there is no depth culling here):
-//! fig8a draws 193 421 of 359 424. A face two tetrahedra of one sub-volume share is drawn once
-//! ([`tetra_geometry`]): 10 faces a sub-volume instead of 12 (fig8a: 128 322 shared faces).
-//! Where a slab holds a focus the prism twists, its tetrahedra overlap and a "shared" face has
-//! both on one side: those stay two faces (merging them there was the 11%-on-a-few-pixels
-//! error of an earlier attempt; `face_sums_equal_the_chord_integrals` has such slabs).
-//! Measured (fig8a, 640×480, llvmpipe, bench medians): shafts 1.93 s → 1.72 s with β
-//! indexed by √(|r − ω|/2) (no atan), → 1.65 s with one filtered fetch, → ~1.35 s with the
-//! shared faces drawn once; the image moved by 5·10⁻⁶ relative RMSE. Of the ~1.35 s, ~0.25 s
-//! is per triangle (the time at 160×120) and the rest per fragment.
+//! fig8a draws 193 421 of 359 424. A face two drawn tetrahedra share is drawn once
+//! ([`tetra_geometry`]): within a sub-volume (its two diagonal cuts, fig8a 128 138 faces) and
+//! between the sub-volumes of neighbouring volumes in one slab (their side quads, fig8a
+//! 190 453 faces, which carry both tetrahedra's attributes: `shafts_pair.frag`). Where a slab
+//! holds a focus the prism twists and its tetrahedra overlap, and past a focus neighbouring
+//! volumes overlap: a "shared" face then has both tetrahedra on one side and stays two faces
+//! (merging them there was the 11%-on-a-few-pixels error of an earlier attempt;
+//! `face_sums_equal_the_chord_integrals` has such slabs and fails at 0.76 without the test).
+//! ∇Q · d comes from the interpolated ∇Q · (x − eye) ([`Slope`]): 4 floats a vertex instead of
+//! a flat 12. Measured (fig8a, 640×480, llvmpipe, bench medians): shafts 1.93 s → 1.72 s with
+//! β indexed by √(|r − ω|/2) (no atan), → 1.65 s with one filtered fetch, → ~1.35 s with the
+//! diagonal cuts drawn once, → ~1.1–1.2 s with the side quads drawn once (fragments 71.7 M →
+//! 46.2 M: a nearly horizontal ray crosses side quads far more often than anything else, 71%
+//! of the fragments were on them; a face between two sub-volumes costs ~1.5 faces of one,
+//! two β fetches, and the arrays' CPU side grew ~170 → ~250 ms); the image moved by
+//! 5·10⁻⁶, then 4·10⁻⁷ relative RMSE. Of the ~1.1 s, ~0.28 s is per triangle (the time at
+//! 160×120) and the rest per fragment (~17 ns a fragment at 1280×960).
 //! The vertices' Q is only evaluated where a drawn tetrahedron uses them.
 use glam::{Mat3, Mat4, Vec3};
 
@@ -130,27 +138,92 @@ struct Tet {
     faces: [[usize; 3]; 4],
 }
 
-/// The vertex arrays of [`tetra_geometry`].
-struct Arrays {
-    pos: Vec<f32>,
+impl Tet {
+    /// The (unnormalised) outward normal of face `f`.
+    fn normal(&self, f: usize, p: &impl Fn(u32) -> Vec3) -> Vec3 {
+        let [i, j, k] = self.faces[f].map(|c| p(self.corners[c]));
+        (j - i).cross(k - i)
+    }
+
+    /// The face whose corners are the GL vertices `key` (ascending).
+    fn face_with(&self, key: [u32; 3]) -> Option<usize> {
+        self.faces
+            .iter()
+            .position(|f| sorted(f.map(|c| self.corners[c])) == key)
+    }
+}
+
+/// One tetrahedron's attributes at face vertices: Q, its slope toward the vertex
+/// ∇Q · (x − eye) (∇Q · forward for an orthographic camera; see [`Slope`]), and its volume's
+/// mean beam direction r̄ with its sub-volume's reference distance t₀.
+#[derive(Default)]
+struct TetAttrs {
     q: Vec<f32>,
-    gx: Vec<f32>,
-    gy: Vec<f32>,
-    gz: Vec<f32>,
-    /// The volume's mean beam direction r̄ and the sub-volume's reference distance t₀.
+    slope: Vec<f32>,
     beam: Vec<f32>,
+}
+
+impl TetAttrs {
+    fn with_capacity(vertices: usize) -> TetAttrs {
+        TetAttrs {
+            q: Vec::with_capacity(4 * vertices),
+            slope: Vec::with_capacity(4 * vertices),
+            beam: Vec::with_capacity(4 * vertices),
+        }
+    }
+
+    fn push(&mut self, q: [f32; 4], slope: [f32; 4], beam: [f32; 4]) {
+        self.q.extend(q);
+        self.slope.extend(slope);
+        self.beam.extend(beam);
+    }
+}
+
+/// ∇Q · d along a viewing ray from the rasteriser's interpolation. Along the ray x = o + t d
+/// through a face point x, ∇Q · d = ∇Q · (x − o) / t, and ∇Q · (x − o) is affine in x, so
+/// interpolated from the face's vertices (perspective-correct interpolation is the linear one
+/// on the face in 3D) it is exact: one interpolated vec4 instead of a flat 3 × 4 gradient
+/// (fewer bytes a vertex and fewer inputs a triangle), and the fragment divides by its t. For
+/// an orthographic camera d is the forward axis everywhere and ∇Q · d itself is the attribute.
+#[derive(Clone, Copy)]
+struct Slope {
+    eye: Vec3,
+    forward: Option<Vec3>,
+}
+
+impl Slope {
+    fn new(eye: &CameraFrame) -> Slope {
+        Slope {
+            eye: eye.position,
+            forward: eye.orthographic.then_some(eye.forward),
+        }
+    }
+
+    /// The attribute of gradient `g` (rows x, y, z) at the vertex `x`.
+    fn at(&self, g: &[[f32; 4]; 3], x: Vec3) -> [f32; 4] {
+        let v = self.forward.unwrap_or(x - self.eye);
+        std::array::from_fn(|k| g[0][k] * v.x + g[1][k] * v.y + g[2][k] * v.z)
+    }
+}
+
+/// Face vertex arrays: positions, the attributes of the tetrahedron `a` a face bounds and, for
+/// a face between two sub-volumes drawn once ([`tetra_geometry`]), those of the tetrahedron `b`
+/// on its other side (empty otherwise), and the triangles.
+struct Arrays {
+    slope: Slope,
+    pos: Vec<f32>,
+    a: TetAttrs,
+    b: TetAttrs,
     idx: Vec<u32>,
 }
 
 impl Arrays {
-    fn with_capacity(vertices: usize, indices: usize) -> Arrays {
+    fn with_capacity(slope: Slope, vertices: usize, indices: usize, pairs: bool) -> Arrays {
         Arrays {
+            slope,
             pos: Vec::with_capacity(3 * vertices),
-            q: Vec::with_capacity(4 * vertices),
-            gx: Vec::with_capacity(4 * vertices),
-            gy: Vec::with_capacity(4 * vertices),
-            gz: Vec::with_capacity(4 * vertices),
-            beam: Vec::with_capacity(4 * vertices),
+            a: TetAttrs::with_capacity(vertices),
+            b: TetAttrs::with_capacity(if pairs { vertices } else { 0 }),
             idx: Vec::with_capacity(indices),
         }
     }
@@ -159,13 +232,21 @@ impl Arrays {
     fn vertex(&mut self, x: Vec3, q: [f32; 4], g: &[[f32; 4]; 3], beam: [f32; 4]) -> u32 {
         let i = (self.pos.len() / 3) as u32;
         self.pos.extend(x.to_array());
-        self.q.extend(q);
-        self.gx.extend(g[0]);
-        self.gy.extend(g[1]);
-        self.gz.extend(g[2]);
-        self.beam.extend(beam);
+        self.a.push(q, self.slope.at(g, x), beam);
         i
     }
+
+    /// Appends tetrahedron B's attributes at the last vertex (at `x`).
+    fn other(&mut self, x: Vec3, q: [f32; 4], g: &[[f32; 4]; 3], beam: [f32; 4]) {
+        self.b.push(q, self.slope.at(g, x), beam);
+    }
+}
+
+/// The shafts' geometry: faces of one tetrahedron (`glsl/underwater/shafts.vert`) and faces
+/// between two sub-volumes drawn once (`shafts_pair.vert`), one geometry a part each.
+pub struct TetraGeometry {
+    pub single: Vec<Geometry>,
+    pub pairs: Vec<Geometry>,
 }
 
 /// The tetrahedra as vertices (position, Q, ∇Q as three vec4s, the volume's mean beam
@@ -173,12 +254,25 @@ impl Arrays {
 /// pixel are drawn ([`super::cull`]): of the sub-volumes with `keep[volume * planes + slab]`,
 /// those not wholly outside one clip plane of `view_projection`, not unlit and not degenerate.
 ///
-/// A face shared by two drawn tetrahedra A and B of one sub-volume is drawn once, oriented
-/// outward of A, as F(Q_A − Q_B, ∇Q_A − ∇Q_B) = F_A − F_B: F is linear in (Q, ∇Q) for a
-/// common t₀, and Q_A = Q_B on the face (the same vertex values), so its vertices carry Q = 0
-/// and the gradients' difference. A sub-volume's three tetrahedra share two faces: 10 faces
-/// are drawn instead of 12, and the shared ones are the prism's two diagonal cuts, as large as
-/// its sides (fig8a 640×480: shafts −20%).
+/// **Faces drawn once.** A face two drawn tetrahedra A and B share, with A and B on its two
+/// sides (outward normals opposed), adds F_A(t) − F_B(t) along a ray crossing it from B into
+/// A or the opposite: drawn once, oriented outward of A, it gives both terms.
+/// - *Within a sub-volume* (the prism's two diagonal cuts): F is linear in (Q, ∇Q) for the
+///   common t₀ and Q_A = Q_B on the face (the same vertex values), so the face carries
+///   F(Q_A − Q_B, ∇Q_A − ∇Q_B) = F(0, ∇Q_A − ∇Q_B) in the single-tetrahedron layout: 10 faces
+///   are drawn a sub-volume instead of 12 (fig8a 640×480: shafts −20%).
+/// - *Between the sub-volumes of two neighbouring volumes in one slab* (their shared side
+///   quads: the diagonal rule splits them the same way, `illumination::topology`): Q differs
+///   (each volume has its own flux and cross-section, and its own flux-conserving factor), as
+///   do t₀ and r̄, so the face carries both tetrahedra's attributes (`pairs`) and the fragment
+///   evaluates β_A F_A − β_B F_B. A ray nearly horizontal crosses side quads far more often
+///   than anything else (fig8a: 71% of the fragments were on side faces), so this halves the
+///   bulk of the work.
+///
+/// Where a slab holds a focus the prism twists and its tetrahedra overlap, and past a focus
+/// neighbouring volumes overlap: there both tetrahedra lie on one side of the "shared" face and
+/// it stays two faces (merging them there was the 11%-on-a-few-pixels error of an earlier
+/// attempt; `face_sums_equal_the_chord_integrals` has such slabs).
 pub fn tetra_geometry(
     ctx: &Context,
     vols: &IlluminationVolumes,
@@ -187,33 +281,79 @@ pub fn tetra_geometry(
     keep: &[bool],
     view_projection: Mat4,
     eye: &CameraFrame,
-) -> Result<Vec<Geometry>, GlError> {
+) -> Result<TetraGeometry, GlError> {
     let parts = tetra_arrays(vols, verts, radiance, keep, view_projection, eye);
     // One geometry a part (a draw each) rather than one joined copy of ~100 MB.
-    parts
-        .iter()
-        .filter(|a| !a.idx.is_empty())
-        .map(|a| {
-            Geometry::new(
+    let mut out = TetraGeometry {
+        single: Vec::new(),
+        pairs: Vec::new(),
+    };
+    for (single, pairs) in &parts {
+        for (a, list) in [(single, &mut out.single), (pairs, &mut out.pairs)] {
+            if a.idx.is_empty() {
+                continue;
+            }
+            let mut attrs = vec![
+                (0, 3, a.pos.as_slice()),
+                (1, 4, &a.a.q),
+                (2, 4, &a.a.slope),
+                (3, 4, &a.a.beam),
+            ];
+            if !a.b.q.is_empty() {
+                attrs.extend([(4, 4, a.b.q.as_slice()), (5, 4, &a.b.slope), (6, 4, &a.b.beam)]);
+            }
+            list.push(Geometry::new(
                 ctx,
                 "sub-volume tetrahedra",
                 Primitive::Triangles,
-                &[
-                    (0, 3, &a.pos),
-                    (1, 4, &a.q),
-                    (2, 4, &a.gx),
-                    (3, 4, &a.gy),
-                    (4, 4, &a.gz),
-                    (5, 4, &a.beam),
-                ],
+                &attrs,
                 Some(&a.idx),
-            )
-        })
-        .collect()
+            )?);
+        }
+    }
+    Ok(out)
 }
 
-/// The vertex arrays and faces of [`tetra_geometry`], in parts (one a core, sub-volumes in
-/// order).
+/// What a sub-volume's tetrahedra need of the whole mesh to find their neighbours.
+struct Mesh<'a> {
+    vols: &'a IlluminationVolumes,
+    tets: Vec<[u32; 4]>,
+    planes: usize,
+    levels: usize,
+    /// The volume across each edge (corners k, k + 1 mod 3) of every volume's triangle.
+    across: Vec<[Option<u32>; 3]>,
+}
+
+impl Mesh<'_> {
+    /// The sub-volume across side face `face` of `tet` (of sub-volume `sv`) and the face's
+    /// corners there (GL vertex indices, in the face's order: the same surface vertices and
+    /// levels), or `None` for a top, bottom or diagonal face or one on the mesh's boundary.
+    fn across(&self, sv: usize, tet: &Tet, face: &[usize; 3]) -> Option<(usize, [u32; 3])> {
+        let gl = face.map(|c| tet.corners[c]);
+        let corner = gl.map(|v| v as usize % 3);
+        // A side face has two of the three corners of the volume's triangle.
+        let (lo, hi) = (corner.iter().min()?, corner.iter().max()?);
+        if corner.contains(&(3 - lo - hi)) || lo == hi {
+            return None;
+        }
+        let edge = if (*lo, *hi) == (0, 2) { 2 } else { *lo };
+        let t = sv / self.planes;
+        let other = self.across[t][edge]? as usize;
+        let (tri, tri_b) = (self.vols.volume_triangle(t), self.vols.volume_triangle(other));
+        let map = |v: u32| {
+            let level = v as usize / 3 % self.levels;
+            let c = tri_b
+                .iter()
+                .position(|&x| x == tri[v as usize % 3])
+                .expect("a shared edge's vertex");
+            ((other * self.levels + level) * 3 + c) as u32
+        };
+        Some((other * self.planes + sv % self.planes, gl.map(map)))
+    }
+}
+
+/// The vertex arrays and faces of [`tetra_geometry`] in parts (one a core, sub-volumes in
+/// order): (faces of one tetrahedron, faces between two sub-volumes).
 fn tetra_arrays(
     vols: &IlluminationVolumes,
     verts: &SlabVertices,
@@ -221,50 +361,83 @@ fn tetra_arrays(
     keep: &[bool],
     view_projection: Mat4,
     eye: &CameraFrame,
-) -> Vec<Arrays> {
-    let tets = vols.tetrahedra();
-    let n = tets.len();
+) -> Vec<(Arrays, Arrays)> {
+    let n = 3 * vols.slab_count();
     // Tetrahedra come 3 per slab in slab order (`volume * planes + slab`).
     let planes = vols.planes().len();
     let p = |v: u32| Vec3::from_slice(&verts.positions[3 * v as usize..3 * v as usize + 3]);
+    let mut edges = std::collections::HashMap::new();
+    let mut across = vec![[None; 3]; vols.volume_count()];
+    for t in 0..vols.volume_count() {
+        let tri = vols.volume_triangle(t);
+        for k in 0..3 {
+            let (a, b) = (tri[k], tri[(k + 1) % 3]);
+            if let Some((u, l)) = edges.insert((a.min(b), a.max(b)), (t, k)) {
+                across[u][l] = Some(t as u32);
+                across[t][k] = Some(u as u32);
+            }
+        }
+    }
+    let tets = vols.tetrahedra();
+    // Per kept sub-volume its flux-conserving factor and beam (r̄, t₀), used by its own faces
+    // and by its neighbours' faces between them.
+    let per_slab = crate::parallel::map_ranges(n / 3, 4096, |range| {
+        range
+            .map(|sv| {
+                if !keep[sv] {
+                    return (1.0, [0.0; 4]);
+                }
+                let r = vols.mean_direction(sv / planes);
+                let t0 = reference_distance(&tets[3 * sv..3 * sv + 3], eye, view_projection, &p);
+                (
+                    flux_conserving_factor(vols, sv / planes, sv % planes),
+                    [r.x, r.y, r.z, t0],
+                )
+            })
+            .collect::<Vec<_>>()
+    })
+    .concat();
+    let slope = Slope::new(eye);
+    let mesh = Mesh {
+        vols,
+        tets,
+        planes,
+        levels: vols.level_count(),
+        across,
+    };
+    let tets = &mesh.tets;
     // Sub-volumes in one contiguous range a core, each range its own arrays (uploaded apart).
     let parts = crate::parallel::map_ranges(n / 3, 2048, |range| {
-        let mut out = Arrays::with_capacity(range.len() * 18, range.len() * 30);
-        let (mut drawn, mut merged) = (0, 0);
+        let mut out = Arrays::with_capacity(slope, range.len() * 12, range.len() * 15, false);
+        let mut pairs = Arrays::with_capacity(slope, range.len() * 9, range.len() * 9, true);
+        let (mut drawn, mut merged, mut between) = (0, 0, 0);
+        let mut shared: Vec<(usize, usize, usize)> = Vec::with_capacity(3);
+        let mut beyond: Vec<(usize, Tet)> = Vec::with_capacity(6);
         for sv in range {
             let prism = &tets[3 * sv..3 * sv + 3];
             if !keep[sv] {
                 continue; // wholly off screen (super::cull)
             }
-            let factor = flux_conserving_factor(vols, sv / planes, sv % planes);
-            let x: Vec<Option<Tet>> = prism
-                .iter()
-                .map(|tet| tet_of(tet, radiance, factor, view_projection, &p))
-                .collect();
+            let x: [Option<Tet>; 3] =
+                std::array::from_fn(|k| tet_of(&prism[k], radiance, per_slab[sv].0, view_projection, &p));
             if x.iter().all(Option::is_none) {
                 continue;
             }
-            let r = vols.mean_direction(sv / planes);
-            let beam = [r.x, r.y, r.z, reference_distance(prism, eye, view_projection, &p)];
+            let beam = per_slab[sv].1;
             // Faces shared by two drawn tetrahedra: (owner a, its face, the other b), and which
             // faces of each tetrahedron are drawn as one of those instead of on their own.
-            let mut shared: Vec<(usize, usize, usize)> = Vec::new();
+            shared.clear();
             let mut merged_face = [[false; 4]; 3];
             for a in 0..3 {
                 for b in a + 1..3 {
                     let (Some(ta), Some(tb)) = (&x[a], &x[b]) else { continue };
                     for (fa, face) in ta.faces.iter().enumerate() {
-                        let key = sorted(face.map(|c| ta.corners[c]));
-                        let Some(fb) = tb.faces.iter().position(|f| sorted(f.map(|c| tb.corners[c])) == key) else {
+                        let Some(fb) = tb.face_with(sorted(face.map(|c| ta.corners[c]))) else {
                             continue;
                         };
                         // Only where A and B lie on the face's two sides (outward normals opposed):
                         // in a slab holding a focus the prism twists and its tetrahedra overlap.
-                        let normal = |t: &Tet, f: &[usize; 3]| {
-                            let [i, j, k] = f.map(|c| p(t.corners[c]));
-                            (j - i).cross(k - i)
-                        };
-                        if normal(ta, face).dot(normal(tb, &tb.faces[fb])) < 0.0 {
+                        if ta.normal(fa, &p).dot(tb.normal(fb, &p)) < 0.0 {
                             shared.push((a, fa, b));
                             merged_face[a][fa] = true;
                             merged_face[b][fb] = true;
@@ -272,12 +445,64 @@ fn tetra_arrays(
                     }
                 }
             }
+            // The tetrahedra across the side faces that the faces between are drawn with.
+            beyond.clear();
             for (t, tet) in x.iter().enumerate() {
                 let Some(tet) = tet else { continue };
-                let base = vertices(tet, &mut out, beam, &p);
+                let mut base = None;
                 for (f, face) in tet.faces.iter().enumerate() {
-                    if !merged_face[t][f] {
-                        out.idx.extend(face.map(|c| base + c as u32));
+                    if merged_face[t][f] {
+                        continue;
+                    }
+                    let here = face.map(|c| tet.corners[c]);
+                    let pair = mesh.across(sv, tet, face).and_then(|(other, there)| {
+                        if !keep[other] {
+                            return None;
+                        }
+                        let k = (0..3).find(|&k| there.iter().all(|v| tets[3 * other + k].contains(v)))?;
+                        let tet_b = &tets[3 * other + k];
+                        if !drawable(tet_b, radiance, per_slab[other].0, view_projection, &p) {
+                            return None;
+                        }
+                        // Only where A and B lie on the face's two sides: past a focus
+                        // neighbouring volumes overlap. Decided from the face's corners in the
+                        // lower sub-volume's order, so that both sub-volumes decide alike.
+                        let key = sorted(if sv < other { here } else { there });
+                        let [a, b, c] = key.map(p);
+                        let n = (b - a).cross(c - a);
+                        let side = |t: &[u32; 4], f: &[u32; 3]| {
+                            let m = t.iter().find(|v| !f.contains(v)).expect("a fourth corner");
+                            n.dot(p(*m) - a)
+                        };
+                        let (sa, sb) = (side(&tet.corners, &here), side(tet_b, &there));
+                        ((sa > 0.0 && sb < 0.0) || (sa < 0.0 && sb > 0.0)).then_some((other, 3 * other + k, there))
+                    });
+                    match pair {
+                        // Drawn by the sub-volume with the smaller index, skipped by the other.
+                        Some((other, k, there)) => {
+                            if sv < other {
+                                let at = beyond.iter().position(|(i, _)| *i == k).unwrap_or_else(|| {
+                                    let tb = tet_of(&tets[k], radiance, per_slab[other].0, view_projection, &p)
+                                        .expect("drawable");
+                                    beyond.push((k, tb));
+                                    beyond.len() - 1
+                                });
+                                let tb = &beyond[at].1;
+                                let bb = per_slab[other].1;
+                                for (c, v) in face.iter().zip(there) {
+                                    let kb = tb.corners.iter().position(|&x| x == v).expect("a corner of B");
+                                    let x = p(tet.corners[*c]);
+                                    let i = pairs.vertex(x, tet.q[*c], &tet.g, beam);
+                                    pairs.other(x, tb.q[kb], &tb.g, bb);
+                                    pairs.idx.push(i);
+                                }
+                                between += 1;
+                            }
+                        }
+                        None => {
+                            let first = *base.get_or_insert_with(|| vertices(tet, &mut out, beam, &p));
+                            out.idx.extend(face.map(|c| first + c as u32));
+                        }
                     }
                 }
                 drawn += 1;
@@ -295,11 +520,14 @@ fn tetra_arrays(
                 merged += 1;
             }
         }
-        (out, drawn, merged)
+        ((out, pairs), drawn, merged, between)
     });
     let drawn: usize = parts.iter().map(|p| p.1).sum();
     let merged: usize = parts.iter().map(|p| p.2).sum();
-    log::debug!("shafts: {drawn} of {n} tetrahedra drawn, {merged} shared faces drawn once");
+    let between: usize = parts.iter().map(|p| p.3).sum();
+    log::debug!(
+        "shafts: {drawn} of {n} tetrahedra drawn, {merged} faces within and {between} between sub-volumes drawn once"
+    );
     parts.into_iter().map(|p| p.0).collect()
 }
 
@@ -310,7 +538,7 @@ fn sorted(mut f: [u32; 3]) -> [u32; 3] {
 }
 
 /// The reference distance t₀ of a sub-volume's antiderivative F(t) = Q(t)(t − t₀) −
-/// (∇Q·d)(t − t₀)²/2 (glsl/underwater/shafts.frag): any t₀ common to a tetrahedron's faces
+/// (∇Q·d)(t − t₀)²/2 (glsl/underwater/shafts_common.glsl): any t₀ common to a tetrahedron's faces
 /// gives the same chord integral F(t_back) − F(t_front), and one near the sub-volume keeps the
 /// terms ~Q × its size instead of ~Q × its distance (the per-pixel sum is a difference of
 /// them: float cancellation ε Q t² |∇Q| / |∫Q|). The distance from the eye to the mean of the
@@ -346,22 +574,13 @@ fn tet_of(
     view_projection: Mat4,
     p: &impl Fn(u32) -> Vec3,
 ) -> Option<Tet> {
+    if !drawable(tet, radiance, factor, view_projection, p) {
+        return None;
+    }
     // Q × the sub-volume's flux-conserving factor (flux_conserving_factor).
     let rad = tet.map(|v| radiance[v as usize].map(|q| q * factor));
-    if rad.iter().all(|r| r.iter().all(|&x| x == 0.0)) {
-        return None; // unlit (or wholly shadowed): contributes nothing
-    }
     let x = tet.map(p);
-    let clip = x.map(|c| view_projection * c.extend(1.0));
-    if (0..3).any(|a| clip.iter().all(|c| c[a] > c.w) || clip.iter().all(|c| c[a] < -c.w)) {
-        return None; // wholly outside one clip plane: no fragment
-    }
     let (e1, e2, e3) = (x[1] - x[0], x[2] - x[0], x[3] - x[0]);
-    let det = e1.dot(e2.cross(e3));
-    let scale = e1.length() * e2.length() * e3.length();
-    if det.is_nan() || det.abs() <= 1e-9 * scale {
-        return None; // degenerate: zero volume, zero contribution
-    }
     // Rows e_i: M g = ΔL, g = M⁻¹ ΔL.
     let inv = Mat3::from_cols(e1, e2, e3).transpose().inverse();
     let mut g = [[0.0f32; 4]; 3];
@@ -387,6 +606,32 @@ fn tet_of(
         g,
         faces,
     })
+}
+
+/// Whether the tetrahedron with GL vertex indices `tet` can add to a pixel ([`tet_of`] gives
+/// it then): lit, not wholly outside one clip plane, not degenerate.
+fn drawable(
+    tet: &[u32; 4],
+    radiance: &[[f32; 4]],
+    factor: f32,
+    view_projection: Mat4,
+    p: &impl Fn(u32) -> Vec3,
+) -> bool {
+    if tet
+        .iter()
+        .all(|&v| radiance[v as usize].iter().all(|&q| q * factor == 0.0))
+    {
+        return false; // unlit (or wholly shadowed): contributes nothing
+    }
+    let x = tet.map(p);
+    let clip = x.map(|c| view_projection * c.extend(1.0));
+    if (0..3).any(|a| clip.iter().all(|c| c[a] > c.w) || clip.iter().all(|c| c[a] < -c.w)) {
+        return false; // wholly outside one clip plane: no fragment
+    }
+    let (e1, e2, e3) = (x[1] - x[0], x[2] - x[0], x[3] - x[0]);
+    let det = e1.dot(e2.cross(e3));
+    let scale = e1.length() * e2.length() * e3.length();
+    !(det.is_nan() || det.abs() <= 1e-9 * scale) // else degenerate: zero volume, zero contribution
 }
 
 /// Appends the four vertices of `tet` (beam direction and t₀ `beam`); the first one's index.

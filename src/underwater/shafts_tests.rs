@@ -4,10 +4,24 @@ use crate::scene::camera::{Camera, Projection};
 use crate::surface::{HeightField, SurfaceMesh, Wave};
 use glam::Vec2;
 
-/// The faces' sum ±F along a ray, as the rasteriser and shafts.frag make it (no scene, no β):
-/// every face the ray crosses, Q and ∇Q barycentric on it, back faces +F, front faces −F.
-fn face_sum(parts: &[Arrays], o: Vec3, d: Vec3) -> f64 {
-    parts.iter().map(|a| part_face_sum(a, o, d)).sum()
+/// The faces' sum ±F along a ray, as the rasteriser and shafts.frag / shafts_pair.frag make it
+/// (no scene, no β): every face the ray crosses, Q and ∇Q barycentric on it, back faces +F,
+/// front faces −F; F = F_A − F_B on a face between two sub-volumes.
+fn face_sum(parts: &[(Arrays, Arrays)], o: Vec3, d: Vec3) -> f64 {
+    parts
+        .iter()
+        .map(|(a, b)| part_face_sum(a, o, d) + part_face_sum(b, o, d))
+        .sum()
+}
+
+/// F of one tetrahedron's attributes `x` on face `f` at barycentrics (b1, b2), distance t
+/// (a perspective camera at the ray's origin: ∇Q · d = slope / t).
+fn antiderivative(x: &TetAttrs, f: &[u32], b1: f32, b2: f32, t: f32) -> f64 {
+    let lerp =
+        |a: &[f32]| (1.0 - b1 - b2) * a[4 * f[0] as usize] + b1 * a[4 * f[1] as usize] + b2 * a[4 * f[2] as usize];
+    let (q, gd) = (lerp(&x.q), lerp(&x.slope) / t);
+    let u = (t - x.beam[4 * f[0] as usize + 3]) as f64;
+    q as f64 * u - 0.5 * gd as f64 * u * u
 }
 
 fn part_face_sum(a: &Arrays, o: Vec3, d: Vec3) -> f64 {
@@ -28,11 +42,10 @@ fn part_face_sum(a: &Arrays, o: Vec3, d: Vec3) -> f64 {
         if t <= 0.0 || b1 < 0.0 || b2 < 0.0 || b1 + b2 > 1.0 {
             continue;
         }
-        let i = f[0] as usize;
-        let q = (1.0 - b1 - b2) * a.q[4 * f[0] as usize] + b1 * a.q[4 * f[1] as usize] + b2 * a.q[4 * f[2] as usize];
-        let gd = a.gx[4 * i] * d.x + a.gy[4 * i] * d.y + a.gz[4 * i] * d.z;
-        let u = (t - a.beam[4 * i + 3]) as f64;
-        let val = q as f64 * u - 0.5 * gd as f64 * u * u;
+        let mut val = antiderivative(&a.a, f, b1, b2, t);
+        if !a.b.q.is_empty() {
+            val -= antiderivative(&a.b, f, b1, b2, t);
+        }
         // Outward normal toward the eye (den > 0 means n · d < 0): a front face.
         sum += if den > 0.0 { -val } else { val };
     }
@@ -111,11 +124,19 @@ fn face_sums_equal_the_chord_integrals() {
         "a focus"
     );
     let verts = vols.slab_vertices();
-    // An arbitrary smooth field: Q at a vertex from its position.
+    // An arbitrary field, smooth in each volume and different in each (as E_⊥ is): Q at a
+    // vertex from its position and its volume.
+    let per_volume = 3 * vols.level_count();
     let rad: Vec<[f32; 4]> = (0..verts.count)
         .map(|v| {
             let x = Vec3::from_slice(&verts.positions[3 * v..3 * v + 3]);
-            [1.0 + 0.5 * (3.0 * x.x).sin() + 0.3 * x.z, 0.0, 0.0, 0.0]
+            let volume = (v / per_volume) as f32;
+            [
+                1.0 + 0.5 * (3.0 * x.x).sin() + 0.3 * x.z + 0.2 * (1.7 * volume).sin(),
+                0.0,
+                0.0,
+                0.0,
+            ]
         })
         .collect();
     let keep = vec![true; vols.volume_count() * vols.planes().len()];
@@ -130,9 +151,13 @@ fn face_sums_equal_the_chord_integrals() {
     let (eye, vp) = (camera.frame(1.0), camera.view_projection(1.0));
     let a = tetra_arrays(&vols, &verts, &rad, &keep, vp, &eye);
     assert!(
-        a.iter().all(|a| a.beam.chunks(4).all(|b| b[3] > 1.0)),
+        a.iter().all(|(s, p)| [&s.a.beam, &p.a.beam, &p.b.beam]
+            .iter()
+            .all(|b| b.chunks(4).all(|b| b[3] > 1.0))),
         "t0 of every sub-volume its centre's distance"
     );
+    let between: usize = a.iter().map(|(_, p)| p.idx.len() / 3).sum();
+    assert!(between > 0, "faces between sub-volumes drawn once");
     let mut worst = 0.0f64;
     for k in 0..50 {
         let f = k as f32 / 50.0;
@@ -150,7 +175,7 @@ fn face_sums_equal_the_chord_integrals() {
     }
     eprintln!(
         "worst relative difference {worst}, {} faces",
-        a.iter().map(|a| a.idx.len() / 3).sum::<usize>()
+        a.iter().map(|(s, p)| (s.idx.len() + p.idx.len()) / 3).sum::<usize>()
     );
     assert!(worst < 1e-3, "worst relative difference {worst}");
 }
