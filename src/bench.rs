@@ -291,6 +291,7 @@ fn underwater_breakdown(ctx: &Context, scene: &Scene, whole: &[f32]) -> Result<V
         caustics,
     };
     let mut lines = Vec::new();
+    let mut smooth = vec![0.0f32; whole.len()]; // the GPU's ambient + shafts, point-sampled
     for (name, parts) in [
         ("ambient + Snell's window", only(true, false, false)),
         ("shafts", only(false, true, false)),
@@ -304,9 +305,17 @@ fn underwater_breakdown(ctx: &Context, scene: &Scene, whole: &[f32]) -> Result<V
             100.0 * d / whole_norm,
             100.0 * d / norm(&r).max(1e-30)
         ));
+        if !parts.caustics {
+            for (s, v) in smooth.iter_mut().zip(&g.spectral) {
+                *s += v;
+            }
+        }
     }
-    // The caustics with the GPU's pixel footprint matched: 8× finer, box-filtered.
-    const SS: usize = 8;
+    // The caustics with the GPU's pixel footprint matched to the reference's (which averages
+    // the caustic radiance over each pixel exactly): SS × SS samples a pixel, box-filtered.
+    // Caustic lines are far finer than these pixels: 8 × 8 samples still alias them
+    // (fig8a: 19% of the part against 5.7% with 32 × 32).
+    const SS: usize = crate::underwater::CAUSTIC_SUPERSAMPLING;
     let (w, h) = (scene.image.width, scene.image.height);
     let mut fine = scene.clone();
     fine.set_size(w * SS, h * SS)?;
@@ -321,9 +330,14 @@ fn underwater_breakdown(ctx: &Context, scene: &Scene, whole: &[f32]) -> Result<V
     let (r, _) = render_with(scene, set, false, only(false, false, true))?;
     let d = diff(&boxed, &r);
     lines.push(format!(
-        "caustics, GPU {SS}× supersampled and box-filtered: {:.2}% of the whole image ({:.1}% of the part)",
+        "caustics, GPU {SS}×{SS} samples a pixel, box-filtered: {:.2}% of the whole image ({:.1}% of the part)",
         100.0 * d / whole_norm,
         100.0 * d / norm(&r).max(1e-30)
+    ));
+    let matched: Vec<f32> = smooth.iter().zip(&boxed).map(|(a, b)| a + b).collect();
+    lines.push(format!(
+        "whole image, footprints matched (caustics as above, the rest point-sampled as the reference's): {:.2}%",
+        100.0 * diff(&matched, whole) / whole_norm
     ));
     Ok(lines)
 }

@@ -74,6 +74,55 @@ bands = 3
 
 const CUSTOM: &str = "type = \"custom\"\na = 0.08\nb = 0.04\nphase = \"isotropic\"";
 
+/// The reference's caustic radiance, each light-traced hit's radiance averaged over its pixel,
+/// against the closed form L = (ρ/π) E e^{−c t} on a flat floor under a flat surface (E of
+/// [`closed_form`], t the viewing distance along each pixel's centre ray): for an orthographic
+/// and a perspective camera (where each hit's cover of the image plane, cos θ / (l² (ω̂·f̂)³),
+/// varies across the pixel). Measured (100 000 rays/m²): means within 0.05%, per pixel
+/// 0.6–0.8% (the stratified rays' noise).
+#[test]
+fn flat_floor_caustic_radiance_matches_the_closed_form() {
+    for camera in [
+        "projection = \"orthographic\"\nposition = [0.0, 0.0, -3.0]\nlook_at = [0.0, 0.0, -4.0]\nup = [0.0, 1.0, 0.0]\nheight = 1.0",
+        "projection = \"perspective\"\nposition = [0.0, 0.0, -3.0]\nlook_at = [0.3, 0.4, -4.0]\nup = [0.0, 1.0, 0.0]\nfov_deg = 40.0",
+    ] {
+        let text = format!(
+            "name = \"flat\"\npipeline = \"underwater\"\n[image]\nwidth = 16\nheight = 12\n[camera]\n{camera}\n\
+             [sun]\nzenith_deg = 30.0\nazimuth_deg = 0.0\nirradiance = 1.8\n[sky]\nmodel = \"none\"\n[water]\n{CUSTOM}\nindex = 1.34\n\
+             [surface]\nkind = \"flat\"\nmin = [-3.0, -3.0]\nmax = [3.0, 3.0]\ncells = [6, 6]\n\
+             [bottom]\nkind = \"constant\"\ndepth = 4.0\nalbedo = 0.5\n[underwater]\nplanes = 9\nspacing = 0.5\n[spectrum]\nbands = 3\n"
+        );
+        let scene = Scene::from_toml(&text, "flat caustic radiance scene").unwrap();
+        let e = closed_form(&scene);
+        let light = waterlight::scene::lighting::Lighting::new(&scene);
+        let c: Vec<f32> = BandOptics::all(&scene, &light).iter().map(|b| b.c).collect();
+        let set = Settings {
+            rays_per_m2: 100_000.0,
+            ..Settings::default()
+        };
+        let (cpu, _) = render_with(&scene, set, false, CAUSTICS).unwrap();
+        let (w, h) = (16, 12);
+        let (mut ratio, mut sq) = (0.0f64, 0.0f64);
+        for y in 0..h {
+            for x in 0..w {
+                let (o, d) = scene.camera.ray(x as f32, y as f32, w, h);
+                let t = (-4.0 - o.z) / d.z;
+                for b in 0..3 {
+                    let want = 0.5 / std::f32::consts::PI * e[b] * (-c[b] * t).exp();
+                    let r = cpu[(y * w + x) * 3 + b] / want;
+                    ratio += r as f64;
+                    sq += ((r - 1.0) as f64).powi(2);
+                }
+            }
+        }
+        let n = (w * h * 3) as f64;
+        let (mean, rms) = (ratio / n, (sq / n).sqrt());
+        eprintln!("{camera:?}: reference / closed form: mean {mean:.4}, per pixel {rms:.4}");
+        assert!((mean - 1.0).abs() < 0.003, "mean reference / closed form {mean}");
+        assert!(rms < 0.02, "per-pixel relative RMS {rms}");
+    }
+}
+
 /// E = E_sun cos θ T(θ) exp(−c D / cos θ′): the sun's irradiance on a flat floor at depth D
 /// under a flat surface (θ the sun's zenith angle, θ′ refracted, T Fresnel transmittance).
 fn closed_form(scene: &Scene) -> Vec<f32> {
@@ -669,9 +718,9 @@ fn preset_caustics_match_the_volume_model() {
 }
 
 /// Whole image and parts of a preset at 64×48 against the reference, with the caustics
-/// compared through the same filter: the GPU's caustic radiance rendered 8× supersampled and
-/// box-filtered to the reference's pixels (whose light tracing averages over each pixel's
-/// footprint). Returns (whole image point-sampled, whole image matched, caustic radiance
+/// compared through the same filter: the GPU's caustic radiance rendered with
+/// `CAUSTIC_SUPERSAMPLING`² samples a pixel and box-filtered to the reference's pixels (whose
+/// light tracing averages each hit's radiance over its pixel). Returns (whole image point-sampled, whole image matched, caustic radiance
 /// matched, caustic means matched GPU / reference, reference noise of the caustics), all
 /// relative RMSE against the reference's whole image except the caustics' (against its own).
 fn preset_error_budget(name: &str) -> (f32, f32, f32, f32, f32) {
@@ -695,7 +744,7 @@ fn preset_error_budget(name: &str) -> (f32, f32, f32, f32, f32) {
     let (rs, _) = render_with(&scene, set(1), false, SHAFTS).unwrap();
     let (rc, _) = render_with(&scene, set(1), false, CAUSTICS).unwrap();
     let (rc2, _) = render_with(&scene, set(2), false, CAUSTICS).unwrap();
-    const SS: usize = 8;
+    const SS: usize = waterlight::underwater::CAUSTIC_SUPERSAMPLING;
     let mut fine = scene.clone();
     fine.set_size(64 * SS, 48 * SS).unwrap();
     let (g, _) = Underwater::new(&c, &fine).unwrap().render_parts(&c, CAUSTICS).unwrap();
@@ -733,30 +782,55 @@ fn preset_error_budget(name: &str) -> (f32, f32, f32, f32, f32) {
 
 /// The volume model itself against light tracing, both box-filtered over the same cells of the
 /// floor's plane (fig8a's sample plane 12 at 6 m, where the floor lies; no objects: the plane
-/// maps ignore them): `plane_irradiance`'s E_h averaged over 4 × 4 texels (one surface cell,
-/// 0.3125 m) against `light_trace::caustics_on_plane` on the same cells (400 rays a cell).
-/// Measured: means GPU / light tracing 1.0077, relative RMSE 0.50 per cell (0.91 on 2 × 2
-/// texels, 1.73 per texel), light tracing's noise 0.007 (two seeds): the flux is right, but the
-/// caustic network's lines — sharper than a cell — lie and peak differently when each surface
-/// triangle's light is spread uniformly over its cross-section (flux / area) than when each ray is
-/// refracted by the interpolated normal. This, not the GPU's rasterisation, bounds what any
-/// per-pixel caustic comparison can show at the presets' surface grid.
+/// maps ignore them): `plane_irradiance_at`'s E_h averaged over 16 × 16 texels (one surface
+/// cell, 0.3125 m) against `light_trace::caustics_on_plane` on the same cells (400 rays a cell).
+/// The texels point-sample the cross-sections, and near a focus a cross-section is a sliver
+/// finer than a texel: cell averages of 4 × 4 texels measured 0.50 relative RMSE (which an
+/// earlier note took for the model's own error), 8 × 8 0.17, 16 × 16 0.094, light tracing's
+/// noise 0.007 (two seeds), means 1.0019. What is left is the model: each surface triangle's
+/// light spread uniformly over its cross-section (flux / area) rather than each ray refracted
+/// by the interpolated normal. Asserted: < 0.12 at 16 × 16, and below the 8 × 8 figure.
 #[test]
 fn volume_model_floor_caustics_match_light_tracing() {
     let scene = preset_scene("fig8a", 1);
     let c = ctx();
     let p = Underwater::new(&c, &scene).unwrap();
-    let (maps, (lo, hi), [mw, mh]) = p.plane_irradiance(&c).unwrap();
+    let per_cell = |agg: usize| {
+        let (maps, (lo, hi), [mw, mh]) = p.plane_irradiance_at(&c, agg).unwrap();
+        floor_cells_against_light_tracing(&scene, &maps, (lo, hi), [mw, mh], agg)
+    };
+    let (coarse, _, _) = per_cell(8);
+    let (err, ratio, noise) = per_cell(16);
+    eprintln!(
+        "fig8a floor plane, per surface cell: relative RMSE {err:.4} from 16 × 16 texels ({coarse:.4} from 8 × 8), \
+         means {ratio:.4}, light-tracing noise {noise:.4}"
+    );
+    assert!(noise < 0.02, "light tracing's noise {noise}");
+    assert!((ratio - 1.0).abs() < 0.02, "means volume model / light tracing {ratio}");
+    assert!(
+        err < 0.12 && err < coarse,
+        "per-cell relative RMSE {err} (8 × 8: {coarse})"
+    );
+}
+
+/// Plane 12's map averaged over `agg` × `agg` texels a surface cell against light tracing on
+/// the same cells: (relative RMSE, means map / light tracing, light tracing's noise).
+fn floor_cells_against_light_tracing(
+    scene: &Scene,
+    maps: &[Vec<f32>],
+    (lo, hi): (glam::Vec2, glam::Vec2),
+    [mw, mh]: [usize; 2],
+    agg: usize,
+) -> (f32, f32, f32) {
     let k = 11;
     assert!(
         (scene.underwater.spacing * (k + 1) as f32 - 6.0).abs() < 1e-6,
         "plane 12 at the floor's depth"
     );
-    let light = waterlight::scene::lighting::Lighting::new(&scene);
-    let bands = BandOptics::all(&scene, &light);
+    let light = waterlight::scene::lighting::Lighting::new(scene);
+    let bands = BandOptics::all(scene, &light);
     let nb = bands.len();
-    let (mesh, _) = waterlight::underwater::volumes(&scene, &bands, &light).unwrap();
-    let agg = waterlight::underwater::PLANE_TEXELS_PER_CELL;
+    let (mesh, _) = waterlight::underwater::volumes(scene, &bands, &light).unwrap();
     let (cw, ch) = (mw / agg, mh / agg);
     let texel = (hi - lo) / glam::Vec2::new(mw as f32, mh as f32);
     // The cells' rows from the top (hi.y) down, as the maps' rows.
@@ -800,18 +874,13 @@ fn volume_model_floor_caustics_match_light_tracing() {
         }
     }
     let m = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
-    let (err, ratio, noise) = (rel_rmse(&g, &r), m(&g) / m(&r), rel_rmse(&r, &r2) / 2f32.sqrt());
-    eprintln!(
-        "fig8a floor plane, per surface cell: relative RMSE {err:.4}, means {ratio:.4}, light-tracing noise {noise:.4}"
-    );
-    assert!(noise < 0.02, "light tracing's noise {noise}");
-    assert!((ratio - 1.0).abs() < 0.02, "means volume model / light tracing {ratio}");
-    assert!(err < 0.6, "per-cell relative RMSE {err}");
+    (rel_rmse(&g, &r), m(&g) / m(&r), rel_rmse(&r, &r2) / 2f32.sqrt())
 }
 
 /// fig8a's error budget at 64×48 (see [`preset_error_budget`]); limits and measured values at
-/// [`LIMIT_8A`]. Only the ambient light and the shafts are within the issue's 3% per pixel; the
-/// whole image is within 3% only where the caustics are a small share of it (fig8b).
+/// [`LIMIT_8A`]. With the pixel footprints matched the whole image is within the issue's 3%
+/// (asserted under 1%); point-sampled it is not, because the caustic lines are far finer than
+/// these pixels (an 80×60 or 64×48 image aliases them; the reference averages them).
 #[test]
 fn fig8a_error_budget() {
     assert_error_budget("fig8a", LIMIT_8A);
@@ -839,20 +908,13 @@ fn assert_error_budget(name: &str, limits: (f32, f32, f32, f32)) {
 }
 
 /// fig8a's limits: (whole image matched, point-sampled, caustic radiance matched, |caustic
-/// means − 1|). Measured: 0.0635, 0.1955, 0.5910, 0.139 (GPU 14% dark, the teapot's caustics;
-/// the GPU now evaluates the volume model at P — 2% from it, see
-/// [`preset_caustics_match_the_volume_model`] — so this is the volume model's own error against
-/// light tracing, see [`volume_model_floor_caustics_match_light_tracing`]; with E interpolated on
-/// the front faces 0.0632, 0.1690, 0.5880, 0.142); ambient 6.4e-5, shafts 0.0087, reference
-/// noise 0.0044. At 80×60 (the benchmark's size): whole image 0.086 point-sampled, 0.035 matched,
-/// of which the caustics 0.086 and 0.035, the shafts 0.004, the ambient 1e-4 (‖Δ_part‖ over the
-/// reference's whole image).
-const LIMIT_8A: (f32, f32, f32, f32) = (0.075, 0.20, 0.65, 0.17);
-/// fig8b's limits, as [`LIMIT_8A`]. Measured: 0.0254, 0.1856, 0.3028, 0.0026 (with E interpolated
-/// on the front faces 0.0206, 0.1580, 0.2441, 0.015); ambient 6.5e-5,
-/// shafts 0.0087, reference noise 0.0033. At 80×60: whole image 0.080 point-sampled, 0.038 matched.
-/// The caustic limit was 0.30 over the face-interpolated 0.2441; evaluating the volume model at P
-/// (the GPU now within 1.6% of it, [`preset_caustics_match_the_volume_model`]) removed an error
-/// that had partly cancelled the model's own against light tracing, so the limit now sits over
-/// the model's 0.3028 (a GPU exactly equal to the model measures 0.300).
-const LIMIT_8B: (f32, f32, f32, f32) = (0.03, 0.19, 0.33, 0.04);
+/// means − 1|). Measured: 0.0055, 0.1853, 0.0510, 0.012; ambient 6.4e-5, shafts 0.0082,
+/// reference noise 0.0043. Before the reference averaged each hit's own radiance over the
+/// pixel (it divided the pixel's flux by the footprint of the surface at its centre, wrong on
+/// silhouettes and grazing curves) and before the GPU's caustics were box-filtered from 32 × 32
+/// samples a pixel instead of 8 × 8 (which still alias the caustic lines): 0.0635, 0.1955,
+/// 0.5910, 0.139 — which an earlier note took for the volume model's own error.
+const LIMIT_8A: (f32, f32, f32, f32) = (0.01, 0.20, 0.07, 0.03);
+/// fig8b's limits, as [`LIMIT_8A`]. Measured: 0.0045, 0.1852, 0.0317, 0.0015; ambient 6.5e-5,
+/// shafts 0.0082, reference noise 0.0034 (before, as for fig8a: 0.0254, 0.1856, 0.3028, 0.0026).
+const LIMIT_8B: (f32, f32, f32, f32) = (0.01, 0.19, 0.05, 0.02);

@@ -5,11 +5,21 @@
 //! - **Caustics** by light tracing: sun rays through the exact surface mesh
 //!   ([`super::light_trace::trace_refracted`]: refraction, Fresnel), attenuated by e^{−c l} to
 //!   their first hit with the objects' and the floor's triangles (a BVH, exact ray–triangle
-//!   intersection; shadows are implicit: a ray stops at the first surface). Each hit that the
-//!   eye sees (its distance along its pixel's ray matches the pixel's primary hit) and that is
-//!   lit from the eye's side adds its flux to that pixel; the pixel's irradiance is the flux
-//!   over the pixel's footprint on the surface, A = t² Ω_px / |cos θ_view| (Ω_px the pixel's
-//!   solid angle). Noise: about 1/√(rays per footprint).
+//!   intersection; shadows are implicit: a ray stops at the first surface). A hit q that the
+//!   eye sees (nothing between the eye and q) on the side the eye sees (its own shading normal
+//!   n, turned toward the eye) adds to its pixel the pixel-averaged radiance it carries: the
+//!   image is (1 / Δx Δy) ∫ L dx dy over each pixel of the image plane (at unit distance; the
+//!   GPU's caustics box-filtered from many samples a pixel are the same average), and a
+//!   surface element dA at distance l, seen at cos θ = n · ω_eye, covers dA cos θ / (l² (ω̂ ·
+//!   f̂)³) of that plane (ω̂ the direction from the eye, f̂ the forward axis; dA cos θ for an
+//!   orthographic camera), so each ray adds Φ T e^{−c l_in} (ρ(q)/π) e^{−c l} cos θ /
+//!   (l² (ω̂·f̂)³ Δx Δy) with q's own albedo, distance and normal. Silhouette pixels (teapot and
+//!   floor in one pixel) and grazing curves come out right; an earlier estimator, the pixel's
+//!   flux over the footprint of the surface at its centre, was 20× off on single silhouette
+//!   pixels (fig8a: 36% of the caustics' squared error from one pixel). The second output, the
+//!   irradiance on the surface each pixel's centre sees, is still that one: the flux landing
+//!   in the pixel over its footprint A = t² Ω_px / |cos θ_view| (Ω_px the pixel's solid
+//!   angle). Noise: about 1/√(rays per footprint).
 //! - **Shafts** by integrating along each viewing ray, up to its first hit or the surface, the
 //!   illumination volumes' exact beam irradiance (no sample planes): in volume t at depth δ,
 //!   E_⊥ = Σ_v λ_v Φ T_v e^{−c l_v} / |r_v.z| / max(|A(δ)|, A_min) — barycentric weights λ_v in
@@ -135,10 +145,15 @@ pub fn render_with(
             })
         })
         .collect();
-    let irradiance = if parts.caustics {
-        light_trace(scene, &bands, &mesh, &scene_bvh, &visible, n_path, set, &light)
+    let surfaces = Surfaces {
+        bvh: &scene_bvh,
+        mesh: &all,
+        albedo: &albedo,
+    };
+    let (irradiance, caustic_radiance) = if parts.caustics {
+        light_trace(scene, &bands, &mesh, &surfaces, &visible, n_path, set, &light)
     } else {
-        vec![0.0; w * h * nb]
+        (vec![0.0; w * h * nb], vec![0.0; w * h * nb])
     };
     let finder = VolumeFinder::new(&vols, &mesh, bands.iter().map(|b| b.c).collect());
     let row = |y: usize, out: &mut [f32]| {
@@ -148,8 +163,9 @@ pub fn render_with(
             let px = &mut out[x * nb..(x + 1) * nb];
             let (t_end, base): (f32, Vec<f32>) = match &visible[i] {
                 Some(v) => {
-                    let e =
-                        (0..nb).map(|b| irradiance[i * nb + b] + bands[b].ambient(v.p.z) * parts.ambient as i32 as f32);
+                    // The caustics come as pixel-averaged radiance (added below), the ambient
+                    // light at the pixel's centre.
+                    let e = (0..nb).map(|b| bands[b].ambient(v.p.z) * parts.ambient as i32 as f32);
                     let l = e.zip(&v.albedo).map(|(e, a)| a / std::f32::consts::PI * e).collect();
                     (v.t, l)
                 }
@@ -175,7 +191,7 @@ pub fn render_with(
                 } else {
                     0.0
                 };
-                px[b] = base[b] * att + wc * (1.0 - att);
+                px[b] = base[b] * att + wc * (1.0 - att) + caustic_radiance[i * nb + b];
             }
             if parts.shafts {
                 finder.shafts(o, d, t_end.min(cam.far), set.step, &object_bvh, &bands, px);
@@ -186,34 +202,46 @@ pub fn render_with(
     Ok((spectral, irradiance))
 }
 
-/// Caustic irradiance on the visible surfaces by light tracing (see the module docs).
+/// The objects' and the floor's triangles (objects first; albedo −1 marks the floor's corners,
+/// whose albedo is the floor's per band and pattern) and their BVH.
+struct Surfaces<'a> {
+    bvh: &'a Bvh,
+    mesh: &'a crate::scene::models::TriangleMesh,
+    albedo: &'a [f32],
+}
+
+/// Caustics by light tracing (see the module docs): (irradiance on the surface each pixel's
+/// centre sees, radiance averaged over each pixel), spectral per pixel.
 #[allow(clippy::too_many_arguments)]
 fn light_trace(
     scene: &Scene,
     bands: &[BandOptics],
     mesh: &SurfaceMesh,
-    bvh: &Bvh,
+    surfaces: &Surfaces,
     visible: &[Option<Visible>],
     n_path: f32,
     set: Settings,
     light: &Lighting,
-) -> Vec<f32> {
+) -> (Vec<f32>, Vec<f32>) {
     let (w, h) = (scene.image.width, scene.image.height);
     let nb = bands.len();
     let cam = &scene.camera;
     let aspect = w as f32 / h as f32;
     let frame = cam.frame(aspect);
     let vp = cam.view_projection(aspect);
+    let bvh = surfaces.bvh;
     let n_band: Vec<f32> = bands.iter().map(|b| b.n).collect();
     let grid = RayGrid::over_mesh(mesh, set.rays_per_m2, set.seed);
     let flux: Vec<f32> = bands.iter().map(|b| grid.ray_flux(light.sun_dir, b.e_sun)).collect();
+    // The image plane's pixel size (at unit distance for a perspective camera).
+    let (dx, dy) = (2.0 * frame.half[0] / w as f32, 2.0 * frame.half[1] / h as f32);
     // Split the strata rows among threads (each its own sub-grid and seed: still stratified).
     let threads = std::thread::available_parallelism()
         .map_or(1, |n| n.get())
         .min(grid.ny.max(1));
     let per = grid.ny.div_ceil(threads);
     let cell_y = (grid.max.y - grid.min.y) / grid.ny as f32;
-    let parts: Vec<Vec<f32>> = std::thread::scope(|sc| {
+    let parts: Vec<(Vec<f32>, Vec<f32>)> = std::thread::scope(|sc| {
         let handles: Vec<_> = (0..threads)
             .map(|k| {
                 let (j0, j1) = ((k * per).min(grid.ny), ((k + 1) * per).min(grid.ny));
@@ -227,8 +255,9 @@ fn light_trace(
                 let (flux, n_band) = (&flux, &n_band);
                 sc.spawn(move || {
                     let mut acc = vec![0.0f32; w * h * nb];
+                    let mut rad = vec![0.0f32; w * h * nb];
                     if sub.ny == 0 {
-                        return acc;
+                        return (acc, rad);
                     }
                     trace_refracted(mesh, light.sun_dir, n_path, n_band, &sub, |o, d, t| {
                         let Some(hit) = bvh.intersect(o, d, 1e-5, f32::INFINITY) else {
@@ -241,39 +270,83 @@ fn light_trace(
                             return;
                         }
                         let i = y as usize * w + x as usize;
-                        let Some(v) = &visible[i] else { return };
                         // Seen by the eye: nothing between the eye (orthographic: the image plane)
-                        // and q, and lit from the side the eye sees.
+                        // and q.
                         let from = if frame.orthographic {
                             q - frame.forward * frame.forward.dot(q - cam.position)
                         } else {
                             cam.position
                         };
                         let dist = (q - from).length();
-                        let occluded = bvh
-                            .intersect(from, (q - from) / dist, 0.0, dist * (1.0 - 1e-4) - 1e-4)
-                            .is_some();
-                        if occluded || d.dot(v.n) >= 0.0 {
+                        let to_eye = (from - q) / dist;
+                        let occluded = bvh.intersect(from, -to_eye, 0.0, dist * (1.0 - 1e-4) - 1e-4).is_some();
+                        if occluded {
                             return;
                         }
+                        // The hit's own shading normal toward the eye; lit from the eye's side.
+                        let tri = &surfaces.mesh.indices[3 * hit.tri..3 * hit.tri + 3];
+                        let wts = [1.0 - hit.u - hit.v, hit.u, hit.v];
+                        let mut n = (0..3)
+                            .map(|k| surfaces.mesh.normals[tri[k] as usize] * wts[k])
+                            .sum::<Vec3>()
+                            .normalize_or(Vec3::Z);
+                        if n.dot(to_eye) < 0.0 {
+                            n = -n;
+                        }
+                        let cos_view = n.dot(to_eye);
+                        if d.dot(n) >= 0.0 || cos_view <= 0.0 {
+                            return;
+                        }
+                        let a = surfaces.albedo[tri[0] as usize];
+                        // The pixel's average radiance over the image plane, (1 / Δx Δy) ∫ L dx dy:
+                        // a surface element dA at distance l seen at cos θ covers
+                        // dA cos θ |v|³ / l² of the unit-distance image plane (v the unnormalised
+                        // pixel direction, |v|³ = 1 / (d̂·f̂)³), or dA cos θ of an orthographic one.
+                        let cover = if frame.orthographic {
+                            cos_view
+                        } else {
+                            let cos_f = (-to_eye).dot(frame.forward).max(1e-6);
+                            cos_view / (dist * dist * cos_f * cos_f * cos_f)
+                        } / (dx * dy);
+                        let centre = visible[i].as_ref();
                         for b in 0..nb {
-                            acc[i * nb + b] += flux[b] * t[b] * (-bands[b].c * hit.t).exp();
+                            let e = flux[b] * t[b] * (-bands[b].c * hit.t).exp();
+                            let rho = if a >= 0.0 {
+                                a
+                            } else {
+                                bands[b].floor_albedo * model::floor_pattern(&scene.bottom, q.truncate())
+                            };
+                            let view = if frame.orthographic {
+                                (q - from).dot(frame.forward)
+                            } else {
+                                dist
+                            };
+                            rad[i * nb + b] += e * rho / std::f32::consts::PI * (-bands[b].c * view).exp() * cover;
+                            // Irradiance on the surface the pixel's centre sees (module docs).
+                            if let Some(v) = centre {
+                                if d.dot(v.n) < 0.0 {
+                                    acc[i * nb + b] += e;
+                                }
+                            }
                         }
                     });
-                    acc
+                    (acc, rad)
                 })
             })
             .collect();
         handles.into_iter().map(|hd| hd.join().unwrap_or_default()).collect()
     });
     let mut out = vec![0.0f32; w * h * nb];
-    for p in &parts {
+    let mut radiance = vec![0.0f32; w * h * nb];
+    for (p, r) in &parts {
         for (o, v) in out.iter_mut().zip(p) {
+            *o += v;
+        }
+        for (o, v) in radiance.iter_mut().zip(r) {
             *o += v;
         }
     }
     // Footprint of each pixel on its surface: t² Ω_px / |cos θ|, Ω_px = Δx Δy / |v|³.
-    let (dx, dy) = (2.0 * frame.half[0] / w as f32, 2.0 * frame.half[1] / h as f32);
     for (i, vis) in visible.iter().enumerate() {
         let Some(v) = vis else { continue };
         let (_, d) = cam.ray((i % w) as f32, (i / w) as f32, w, h);
@@ -287,7 +360,7 @@ fn light_trace(
             out[i * nb + b] /= area;
         }
     }
-    out
+    (out, radiance)
 }
 
 /// The containment test: which illumination volumes hold a point, and their E_⊥ there.

@@ -89,12 +89,22 @@ fn band_name(nm: f32) -> String {
 
 impl Underwater {
     /// The horizontal irradiance maps of every sample plane, spectral per texel (row 0 at the
-    /// largest y, see the module docs), and the extent and size they cover.
+    /// largest y, see the module docs), and the extent and size they cover, at
+    /// [`PLANE_TEXELS_PER_CELL`] texels a surface cell.
     pub fn plane_irradiance(&self, ctx: &Context) -> Result<PlaneMaps, crate::Error> {
+        self.plane_irradiance_at(ctx, PLANE_TEXELS_PER_CELL)
+    }
+
+    /// [`Self::plane_irradiance`] at `texels_per_cell` texels along a surface cell. The texels
+    /// point-sample the cross-sections: caustic lines finer than a texel (near a focus a
+    /// cross-section is a sliver) are hit or missed, so cell averages of a coarse map alias
+    /// (fig8a's floor against light tracing per cell: 0.50 relative RMSE from 4 × 4 texels,
+    /// 0.17 from 8 × 8, 0.094 from 16 × 16).
+    pub fn plane_irradiance_at(&self, ctx: &Context, texels_per_cell: usize) -> Result<PlaneMaps, crate::Error> {
         let (lo, hi) = plane_extent(self);
         let cell = (self.scene.surface.max - self.scene.surface.min)
             / Vec2::new(self.scene.surface.cells[0] as f32, self.scene.surface.cells[1] as f32);
-        let texel = cell / PLANE_TEXELS_PER_CELL as f32;
+        let texel = cell / texels_per_cell.max(1) as f32;
         let size = ((hi - lo) / texel).ceil();
         let (w, h) = (size.x.max(1.0) as usize, size.y.max(1.0) as usize);
         let hi = lo + Vec2::new(w as f32, h as f32) * texel;

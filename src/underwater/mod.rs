@@ -357,4 +357,11 @@ impl Underwater {
 }
 
 pub use dump::PLANE_TEXELS_PER_CELL;
+
+/// Samples along a pixel's side with which the GPU's caustics are box-filtered where they are
+/// compared with the reference's pixel averages (`waterlight bench`, tests): the caustic
+/// network's lines are far finer than the comparison's pixels (80×60, 64×48), so fewer point
+/// samples alias them (fig8a's caustic radiance against light tracing: 32% of the part at 8×8,
+/// 7.1% at 16×16, 5.7% at 32×32).
+pub const CAUSTIC_SUPERSAMPLING: usize = 32;
 pub use passes::Parts;
