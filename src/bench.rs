@@ -236,18 +236,20 @@ impl std::fmt::Display for BenchRow {
 ///   image's) and relative to the part itself; and the caustics again with the GPU
 ///   supersampled 8× and box-filtered (the reference averages each pixel's footprint).
 /// - §5: [`crate::reference::surface_caustics::matched_error`]: the caustic irradiance on the
-///   submerged objects and the radiance without sun glints, both box-filtered from 4×4 finer
+///   submerged objects and the radiance without sun glints, both box-filtered from 8×8 finer
 ///   renders.
 pub fn error_breakdown(ctx: &Context, scene: &Scene, reference: &[f32]) -> Result<Vec<String>, crate::Error> {
     match scene.pipeline {
         PipelineKind::Underwater => underwater_breakdown(ctx, scene, reference),
         PipelineKind::SurfaceCaustics => {
             use crate::reference::surface_caustics::{matched_error, MatchedSettings};
-            // 160 × 120 output pixels (rendered 4×4 finer): enough pixels on the submerged objects.
+            // 160 × 120 output pixels (rendered 8×8 finer): enough pixels on the submerged objects.
             let mut s = scene.clone();
             s.set_size(160, 160 * scene.image.height / scene.image.width.max(1))?;
             crate::surface_caustics::animate::at_time(&mut s)?;
-            let m = matched_error(&s, MatchedSettings::default(), &mut |sc: &Scene| {
+            let set = MatchedSettings::default();
+            let ss = set.supersample;
+            let m = matched_error(&s, set, &mut |sc: &Scene| {
                 Ok(crate::surface_caustics::SurfaceCaustics::new(ctx, sc)?
                     .render(ctx)?
                     .spectral)
@@ -255,7 +257,7 @@ pub fn error_breakdown(ctx: &Context, scene: &Scene, reference: &[f32]) -> Resul
             let c = &m.caustic;
             let caustic = if c.pixels > 0 {
                 format!(
-                    "caustic irradiance on the submerged objects: nRMSE {:.1}%, bias {:+.1}% ({} px, 4×4 box-filtered both)",
+                    "caustic irradiance on the submerged objects: nRMSE {:.1}%, bias {:+.1}% ({} px, {ss}×{ss} box-filtered both)",
                     100.0 * c.nrmse,
                     100.0 * c.bias,
                     c.pixels
@@ -266,7 +268,7 @@ pub fn error_breakdown(ctx: &Context, scene: &Scene, reference: &[f32]) -> Resul
             Ok(vec![
                 caustic,
                 format!(
-                    "radiance: whole image {:.2}%, without the {} sun-glint pixels {:.1}% (nRMSE, 4×4 box-filtered)",
+                    "radiance: whole image {:.2}%, without the {} sun-glint pixels {:.1}% (nRMSE, {ss}×{ss} box-filtered)",
                     100.0 * m.image_nrmse,
                     m.glint_pixels,
                     100.0 * m.image_nrmse_no_glints

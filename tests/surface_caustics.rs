@@ -430,17 +430,17 @@ fn sliced_lookup_converges_when_projected_along_the_view() {
     );
 }
 
-/// fig12a at 160 × 120 (each pixel rendered 4 × 4, i.e. the preset's 640 × 480), the matched
-/// comparison of `reference::surface_caustics::matched_error` (what the benchmark should print):
-/// measured caustic irradiance on the teapot 23.0% (bias −4.2%, 92 pixels), radiance 0.57% over
-/// the whole image, 18.8% with the 146 glint pixels masked (floor 18.7%, the teapot 16.3%);
-/// straight down it was 37.1% (bias −4.7%; the teapot's radiance 24.7%). The lookup itself is
-/// within 5.6% of exact here (28% straight down); the rest is the GPU's texels: the ripples
-/// focus a network finer than the 1.35 mm texels on the lid (half of the light counted), point-
-/// sampled in the caustic atlas and the images, so the error depends on where the texel grid
-/// falls: moving the images' rectangle by ¼, ½, ¾ texel gives 43%, 33%, 32% (mean over the
-/// four 32.9%; straight down, before, 37%, 32%, 37%, 36%, mean 35.5%). These limits guard the
-/// present pipeline and texel grid, not the 3% goal.
+/// fig12a at 160 × 120 (each pixel rendered 8 × 8, 1280 × 960), the matched comparison of
+/// `reference::surface_caustics::matched_error` (what the benchmark prints): measured caustic
+/// irradiance on the teapot 16.1% (bias −6.2%, 85 pixels), radiance 0.55% over the whole image,
+/// 17.3% with the 230 glint pixels masked (floor 17.3%, the teapot 11.7%). With 4 × 4
+/// sub-pixels it measured 23.0% (bias −4.2%, 92 pixels) and moved between 23% and 43% with
+/// where the images' texel grid fell (¼, ½, ¾ texel shifts): the caustic network the ripples
+/// focus on the lid is finer than a sub-pixel and 16 point samples a pixel alias it (16 × 16:
+/// 14.6%). Straight down it was 37.1% at 4 × 4 (bias −4.7%). The lookup itself is within 5.6%
+/// of exact here (28% straight down); what is left is the GPU's caustic atlas and images, which
+/// point-sample that network at 1.35 mm texels, the volumes' linear interpolation and the
+/// reference's 5 mm kernel. These limits guard the present pipeline, not the 3% goal.
 #[test]
 fn fig12a_matched_error() {
     use waterlight::reference::surface_caustics as rsc;
@@ -458,10 +458,10 @@ fn fig12a_matched_error() {
     );
     eprintln!("fig12a: radiance without glints by kind: {:?}", m.image_by_kind);
     assert!(m.caustic.pixels > 60, "{} pixels", m.caustic.pixels);
-    assert!(m.caustic.nrmse < 0.30, "caustic irradiance: {}", m.caustic.nrmse);
+    assert!(m.caustic.nrmse < 0.20, "caustic irradiance: {}", m.caustic.nrmse);
     assert!(m.caustic.bias.abs() < 0.08, "caustic bias: {}", m.caustic.bias);
     assert!(
-        m.image_nrmse_no_glints < 0.22,
+        m.image_nrmse_no_glints < 0.20,
         "radiance without glints: {}",
         m.image_nrmse_no_glints
     );

@@ -511,7 +511,11 @@ pub fn box_compare(view: &CausticView, a: &[f32], b: &[f32], ss: usize, keep: &d
 /// Settings of [`matched_error`].
 #[derive(Clone, Copy, Debug)]
 pub struct MatchedSettings {
-    /// Sub-pixels per output pixel along each axis (the box filter's width).
+    /// Sub-pixels per output pixel along each axis (the box filter's width). Each sub-pixel
+    /// point-samples the GPU's caustic network, whose lines are finer than a sub-pixel, so too
+    /// few alias: fig12a's caustic irradiance on the teapot measured 23.0% at 4 × 4, 16.1% at
+    /// 8 × 8, 14.6% at 16 × 16 (where the sun glints' sub-grid glitter starts to dominate the
+    /// radiance comparison: 17.3% → 27.8% without glints).
     pub supersample: usize,
     /// The reference's sampling (rays launched only where light reaches the objects under the
     /// water, see [`caustic_view`]); a radius well under the output pixels' footprint.
@@ -524,11 +528,11 @@ pub struct MatchedSettings {
 }
 
 impl Default for MatchedSettings {
-    /// 4×4 sub-pixels, 4·10⁶ rays per m² near the objects with r = 5 mm, a = 0.5; the image
+    /// 8×8 sub-pixels, 4·10⁶ rays per m² near the objects with r = 5 mm, a = 0.5; the image
     /// reference with 10⁶ rays per m² (r = 5.6 mm).
     fn default() -> MatchedSettings {
         MatchedSettings {
-            supersample: 4,
+            supersample: 8,
             reference: Settings {
                 rays_per_m2: 4e6,
                 radius: Some(0.005),
