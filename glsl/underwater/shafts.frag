@@ -1,5 +1,5 @@
 #version 330 core
-// Light shafts by front/back faces (src/underwater/shafts.rs): along a viewing ray the
+// Light shafts by front/back faces (src/underwater/shafts/): along a viewing ray the
 // interpolant in a tetrahedron is linear in t, Q(t) = Q_face + (g . d)(t - t_face), so
 // F(t) = Q(t) (t - t0) - (g . d) (t - t0)^2 / 2 is an antiderivative for any t0 common to a
 // tetrahedron's faces along the ray (shafts_common.glsl: terms of its size, not its distance)

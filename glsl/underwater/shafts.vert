@@ -4,7 +4,7 @@
 // toward the vertex g . (x - eye) (g the tetrahedron's gradient of Q, 4 bands; interpolated,
 // it gives g . d = slope / t exactly), its volume's mean beam direction and the sub-volume's
 // reference distance t0. A face two tetrahedra of one sub-volume share is one face with Q = 0
-// and the gradients' difference (src/underwater/shafts.rs).
+// and the gradients' difference (src/underwater/shafts/).
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec4 radiance;
 layout(location = 2) in vec4 slope_in;

@@ -1,5 +1,5 @@
 // The antiderivative F(t) of one tetrahedron's interpolant along this fragment's viewing ray
-// (src/underwater/shafts.rs), shared by shafts.frag and shafts_pair.frag.
+// (src/underwater/shafts/), shared by shafts.frag and shafts_pair.frag.
 uniform sampler2D gbuffer;
 uniform sampler2D phase_table;   // 1 x N: beta(alpha_i), sin(alpha_i / 2) = (i / (N - 1))^2, 4 bands
 uniform int phase_at;            // 0: per fragment, 1: at the vertices (the thesis)

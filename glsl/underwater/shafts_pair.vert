@@ -1,6 +1,6 @@
 #version 330 core
 // A face two sub-volumes of neighbouring illumination volumes share (one slab), drawn once
-// (src/underwater/shafts.rs, tetra_geometry): per vertex Q and its slope g . (x - eye) for
+// (src/underwater/shafts/geometry.rs, tetra_geometry): per vertex Q and its slope g . (x - eye) for
 // both tetrahedra A (the face is wound outward of A) and B, and per face (flat) their mean
 // beam directions and t0.
 layout(location = 0) in vec3 position;

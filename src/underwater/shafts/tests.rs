@@ -1,7 +1,10 @@
 //! Tests of `shafts`: the faces' sums against the exact chord integrals.
+use super::arrays::{tet_of, Arrays, TetAttrs};
+use super::geometry::tetra_arrays;
 use super::*;
 use crate::scene::camera::{Camera, Projection};
 use crate::surface::{HeightField, SurfaceMesh, Wave};
+use glam::Mat4;
 use glam::Vec2;
 
 /// The faces' sum ±F along a ray, as the rasteriser and shafts.frag / shafts_pair.frag make it

@@ -1,0 +1,173 @@
+//! The caustics of the §4 reference by light tracing (the parent module's docs): sun rays
+//! through the exact surface mesh to the objects and the floor, each hit's radiance averaged
+//! over its pixel.
+use glam::{Vec2, Vec3};
+
+use super::bvh::Bvh;
+use super::Visible;
+use crate::reference::light_trace::{trace_refracted, RayGrid};
+use crate::scene::lighting::Lighting;
+use crate::scene::Scene;
+use crate::surface::SurfaceMesh;
+use crate::underwater::model::{self, BandOptics};
+
+/// The objects' and the floor's triangles (objects first; albedo −1 marks the floor's corners,
+/// whose albedo is the floor's per band and pattern) and their BVH.
+pub(super) struct Surfaces<'a> {
+    pub(super) bvh: &'a Bvh,
+    pub(super) mesh: &'a crate::scene::models::TriangleMesh,
+    pub(super) albedo: &'a [f32],
+}
+
+/// Caustics by light tracing (see the module docs): (irradiance on the surface each pixel's
+/// centre sees, radiance averaged over each pixel), spectral per pixel.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn light_trace(
+    scene: &Scene,
+    bands: &[BandOptics],
+    mesh: &SurfaceMesh,
+    surfaces: &Surfaces,
+    visible: &[Option<Visible>],
+    n_path: f32,
+    set: super::Settings,
+    light: &Lighting,
+) -> (Vec<f32>, Vec<f32>) {
+    let (w, h) = (scene.image.width, scene.image.height);
+    let nb = bands.len();
+    let cam = &scene.camera;
+    let aspect = w as f32 / h as f32;
+    let frame = cam.frame(aspect);
+    let vp = cam.view_projection(aspect);
+    let bvh = surfaces.bvh;
+    let n_band: Vec<f32> = bands.iter().map(|b| b.n).collect();
+    let grid = RayGrid::over_mesh(mesh, set.rays_per_m2, set.seed);
+    let flux: Vec<f32> = bands.iter().map(|b| grid.ray_flux(light.sun_dir, b.e_sun)).collect();
+    // The image plane's pixel size (at unit distance for a perspective camera).
+    let (dx, dy) = (2.0 * frame.half[0] / w as f32, 2.0 * frame.half[1] / h as f32);
+    // Split the strata rows among threads (each its own sub-grid and seed: still stratified).
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(grid.ny.max(1));
+    let per = grid.ny.div_ceil(threads);
+    let cell_y = (grid.max.y - grid.min.y) / grid.ny as f32;
+    let parts: Vec<(Vec<f32>, Vec<f32>)> = std::thread::scope(|sc| {
+        let handles: Vec<_> = (0..threads)
+            .map(|k| {
+                let (j0, j1) = ((k * per).min(grid.ny), ((k + 1) * per).min(grid.ny));
+                let sub = RayGrid {
+                    min: Vec2::new(grid.min.x, grid.min.y + j0 as f32 * cell_y),
+                    max: Vec2::new(grid.max.x, grid.min.y + j1 as f32 * cell_y),
+                    nx: grid.nx,
+                    ny: j1 - j0,
+                    seed: set.seed.wrapping_add(k as u64 * 7919),
+                };
+                let (flux, n_band) = (&flux, &n_band);
+                sc.spawn(move || {
+                    let mut acc = vec![0.0f32; w * h * nb];
+                    let mut rad = vec![0.0f32; w * h * nb];
+                    if sub.ny == 0 {
+                        return (acc, rad);
+                    }
+                    trace_refracted(mesh, light.sun_dir, n_path, n_band, &sub, |o, d, t| {
+                        let Some(hit) = bvh.intersect(o, d, 1e-5, f32::INFINITY) else {
+                            return;
+                        };
+                        let q = o + d * hit.t;
+                        let c = vp.project_point3(q);
+                        let (x, y) = ((c.x * 0.5 + 0.5) * w as f32, (0.5 - c.y * 0.5) * h as f32);
+                        if !(0.0..w as f32).contains(&x) || !(0.0..h as f32).contains(&y) || c.z.abs() > 1.0 {
+                            return;
+                        }
+                        let i = y as usize * w + x as usize;
+                        // Seen by the eye: nothing between the eye (orthographic: the image plane)
+                        // and q.
+                        let from = if frame.orthographic {
+                            q - frame.forward * frame.forward.dot(q - cam.position)
+                        } else {
+                            cam.position
+                        };
+                        let dist = (q - from).length();
+                        let to_eye = (from - q) / dist;
+                        let occluded = bvh.intersect(from, -to_eye, 0.0, dist * (1.0 - 1e-4) - 1e-4).is_some();
+                        if occluded {
+                            return;
+                        }
+                        // The hit's own shading normal toward the eye; lit from the eye's side.
+                        let tri = &surfaces.mesh.indices[3 * hit.tri..3 * hit.tri + 3];
+                        let wts = [1.0 - hit.u - hit.v, hit.u, hit.v];
+                        let mut n = (0..3)
+                            .map(|k| surfaces.mesh.normals[tri[k] as usize] * wts[k])
+                            .sum::<Vec3>()
+                            .normalize_or(Vec3::Z);
+                        if n.dot(to_eye) < 0.0 {
+                            n = -n;
+                        }
+                        let cos_view = n.dot(to_eye);
+                        if d.dot(n) >= 0.0 || cos_view <= 0.0 {
+                            return;
+                        }
+                        let a = surfaces.albedo[tri[0] as usize];
+                        // The pixel's average radiance over the image plane, (1 / Δx Δy) ∫ L dx dy:
+                        // a surface element dA at distance l seen at cos θ covers
+                        // dA cos θ |v|³ / l² of the unit-distance image plane (v the unnormalised
+                        // pixel direction, |v|³ = 1 / (d̂·f̂)³), or dA cos θ of an orthographic one.
+                        let cover = if frame.orthographic {
+                            cos_view
+                        } else {
+                            let cos_f = (-to_eye).dot(frame.forward).max(1e-6);
+                            cos_view / (dist * dist * cos_f * cos_f * cos_f)
+                        } / (dx * dy);
+                        let centre = visible[i].as_ref();
+                        for b in 0..nb {
+                            let e = flux[b] * t[b] * (-bands[b].c * hit.t).exp();
+                            let rho = if a >= 0.0 {
+                                a
+                            } else {
+                                bands[b].floor_albedo * model::floor_pattern(&scene.bottom, q.truncate())
+                            };
+                            let view = if frame.orthographic {
+                                (q - from).dot(frame.forward)
+                            } else {
+                                dist
+                            };
+                            rad[i * nb + b] += e * rho / std::f32::consts::PI * (-bands[b].c * view).exp() * cover;
+                            // Irradiance on the surface the pixel's centre sees (module docs).
+                            if let Some(v) = centre {
+                                if d.dot(v.n) < 0.0 {
+                                    acc[i * nb + b] += e;
+                                }
+                            }
+                        }
+                    });
+                    (acc, rad)
+                })
+            })
+            .collect();
+        handles.into_iter().map(|hd| hd.join().unwrap_or_default()).collect()
+    });
+    let mut out = vec![0.0f32; w * h * nb];
+    let mut radiance = vec![0.0f32; w * h * nb];
+    for (p, r) in &parts {
+        for (o, v) in out.iter_mut().zip(p) {
+            *o += v;
+        }
+        for (o, v) in radiance.iter_mut().zip(r) {
+            *o += v;
+        }
+    }
+    // Footprint of each pixel on its surface: t² Ω_px / |cos θ|, Ω_px = Δx Δy / |v|³.
+    for (i, vis) in visible.iter().enumerate() {
+        let Some(v) = vis else { continue };
+        let (_, d) = cam.ray((i % w) as f32, (i / w) as f32, w, h);
+        let len = 1.0 / d.dot(frame.forward); // |v| with v = forward + offset
+        let area = if frame.orthographic {
+            dx * dy / d.dot(v.n).abs().max(1e-4)
+        } else {
+            v.t * v.t * dx * dy / (len * len * len) / d.dot(v.n).abs().max(1e-4)
+        };
+        for b in 0..nb {
+            out[i * nb + b] /= area;
+        }
+    }
+    (out, radiance)
+}
