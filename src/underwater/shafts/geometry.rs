@@ -15,10 +15,11 @@ pub struct TetraGeometry {
     pub pairs: Vec<Geometry>,
 }
 
-/// The tetrahedra as vertices (position, Q, ∇Q as three vec4s, the volume's mean beam
-/// direction r̄ with the sub-volume's t₀) and outward faces. Only tetrahedra that can add to a
-/// pixel are drawn ([`crate::underwater::cull`]): of the sub-volumes with `keep[volume * planes + slab]`,
-/// those not wholly outside one clip plane of `view_projection`, not unlit and not degenerate.
+/// The tetrahedra as vertices (position, Q, its slope ∇Q · (x − eye), the volume's mean beam
+/// direction r̄ with the sub-volume's t₀; twice for a face between two sub-volumes) and outward
+/// faces. Only tetrahedra that can add to a pixel are drawn ([`crate::underwater::cull`]): of
+/// the sub-volumes with `keep[volume * planes + slab]`, those not wholly outside one clip plane
+/// of `view_projection`, not unlit and not degenerate.
 ///
 /// **Faces drawn once.** A face two drawn tetrahedra A and B share, with A and B on its two
 /// sides (outward normals opposed), adds F_A(t) − F_B(t) along a ray crossing it from B into
