@@ -40,19 +40,26 @@ pub struct BenchRow {
     pub gpu_max_ms: f64,
     /// Median per pass, ms.
     pub passes: Vec<(String, f64)>,
-    pub reference_size: [usize; 2],
-    pub reference_ms_measured: f64,
+    /// The CPU reference's run (none with `--gpu-only`).
+    pub reference: Option<ReferenceRun>,
+    pub thesis_s: Option<f64>,
+    pub thesis_machine: Option<&'static str>,
+    pub ratio_to_thesis: Option<f64>,
+}
+
+/// The reference's time and the GPU's error against it, in a [`BenchRow`].
+#[derive(Clone, Debug, Serialize)]
+pub struct ReferenceRun {
+    pub size: [usize; 2],
+    pub ms_measured: f64,
     /// Measured reference time scaled by pixel count to the full size.
-    pub reference_ms_full: f64,
-    pub speedup_vs_reference: f64,
+    pub ms_full: f64,
+    pub speedup: f64,
     /// GPU vs reference at the reference's size.
     pub relative_rmse: f64,
     /// The error by part and against the matched comparisons ([`error_breakdown`]), one line
     /// each.
     pub error_lines: Vec<String>,
-    pub thesis_s: Option<f64>,
-    pub thesis_machine: Option<&'static str>,
-    pub ratio_to_thesis: Option<f64>,
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -100,12 +107,13 @@ fn parameters(s: &Scene) -> String {
     }
 }
 
-/// Benchmarks one scene: `runs` GPU renders, one reference render at `reference_size`.
+/// Benchmarks one scene: `runs` GPU renders and, unless `reference_size` is `None`, one
+/// reference render at that size (§5: at the full size) with the error breakdown.
 pub fn bench(
     ctx: &Context,
     scene: &Scene,
     runs: usize,
-    reference_size: (usize, usize),
+    reference_size: Option<(usize, usize)>,
 ) -> Result<BenchRow, crate::Error> {
     let opts = RenderOptions::default();
     let pipeline = Pipeline::new(ctx, scene)?;
@@ -123,6 +131,39 @@ pub fn bench(
             }
         }
     }
+    let gpu_median_ms = median(&mut times.clone());
+    let reference = match reference_size {
+        Some(size) => Some(reference_run(ctx, scene, size, gpu_median_ms)?),
+        None => None,
+    };
+    let thesis = thesis_time(&scene.name);
+    Ok(BenchRow {
+        preset: scene.name.clone(),
+        width: scene.image.width,
+        height: scene.image.height,
+        parameters: parameters(scene),
+        runs: times.len(),
+        precompute_ms: pipeline.precompute_ms(),
+        gpu_median_ms,
+        gpu_min_ms: times.iter().cloned().fold(f64::INFINITY, f64::min),
+        gpu_max_ms: times.iter().cloned().fold(0.0, f64::max),
+        passes: per_pass.into_iter().map(|(n, mut v)| (n, median(&mut v))).collect(),
+        reference,
+        thesis_s: thesis.map(|t| t.0),
+        thesis_machine: thesis.map(|t| t.1),
+        ratio_to_thesis: thesis.map(|t| gpu_median_ms / 1e3 / t.0),
+    })
+}
+
+/// The reference at `reference_size`, its time scaled to the full size, and the GPU's error
+/// against it there.
+fn reference_run(
+    ctx: &Context,
+    scene: &Scene,
+    reference_size: (usize, usize),
+    gpu_median_ms: f64,
+) -> Result<ReferenceRun, crate::Error> {
+    let opts = RenderOptions::default();
     // Scaling by pixel count estimates the reference at the full size with the noise a pixel it
     // has at the reduced size: §3's cost is all per pixel; §4's is mostly its light tracing
     // (40 000 rays/m², ~19 s for fig8a at any size), whose rays must grow with the pixel count
@@ -140,31 +181,16 @@ pub fn bench(
     let t0 = Instant::now();
     let (reference, reference_spectral) =
         crate::cli::reference_image(&small, crate::sea_colour::Scattering::Double, false)?;
-    let reference_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let ms_measured = t0.elapsed().as_secs_f64() * 1e3;
     let d = compare(&gpu_small.image, &reference)?;
     let scale = (scene.image.width * scene.image.height) as f64 / (reference_size.0 * reference_size.1) as f64;
-    let gpu_median_ms = median(&mut times.clone());
-    let thesis = thesis_time(&scene.name);
-    Ok(BenchRow {
-        preset: scene.name.clone(),
-        width: scene.image.width,
-        height: scene.image.height,
-        parameters: parameters(scene),
-        runs: times.len(),
-        precompute_ms: pipeline.precompute_ms(),
-        gpu_median_ms,
-        gpu_min_ms: times.iter().cloned().fold(f64::INFINITY, f64::min),
-        gpu_max_ms: times.iter().cloned().fold(0.0, f64::max),
-        passes: per_pass.into_iter().map(|(n, mut v)| (n, median(&mut v))).collect(),
-        reference_size: [reference_size.0, reference_size.1],
-        reference_ms_measured: reference_ms,
-        reference_ms_full: reference_ms * scale,
-        speedup_vs_reference: reference_ms * scale / gpu_median_ms,
+    Ok(ReferenceRun {
+        size: [reference_size.0, reference_size.1],
+        ms_measured,
+        ms_full: ms_measured * scale,
+        speedup: ms_measured * scale / gpu_median_ms,
         relative_rmse: d.relative_rmse,
         error_lines: error_breakdown(ctx, &small, &reference_spectral)?,
-        thesis_s: thesis.map(|t| t.0),
-        thesis_machine: thesis.map(|t| t.1),
-        ratio_to_thesis: thesis.map(|t| gpu_median_ms / 1e3 / t.0),
     })
 }
 
@@ -188,37 +214,39 @@ impl std::fmt::Display for BenchRow {
         for (n, ms) in &self.passes {
             writeln!(f, "    {n:<52} {ms:9.1} ms")?;
         }
-        if self.reference_size == [self.width, self.height] {
+        if let Some(r) = &self.reference {
+            if r.size == [self.width, self.height] {
+                writeln!(
+                    f,
+                    "  CPU reference: {:.1} s at {}×{}; GPU is {:.0}× faster",
+                    r.ms_measured / 1e3,
+                    self.width,
+                    self.height,
+                    r.speedup
+                )?;
+            } else {
+                writeln!(
+                    f,
+                    "  CPU reference: {:.1} s at {}×{} → {:.1} s at {}×{} (by pixel count: at equal noise a pixel); GPU is {:.0}× faster",
+                    r.ms_measured / 1e3,
+                    r.size[0],
+                    r.size[1],
+                    r.ms_full / 1e3,
+                    self.width,
+                    self.height,
+                    r.speedup
+                )?;
+            }
             writeln!(
                 f,
-                "  CPU reference: {:.1} s at {}×{}; GPU is {:.0}× faster",
-                self.reference_ms_measured / 1e3,
-                self.width,
-                self.height,
-                self.speedup_vs_reference
+                "  GPU vs reference at {}×{}: relative RMSE {:.2}%",
+                r.size[0],
+                r.size[1],
+                r.relative_rmse * 100.0
             )?;
-        } else {
-            writeln!(
-                f,
-                "  CPU reference: {:.1} s at {}×{} → {:.1} s at {}×{} (by pixel count: at equal noise a pixel); GPU is {:.0}× faster",
-                self.reference_ms_measured / 1e3,
-                self.reference_size[0],
-                self.reference_size[1],
-                self.reference_ms_full / 1e3,
-                self.width,
-                self.height,
-                self.speedup_vs_reference
-            )?;
-        }
-        writeln!(
-            f,
-            "  GPU vs reference at {}×{}: relative RMSE {:.2}%",
-            self.reference_size[0],
-            self.reference_size[1],
-            self.relative_rmse * 100.0
-        )?;
-        for l in &self.error_lines {
-            writeln!(f, "    {l}")?;
+            for l in &r.error_lines {
+                writeln!(f, "    {l}")?;
+            }
         }
         if let (Some(t), Some(m), Some(r)) = (self.thesis_s, self.thesis_machine, self.ratio_to_thesis) {
             writeln!(f, "  thesis: {t} s ({m}); this run takes {r:.2}× the thesis's time")?;

@@ -168,3 +168,33 @@ fn info_reports_renderer() {
         );
     }
 }
+
+/// `bench --gpu-only`: the GPU's times and passes, the thesis's time, no reference run (null in
+/// the JSON, no reference line in the table).
+#[test]
+fn bench_gpu_only_times_without_the_reference() {
+    let d = tmp("bench");
+    let out = bin()
+        .args(["bench", "fig12a", "--runs", "2", "--gpu-only", "--json"])
+        .arg(d.join("b.json"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("GPU method: median") && text.contains("thesis: 0.13 s"),
+        "{text}"
+    );
+    assert!(!text.contains("CPU reference"), "{text}");
+    let rows: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.join("b.json")).unwrap()).unwrap();
+    let row = &rows[0];
+    assert_eq!(row["preset"], "fig12a");
+    assert_eq!(row["runs"], 2);
+    assert!(row["gpu_median_ms"].as_f64().unwrap() > 0.0);
+    assert!(row["reference"].is_null(), "{row}");
+    let passes = row["passes"].as_array().unwrap();
+    assert!(
+        passes.iter().any(|p| p[0] == "view" && p[1].as_f64().unwrap() > 0.0),
+        "{passes:?}"
+    );
+}

@@ -109,6 +109,9 @@ pub enum Command {
         /// Size of the reference render (its time is scaled to the full size by pixel count).
         #[arg(long, value_parser = parse_size, default_value = "80x60")]
         reference_size: (usize, usize),
+        /// Time the GPU method only: no reference render, no error breakdown.
+        #[arg(long)]
+        gpu_only: bool,
         #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
         backend: BackendChoice,
         /// Also write the rows as JSON.

@@ -225,6 +225,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             presets: names,
             runs,
             reference_size,
+            gpu_only,
             backend,
             json,
         } => {
@@ -242,7 +243,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             let mut rows = Vec::new();
             for n in &names {
                 let scene = Scene::load(n)?;
-                let row = crate::bench::bench(&ctx, &scene, runs, reference_size)?;
+                let row = crate::bench::bench(&ctx, &scene, runs, (!gpu_only).then_some(reference_size))?;
                 println!("{row}");
                 rows.push(row);
             }
