@@ -51,6 +51,7 @@ mod shade;
 #[cfg(test)]
 mod tests;
 mod trace;
+mod view;
 
 use glam::{Vec2, Vec3};
 
@@ -66,10 +67,8 @@ use density::{FloorBins, PhotonGrid};
 use geometry::{floor_hit, ObjectHit, Objects};
 use trace::Tracer;
 
-pub use matched::{
-    box_compare, caustic_view, caustic_view_with, matched_error, CausticView, Compared, Lookup, Matched,
-    MatchedSettings,
-};
+pub use matched::{box_compare, matched_error, Compared, Matched, MatchedSettings};
+pub use view::{caustic_view, caustic_view_with, CausticView, Lookup};
 
 /// Deposits in a disc of radius r on a surface under unfocused light, by default.
 pub const TARGET_DEPOSITS: f32 = 100.0;

@@ -1,0 +1,195 @@
+//! Batching for figure 7 (the parent module's docs, "Batching"): sub-volumes whose screen
+//! footprints share no tile go into one batch, first fit.
+use glam::{Mat4, Vec2, Vec3, Vec4};
+
+use crate::illumination::IlluminationVolumes;
+
+/// Screen tile size for the batching, pixels.
+pub const TILE: usize = 4;
+
+/// One batch of screen-disjoint sub-volumes.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Batch {
+    /// Sub-volume indices (`volume * planes + slab`).
+    pub slabs: Vec<usize>,
+    /// Whether a sub-volume of the batch reaches nearer than the near plane (its front faces
+    /// may be clipped, leaving stencil bits set: clear after it).
+    pub near: bool,
+}
+
+/// The batches of the lit, visible sub-volumes (module docs).
+pub fn batches(vols: &IlluminationVolumes, view_projection: Mat4, width: usize, height: usize) -> Vec<Batch> {
+    let planes = vols.planes().len();
+    let bands = vols.bands();
+    let lit = (0..vols.volume_count()).filter(|&t| (0..bands).any(|b| vols.flux(t, b) > 0.0));
+    let items = lit.flat_map(|t| (0..planes).map(move |s| (t * planes + s, vols.slab_corners(t, s))));
+    batches_of(items, view_projection, width, height)
+}
+
+/// The batches of any sub-volumes given as (index, six corners: top triangle, bottom
+/// triangle), in the order given (module docs); off-screen ones are left out.
+pub fn batches_of(
+    items: impl IntoIterator<Item = (usize, [Vec3; 6])>,
+    view_projection: Mat4,
+    width: usize,
+    height: usize,
+) -> Vec<Batch> {
+    let mut batcher = Batcher::new(width, height);
+    let mut tiles = Vec::new();
+    for (index, corners) in items {
+        if let Some(near) = footprint(&corners, view_projection, [width, height], &mut tiles) {
+            batcher.push(index, &tiles, near);
+        }
+    }
+    batcher.finish()
+}
+
+/// First-fit assignment of sub-volumes to batches by the tiles of their footprints (module
+/// docs); [`batches_of`] and the depth-culled batching of [`crate::underwater::cull`] share it.
+pub(in crate::underwater) struct Batcher {
+    /// Per tile, the batches using it: 64 per word.
+    used: Vec<Vec<u64>>,
+    out: Vec<Batch>,
+    free: Vec<u64>,
+}
+
+impl Batcher {
+    pub(in crate::underwater) fn new(width: usize, height: usize) -> Batcher {
+        let (tx, ty) = (width.div_ceil(TILE), height.div_ceil(TILE));
+        Batcher {
+            used: vec![Vec::new(); tx * ty],
+            out: Vec::new(),
+            free: Vec::new(),
+        }
+    }
+
+    /// Puts sub-volume `index` (footprint `tiles`, [`Batch::near`] flag `near`) into the lowest
+    /// batch that uses none of its tiles.
+    pub(in crate::underwater) fn push(&mut self, index: usize, tiles: &[usize], near: bool) {
+        let (used, free) = (&mut self.used, &mut self.free);
+        free.clear();
+        for &i in tiles {
+            let u = &used[i];
+            if free.len() < u.len() {
+                free.resize(u.len(), 0);
+            }
+            for (f, w) in free.iter_mut().zip(u) {
+                *f |= w;
+            }
+        }
+        let k = free
+            .iter()
+            .position(|w| *w != u64::MAX)
+            .map_or(64 * free.len(), |i| 64 * i + free[i].trailing_ones() as usize);
+        for &i in tiles {
+            let u = &mut used[i];
+            if u.len() <= k / 64 {
+                u.resize(k / 64 + 1, 0);
+            }
+            u[k / 64] |= 1 << (k % 64);
+        }
+        if self.out.len() <= k {
+            self.out.resize_with(k + 1, Batch::default);
+        }
+        self.out[k].slabs.push(index);
+        self.out[k].near |= near;
+    }
+
+    pub(in crate::underwater) fn finish(self) -> Vec<Batch> {
+        self.out
+    }
+}
+
+/// The tiles (`y * tiles_x + x`, into `tiles`) that the projected sub-volume may cover, and
+/// whether it reaches nearer than the near plane; None when off screen.
+pub(in crate::underwater) fn footprint(
+    corners: &[Vec3],
+    vp: Mat4,
+    size: [usize; 2],
+    tiles: &mut Vec<usize>,
+) -> Option<bool> {
+    let (tx, ty) = (size[0].div_ceil(TILE), size[1].div_ceil(TILE));
+    tiles.clear();
+    let clip: Vec<Vec4> = corners.iter().map(|p| vp * p.extend(1.0)).collect();
+    // Wholly outside one clip plane: invisible.
+    for axis in 0..3 {
+        if clip.iter().all(|c| c[axis] > c.w) || clip.iter().all(|c| c[axis] < -c.w) {
+            return None;
+        }
+    }
+    let near = clip.iter().any(|c| c.z < -c.w);
+    if clip.iter().any(|c| c.w <= 1e-6) {
+        tiles.extend(0..tx * ty); // crosses the eye plane: the whole screen
+        return Some(true);
+    }
+    // NDC → tile units.
+    let pts: Vec<Vec2> = clip
+        .iter()
+        .map(|c| {
+            let n = Vec2::new(c.x, c.y) / c.w;
+            (n * 0.5 + 0.5) * Vec2::new(size[0] as f32, size[1] as f32) / TILE as f32
+        })
+        .collect();
+    let hull = convex_hull(&pts);
+    let margin = 1.0 / TILE as f32; // one pixel, in tiles
+    let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+    for p in &hull {
+        lo = lo.min(*p);
+        hi = hi.max(*p);
+    }
+    let clampi = |v: f32, n: usize| (v.floor() as i64).clamp(0, n as i64 - 1) as usize;
+    if hi.x + margin < 0.0 || hi.y + margin < 0.0 || lo.x - margin > tx as f32 || lo.y - margin > ty as f32 {
+        return None;
+    }
+    let (x0, x1) = (clampi(lo.x - margin, tx), clampi(hi.x + margin, tx));
+    let (y0, y1) = (clampi(lo.y - margin, ty), clampi(hi.y + margin, ty));
+    // Hull edges as outward half-planes n·p ≤ d (CCW hull), grown by the margin.
+    let edges: Vec<(Vec2, f32)> = (0..hull.len())
+        .filter_map(|i| {
+            let (a, b) = (hull[i], hull[(i + 1) % hull.len()]);
+            let e = b - a;
+            let n = Vec2::new(e.y, -e.x).try_normalize()?;
+            Some((n, n.dot(a) + margin))
+        })
+        .collect();
+    for y in y0..=y1 {
+        for x in x0..=x1 {
+            let (a, b) = (Vec2::new(x as f32, y as f32), Vec2::new(x as f32 + 1.0, y as f32 + 1.0));
+            // The tile is clear of an edge when its corner nearest the edge's inside is outside.
+            let separated = edges.iter().any(|(n, d)| {
+                let nearest = Vec2::new(if n.x > 0.0 { a.x } else { b.x }, if n.y > 0.0 { a.y } else { b.y });
+                n.dot(nearest) > *d
+            });
+            if !separated {
+                tiles.push(y * tx + x);
+            }
+        }
+    }
+    Some(near)
+}
+
+/// Convex hull (counter-clockwise, Andrew's monotone chain) of a few points.
+fn convex_hull(pts: &[Vec2]) -> Vec<Vec2> {
+    let mut p = pts.to_vec();
+    p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    p.dedup();
+    if p.len() < 3 {
+        return p;
+    }
+    let cross = |o: Vec2, a: Vec2, b: Vec2| (a - o).perp_dot(b - o);
+    let mut h: Vec<Vec2> = Vec::with_capacity(2 * p.len());
+    for pass in 0..2 {
+        let start = h.len();
+        for &q in p.iter() {
+            while h.len() >= start + 2 && cross(h[h.len() - 2], h[h.len() - 1], q) <= 0.0 {
+                h.pop();
+            }
+            h.push(q);
+        }
+        h.pop();
+        if pass == 0 {
+            p.reverse();
+        }
+    }
+    h
+}
