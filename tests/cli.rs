@@ -198,3 +198,46 @@ fn bench_gpu_only_times_without_the_reference() {
         "{passes:?}"
     );
 }
+
+/// `render fig8a --frames`: §4's waves animate (`[animation]`: the height field at t = k / fps),
+/// so the frames differ; `--shard 1/2` writes only frame 1, byte for byte the frame a single
+/// run writes.
+#[test]
+fn underwater_frames_move_and_shards_agree() {
+    let d = tmp("frames");
+    let run = |dir: &std::path::Path, extra: &[&str]| {
+        let out = bin()
+            .args(["render", "fig8a", "--size", "64x48", "--frames", "0..2"])
+            .args(extra)
+            .arg("-o")
+            .arg(dir.join("f_{:02}.png"))
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    };
+    let (all, shard) = (d.join("all"), d.join("shard"));
+    std::fs::create_dir_all(&all).unwrap();
+    std::fs::create_dir_all(&shard).unwrap();
+    run(&all, &[]);
+    run(&shard, &["--shard", "1/2"]);
+    let read = |p: PathBuf| std::fs::read(p).unwrap();
+    let (f0, f1) = (read(all.join("f_00.png")), read(all.join("f_01.png")));
+    assert_ne!(f0, f1, "the waves, shafts and caustics move between frames");
+    assert!(!shard.join("f_00.png").exists(), "shard 1/2 leaves frame 0 to shard 0");
+    assert_eq!(read(shard.join("f_01.png")), f1, "a shard's frame is the single run's");
+}
+
+/// `--frames` on a scene without `[animation]`: one line naming the table, no file written.
+#[test]
+fn frames_need_an_animation() {
+    let d = tmp("noanim");
+    let out = bin()
+        .args(["render", "fig3a", "--size", "32x24", "--frames", "0..2", "-o"])
+        .arg(d.join("f_{:02}.png"))
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("[animation]"), "{err}");
+    assert_eq!(std::fs::read_dir(&d).unwrap().count(), 0, "no file written");
+}

@@ -379,7 +379,8 @@ fn check_outputs(paths: &[Option<&PathBuf>]) -> Result<(), Error> {
     Ok(())
 }
 
-/// `render --frames`: the shard's frames of an animated §5 scene, each written whole.
+/// `render --frames`: the shard's frames of an animated scene (`[animation]`), each written
+/// whole: §5's pipeline is kept and given each frame's scene, the others are built per frame.
 fn render_frames(
     scene: &Scene,
     backend: crate::gl::BackendChoice,
@@ -389,9 +390,9 @@ fn render_frames(
     exr: Option<&Path>,
 ) -> Result<(), Error> {
     use super::frames::{frame_path, shard_frames};
-    if scene.pipeline != PipelineKind::SurfaceCaustics {
+    if scene.animation.is_none() {
         return Err(Error::Usage(format!(
-            "--frames: scene `{}` is not an animation (pipeline surface_caustics with [animation])",
+            "--frames: scene `{}` is not an animation (it has no [animation] table)",
             scene.name
         )));
     }
@@ -404,7 +405,10 @@ fn render_frames(
     let mut anim = crate::surface_caustics::animate::Animation::new(scene)?;
     let ctx = Context::new(backend)?;
     let first = anim.scene_at(*list.first().unwrap_or(&0))?;
-    let mut pipeline = crate::surface_caustics::SurfaceCaustics::new(&ctx, &first)?;
+    let mut section = match scene.pipeline {
+        PipelineKind::SurfaceCaustics => Some(crate::surface_caustics::SurfaceCaustics::new(&ctx, &first)?),
+        _ => None,
+    };
     let bar = indicatif::ProgressBar::new(list.len() as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} frames, {eta} left")
@@ -415,11 +419,16 @@ fn render_frames(
     let t0 = Instant::now();
     for &k in &list {
         let s = anim.scene_at(k)?;
-        pipeline.set_scene(&s)?;
-        let r = pipeline.render(&ctx)?;
-        output::write_png(&frame_path(output, k)?, &r.image, &display)?;
+        let image = match &mut section {
+            Some(p) => {
+                p.set_scene(&s)?;
+                p.render(&ctx)?.image
+            }
+            None => Pipeline::new(&ctx, &s)?.render(&ctx, &RenderOptions::default())?.image,
+        };
+        output::write_png(&frame_path(output, k)?, &image, &display)?;
         if let Some(e) = exr {
-            output::write_exr(&frame_path(e, k)?, &r.image)?;
+            output::write_exr(&frame_path(e, k)?, &image)?;
         }
         bar.inc(1);
     }

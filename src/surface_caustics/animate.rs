@@ -1,9 +1,11 @@
-//! Animations of §5 (figure 12a, the teapot dropped into water): frame k of a scene is its
-//! state at t = k / fps — the ripples of `surface.kind = "ripples"` simulated from still water
-//! up to t (`surface::ripples`, the damped wave equation excited by the volume the body
-//! pushes under the surface) and the dropped object moved along its fall
-//! (`surface::ripples::DropParams`). Every frame is computed from t = 0 by the same steps,
-//! so a frame is bit-identical whichever machine or shard renders it.
+//! Animations (`[animation]`, `render --frames`): frame k of a scene is its state at
+//! t = k / fps. §5 (figure 12a, the teapot dropped into water): the ripples of
+//! `surface.kind = "ripples"` simulated from still water up to t (`surface::ripples`, the damped
+//! wave equation excited by the volume the body pushes under the surface) and the dropped
+//! object moved along its fall (`surface::ripples::DropParams`). Any other surface (the waves
+//! of §3 and §4's figure 8) is the height field at `surface.time` = t: the caustic networks
+//! and shafts move with the waves. Every frame is computed from t = 0 by the same steps, so a
+//! frame is bit-identical whichever machine or shard renders it.
 use glam::Vec3;
 
 use crate::scene::{Scene, SceneError};
@@ -108,8 +110,8 @@ impl Animation {
                 .frame(k)
                 .map_err(|e| invalid(&self.base, "surface.ripples", "a stable simulation", e))?;
             s.surface.field = HeightField::Ripples(std::sync::Arc::new(frame));
-            s.surface.time = t;
         }
+        s.surface.time = t;
         if let Some((i, d, offset)) = &self.drop {
             s.objects[*i].position = d.position(t) - *offset;
         }
