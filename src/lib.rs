@@ -9,7 +9,7 @@
 //! | foundation: Fresnel reflection, refracted bottom view | [`above_water`] | `glsl/above_water/` | `surface` | `tests/above_water.rs` |
 //! | accumulation buffer, blending, stencil (§2) | [`gl`] | `glsl/common/` | — | `tests/gl_layer.rs` |
 //! | §3 sea colour, scattering maps, Eq. (1) | [`sea_colour`] | `glsl/sea_colour/` | `fig3a`, `fig3b`, `fig3c` | `tests/sea_colour.rs`, `tests/sea_colour_reference.rs` |
-//! | §4 shafts and caustics under water | [`underwater`], [`illumination`] | `glsl/underwater/` | `fig8a`, `fig8b` | `tests/underwater.rs`, `tests/illumination.rs` |
+//! | §4 shafts and caustics under water | [`underwater`], [`illumination`] | `glsl/underwater/` | `fig8a`, `fig8b` | `tests/underwater.rs`, `tests/underwater_presets.rs`, `tests/illumination.rs` |
 //! | §5 caustics seen from above | `surface_caustics` (+ `surface::ripples`, `reference::surface_caustics`) | `glsl/surface_caustics/` | `fig12a`, `fig12b` | `tests/surface_caustics.rs` |
 //!
 //! Shared physics: [`optics`] (Snell, Fresnel, water IOPs, phase functions, spectra → colour,

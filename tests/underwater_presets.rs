@@ -1,0 +1,497 @@
+//! §4 against the CPU reference on the figure-8 presets (at 64×48): shafts, caustics, the
+//! error budget, the volume model against light tracing.
+use waterlight::reference::underwater::{render_with, Settings};
+use waterlight::scene::Scene;
+use waterlight::underwater::{model::BandOptics, Parts, Underwater};
+
+mod common;
+use common::*;
+
+/// fig8a at 64×48, GPU vs reference part by part. Measured (llvmpipe): ambient + Snell's
+/// window relative RMSE 6e-5; shafts (β per fragment, the default) 0.009, means +0.3% — with
+/// β at the vertices (the thesis) 0.22 and +19%, the forward peak interpolated linearly over
+/// tetrahedra; see `preset_shafts_with_petzold_water_match_the_reference` for the 3% limits;
+/// caustic irradiance: compared per pixel only after box-filtering an 8×-supersampled GPU render
+/// (512×384) down to 64×48. The GPU point-samples E at each pixel centre, the reference averages
+/// the flux over the pixel's footprint; at 64×48 a pixel spans several cells of the caustic
+/// network, so point samples against footprint means gave relative RMSE 1.75, max 22.4 vs 2.8 and
+/// 15% zero pixels (centres in the network's dark gaps or the teapot's sub-pixel shadows). Box-filtered
+/// (4×, 8×, 12×): RMSE 0.38, 0.38, 0.30, max 2.6–3.1 vs 2.8, 592–597 lit pixels vs 588; the rest sits
+/// on the teapot's silhouette and grazing lid, where the reference's pixel is one surface's
+/// irradiance and the filtered GPU pixel a mix of surfaces.
+#[test]
+fn fig8a_small_matches_the_reference() {
+    let mut scene = Scene::load("fig8a").unwrap();
+    scene.set_size(64, 48).unwrap();
+    let c = ctx();
+    let p = Underwater::new(&c, &scene).unwrap();
+    let set = Settings {
+        rays_per_m2: 30_000.0,
+        step: 0.05,
+        seed: 3,
+    };
+    let ambient = Parts {
+        ambient: true,
+        caustics: false,
+        shafts: false,
+    };
+    let m = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
+    let (g, _) = p.render_parts(&c, ambient).unwrap();
+    let (r, _) = render_with(&scene, set, false, ambient).unwrap();
+    assert!(
+        rel_rmse(&g.spectral, &r) < 1e-3,
+        "ambient {}",
+        rel_rmse(&g.spectral, &r)
+    );
+    let (g, _) = p.render_parts(&c, SHAFTS).unwrap();
+    let (r, _) = render_with(&scene, set, false, SHAFTS).unwrap();
+    assert!(rel_rmse(&g.spectral, &r) < 0.3, "shafts {}", rel_rmse(&g.spectral, &r));
+    assert!((m(&g.spectral) / m(&r) - 1.0).abs() < 0.25, "shaft means");
+    let (_, r) = render_with(&scene, set, false, CAUSTICS).unwrap();
+    const SS: usize = 8;
+    let mut fine = scene.clone();
+    fine.set_size(64 * SS, 48 * SS).unwrap();
+    let (_, g) = Underwater::new(&c, &fine).unwrap().render_parts(&c, CAUSTICS).unwrap();
+    let nb = scene.bands.len();
+    let mut box_filtered = vec![0.0f32; 64 * 48 * nb];
+    for (i, v) in g.iter().enumerate() {
+        let (px, b) = (i / nb, i % nb);
+        let (x, y) = (px % (64 * SS) / SS, px / (64 * SS) / SS);
+        box_filtered[(y * 64 + x) * nb + b] += v / (SS * SS) as f32;
+    }
+    let g = box_filtered;
+    assert!(
+        (m(&g) / m(&r) - 1.0).abs() < 0.1,
+        "caustic means {} vs {}",
+        m(&g),
+        m(&r)
+    );
+    let e = rel_rmse(&g, &r);
+    assert!(e < 0.45, "caustic per-pixel relative RMSE {e}");
+    let max = |v: &[f32]| v.iter().copied().fold(0.0f32, f32::max);
+    assert!(max(&g) < 1.5 * max(&r), "caustic max {} vs {}", max(&g), max(&r));
+    let lit = |v: &[f32]| v.chunks(nb).filter(|p| p.iter().any(|&x| x > 0.0)).count() as f32;
+    assert!(
+        (lit(&g) / lit(&r) - 1.0).abs() < 0.03,
+        "lit pixels {} vs {}",
+        lit(&g),
+        lit(&r)
+    );
+}
+
+/// fig8a at 64×48 with the same wavy surface, teapot and view, but custom isotropic water
+/// (a = 0.05, b = 0.02): the vertex radiance is then smooth and the shafts match the reference
+/// closely, pinning down E_⊥ (foci clamps included), shadows and the tetrahedra's chord
+/// integrals apart from the Petzold peak's interpolation. Measured (llvmpipe): relative RMSE
+/// 0.0173, means within 0.45% against the former fixed-step reference; 0.0159, +0.43% against
+/// the exact chords (0.0060, +0.14% with the shafts' per-slab flux-conserving factor, see
+/// [`along_beam_shafts_converge_to_the_exact_chord_reference`]); asserted with margin: RMSE <
+/// 0.012, means within 0.5%.
+#[test]
+fn fig8a_isotropic_shafts_match_the_reference() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenes/fig8a.toml")).unwrap();
+    let text = text.replace(
+        "type = \"jerlov\"\njerlov = \"IB\"",
+        "type = \"custom\"\na = 0.05\nb = 0.02\nphase = \"isotropic\"",
+    );
+    assert!(text.contains("phase = \"isotropic\""), "fig8a's water section changed");
+    let mut scene = Scene::from_toml(&text, "fig8a, isotropic water").unwrap();
+    scene.set_size(64, 48).unwrap();
+    let c = ctx();
+    let (g, _) = Underwater::new(&c, &scene).unwrap().render_parts(&c, SHAFTS).unwrap();
+    let set = Settings {
+        rays_per_m2: 30_000.0,
+        step: 0.05,
+        seed: 3,
+    };
+    let (r, _) = render_with(&scene, set, false, SHAFTS).unwrap();
+    let m = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
+    let e = rel_rmse(&g.spectral, &r);
+    assert!(e < 0.012, "isotropic shafts relative RMSE {e}");
+    let ratio = m(&g.spectral) / m(&r);
+    assert!(
+        (ratio - 1.0).abs() < 0.005,
+        "isotropic shaft means: GPU / reference {ratio}"
+    );
+}
+
+/// Shafts of a preset at 64×48 with Petzold water, GPU (`phase_at`) against the reference:
+/// (relative RMSE, GPU mean / reference mean).
+fn preset_shafts(name: &str, phase_at: &str) -> (f32, f32) {
+    let path = format!("{}/assets/scenes/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap();
+    let text = text.replacen(
+        "[underwater]\n",
+        &format!("[underwater]\nphase_at = \"{phase_at}\"\n"),
+        1,
+    );
+    let mut scene = Scene::from_toml(&text, &path).unwrap();
+    scene.set_size(64, 48).unwrap();
+    let c = ctx();
+    let (g, _) = Underwater::new(&c, &scene).unwrap().render_parts(&c, SHAFTS).unwrap();
+    let set = Settings {
+        rays_per_m2: 30_000.0,
+        step: 0.05,
+        seed: 3,
+    };
+    let (r, _) = render_with(&scene, set, false, SHAFTS).unwrap();
+    let m = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
+    let out = (rel_rmse(&g.spectral, &r), m(&g.spectral) / m(&r));
+    eprintln!(
+        "{name} phase_at = {phase_at}: relative RMSE {:.4}, means GPU / reference {:.4} (reference mean {:e}, {} objects)",
+        out.0,
+        out.1,
+        m(&r),
+        scene.objects.len()
+    );
+    out
+}
+
+/// The presets' shafts in their Petzold (Jerlov IB) water at 64×48 against the reference, with
+/// β per fragment (the default) and at the vertices (the thesis). Measured (llvmpipe): see the
+/// printed lines and the README's §4 table; the limits are the issue's 3%.
+#[test]
+fn preset_shafts_with_petzold_water_match_the_reference() {
+    for n in ["fig8a", "fig8b"] {
+        let (e, ratio) = preset_shafts(n, "fragment");
+        assert!(e < 0.03, "{n}: per-fragment β, shafts relative RMSE {e}");
+        assert!(
+            (ratio - 1.0).abs() < 0.03,
+            "{n}: per-fragment β, shaft means GPU / reference {ratio}"
+        );
+        // The thesis's vertex evaluation interpolates the forward peak: clearly too bright.
+        let (_, vertex) = preset_shafts(n, "vertex");
+        assert!(vertex > ratio + 0.05, "{n}: vertex β {vertex} vs fragment {ratio}");
+    }
+}
+
+/// fig8a's surface and water depth seen along the beams: the eye 1 m above the sand (no
+/// objects), 21° up with a 76° field of view, the sun at zenith 45° ahead, isotropic custom water
+/// (a = 0.05, b = 0.02), 32×24. The viewing rays run within a few tens of degrees of the
+/// refracted beams, so each pixel integrates E_⊥ along one beam over metres, where a view
+/// across the beams averages many volumes.
+fn along_beam_scene(planes_scale: usize) -> Scene {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenes/fig8a.toml")).unwrap();
+    let mut text = text
+        .replace(
+            "type = \"jerlov\"\njerlov = \"IB\"",
+            "type = \"custom\"\na = 0.05\nb = 0.02\nphase = \"isotropic\"",
+        )
+        .replace("position = [0.0, -3.0, -4.2]", "position = [0.0, -3.0, -5.0]")
+        .replace("look_at = [0.0, 6.0, -2.0]", "look_at = [0.0, 6.0, -1.55]")
+        .replace("fov_deg = 60.0", "fov_deg = 76.0")
+        .replace("zenith_deg = 35.0", "zenith_deg = 45.0")
+        .replace(
+            "planes = 13\nspacing = 0.5",
+            &format!(
+                "planes = {}\nspacing = {}",
+                13 * planes_scale,
+                0.5 / planes_scale as f32
+            ),
+        );
+    let objects = text.find("[[objects]]").expect("fig8a has an object");
+    let end = text[objects..].find("[spectrum]").map(|i| objects + i).unwrap();
+    text.replace_range(objects..end, "");
+    for key in ["-1.55", "fov_deg = 76", "zenith_deg = 45", "phase = \"isotropic\""] {
+        assert!(text.contains(key), "fig8a's text changed: {key}");
+    }
+    let mut scene = Scene::from_toml(&text, "fig8a seen along the beams").unwrap();
+    assert!(scene.objects.is_empty());
+    scene.set_size(32, 24).unwrap();
+    scene
+}
+
+/// The along-beam view (see [`along_beam_scene`]): the reference's exact chords have converged,
+/// and the GPU's error is its sample-plane spacing. Measured (llvmpipe, 32×24):
+///
+/// - reference, exact chords: steps 0.05 vs 0.0125 m differ by 1e-5 relative RMSE; the former
+///   fixed-step midpoint march (step 0.05, 0.025, 0.0125, 0.00625, 0.003125 m) differed from one
+///   step to the next by 13%, 5.5%, 4.6%, 1.8% and its finest agrees with the chords (means within
+///   0.01%): a focus narrows a volume to millimetres, which a fixed step hits or misses by chance.
+/// - GPU with the preset's planes (13 × 0.5 m): relative RMSE 0.163 against the converged
+///   reference, mean +5.8%; with 2×, 4×, 8× the planes: 0.061, 0.034, 0.018 (means +1.8%,
+///   +0.7%, +0.2%) — before `underwater::shafts::flux_conserving_factor`: the linear
+///   interpolation of E_⊥ ∝ 1/A(d) between the planes gave each slab more than its volume's
+///   flux (A(d) · lerp(1/A) ≥ 1 by the AM–HM inequality, focusing and defocusing alike). With
+///   the per-slab factor: the preset's planes 0.0311 (mean +0.61%), 4× the planes 0.0127
+///   (+0.14%).
+///
+/// Asserted: the reference converged (< 1e-3); the GPU's error falls to under half with 4× the
+/// planes, and stays under 0.04 (mean within 1%) with the preset's, under 0.02 (0.5%) with 4×.
+#[test]
+fn along_beam_shafts_converge_to_the_exact_chord_reference() {
+    let scene = along_beam_scene(1);
+    let set = |step| Settings {
+        rays_per_m2: 1.0,
+        step,
+        seed: 1,
+    };
+    let (r, _) = render_with(&scene, set(0.05), false, SHAFTS).unwrap();
+    let (r_fine, _) = render_with(&scene, set(0.0125), false, SHAFTS).unwrap();
+    let conv = rel_rmse(&r, &r_fine);
+    assert!(conv < 1e-3, "reference: steps 0.05 vs 0.0125 m differ by {conv}");
+    let m = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
+    let c = ctx();
+    let mut errors = Vec::new();
+    for scale in [1, 4] {
+        let (g, _) = Underwater::new(&c, &along_beam_scene(scale))
+            .unwrap()
+            .render_parts(&c, SHAFTS)
+            .unwrap();
+        let (e, ratio) = (rel_rmse(&g.spectral, &r), m(&g.spectral) / m(&r));
+        eprintln!("along the beams, planes ×{scale}: relative RMSE {e:.4}, means GPU / reference {ratio:.4}");
+        errors.push((e, ratio));
+    }
+    let ((e1, m1), (e4, m4)) = (errors[0], errors[1]);
+    assert!(
+        e1 < 0.04 && (m1 - 1.0).abs() < 0.01,
+        "preset planes: RMSE {e1}, mean ratio {m1}"
+    );
+    assert!(
+        e4 < 0.02 && (m4 - 1.0).abs() < 0.005,
+        "4× planes: RMSE {e4}, mean ratio {m4}"
+    );
+    assert!(e4 < 0.5 * e1, "the error should be the plane spacing's: {e1} → {e4}");
+}
+
+/// A preset at 64×48 with `planes_scale` × its sample planes (the same depth range).
+fn preset_scene(name: &str, planes_scale: usize) -> Scene {
+    let mut scene = Scene::load(name).unwrap();
+    scene.set_size(64, 48).unwrap();
+    scene.underwater.planes *= planes_scale;
+    scene.underwater.spacing /= planes_scale as f32;
+    scene
+}
+
+/// The stencil caustics (figure 7) against the volume model they discretise, point for point:
+/// `reference::underwater::volume_caustics` evaluates Σ E_⊥(P) max(0, −r·n) V(P) exactly at each
+/// pixel's primary hit P (E_⊥ at P's own depth, shadow rays), so neither the pixel footprint
+/// (the light-traced reference averages over it), nor its noise, nor the volume model's own
+/// error (against light tracing: [`volume_model_floor_caustics_match_light_tracing`]) enters.
+/// The front-face shader evaluates the same model at P (`underwater::caustics`, "Shading at
+/// P"), so most pixels agree to float rounding (median 1.4e-7 relative); what is left is
+/// which pixels a sub-volume lights. Measured (llvmpipe, 64×48, preset planes, the floor on
+/// plane 12): fig8a relative RMSE 0.0214, means 0.9936; fig8b 0.0157, 1.0022 (was 0.53 with E
+/// interpolated on the front face). Left: the shadow map against the shadow rays (fig8a: 16
+/// pixels at the teapot's contact shadow; without visibility 0 there), and P in the slivers
+/// between a sub-volume's triangulated side faces and the exact (ruled) volume boundary or in
+/// the wrongly wound part of a slab holding a focus (an hourglass), which no sub-volume's faces
+/// find: single pixels, fig8a with the floor at 5.98 / 6.02 m 0.065 / 0.28 (one focal pixel
+/// 30 against 47 is 95% of it), the same with 2× and 4× planes.
+#[test]
+fn preset_caustics_match_the_volume_model() {
+    let c = ctx();
+    let m = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
+    for name in ["fig8a", "fig8b"] {
+        let want = waterlight::reference::underwater::volume_caustics(&preset_scene(name, 1)).unwrap();
+        let scene = preset_scene(name, 1);
+        let (_, e) = Underwater::new(&c, &scene).unwrap().render_parts(&c, CAUSTICS).unwrap();
+        let (err, ratio) = (rel_rmse(&e, &want), m(&e) / m(&want));
+        eprintln!("{name}: caustic irradiance vs the volume model: relative RMSE {err:.4}, means {ratio:.4}");
+        assert!(err < 0.03, "{name}: relative RMSE {err}");
+        assert!((ratio - 1.0).abs() < 0.02, "{name}: means GPU / volume model {ratio}");
+    }
+}
+
+/// Whole image and parts of a preset at 64×48 against the reference, with the caustics
+/// compared through the same filter: the GPU's caustic radiance rendered with
+/// `CAUSTIC_SUPERSAMPLING`² samples a pixel and box-filtered to the reference's pixels (whose
+/// light tracing averages each hit's radiance over its pixel). Returns (whole image point-sampled, whole image matched, caustic radiance
+/// matched, caustic means matched GPU / reference, reference noise of the caustics), all
+/// relative RMSE against the reference's whole image except the caustics' (against its own).
+fn preset_error_budget(name: &str) -> (f32, f32, f32, f32, f32) {
+    let scene = preset_scene(name, 1);
+    let c = ctx();
+    let p = Underwater::new(&c, &scene).unwrap();
+    let ambient = Parts {
+        ambient: true,
+        caustics: false,
+        shafts: false,
+    };
+    let set = |seed| Settings {
+        rays_per_m2: 20_000.0,
+        step: 0.05,
+        seed,
+    };
+    let (all, _) = p.render_parts(&c, Parts::ALL).unwrap();
+    let (ga, _) = p.render_parts(&c, ambient).unwrap();
+    let (gs, _) = p.render_parts(&c, SHAFTS).unwrap();
+    let (ra, _) = render_with(&scene, set(1), false, ambient).unwrap();
+    let (rs, _) = render_with(&scene, set(1), false, SHAFTS).unwrap();
+    let (rc, _) = render_with(&scene, set(1), false, CAUSTICS).unwrap();
+    let (rc2, _) = render_with(&scene, set(2), false, CAUSTICS).unwrap();
+    const SS: usize = waterlight::underwater::CAUSTIC_SUPERSAMPLING;
+    let mut fine = scene.clone();
+    fine.set_size(64 * SS, 48 * SS).unwrap();
+    let (g, _) = Underwater::new(&c, &fine).unwrap().render_parts(&c, CAUSTICS).unwrap();
+    let nb = scene.bands.len();
+    let mut gc = vec![0.0f32; 64 * 48 * nb];
+    for (i, v) in g.spectral.iter().enumerate() {
+        let (px, b) = (i / nb, i % nb);
+        let (x, y) = (px % (64 * SS) / SS, px / (64 * SS) / SS);
+        gc[(y * 64 + x) * nb + b] += v / (SS * SS) as f32;
+    }
+    let sum = |a: &[f32], b: &[f32], c: &[f32]| -> Vec<f32> { (0..a.len()).map(|i| a[i] + b[i] + c[i]).collect() };
+    let reference = sum(&ra, &rs, &rc);
+    let matched = sum(&ga.spectral, &gs.spectral, &gc);
+    let m = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
+    let out = (
+        rel_rmse(&all.spectral, &reference),
+        rel_rmse(&matched, &reference),
+        rel_rmse(&gc, &rc),
+        m(&gc) / m(&rc),
+        rel_rmse(&rc, &rc2) / 2f32.sqrt(),
+    );
+    eprintln!(
+        "{name} 64×48 against the reference: whole image {:.4} point-sampled, {:.4} with the caustics matched; \
+         ambient {:.2e}, shafts {:.4}; caustic radiance (matched) {:.4}, means {:.4}, reference noise {:.4}",
+        out.0,
+        out.1,
+        rel_rmse(&ga.spectral, &ra),
+        rel_rmse(&gs.spectral, &rs),
+        out.2,
+        out.3,
+        out.4
+    );
+    out
+}
+
+/// The volume model itself against light tracing, both box-filtered over the same cells of the
+/// floor's plane (fig8a's sample plane 12 at 6 m, where the floor lies; no objects: the plane
+/// maps ignore them): `plane_irradiance_at`'s E_h averaged over 16 × 16 texels (one surface
+/// cell, 0.3125 m) against `light_trace::caustics_on_plane` on the same cells (400 rays a cell).
+/// The texels point-sample the cross-sections, and near a focus a cross-section is a sliver
+/// finer than a texel: cell averages of 4 × 4 texels measured 0.50 relative RMSE (which an
+/// earlier note took for the model's own error), 8 × 8 0.17, 16 × 16 0.094, light tracing's
+/// noise 0.007 (two seeds), means 1.0019. What is left is the model: each surface triangle's
+/// light spread uniformly over its cross-section (flux / area) rather than each ray refracted
+/// by the interpolated normal. Asserted: < 0.12 at 16 × 16, and below the 8 × 8 figure.
+#[test]
+fn volume_model_floor_caustics_match_light_tracing() {
+    let scene = preset_scene("fig8a", 1);
+    let c = ctx();
+    let p = Underwater::new(&c, &scene).unwrap();
+    let per_cell = |agg: usize| {
+        let (maps, (lo, hi), [mw, mh]) = p.plane_irradiance_at(&c, agg).unwrap();
+        floor_cells_against_light_tracing(&scene, &maps, (lo, hi), [mw, mh], agg)
+    };
+    let (coarse, _, _) = per_cell(8);
+    let (err, ratio, noise) = per_cell(16);
+    eprintln!(
+        "fig8a floor plane, per surface cell: relative RMSE {err:.4} from 16 × 16 texels ({coarse:.4} from 8 × 8), \
+         means {ratio:.4}, light-tracing noise {noise:.4}"
+    );
+    assert!(noise < 0.02, "light tracing's noise {noise}");
+    assert!((ratio - 1.0).abs() < 0.02, "means volume model / light tracing {ratio}");
+    assert!(
+        err < 0.12 && err < coarse,
+        "per-cell relative RMSE {err} (8 × 8: {coarse})"
+    );
+}
+
+/// Plane 12's map averaged over `agg` × `agg` texels a surface cell against light tracing on
+/// the same cells: (relative RMSE, means map / light tracing, light tracing's noise).
+fn floor_cells_against_light_tracing(
+    scene: &Scene,
+    maps: &[Vec<f32>],
+    (lo, hi): (glam::Vec2, glam::Vec2),
+    [mw, mh]: [usize; 2],
+    agg: usize,
+) -> (f32, f32, f32) {
+    let k = 11;
+    assert!(
+        (scene.underwater.spacing * (k + 1) as f32 - 6.0).abs() < 1e-6,
+        "plane 12 at the floor's depth"
+    );
+    let light = waterlight::scene::lighting::Lighting::new(scene);
+    let bands = BandOptics::all(scene, &light);
+    let nb = bands.len();
+    let (mesh, _) = waterlight::underwater::volumes(scene, &bands, &light).unwrap();
+    let (cw, ch) = (mw / agg, mh / agg);
+    let texel = (hi - lo) / glam::Vec2::new(mw as f32, mh as f32);
+    // The cells' rows from the top (hi.y) down, as the maps' rows.
+    let (cmin, cmax) = (
+        glam::Vec2::new(lo.x, hi.y - (ch * agg) as f32 * texel.y),
+        glam::Vec2::new(lo.x + (cw * agg) as f32 * texel.x, hi.y),
+    );
+    let trace = |seed| {
+        waterlight::reference::light_trace::caustics_on_plane(
+            &mesh,
+            light.sun_dir,
+            &bands.iter().map(|b| b.e_sun).collect::<Vec<_>>(),
+            waterlight::underwater::model::path_index(&bands),
+            &bands.iter().map(|b| b.n).collect::<Vec<_>>(),
+            &bands.iter().map(|b| b.c).collect::<Vec<_>>(),
+            6.0,
+            cmin,
+            cmax,
+            cw,
+            ch,
+            400,
+            seed,
+        )
+    };
+    let (lt, lt2) = (trace(5), trace(6));
+    let (mut g, mut r, mut r2) = (Vec::new(), Vec::new(), Vec::new());
+    for b in 0..nb {
+        for j in 0..ch {
+            for i in 0..cw {
+                let mut sum = 0.0;
+                for jj in 0..agg {
+                    for ii in 0..agg {
+                        let row = ch * agg - 1 - (j * agg + jj); // light tracing's row j from the bottom
+                        sum += maps[k][(row * mw + i * agg + ii) * nb + b];
+                    }
+                }
+                g.push(sum / (agg * agg) as f32);
+                r.push(lt[b][j * cw + i]);
+                r2.push(lt2[b][j * cw + i]);
+            }
+        }
+    }
+    let m = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
+    (rel_rmse(&g, &r), m(&g) / m(&r), rel_rmse(&r, &r2) / 2f32.sqrt())
+}
+
+/// fig8a's error budget at 64×48 (see [`preset_error_budget`]); limits and measured values at
+/// [`LIMIT_8A`]. With the pixel footprints matched the whole image is within the issue's 3%
+/// (asserted under 1%); point-sampled it is not, because the caustic lines are far finer than
+/// these pixels (an 80×60 or 64×48 image aliases them; the reference averages them).
+#[test]
+fn fig8a_error_budget() {
+    assert_error_budget("fig8a", LIMIT_8A);
+}
+
+/// fig8b's error budget at 64×48 (see [`preset_error_budget`]).
+#[test]
+fn fig8b_error_budget() {
+    assert_error_budget("fig8b", LIMIT_8B);
+}
+
+/// The preset's [`preset_error_budget`] within `limits` (whole image matched, point-sampled,
+/// caustic radiance matched, |caustic means − 1|), the reference's caustic noise under 1%.
+fn assert_error_budget(name: &str, limits: (f32, f32, f32, f32)) {
+    let (point, matched, caustic, means, noise) = preset_error_budget(name);
+    assert!(noise < 0.01, "reference caustic noise {noise}");
+    assert!(
+        matched < limits.0 && point < limits.1,
+        "whole image: matched {matched}, point {point}"
+    );
+    assert!(
+        caustic < limits.2 && (means - 1.0).abs() < limits.3,
+        "caustics: {caustic}, means {means}"
+    );
+}
+
+/// fig8a's limits: (whole image matched, point-sampled, caustic radiance matched, |caustic
+/// means − 1|). Measured: 0.0055, 0.1853, 0.0510, 0.012; ambient 6.4e-5, shafts 0.0082,
+/// reference noise 0.0043. Before the reference averaged each hit's own radiance over the
+/// pixel (it divided the pixel's flux by the footprint of the surface at its centre, wrong on
+/// silhouettes and grazing curves) and before the GPU's caustics were box-filtered from 32 × 32
+/// samples a pixel instead of 8 × 8 (which still alias the caustic lines): 0.0635, 0.1955,
+/// 0.5910, 0.139 — which an earlier note took for the volume model's own error.
+const LIMIT_8A: (f32, f32, f32, f32) = (0.01, 0.20, 0.07, 0.03);
+
+/// fig8b's limits, as [`LIMIT_8A`]. Measured: 0.0045, 0.1852, 0.0317, 0.0015; ambient 6.5e-5,
+/// shafts 0.0082, reference noise 0.0034 (before, as for fig8a: 0.0254, 0.1856, 0.3028, 0.0026).
+const LIMIT_8B: (f32, f32, f32, f32) = (0.01, 0.19, 0.05, 0.02);
