@@ -89,6 +89,8 @@ struct Group {
 struct Programs {
     depth: Program,
     cross_section: Program,
+    /// The same writing E_h only, for the floor's caustics.
+    floor_cross_section: Program,
     object_under: Program,
     floor: Program,
     object_above: Program,
@@ -184,8 +186,8 @@ impl SurfaceCaustics {
                 s,
                 s * p.planes,
             )?,
-            floor_caustic: mrt("floor caustics (E_h, direction)", f, f)?,
-            floor: mrt("floor image (radiance, depth)", f, f)?,
+            floor_caustic: FloatTarget::new(ctx, "floor caustics (E_h)", f, f)?,
+            floor: FloatTarget::new(ctx, "floor image (radiance)", f, f)?,
             above: mrt(
                 "sliced object images above the water (radiance, offset)",
                 s,

@@ -122,6 +122,14 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
             crate::glsl!("surface_caustics/cross_section.frag").with_libraries(&[tile]),
             &with(&[("tile_px", Int)], &[&SLICE_UNIFORMS]),
         )?,
+        floor_cross_section: Program::new(
+            ctx,
+            slice(),
+            crate::glsl!("surface_caustics/cross_section.frag")
+                .with_libraries(&[tile])
+                .define("DIRECTION", 0),
+            &with(&[("tile_px", Int)], &[&SLICE_UNIFORMS]),
+        )?,
         object_under: Program::new(
             ctx,
             slice(),

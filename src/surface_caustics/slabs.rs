@@ -134,7 +134,7 @@ impl SurfaceCaustics {
             };
             let mut cu: Vec<(&str, Uniform)> = frame.slice_uniforms(0, 1).to_vec();
             cu.push(("tile_px", Uniform::Int(p.floor_size as i32)));
-            let draws: Vec<Draw> = geo.iter().map(|o| (&pr.cross_section, o, &cu[..])).collect();
+            let draws: Vec<Draw> = geo.iter().map(|o| (&pr.floor_cross_section, o, &cu[..])).collect();
             run(
                 ctx,
                 (
