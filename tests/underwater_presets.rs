@@ -495,3 +495,30 @@ const LIMIT_8A: (f32, f32, f32, f32) = (0.01, 0.20, 0.07, 0.03);
 /// fig8b's limits, as [`LIMIT_8A`]. Measured: 0.0045, 0.1852, 0.0317, 0.0015; ambient 6.5e-5,
 /// shafts 0.0082, reference noise 0.0034 (before, as for fig8a: 0.0254, 0.1856, 0.3028, 0.0026).
 const LIMIT_8B: (f32, f32, f32, f32) = (0.01, 0.19, 0.05, 0.02);
+
+/// The shafts' "under the floor" cull (`underwater::cull`): fig8a's last slab (6.0–6.5 m) lies
+/// under its flat floor at 6 m and is left out; the same floor given as a slope of 0° (which
+/// the cull does not know as flat) keeps it. The two images agree to rounding (measured 2e-8
+/// relative RMSE on the full preset), and the flat one draws fewer sub-volumes.
+#[test]
+fn shafts_under_the_floor_are_left_out_exactly() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenes/fig8a.toml")).unwrap();
+    let slope = text.replace(
+        "kind = \"constant\"\ndepth = 6.0",
+        "kind = \"slope\"\ndepth = 6.0\nslope_deg = 0.0\nmin_depth = 0.5\nmax_depth = 30.0",
+    );
+    assert_ne!(slope, text, "fig8a's floor changed");
+    let load = |t: &str| {
+        let mut s = Scene::from_toml(t, "fig8a variant").unwrap();
+        s.set_size(64, 48).unwrap();
+        s
+    };
+    let c = ctx();
+    let (flat, sloped) = (load(&text), load(&slope));
+    let (a, _) = Underwater::new(&c, &flat).unwrap().render_parts(&c, SHAFTS).unwrap();
+    let (b, _) = Underwater::new(&c, &sloped).unwrap().render_parts(&c, SHAFTS).unwrap();
+    let e = rel_rmse(&a.spectral, &b.spectral);
+    eprintln!("shafts with the under-floor cull vs without: relative RMSE {e:.2e}");
+    assert!(e < 1e-5, "relative RMSE {e}");
+    assert!(a.spectral.iter().any(|&v| v > 0.0), "shafts drawn");
+}

@@ -26,8 +26,8 @@
 //!   than the object would need a back face behind it, and conversely) and it is not drawn.
 //!   Fewer sub-volumes also pile up less on a tile, so there are fewer batches (module docs of
 //!   [`super::caustics`]).
-//! - **Shafts.** Only sub-volumes wholly off screen (the footprint's clip-plane test) are left
-//!   out here, and tetrahedra wholly outside one clip plane in
+//! - **Shafts.** Only sub-volumes wholly off screen (the footprint's clip-plane test) or wholly
+//!   under a flat floor ("Under the floor", below) are left out here, and tetrahedra wholly outside one clip plane in
 //!   [`super::shafts::tetra_geometry`]: they draw no fragment, so the image is bit for bit the
 //!   same. Depth culling is *not* applied to the shafts: a sub-volume behind the scene over its
 //!   whole footprint adds F(t_s) on its back faces and −F(t_s) on its front faces (faces are
@@ -36,9 +36,17 @@
 //!   1.9·10⁻⁶ relative RMSE (1.2·10⁻⁵ and 1.8% on some pixels with 25 sample planes, where thin
 //!   tetrahedra have large ∇Q) while saving 1% of the tetrahedra (655 of 65 218 sub-volumes).
 //!
+//! **Under the floor.** With a flat floor (`bottom.kind = "constant"`, at z = −D over the
+//! surface's extent grown 4×, `model::FLOOR_EXTENT`) and the camera above it, a sub-volume whose
+//! six corners all lie under z = −D (the sample planes reach below the floor: fig8a's last slab,
+//! 6.0–6.5 m) lies wholly under it; every viewing ray meets the floor before it, so its shaft
+//! faces are all clamped to the floor's distance and add 0 up to rounding: they are left out
+//! (fig8a: 3 879 of 65 218 sub-volumes, near the camera and large on screen: the GPU time −9%;
+//! the image moved by 2·10⁻⁸ relative RMSE; `shafts_under_the_floor_are_left_out_exactly`).
+//!
 //! Sub-volumes carrying no light (flux 0 in every band) are skipped as before: their caustics
 //! add 0 and their shaft radiance is 0 at every vertex.
-use glam::{Mat4, Vec3};
+use glam::{Mat4, Vec2, Vec3};
 
 use super::caustics::{footprint, Batch, Batcher, TILE};
 use crate::illumination::IlluminationVolumes;
@@ -100,9 +108,29 @@ pub struct Culled {
     pub shafts: Vec<bool>,
 }
 
+/// A flat floor at height `z` over the xy rectangle [min, max] (module docs, "Under the floor").
+#[derive(Clone, Copy, Debug)]
+pub struct Floor {
+    pub z: f32,
+    pub min: Vec2,
+    pub max: Vec2,
+}
+
+impl Floor {
+    /// Whether the points (a sub-volume's corners) all lie on or under the floor, within its
+    /// extent (a slab whose top is the floor's own sample plane counts: its corners there are
+    /// at the floor's height exactly).
+    fn holds(&self, corners: &[Vec3]) -> bool {
+        corners
+            .iter()
+            .all(|p| p.z <= self.z && p.truncate().cmpgt(self.min).all() && p.truncate().cmplt(self.max).all())
+    }
+}
+
 /// Culls and batches the lit sub-volumes of `vols` for the view `view_projection` of camera
 /// `cam`, `width` × `height` pixels, against the scene depth `depth` (module docs). `caustics`:
-/// whether to batch for the caustics at all.
+/// whether to batch for the caustics at all. `under_floor`: a flat floor a perspective camera is
+/// above (module docs, "Under the floor").
 pub fn cull(
     vols: &IlluminationVolumes,
     view_projection: Mat4,
@@ -110,6 +138,7 @@ pub fn cull(
     (width, height): (usize, usize),
     depth: &DepthTiles,
     caustics: bool,
+    under_floor: Option<Floor>,
 ) -> Culled {
     let planes = vols.planes().len();
     let bands = vols.bands();
@@ -135,7 +164,9 @@ pub fn cull(
             lo -= MARGIN_REL * lo.abs() + MARGIN_ABS;
             hi += MARGIN_REL * hi.abs() + MARGIN_ABS;
             let index = t * planes + s;
-            shafts[index] = true; // on screen (module docs: no depth culling for the shafts)
+            // On screen (module docs: no depth culling for the shafts), and not wholly under
+            // the floor.
+            shafts[index] = under_floor.is_none_or(|f| !f.holds(&corners));
             if caustics && tiles.iter().any(|&i| depth.near[i] <= hi && depth.far[i] >= lo) {
                 batcher.push(index, &tiles, near);
             }
@@ -150,4 +181,34 @@ pub fn cull(
         batches.len()
     );
     Culled { batches, shafts }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A slab between the floor's own plane and one under it is under the floor; one corner
+    /// above it, or outside the floor's extent, is not.
+    #[test]
+    fn under_the_floor() {
+        let f = Floor {
+            z: -6.0,
+            min: Vec2::splat(-40.0),
+            max: Vec2::splat(40.0),
+        };
+        let slab = |top: f32, x: f32| {
+            let c = [Vec2::new(x, 0.0), Vec2::new(x + 0.3, 0.0), Vec2::new(x, 0.3)];
+            [
+                c[0].extend(top),
+                c[1].extend(top),
+                c[2].extend(top),
+                c[0].extend(-6.5),
+                c[1].extend(-6.5),
+                c[2].extend(-6.5),
+            ]
+        };
+        assert!(f.holds(&slab(-6.0, 0.0)), "top on the floor's plane");
+        assert!(!f.holds(&slab(-5.999, 0.0)), "top above the floor");
+        assert!(!f.holds(&slab(-6.0, 39.9)), "past the floor's extent");
+    }
 }

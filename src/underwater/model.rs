@@ -170,11 +170,18 @@ impl SceneGeometry {
     }
 }
 
-/// The floor as a `FLOOR_CELLS`² grid over the surface extent grown by `FLOOR_EXTENT`.
-pub fn floor_mesh(scene: &Scene) -> Option<TriangleMesh> {
-    floor_depth(&scene.bottom, Vec2::ZERO)?;
+/// The floor grid's xy extent: the surface's grown by `FLOOR_EXTENT` about its centre (min, max).
+pub fn floor_extent(scene: &Scene) -> (Vec2, Vec2) {
     let (lo, hi) = (scene.surface.min, scene.surface.max);
     let (c, h) = ((lo + hi) * 0.5, (hi - lo) * 0.5 * FLOOR_EXTENT);
+    (c - h, c + h)
+}
+
+/// The floor as a `FLOOR_CELLS`² grid over [`floor_extent`].
+pub fn floor_mesh(scene: &Scene) -> Option<TriangleMesh> {
+    floor_depth(&scene.bottom, Vec2::ZERO)?;
+    let (lo, hi) = floor_extent(scene);
+    let (c, h) = ((lo + hi) * 0.5, (hi - lo) * 0.5);
     let n = FLOOR_CELLS;
     let mut m = TriangleMesh::default();
     let at = |i: usize, j: usize| {

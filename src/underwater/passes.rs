@@ -114,7 +114,19 @@ impl Underwater {
         let t0 = std::time::Instant::now();
         let culled = if parts.caustics || parts.shafts {
             let depth = cull::DepthTiles::from_gbuffer(&gbuffer, w, h, &f);
-            cull::cull(&self.vols, vp, &f, (w, h), &depth, parts.caustics)
+            // A flat floor a perspective camera is above (cull's module docs, "Under the floor").
+            let (lo, hi) = super::model::floor_extent(sc);
+            let eye = sc.camera.position;
+            let over = !f.orthographic && eye.truncate().cmpgt(lo).all() && eye.truncate().cmplt(hi).all();
+            let under_floor = match sc.bottom {
+                crate::scene::Bottom::Constant { depth, .. } if over && eye.z > -depth => Some(cull::Floor {
+                    z: -depth,
+                    min: lo,
+                    max: hi,
+                }),
+                _ => None,
+            };
+            cull::cull(&self.vols, vp, &f, (w, h), &depth, parts.caustics, under_floor)
         } else {
             cull::Culled {
                 batches: Vec::new(),
