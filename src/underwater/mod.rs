@@ -15,7 +15,7 @@
 //!    distance t along the viewing ray; read back for [`cull`]: per 4-pixel tile the range of
 //!    the surfaces' view depth, against which the sub-volumes that cannot light an object
 //!    point are left out of the caustics (exactly: they would add 0), and the caustics'
-//!    batches are made; the shafts leave out what is off screen.
+//!    batches are made; the shafts leave out what is off screen or wholly under a flat floor.
 //!
 //! Per group of four bands:
 //! 3. `G-buffer: albedo`.
@@ -23,12 +23,13 @@
 //!    per batch of screen-disjoint sub-volumes ([`caustics`]) `caustics: back faces` (step 2:
 //!    stencil := 1 where a back face lies behind the object) and `caustics: front faces`
 //!    (step 3: where stencil = 1 and the face lies in front, add E_⊥ max(0, −r·n) V and reset
-//!    the stencil; n from the G-buffer, V the shadow-map test at the object point). E_⊥ is
-//!    interpolated on the front face at F and carried to the object point P along the beam,
-//!    × e^{−c (F.z − P.z)/|r.z|} (the path from the surface grows by Δz/|r.z|): exact under a
-//!    flat surface; under waves the change of the beam's
-//!    cross-section between F and P (focusing within one sub-volume) is the remaining error.
-//! 5. `shafts: tetrahedra`: ∫ L dt per pixel by ±F on back/front faces ([`shafts`]).
+//!    the stencil; n from the G-buffer, V the shadow-map test at the object point). The
+//!    front-face shader evaluates the volume model at the object point P itself: the
+//!    sub-volume's cross-section at P's depth, P's barycentrics in it, the corners' flux
+//!    terms over the area, e^{−c l} along each corner's ray ([`caustics`], "Shading at P").
+//! 5. `shafts: tetrahedra`: ∫ L dt per pixel by ±F on back/front faces ([`shafts`]), a face
+//!    two drawn tetrahedra share drawn once (within a sub-volume, and between the
+//!    sub-volumes of neighbouring volumes: `glsl/underwater/shafts_pair.frag`).
 //! 6. `surface from below` (Snell's window, total internal reflection), `objects and floor`
 //!    (ρ/π (E_caustic + E_ambient) e^{−ct} + L_w (1 − e^{−ct})), then the shafts added.
 pub mod caustics;
