@@ -69,7 +69,6 @@ impl SurfaceCaustics {
         let t0 = std::time::Instant::now();
         let blocked = fr.blocked_vertices(&sun_map, sm);
         let vols = fr.volumes(sc, &self.bands, self.n_path, &blocked);
-        let vp = sc.camera.view_projection(aspect);
         let corners: Vec<[Vec3; 6]> = vols
             .reflected
             .vertices
@@ -77,7 +76,6 @@ impl SurfaceCaustics {
             .chunks_exact(18)
             .map(|c| std::array::from_fn(|i| Vec3::new(c[3 * i], c[3 * i + 1], c[3 * i + 2])))
             .collect();
-        let refl_batches = crate::underwater::caustics::batches_of(corners.into_iter().enumerate(), vp, w, h);
         timer.passes.push(PassTime {
             name: "illumination volumes, culling, batching (CPU)".into(),
             ms: t0.elapsed().as_secs_f64() * 1e3,
@@ -109,15 +107,15 @@ impl SurfaceCaustics {
             slab_cross_sections: vols.slabs.iter().map(|s| s.count / 3).sum(),
             floor_cross_sections: vols.floor.as_ref().map_or(0, |f| f.count / 3),
             reflected_sub_volumes: vols.reflected.vertices.count / 6,
-            reflected_batches: refl_batches.len(),
+            reflected_batches: 0,
             under_slabs: fr.under.count,
             above_slabs: fr.above.count,
         };
-        log::info!("§5 frame: {stats:?}");
         let mut reads = Vec::new();
         for (gi, g) in self.groups.iter().enumerate() {
             self.refraction_slices(ctx, &mut timer, &fr, &vols, objects.as_ref(), g, gi)?;
-            self.reflective_caustics(ctx, &mut timer, &fr, &vols, &refl_batches, objects.as_ref(), gi)?;
+            stats.reflected_batches =
+                self.reflective_caustics(ctx, &mut timer, &fr, &vols, &corners, objects.as_ref(), gi)?;
             self.reflection_slices(ctx, &mut timer, &fr, objects.as_ref(), g)?;
             // The view.
             let mut ou = vec![
@@ -187,6 +185,7 @@ impl SurfaceCaustics {
         }
         let (image, spectral) = assemble(w, h, &sc.bands, &reads);
         stats.under_slabs = fr.under.count;
+        log::info!("§5 frame: {stats:?}");
         Ok((
             Rendered {
                 image,
@@ -204,10 +203,10 @@ impl SurfaceCaustics {
         timer: &mut Timer,
         fr: &Frame,
         vols: &Volumes,
-        batches: &[crate::underwater::caustics::Batch],
+        corners: &[[Vec3; 6]],
         objects: Option<&Geometry>,
         gi: usize,
-    ) -> Result<(), crate::Error> {
+    ) -> Result<usize, crate::Error> {
         let t = &self.targets;
         let pr = &self.programs;
         let sc = &self.scene;
@@ -217,6 +216,18 @@ impl SurfaceCaustics {
         let vpa = sc.camera.view_projection(aspect).to_cols_array();
         let cam = camera_uniforms(&cf, w, h);
         timer.time(ctx, "reflective caustics", || {
+            if corners.is_empty() || objects.is_none() {
+                // Nothing above the water to light: the view reads a cleared target.
+                run(
+                    ctx,
+                    ("reflective caustics: none", "§5.2: no reflected sub-volume meets an object"),
+                    &t.reflective,
+                    Clear::ALL,
+                    DEPTH_DRAW,
+                    &[],
+                )?;
+                return Ok(0);
+            }
             let mut gu: Vec<(&str, Uniform)> = vec![("view_projection", Uniform::Mat4(vpa))];
             gu.extend(cam);
             let draws: Vec<Draw> = objects.into_iter().map(|o| (&pr.gbuffer, o, &gu[..])).collect();
@@ -228,6 +239,17 @@ impl SurfaceCaustics {
                 DEPTH_DRAW,
                 &draws,
             )?;
+            // Conservative culling against the objects' depth, as §4's caustics
+            // (`underwater::cull`): only sub-volumes that can hold a visible object point.
+            let depth = crate::underwater::cull::DepthTiles::from_gbuffer(&t.gbuffer.read_rgba(ctx)?, w, h, &cf);
+            let vp = sc.camera.view_projection(aspect);
+            let batches = crate::underwater::cull::caustic_batches(
+                corners.iter().copied().enumerate(),
+                vp,
+                &cf,
+                (w, h),
+                &depth,
+            );
             let du = [
                 ("view_projection", Uniform::Mat4(vpa)),
                 ("light_dir", Uniform::Vec3(Vec3::Z.to_array())),
@@ -271,13 +293,13 @@ impl SurfaceCaustics {
                 "reflected sub-volume faces",
                 &sub.vertices,
                 &sub.faces,
-                batches,
+                &batches,
                 |i| 6 * i,
                 gi,
                 Some(&terms),
             )?
             else {
-                return Ok(());
+                return Ok(0);
             };
             crate::underwater::caustics::stencil_passes(
                 ctx,
@@ -290,8 +312,8 @@ impl SurfaceCaustics {
                 (&pr.stencil, &su),
                 (&pr.reflective, &ru),
             )?;
-            Ok(())
-        })?;
-        Ok(())
+            Ok(batches.len())
+        })
+        .map_err(Into::into)
     }
 }

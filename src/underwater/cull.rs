@@ -108,6 +108,49 @@ pub struct Culled {
     pub shafts: Vec<bool>,
 }
 
+/// The view-depth bounds [lo, hi] widened against rounding (module docs).
+fn widened(lo: f32, hi: f32) -> (f32, f32) {
+    (
+        lo - (MARGIN_REL * lo.abs() + MARGIN_ABS),
+        hi + MARGIN_REL * hi.abs() + MARGIN_ABS,
+    )
+}
+
+impl DepthTiles {
+    /// Whether a surface point of some tile of `tiles` can lie at a view depth in [lo, hi].
+    fn meets(&self, tiles: &[usize], lo: f32, hi: f32) -> bool {
+        tiles.iter().any(|&i| self.near[i] <= hi && self.far[i] >= lo)
+    }
+}
+
+/// The figure-7 batches of any sub-volumes given as (index, six corners) that can light a
+/// surface point of the scene depth `depth` (module docs, "Caustics"), in the order given: §5's
+/// reflective caustics on the objects above the water use it with the objects' G-buffer.
+pub fn caustic_batches(
+    items: impl IntoIterator<Item = (usize, [Vec3; 6])>,
+    view_projection: Mat4,
+    cam: &CameraFrame,
+    (width, height): (usize, usize),
+    depth: &DepthTiles,
+) -> Vec<Batch> {
+    let mut batcher = Batcher::new(width, height);
+    let mut tiles = Vec::new();
+    for (index, corners) in items {
+        let Some(near) = footprint(&corners, view_projection, [width, height], &mut tiles) else {
+            continue;
+        };
+        let z = corners.map(|p| (p - cam.position).dot(cam.forward));
+        let (lo, hi) = widened(
+            z.iter().copied().fold(f32::INFINITY, f32::min),
+            z.iter().copied().fold(f32::NEG_INFINITY, f32::max),
+        );
+        if depth.meets(&tiles, lo, hi) {
+            batcher.push(index, &tiles, near);
+        }
+    }
+    batcher.finish()
+}
+
 /// A flat floor at height `z` over the xy rectangle [min, max] (module docs, "Under the floor").
 #[derive(Clone, Copy, Debug)]
 pub struct Floor {
@@ -161,13 +204,12 @@ pub fn cull(
                 lo = lo.min(z);
                 hi = hi.max(z);
             }
-            lo -= MARGIN_REL * lo.abs() + MARGIN_ABS;
-            hi += MARGIN_REL * hi.abs() + MARGIN_ABS;
+            let (lo, hi) = widened(lo, hi);
             let index = t * planes + s;
             // On screen (module docs: no depth culling for the shafts), and not wholly under
             // the floor.
             shafts[index] = under_floor.is_none_or(|f| !f.holds(&corners));
-            if caustics && tiles.iter().any(|&i| depth.near[i] <= hi && depth.far[i] >= lo) {
+            if caustics && depth.meets(&tiles, lo, hi) {
                 batcher.push(index, &tiles, near);
             }
         }

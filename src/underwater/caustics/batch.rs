@@ -2,8 +2,6 @@
 //! footprints share no tile go into one batch, first fit.
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
-use crate::illumination::IlluminationVolumes;
-
 /// Screen tile size for the batching, pixels.
 pub const TILE: usize = 4;
 
@@ -17,35 +15,9 @@ pub struct Batch {
     pub near: bool,
 }
 
-/// The batches of the lit, visible sub-volumes (module docs).
-pub fn batches(vols: &IlluminationVolumes, view_projection: Mat4, width: usize, height: usize) -> Vec<Batch> {
-    let planes = vols.planes().len();
-    let bands = vols.bands();
-    let lit = (0..vols.volume_count()).filter(|&t| (0..bands).any(|b| vols.flux(t, b) > 0.0));
-    let items = lit.flat_map(|t| (0..planes).map(move |s| (t * planes + s, vols.slab_corners(t, s))));
-    batches_of(items, view_projection, width, height)
-}
-
-/// The batches of any sub-volumes given as (index, six corners: top triangle, bottom
-/// triangle), in the order given (module docs); off-screen ones are left out.
-pub fn batches_of(
-    items: impl IntoIterator<Item = (usize, [Vec3; 6])>,
-    view_projection: Mat4,
-    width: usize,
-    height: usize,
-) -> Vec<Batch> {
-    let mut batcher = Batcher::new(width, height);
-    let mut tiles = Vec::new();
-    for (index, corners) in items {
-        if let Some(near) = footprint(&corners, view_projection, [width, height], &mut tiles) {
-            batcher.push(index, &tiles, near);
-        }
-    }
-    batcher.finish()
-}
-
 /// First-fit assignment of sub-volumes to batches by the tiles of their footprints (module
-/// docs); [`batches_of`] and the depth-culled batching of [`crate::underwater::cull`] share it.
+/// docs), for the depth-culled batching of [`crate::underwater::cull`] (§4's caustics and §5's
+/// reflective caustics).
 pub(in crate::underwater) struct Batcher {
     /// Per tile, the batches using it: 64 per word.
     used: Vec<Vec<u64>>,

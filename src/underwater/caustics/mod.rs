@@ -67,8 +67,8 @@ use crate::gl::{
 use crate::illumination::{clamp_area, IlluminationVolumes, SlabVertices, BAND_GROUP};
 
 mod batch;
-pub use batch::{batches, batches_of, Batch, TILE};
 pub(super) use batch::{footprint, Batcher};
+pub use batch::{Batch, TILE};
 
 /// Figure 7 step 2: back faces, no colour or depth writes, stencil := 1 where they fail LESS
 /// (behind the object surface in the Z-buffer).
