@@ -90,6 +90,9 @@ impl SurfaceCaustics {
                 &fr.water_frame,
                 1,
             )?;
+            if corners.is_empty() {
+                return Ok(()); // no reflective caustics: nothing reads it
+            }
             depth_pass(
                 (
                     "reflection shadow map",

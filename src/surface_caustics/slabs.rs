@@ -195,6 +195,9 @@ impl SurfaceCaustics {
         let pr = &self.programs;
         let p = &self.scene.surface_caustics;
         let st = &fr.above;
+        if st.count == 0 {
+            return Ok(()); // nothing above the water: the view never reads these images
+        }
         timer.time(ctx, "reflection slices", || {
             run(
                 ctx,
