@@ -25,6 +25,12 @@ uniform vec4 floor_albedo;
 uniform int floor_pattern;
 uniform vec4 ambient0;
 uniform vec4 k_d;
+// ABOVE_STACK 0: nothing is above the water (no sliced images there): the reflected ray sees
+// the sky (src/surface_caustics/programs.rs builds both variants).
+#ifndef ABOVE_STACK
+#define ABOVE_STACK 1
+#endif
+#if ABOVE_STACK
 uniform sampler2D above_img;
 uniform sampler2D above_aux;
 uniform vec3 above_u;
@@ -35,6 +41,7 @@ uniform vec2 above_rect_size;
 uniform vec2 above_off;
 uniform int above_count;
 uniform int above_size;
+#endif
 
 // d: the viewing ray; n: the normal facing the eye; t, r: the refracted and reflected rays.
 vec4 shade_water(vec3 world, vec3 d, vec3 n, vec3 t, vec3 r) {
@@ -67,9 +74,13 @@ vec4 shade_water(vec3 world, vec3 d, vec3 n, vec3 t, vec3 r) {
     }
 
     // Above the water.
-    vec4 l_obj;
+    vec4 l_obj = vec4(0.0);
+#if ABOVE_STACK
     bool seen = trace_stack(above_img, above_aux, above_u, above_v, above_n, above_rect_min, above_rect_size,
                             above_off, above_count, above_size, false, world, r, l_obj, dist);
+#else
+    bool seen = false;
+#endif
     vec4 l_refl;
     if (seen) {
         l_refl = R * l_obj + (slope_variance > 0.0 ? glitter(-d, n) : vec4(0.0));

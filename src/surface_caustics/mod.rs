@@ -100,6 +100,10 @@ struct Programs {
     object_view: Program,
     surface: Program,
     beyond: Program,
+    /// `surface` and `beyond` without the stack above the water (`ABOVE_STACK 0`), for frames
+    /// with nothing above it: its lookup costs ~5–8 ms of fig12a's view even when empty.
+    surface_water_only: Program,
+    beyond_water_only: Program,
 }
 
 struct Targets {

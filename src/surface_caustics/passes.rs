@@ -179,9 +179,21 @@ impl SurfaceCaustics {
                 for o in objects.iter() {
                     pass.draw(&pr.object_view, o, &ou, 1)?;
                 }
-                pass.draw(&pr.surface, &surface, &su, 1)?;
+                // Nothing above the water: the programs without that stack and its uniforms.
+                let above = fr.above.count > 0;
+                let (surface_p, beyond_p) = if above {
+                    (&pr.surface, &pr.beyond)
+                } else {
+                    (&pr.surface_water_only, &pr.beyond_water_only)
+                };
+                let (mut su, mut bu) = (su.clone(), bu.clone());
+                if !above {
+                    su.retain(|(n, _)| !n.starts_with("above_"));
+                    bu.retain(|(n, _)| !n.starts_with("above_"));
+                }
+                pass.draw(surface_p, &surface, &su, 1)?;
                 pass.set_state(RenderState::plain(None, Some(CompareFunc::LessEqual), false, true));
-                pass.draw(&pr.beyond, &self.quad, &bu, 1)?;
+                pass.draw(beyond_p, &self.quad, &bu, 1)?;
                 pass.end()
             })?;
             reads.push(timer.time(ctx, "read back", || t.radiance.read_rgba(ctx))?);

@@ -92,23 +92,35 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
         ("floor_pattern", Int),
         ("ambient0", Vec4),
         ("k_d", Vec4),
-        ("above_img", Sampler2d),
-        ("above_aux", Sampler2d),
     ];
-    for names in [UNDER, ABOVE] {
-        shade_u.extend(names.into_iter().zip([Vec3, Vec3, Vec3, Vec2, Vec2, Vec2, Int, Int]));
-    }
+    let stack = [Vec3, Vec3, Vec3, Vec2, Vec2, Vec2, Int, Int];
+    shade_u.extend(UNDER.into_iter().zip(stack));
     shade_u.extend(crate::render::SURFACE_LIGHT_UNIFORMS);
-    let surface_u = with(
-        &[
-            ("view_projection", Mat4),
-            ("eye", Vec3),
-            ("forward", Vec3),
-            ("ortho", Int),
-        ],
-        &[&shade_u],
-    );
-    let beyond_u = with(&CAMERA_UNIFORMS, &[&shade_u]);
+    // The same with the stack above the water (ABOVE_STACK 1).
+    let mut shade_above_u = shade_u.clone();
+    shade_above_u.extend([("above_img", Sampler2d), ("above_aux", Sampler2d)]);
+    shade_above_u.extend(ABOVE.into_iter().zip(stack));
+    let surface_cam = [
+        ("view_projection", Mat4),
+        ("eye", Vec3),
+        ("forward", Vec3),
+        ("ortho", Int),
+    ];
+    let surface_frag = || {
+        crate::glsl!("surface_caustics/surface.frag").with_libraries(&[
+            crate::glsl!("common/surface_light.glsl"),
+            crate::glsl!("surface_caustics/stacks.glsl"),
+            crate::glsl!("surface_caustics/water_shade.glsl"),
+        ])
+    };
+    let beyond_frag = || {
+        crate::glsl!("surface_caustics/beyond.frag").with_libraries(&[
+            cam,
+            crate::glsl!("common/surface_light.glsl"),
+            crate::glsl!("surface_caustics/stacks.glsl"),
+            crate::glsl!("surface_caustics/water_shade.glsl"),
+        ])
+    };
     Ok(Programs {
         depth: Program::new(
             ctx,
@@ -233,23 +245,26 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
         surface: Program::new(
             ctx,
             crate::glsl!("surface_caustics/surface.vert"),
-            crate::glsl!("surface_caustics/surface.frag").with_libraries(&[
-                crate::glsl!("common/surface_light.glsl"),
-                crate::glsl!("surface_caustics/stacks.glsl"),
-                crate::glsl!("surface_caustics/water_shade.glsl"),
-            ]),
-            &surface_u,
+            surface_frag().define("ABOVE_STACK", 1),
+            &with(&surface_cam, &[&shade_above_u]),
         )?,
         beyond: Program::new(
             ctx,
             crate::glsl!("common/fullscreen_far.vert"),
-            crate::glsl!("surface_caustics/beyond.frag").with_libraries(&[
-                cam,
-                crate::glsl!("common/surface_light.glsl"),
-                crate::glsl!("surface_caustics/stacks.glsl"),
-                crate::glsl!("surface_caustics/water_shade.glsl"),
-            ]),
-            &beyond_u,
+            beyond_frag().define("ABOVE_STACK", 1),
+            &with(&CAMERA_UNIFORMS, &[&shade_above_u]),
+        )?,
+        surface_water_only: Program::new(
+            ctx,
+            crate::glsl!("surface_caustics/surface.vert"),
+            surface_frag().define("ABOVE_STACK", 0),
+            &with(&surface_cam, &[&shade_u]),
+        )?,
+        beyond_water_only: Program::new(
+            ctx,
+            crate::glsl!("common/fullscreen_far.vert"),
+            beyond_frag().define("ABOVE_STACK", 0),
+            &with(&CAMERA_UNIFORMS, &[&shade_u]),
         )?,
     })
 }
