@@ -145,11 +145,17 @@ impl SurfaceCaustics {
                 ("floor_pattern", Uniform::Int(self.floor_pattern())),
                 ("ambient0", Uniform::Vec4(g.ambient0)),
                 ("k_d", Uniform::Vec4(g.k_d)),
-                ("above_img", Uniform::Texture(t.above.color_at(0))),
-                ("above_aux", Uniform::Texture(t.above.color_at(1))),
             ];
             su.extend(fr.under.lookup_uniforms(&UNDER));
-            su.extend(fr.above.lookup_uniforms(&ABOVE));
+            // Nothing above the water: the programs without that stack, and without its uniforms.
+            let above = fr.above.count > 0;
+            if above {
+                su.extend([
+                    ("above_img", Uniform::Texture(t.above.color_at(0))),
+                    ("above_aux", Uniform::Texture(t.above.color_at(1))),
+                ]);
+                su.extend(fr.above.lookup_uniforms(&ABOVE));
+            }
             let light = crate::render::SurfaceLight {
                 n: g.n,
                 sun_radiance: g.sun_radiance,
@@ -179,18 +185,11 @@ impl SurfaceCaustics {
                 for o in objects.iter() {
                     pass.draw(&pr.object_view, o, &ou, 1)?;
                 }
-                // Nothing above the water: the programs without that stack and its uniforms.
-                let above = fr.above.count > 0;
                 let (surface_p, beyond_p) = if above {
                     (&pr.surface, &pr.beyond)
                 } else {
                     (&pr.surface_water_only, &pr.beyond_water_only)
                 };
-                let (mut su, mut bu) = (su.clone(), bu.clone());
-                if !above {
-                    su.retain(|(n, _)| !n.starts_with("above_"));
-                    bu.retain(|(n, _)| !n.starts_with("above_"));
-                }
                 pass.draw(surface_p, &surface, &su, 1)?;
                 pass.set_state(RenderState::plain(None, Some(CompareFunc::LessEqual), false, true));
                 pass.draw(beyond_p, &self.quad, &bu, 1)?;
@@ -228,7 +227,8 @@ impl SurfaceCaustics {
         let (w, h) = (sc.image.width, sc.image.height);
         let aspect = w as f32 / h as f32;
         let cf = sc.camera.frame(aspect);
-        let vpa = sc.camera.view_projection(aspect).to_cols_array();
+        let vp = sc.camera.view_projection(aspect);
+        let vpa = vp.to_cols_array();
         let cam = camera_uniforms(&cf, w, h);
         timer.time(ctx, "reflective caustics", || {
             if corners.is_empty() || objects.is_none() {
@@ -257,7 +257,6 @@ impl SurfaceCaustics {
             // Conservative culling against the objects' depth, as §4's caustics
             // (`underwater::cull`): only sub-volumes that can hold a visible object point.
             let depth = crate::underwater::cull::DepthTiles::from_gbuffer(&t.gbuffer.read_rgba(ctx)?, w, h, &cf);
-            let vp = sc.camera.view_projection(aspect);
             let batches = crate::underwater::cull::caustic_batches(
                 corners.iter().copied().enumerate(),
                 vp,

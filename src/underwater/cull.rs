@@ -108,8 +108,15 @@ pub struct Culled {
     pub shafts: Vec<bool>,
 }
 
-/// The view-depth bounds [lo, hi] widened against rounding (module docs).
-fn widened(lo: f32, hi: f32) -> (f32, f32) {
+/// The view-depth bounds [lo, hi] of a sub-volume's corners (it lies in their convex hull),
+/// widened against rounding (module docs).
+fn depth_bounds(corners: &[Vec3; 6], cam: &CameraFrame) -> (f32, f32) {
+    let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+    for p in corners {
+        let z = (*p - cam.position).dot(cam.forward);
+        lo = lo.min(z);
+        hi = hi.max(z);
+    }
     (
         lo - (MARGIN_REL * lo.abs() + MARGIN_ABS),
         hi + MARGIN_REL * hi.abs() + MARGIN_ABS,
@@ -139,11 +146,7 @@ pub fn caustic_batches(
         let Some(near) = footprint(&corners, view_projection, [width, height], &mut tiles) else {
             continue;
         };
-        let z = corners.map(|p| (p - cam.position).dot(cam.forward));
-        let (lo, hi) = widened(
-            z.iter().copied().fold(f32::INFINITY, f32::min),
-            z.iter().copied().fold(f32::NEG_INFINITY, f32::max),
-        );
+        let (lo, hi) = depth_bounds(&corners, cam);
         if depth.meets(&tiles, lo, hi) {
             batcher.push(index, &tiles, near);
         }
@@ -188,7 +191,6 @@ pub fn cull(
     let mut batcher = Batcher::new(width, height);
     let mut shafts = vec![false; vols.slab_count()];
     let mut tiles = Vec::new();
-    let z_of = |p: Vec3| (p - cam.position).dot(cam.forward);
     for t in 0..vols.volume_count() {
         if !(0..bands).any(|b| vols.flux(t, b) > 0.0) {
             continue;
@@ -198,13 +200,7 @@ pub fn cull(
             let Some(near) = footprint(&corners, view_projection, [width, height], &mut tiles) else {
                 continue;
             };
-            let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
-            for p in corners {
-                let z = z_of(p);
-                lo = lo.min(z);
-                hi = hi.max(z);
-            }
-            let (lo, hi) = widened(lo, hi);
+            let (lo, hi) = depth_bounds(&corners, cam);
             let index = t * planes + s;
             // On screen (module docs: no depth culling for the shafts), and not wholly under
             // the floor.

@@ -117,25 +117,20 @@ pub(super) fn light_trace(
                             let cos_f = (-to_eye).dot(frame.forward).max(1e-6);
                             cos_view / (dist * dist * cos_f * cos_f * cos_f)
                         } / (dx * dy);
-                        let centre = visible[i].as_ref();
+                        // Irradiance also on the surface the pixel's centre sees (module docs).
+                        let centre_lit = visible[i].as_ref().is_some_and(|v| d.dot(v.n) < 0.0);
+                        let pattern = if a >= 0.0 {
+                            1.0
+                        } else {
+                            model::floor_pattern(&scene.bottom, q.truncate())
+                        };
                         for b in 0..nb {
                             let e = flux[b] * t[b] * (-bands[b].c * hit.t).exp();
-                            let rho = if a >= 0.0 {
-                                a
-                            } else {
-                                bands[b].floor_albedo * model::floor_pattern(&scene.bottom, q.truncate())
-                            };
-                            let view = if frame.orthographic {
-                                (q - from).dot(frame.forward)
-                            } else {
-                                dist
-                            };
-                            rad[i * nb + b] += e * rho / std::f32::consts::PI * (-bands[b].c * view).exp() * cover;
-                            // Irradiance on the surface the pixel's centre sees (module docs).
-                            if let Some(v) = centre {
-                                if d.dot(v.n) < 0.0 {
-                                    acc[i * nb + b] += e;
-                                }
+                            let rho = if a >= 0.0 { a } else { bands[b].floor_albedo * pattern };
+                            // `dist` is also the orthographic view distance (from the image plane).
+                            rad[i * nb + b] += e * rho / std::f32::consts::PI * (-bands[b].c * dist).exp() * cover;
+                            if centre_lit {
+                                acc[i * nb + b] += e;
                             }
                         }
                     });
