@@ -265,46 +265,76 @@ impl std::fmt::Display for BenchRow {
 ///   supersampled 8× and box-filtered (the reference averages each pixel's footprint).
 /// - §5: [`crate::reference::surface_caustics::matched_error`]: the caustic irradiance on the
 ///   submerged objects and the radiance without sun glints, both box-filtered from 8×8 finer
-///   renders.
+///   renders, for an animation at three of its frames ([`comparison_times`]).
 pub fn error_breakdown(ctx: &Context, scene: &Scene, reference: &[f32]) -> Result<Vec<String>, crate::Error> {
     match scene.pipeline {
         PipelineKind::Underwater => underwater_breakdown(ctx, scene, reference),
-        PipelineKind::SurfaceCaustics => {
-            use crate::reference::surface_caustics::{matched_error, MatchedSettings};
-            // 160 × 120 output pixels (rendered 8×8 finer): enough pixels on the submerged objects.
-            let mut s = scene.clone();
-            s.set_size(160, 160 * scene.image.height / scene.image.width.max(1))?;
-            crate::surface_caustics::animate::at_time(&mut s)?;
-            let set = MatchedSettings::default();
-            let ss = set.supersample;
-            let m = matched_error(&s, set, &mut |sc: &Scene| {
-                Ok(crate::surface_caustics::SurfaceCaustics::new(ctx, sc)?
-                    .render(ctx)?
-                    .spectral)
-            })?;
-            let c = &m.caustic;
-            let caustic = if c.pixels > 0 {
-                format!(
-                    "caustic irradiance on the submerged objects: nRMSE {:.1}%, bias {:+.1}% ({} px, {ss}×{ss} box-filtered both)",
-                    100.0 * c.nrmse,
-                    100.0 * c.bias,
-                    c.pixels
-                )
-            } else {
-                "caustic irradiance on the submerged objects: no pixel sees them through the water alone".to_string()
-            };
-            Ok(vec![
-                caustic,
-                format!(
-                    "radiance: whole image {:.2}%, without the {} sun-glint pixels {:.1}% (nRMSE, {ss}×{ss} box-filtered)",
-                    100.0 * m.image_nrmse,
-                    m.glint_pixels,
-                    100.0 * m.image_nrmse_no_glints
-                ),
-            ])
-        }
+        PipelineKind::SurfaceCaustics => surface_caustics_breakdown(ctx, scene),
         _ => Ok(Vec::new()),
     }
+}
+
+/// The frames of an animated §5 scene the matched comparison is made at: the still's time and
+/// 1 s and 2 s after it, within the animation (fig12a: 1.5 s, ripples at their strongest half a
+/// second after the drop; 2.5 s; 3.5 s, the teapot at rest and the ripples calmer). A still
+/// scene: its own time.
+pub fn comparison_times(scene: &Scene) -> Vec<f32> {
+    let t0 = scene.surface.time;
+    match &scene.animation {
+        Some(a) => {
+            let end = a.frames.saturating_sub(1) as f32 / a.fps.max(1e-3);
+            [t0, t0 + 1.0, t0 + 2.0]
+                .into_iter()
+                .filter(|&t| t <= end + 1e-3)
+                .collect()
+        }
+        None => vec![t0],
+    }
+}
+
+/// §5's lines: [`crate::reference::surface_caustics::matched_error`] at 160 pixels across
+/// (rendered 8×8 finer: enough pixels on the submerged objects), at each of
+/// [`comparison_times`].
+fn surface_caustics_breakdown(ctx: &Context, scene: &Scene) -> Result<Vec<String>, crate::Error> {
+    use crate::reference::surface_caustics::{matched_error, MatchedSettings};
+    let set = MatchedSettings::default();
+    let ss = set.supersample;
+    let times = comparison_times(scene);
+    let mut lines = Vec::new();
+    for &t in &times {
+        let mut s = scene.clone();
+        s.set_size(160, 160 * scene.image.height / scene.image.width.max(1))?;
+        s.surface.time = t;
+        crate::surface_caustics::animate::at_time(&mut s)?;
+        let m = matched_error(&s, set, &mut |sc: &Scene| {
+            Ok(crate::surface_caustics::SurfaceCaustics::new(ctx, sc)?
+                .render(ctx)?
+                .spectral)
+        })?;
+        let at = if times.len() > 1 {
+            format!("t = {t:.1} s: ")
+        } else {
+            String::new()
+        };
+        let c = &m.caustic;
+        lines.push(if c.pixels > 0 {
+            format!(
+                "{at}caustic irradiance on the submerged objects: nRMSE {:.1}%, bias {:+.1}% ({} px, {ss}×{ss} box-filtered both)",
+                100.0 * c.nrmse,
+                100.0 * c.bias,
+                c.pixels
+            )
+        } else {
+            format!("{at}caustic irradiance on the submerged objects: no pixel sees them through the water alone")
+        });
+        lines.push(format!(
+            "{at}radiance: whole image {:.2}%, without the {} sun-glint pixels {:.1}% (nRMSE, {ss}×{ss} box-filtered)",
+            100.0 * m.image_nrmse,
+            m.glint_pixels,
+            100.0 * m.image_nrmse_no_glints
+        ));
+    }
+    Ok(lines)
 }
 
 fn underwater_breakdown(ctx: &Context, scene: &Scene, whole: &[f32]) -> Result<Vec<String>, crate::Error> {

@@ -269,13 +269,12 @@ fn closeup(planes: usize, spacing: f32) -> Scene {
 
 const SS: usize = 4;
 
-/// The reference for the matched comparison: 4·10⁶ rays per m² where light reaches the
-/// teapot, r = 5 mm.
+/// The reference for the matched comparison: `MatchedSettings`'s (1.6·10⁷ rays per m² where
+/// light reaches the teapot, r = 2.5 mm) with seed `seed`.
 fn matched_reference(seed: u64) -> waterlight::reference::surface_caustics::Settings {
     waterlight::reference::surface_caustics::Settings {
-        rays_per_m2: 4e6,
-        radius: Some(0.005),
         seed,
+        ..waterlight::reference::surface_caustics::MatchedSettings::default().reference
     }
 }
 
@@ -325,19 +324,20 @@ fn matched_errors(
 /// reference under the matched comparison, normalised RMSE of the band sums over the 262
 /// output pixels that see only the teapot, 4 × 4 box (measured):
 ///
-/// | comparison | images along the refracted view | straight down (before) |
-/// |---|---|---|
-/// | GPU vs exact | 8.6% (bias +1.4%) | 38.3% (bias −5.1%) |
-/// | the sliced lookup (CPU, exact geometry and light) vs exact | 5.2% | 36.8% |
-/// | GPU vs the reference at the sliced lookup's points | 6.9% (bias +2.4%) | 7.8% |
+/// | comparison | now | one mid-plane a slab, r = 5 mm reference | straight down (before) |
+/// |---|---|---|---|
+/// | GPU vs exact | 7.6% (bias +0.5%) | 8.6% (bias +1.4%) | 38.3% (bias −5.1%) |
+/// | the sliced lookup (CPU, exact geometry and light) vs exact | 5.6% | 5.2% | 36.8% |
+/// | GPU vs the reference at the sliced lookup's points | 4.1% (bias +1.2%) | 6.9% (bias +2.4%) | 7.8% |
 ///
-/// Straight down (measured then: reference seed 1 vs 2 0.56%; no box 53.8%, 2 × 2 / 8 × 8 box
-/// 42.5% / 37.5%; reference r = 2.5 mm / 10 mm 37.6% / 40.0%) the error was the lookup's
-/// choice of the point: steep faces are thin rings in their slab's image and rays slip through
-/// at the planes. Projected along the view the lookup is within 5.2% of exact and the GPU
-/// follows it to 6.9% (the rest: the caustic taken at the mid-plane, the volumes' linear
-/// interpolation, texels, the shadow map). The 3% the issue asks for is not reached; these
-/// limits guard what is.
+/// Now: the caustic of the slab's two sample planes interpolated in depth, against the
+/// reference at r = 2.5 mm (`MatchedSettings`; at r = 5 mm its kernel read the teapot ~1.5%
+/// low); with one mid-plane a slab against that reference: 7.3%, 4.5%. Straight down (measured
+/// then: reference seed 1 vs 2 0.56%; no box 53.8%, 2 × 2 / 8 × 8 box 42.5% / 37.5%) the error
+/// was the lookup's choice of the point: steep faces are thin rings in their slab's image and
+/// rays slip through at the planes. Projected along the view the lookup is within 5.6% of exact
+/// and the GPU follows it to 4.1% (the rest: the caustic taken from the planes, the volumes'
+/// linear interpolation, texels, the shadow map).
 #[test]
 fn caustic_irradiance_matched_comparison() {
     let (exact, sliced, lookup) = matched_errors(&closeup(8, 0.05));
@@ -347,21 +347,22 @@ fn caustic_irradiance_matched_comparison() {
     );
     assert!(exact.pixels > 200, "{} pixels see only the teapot", exact.pixels);
     assert!(
-        sliced.nrmse < 0.09,
+        sliced.nrmse < 0.06,
         "GPU vs its lookup emulated on the CPU: {}",
         sliced.nrmse
     );
     assert!(sliced.bias.abs() < 0.03, "GPU vs its lookup: bias {}", sliced.bias);
-    assert!(exact.nrmse < 0.12, "GPU vs exact: {}", exact.nrmse);
+    assert!(exact.nrmse < 0.09, "GPU vs exact: {}", exact.nrmse);
     assert!(exact.bias.abs() < 0.03, "GPU vs exact: bias {}", exact.bias);
     assert!(lookup.nrmse < 0.08, "the lookup vs exact: {}", lookup.nrmse);
 }
 
 /// The matched error against the number of slabs (teapot 0.4 m deep, the same 0.4 m cut into
-/// 2 × 20 cm, 8 × 5 cm and 32 × 1.25 cm), measured: 14.5%, 8.6%, 5.8%, falling steadily with
-/// the images projected along the refracted view (straight down it was 35.7%, 38.3%, 17.7%:
+/// 2 × 20 cm, 8 × 5 cm and 32 × 1.25 cm), measured: 11.1%, 7.6%, 3.8%, falling steadily with
+/// the images projected along the refracted view (one mid-plane a slab: 13.2%, 7.3%, 4.0%;
+/// against the r = 5 mm reference 14.5%, 8.6%, 5.8%; straight down it was 35.7%, 38.3%, 17.7%:
 /// the lookup's cracks at the sample planes took a share of the pixels that did not shrink with
-/// the spacing). The GPU follows its CPU-emulated lookup to 8.4%, 6.9%, 5.8% (measured).
+/// the spacing). The GPU follows its CPU-emulated lookup to 5.2%, 4.1%, 3.5% (measured).
 #[test]
 fn caustic_error_falls_with_more_planes() {
     let mut e = Vec::new();
@@ -372,7 +373,7 @@ fn caustic_error_falls_with_more_planes() {
             exact.nrmse, sliced.nrmse
         );
         assert!(
-            sliced.nrmse < 0.10,
+            sliced.nrmse < 0.07,
             "{planes} slabs: GPU vs its lookup {}",
             sliced.nrmse
         );
@@ -380,14 +381,14 @@ fn caustic_error_falls_with_more_planes() {
     }
     assert!(e[1] < 0.8 * e[0], "8 slabs {} vs 2 slabs {}", e[1], e[0]);
     assert!(e[2] < 0.8 * e[1], "32 slabs {} vs 8 slabs {}", e[2], e[1]);
-    assert!(e[2] < 0.08, "32 slabs: {}", e[2]);
+    assert!(e[2] < 0.05, "32 slabs: {}", e[2]);
 }
 
 /// The sliced approximation alone (the CPU's exact geometry and light, only the refraction
 /// mapping's choice of the point), the close-up at 2, 8, 32 and 128 slabs over the same 0.4 m,
 /// measured:
 ///
-/// | lookup | 2 | 8 | 32 | 128 slabs |
+/// | lookup (measured against the r = 5 mm reference) | 2 | 8 | 32 | 128 slabs |
 /// |---|---|---|---|---|
 /// | images projected straight down (the thesis's) | 35.3% | 36.8% | 16.3% | 13.9% |
 /// | the same, cracks at the planes bridged | 35.3% | 25.0% | 14.3% | 7.6% |
@@ -399,7 +400,9 @@ fn caustic_error_falls_with_more_planes() {
 /// falls through the object to the shadowed floor or the inside of its bottom, on a share of the
 /// pixels that does not shrink with the spacing, so the error stalls. Projected along the view,
 /// a ray along the projection meets in its slab's image exactly the point it meets, and the error
-/// falls with the spacing, to ≈ 3% (what rays spread about the mean direction leave).
+/// falls with the spacing, to ≈ 3% (what rays spread about the mean direction leave). Against
+/// the r = 2.5 mm reference: along the view 12.4%, 6.2%, 3.3% at 2, 8, 32 slabs; straight down
+/// 36.7% at 8, 14.0% at 128; bridged 7.8% at 128.
 #[test]
 fn sliced_lookup_converges_when_projected_along_the_view() {
     use waterlight::reference::surface_caustics as rsc;
@@ -430,22 +433,17 @@ fn sliced_lookup_converges_when_projected_along_the_view() {
     );
 }
 
-/// fig12a at 160 × 120 (each pixel rendered 8 × 8, 1280 × 960), the matched comparison of
-/// `reference::surface_caustics::matched_error` (what the benchmark prints): measured caustic
-/// irradiance on the teapot 16.1% (bias −6.2%, 85 pixels), radiance 0.55% over the whole image,
-/// 17.3% with the 230 glint pixels masked (floor 17.3%, the teapot 11.7%). With 4 × 4
-/// sub-pixels it measured 23.0% (bias −4.2%, 92 pixels) and moved between 23% and 43% with
-/// where the images' texel grid fell (¼, ½, ¾ texel shifts): the caustic network the ripples
-/// focus on the lid is finer than a sub-pixel and 16 point samples a pixel alias it (16 × 16:
-/// 14.6%). Straight down it was 37.1% at 4 × 4 (bias −4.7%). The lookup itself is within 5.6%
-/// of exact here (28% straight down); what is left is the GPU's caustic atlas and images, which
-/// point-sample that network at 1.35 mm texels, the volumes' linear interpolation and the
-/// reference's 5 mm kernel. These limits guard the present pipeline, not the 3% goal.
-#[test]
-fn fig12a_matched_error() {
+/// fig12a at 160 × 120 (each pixel rendered 8 × 8, 1280 × 960) at time `t` with `planes` slabs
+/// over the same 0.4 m: the matched comparison of `reference::surface_caustics::matched_error`
+/// (what the benchmark prints).
+fn fig12a_matched(t: f32, planes: usize) -> waterlight::reference::surface_caustics::Matched {
     use waterlight::reference::surface_caustics as rsc;
     let mut scene = Scene::load("fig12a").expect("preset");
     scene.set_size(160, 120).expect("size");
+    scene.surface.time = t;
+    let depth = scene.surface_caustics.planes as f32 * scene.surface_caustics.spacing;
+    scene.surface_caustics.planes = planes;
+    scene.surface_caustics.spacing = depth / planes as f32;
     waterlight::surface_caustics::animate::at_time(&mut scene).expect("frame");
     let ctx = ctx();
     let m = rsc::matched_error(&scene, rsc::MatchedSettings::default(), &mut |s| {
@@ -453,19 +451,54 @@ fn fig12a_matched_error() {
     })
     .expect("matched error");
     eprintln!(
-        "fig12a: caustic {:.4} (bias {:.4}, {} px), image {:.4}, without glints {:.4} ({} glint px)",
-        m.caustic.nrmse, m.caustic.bias, m.caustic.pixels, m.image_nrmse, m.image_nrmse_no_glints, m.glint_pixels
+        "fig12a at {t} s, {planes} slabs: caustic {:.4} (bias {:.4}, {} px), image {:.4}, without glints {:.4} ({} glint px); by kind {:?}",
+        m.caustic.nrmse, m.caustic.bias, m.caustic.pixels, m.image_nrmse, m.image_nrmse_no_glints, m.glint_pixels, m.image_by_kind
     );
-    eprintln!("fig12a: radiance without glints by kind: {:?}", m.image_by_kind);
+    m
+}
+
+/// fig12a's still (1.5 s, half a second after the drop, the ripples at their strongest),
+/// measured: caustic irradiance on the teapot 18.2% (bias −5.8%, 85 pixels), radiance 0.45% over
+/// the whole image, 13.9% with the 230 glint pixels masked (floor 13.9%, the teapot 13.9%; the
+/// floor was 17.3% before sub-texel cross-sections were splatted whole, `surface_caustics::splat`).
+/// The caustic error here is a few pixels on the lid's knob: focused light near a sample plane
+/// lands on the knob's steep faces, which the slab's plane patterns light along the whole face
+/// (one output pixel, (79, 57), at +7 × the mean at 32 slabs; 16 slabs 12.3%, 32 slabs 48%: where
+/// the foci fall against the planes), the sliced approximation's weakness the thesis's method
+/// has (`fig12a_calm_frame_is_within_three_percent` for the frames after). Before the caustic
+/// was interpolated between the slab's two planes (one mid-plane a slab): 16.1% / 34.8% / 16.8%
+/// at 8 / 16 / 32 slabs. These limits guard the present pipeline.
+#[test]
+fn fig12a_matched_error() {
+    let m = fig12a_matched(1.5, 8);
     assert!(m.caustic.pixels > 60, "{} pixels", m.caustic.pixels);
     assert!(m.caustic.nrmse < 0.20, "caustic irradiance: {}", m.caustic.nrmse);
     assert!(m.caustic.bias.abs() < 0.08, "caustic bias: {}", m.caustic.bias);
     assert!(
-        m.image_nrmse_no_glints < 0.20,
+        m.image_nrmse_no_glints < 0.16,
         "radiance without glints: {}",
         m.image_nrmse_no_glints
     );
     assert!(m.glint_pixels < 400, "{} glint pixels", m.glint_pixels);
+}
+
+/// fig12a two seconds on (3.5 s: the teapot at rest, the ripples spread and calmer), the
+/// caustic irradiance on the teapot against the reference, measured (134 pixels): 3.3% (bias
+/// +0.5%) with the preset's 8 slabs × 5 cm, 2.8% (+0.8%) with 16 × 2.5 cm, 2.5% with 32; at
+/// 2.5 s 6.3%, 4.2%, 3.8%. The reference itself: seed against seed 0.16%, r = 2.5 mm against
+/// 1.25 mm 1.2% (the GPU at 16 slabs against the 1.25 mm one: 2.8%).
+#[test]
+fn fig12a_calm_frame_is_within_three_percent() {
+    let preset = fig12a_matched(3.5, 8);
+    let finer = fig12a_matched(3.5, 16);
+    assert!(preset.caustic.pixels > 100, "{} pixels", preset.caustic.pixels);
+    assert!(preset.caustic.nrmse < 0.04, "8 slabs: {}", preset.caustic.nrmse);
+    assert!(finer.caustic.nrmse < 0.03, "16 slabs: {}", finer.caustic.nrmse);
+    assert!(
+        finer.caustic.bias.abs() < 0.015,
+        "16 slabs: bias {}",
+        finer.caustic.bias
+    );
 }
 
 /// fig12b's waves and view, the statue removed and the floor 30 m down (its light all but
@@ -542,4 +575,134 @@ fn fig12b_statue_above_water_matches_the_reference() {
     assert!(g.len() / nb > 1000, "{} pixels", g.len() / nb);
     assert!(bias.abs() < 0.025, "mean differs by {bias}");
     assert!(rmse < 0.16, "per-pixel relative RMSE {rmse}");
+}
+
+/// The atlases stack a tile per sample plane (and per reflection slab) vertically: a scene
+/// whose tiles cannot fit GL_MAX_TEXTURE_SIZE is refused with the keys to change, before any
+/// GL object is made.
+#[test]
+fn atlases_past_the_texture_limit_are_refused() {
+    let mut scene = Scene::load("fig12a").expect("preset");
+    let ctx = ctx();
+    let max = ctx.info().max_texture_size as usize;
+    scene.surface_caustics.slice_size = 4096;
+    scene.surface_caustics.planes = max / 4096; // (planes + 1) × 4096 > max
+    let err = SurfaceCaustics::new(&ctx, &scene).err().expect("refused").to_string();
+    assert!(
+        err.contains("(planes + 1) × slice_size") && err.contains("GL_MAX_TEXTURE_SIZE"),
+        "{err}"
+    );
+    scene.surface_caustics.planes = 2;
+    scene.surface_caustics.reflection_planes = max / 4096 + 1;
+    let err = SurfaceCaustics::new(&ctx, &scene).err().expect("refused").to_string();
+    assert!(err.contains("reflection_planes × slice_size"), "{err}");
+}
+
+/// A horizontal plate (0.5 m square, albedo 0.5) at `depth` under short waves (12 cm and 9 cm,
+/// focusing ~0.3 m down), seen straight down through the surface by an orthographic camera that
+/// sees only the plate; 8 slabs × 5 cm.
+fn plate(depth: f32, obj: &std::path::Path) -> Scene {
+    let text = format!(
+        r#"
+name = "plate"
+pipeline = "surface_caustics"
+[image]
+width = 128
+height = 128
+[camera]
+projection = "orthographic"
+position = [0.0, 0.0, 1.0]
+look_at = [0.0, 0.0, 0.0]
+up = [0.0, 1.0, 0.0]
+height = 0.3
+[sun]
+zenith_deg = 30.0
+azimuth_deg = 110.0
+irradiance = 1.8
+[sky]
+model = "none"
+[water]
+type = "jerlov"
+jerlov = "IB"
+[surface]
+kind = "waves"
+min = [-0.6, -0.6]
+max = [0.6, 0.6]
+cells = [128, 128]
+[[surface.waves]]
+amplitude = 0.003
+wavelength = 0.12
+direction_deg = 60.0
+[[surface.waves]]
+amplitude = 0.002
+wavelength = 0.09
+direction_deg = 150.0
+[bottom]
+kind = "constant"
+depth = 0.4
+albedo = 0.5
+[surface_caustics]
+planes = 8
+spacing = 0.05
+slice_size = 512
+floor_size = 256
+shadow_map = 512
+[[objects]]
+model = "{}"
+position = [0.0, 0.0, {}]
+albedo = 0.5
+[spectrum]
+bands = 4
+"#,
+        obj.display(),
+        -depth
+    );
+    Scene::from_toml(&text, "plate.toml").expect("scene")
+}
+
+/// The caustic on an object is continuous across a sample plane: each slab's caustic is its two
+/// planes' interpolated in depth, so a plate 1 mm above the plane at 0.25 m (slab 4, its lower
+/// plane) and 1 mm below it (slab 5, its upper plane) show the same pattern, while the pattern
+/// itself changes with depth (the plate at 0.225 m, mid-slab). Measured (radiance, 4 × 4 pixel
+/// blocks, relative RMSE): 0.249 vs 0.251 m 0.9%, 0.249 vs 0.225 m 10.4%; with one mid-plane a
+/// slab (before) the two sides of the plane took the caustic 5 cm apart: 9.5% and 7.1%.
+#[test]
+fn caustic_is_continuous_across_a_sample_plane() {
+    let dir = std::env::temp_dir().join(format!("waterlight-plate-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let obj = dir.join("plate.obj");
+    std::fs::write(
+        &obj,
+        "v -0.25 -0.25 0\nv 0.25 -0.25 0\nv 0.25 0.25 0\nv -0.25 0.25 0\nvn 0 0 1\nf 1//1 2//1 3//1\nf 1//1 3//1 4//1\n",
+    )
+    .expect("plate.obj");
+    let ctx = ctx();
+    let render = |depth: f32| {
+        SurfaceCaustics::new(&ctx, &plate(depth, &obj))
+            .expect("pipeline")
+            .render(&ctx)
+            .expect("render")
+            .spectral
+    };
+    let (above, below, mid) = (render(0.249), render(0.251), render(0.225));
+    std::fs::remove_dir_all(&dir).ok();
+    // Band sums box-filtered over 4 × 4 pixels.
+    let boxed = |a: &[f32]| -> Vec<f32> {
+        let mut o = vec![0.0f32; 32 * 32];
+        for (i, px) in a.chunks(4).enumerate() {
+            let (x, y) = (i % 128, i / 128);
+            o[(y / 4) * 32 + x / 4] += px.iter().sum::<f32>();
+        }
+        o
+    };
+    let diff = |a: &[f32], b: &[f32]| {
+        let (a, b) = (boxed(a), boxed(b));
+        let se: f32 = a.iter().zip(&b).map(|(x, y)| ((x - y) / y).powi(2)).sum();
+        (se / a.len() as f32).sqrt()
+    };
+    let (across, depthwise) = (diff(&above, &below), diff(&above, &mid));
+    eprintln!("plate 1 mm either side of a sample plane: {across:.4}; 0.249 m vs 0.225 m: {depthwise:.4}");
+    assert!(depthwise > 0.05, "the pattern changes with depth: {depthwise}");
+    assert!(across < 0.02, "across the plane: {across}");
+    assert!(across < 0.25 * depthwise, "across {across} vs with depth {depthwise}");
 }

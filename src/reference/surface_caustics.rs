@@ -41,7 +41,7 @@
 //!
 //! **Matched comparison** ([`matched_error`], `matched`): the GPU's caustic irradiance on the
 //! objects under the water, read from two GPU renders that differ only in the objects' albedo,
-//! against this reference with a 5 mm kernel, both box-filtered over 8 × 8 sub-pixels; with the
+//! against this reference with a 2.5 mm kernel, both box-filtered over 8 × 8 sub-pixels; with the
 //! refraction mapping's lookup emulated on exact geometry ([`CausticView::sliced`]) to tell the
 //! slicing's error from the rest, and the radiance error with the sun's glints masked.
 mod density;

@@ -144,8 +144,9 @@ pub struct DropSpec {
 pub struct SurfaceCausticsParams {
     /// Slabs under the mean surface cutting the objects into sliced object images (default 12).
     pub planes: usize,
-    /// Their thickness Δ, metres (default 0.05): slab k spans depths [kΔ, (k+1)Δ] and its image
-    /// lies on the mid-plane at (k + ½)Δ, where the illumination volumes are cut.
+    /// Their thickness Δ, metres (default 0.05): slab k spans depths [kΔ, (k+1)Δ] between two
+    /// sample planes, where the illumination volumes are cut (its caustic is the two planes'
+    /// interpolated in depth).
     pub spacing: f32,
     /// Texels per side of a sliced object image (default 256).
     pub slice_size: usize,

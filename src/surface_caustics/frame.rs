@@ -18,9 +18,11 @@ pub struct FrameStats {
     pub object_triangles: usize,
     /// Surface vertices an object hides from the sun.
     pub blocked_vertices: usize,
-    /// Cross-sections S′ drawn into the slabs (all slabs), and into the floor.
+    /// Cross-sections S′ drawn into the sample planes (all planes), and into the floor.
     pub slab_cross_sections: usize,
     pub floor_cross_sections: usize,
+    /// Of those, the ones under a texel splatted into one texel (`splat`).
+    pub splatted_cross_sections: usize,
     /// Reflected sub-volumes near the objects above the water, and their stencil batches.
     pub reflected_sub_volumes: usize,
     pub reflected_batches: usize,
@@ -43,9 +45,12 @@ pub(super) struct Frame {
 
 /// The sub-volume data the GL passes draw.
 pub(super) struct Volumes {
-    /// Per slab of the refraction stack: its cross-sections S′.
+    /// Per sample plane of the refraction stack (the slabs' boundaries, j = 0 the surface):
+    /// its cross-sections S′.
     pub slabs: Vec<SlabVertices>,
     pub floor: Option<SlabVertices>,
+    /// Cross-sections splatted into one texel (`splat`), planes and floor.
+    pub splatted: usize,
     pub reflected: SlabSubset,
     /// The reflected volumes the subset was cut from, and per sub-volume of the subset its
     /// (volume, slab): the terms of the shading at the object point
@@ -170,29 +175,38 @@ impl Frame {
                 (lo, hi)
             };
             let texel = self.under.rect_size.x / self.under.size as f32;
-            let slabs = (0..self.under.count)
-                .map(|k| {
+            // The slabs' boundaries j = 0 … count at depth jΔ: level j of the volumes (level 0
+            // the surface triangles themselves, just under the water).
+            let slabs: Vec<(SlabVertices, usize)> = (0..=self.under.count)
+                .map(|j| {
                     let keep: Vec<usize> = (0..vols.volume_count())
                         .filter(|&t| lit(t))
                         .filter(|&t| {
-                            let (lo, hi) = tri_bounds(&vols, t, k + 1);
+                            let (lo, hi) = tri_bounds(&vols, t, j);
                             self.under.covers(lo, hi, 2.0 * texel)
                         })
                         .collect();
-                    vols.level_triangles(&keep, k + 1)
+                    let mut cut = vols.level_triangles(&keep, j);
+                    let n = super::splat::splat_small(&mut cut, &self.under);
+                    (cut, n)
                 })
                 .collect();
             let floor = self.floor_depth.and_then(|d| {
                 let level = planes.iter().position(|&q| (q - d).abs() < 1e-6)? + 1;
                 let keep: Vec<usize> = (0..vols.volume_count()).filter(|&t| lit(t)).collect();
-                Some(vols.level_triangles(&keep, level))
+                let mut cut = vols.level_triangles(&keep, level);
+                let n = super::splat::splat_small(&mut cut, &Stack::floor(scene, Some(d)));
+                Some((cut, n))
             });
             (slabs, floor, reflected.join().expect("reflected volumes thread"))
         });
         let (reflected, reflected_keys, reflected_volumes) = reflected;
+        let (slabs, splatted): (Vec<SlabVertices>, Vec<usize>) = slabs.into_iter().unzip();
+        let splatted = splatted.iter().sum::<usize>() + floor.as_ref().map_or(0, |f| f.1);
         Volumes {
             slabs,
-            floor,
+            floor: floor.map(|f| f.0),
+            splatted,
             reflected,
             reflected_volumes,
             reflected_keys,

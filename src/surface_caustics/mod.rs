@@ -9,21 +9,22 @@
 //! Per frame (`--trace-passes` lists them):
 //! 1. CPU: the surface mesh; `sun shadow map` (objects' depth along the sun, read back): a
 //!    surface vertex an object hides from the sun lets no light in or out
-//!    ([`crate::illumination::IlluminationVolumes::block_vertices`]); the refracted volumes cut at the slabs'
-//!    mid-planes and the floor (`illumination`, shared with §4), the reflected volumes cut at
+//!    ([`crate::illumination::IlluminationVolumes::block_vertices`]); the refracted volumes cut at the sample
+//!    planes (the slabs' boundaries) and the floor (`illumination`, shared with §4), the reflected volumes cut at
 //!    heights above the water; which cross-sections and sub-volumes lie near the objects.
 //! 2. `water shadow map` (the objects' parts under z = 0 along the mean refracted sun) and
 //!    `reflection shadow map` (parts above z = 0 along the mean reflected sun).
 //!
 //! Per group of four bands:
 //! 3. Refractive caustics into the sliced object images (thesis §5.1), two passes for all
-//!    slabs: `slabs: cross-sections S′` — for each slab k the triangles where the volumes
-//!    meet its mid-plane, additive into tile k of the caustic atlas (E_h, flux-weighted
-//!    direction; one upload, a vertex range per slab); `slabs: sliced object images` — for each
-//!    slab k the objects projected from above onto tile k of the image atlas, clipped to the
-//!    slab by the near and far planes (the slab's offsets are the depth range), each texel the
-//!    object's radiance lit by the caustic there (`glsl/surface_caustics/object_under.frag`)
-//!    and its depth. Then `floor: cross-sections` and `floor image` (the floor plane is exact,
+//!    slabs: `slabs: cross-sections S′` — for each sample plane j (depth jΔ, j = 0 the surface)
+//!    the triangles where the volumes meet it, additive into tile j of the caustic atlas (E_h,
+//!    flux-weighted direction; one upload, a vertex range per plane; cross-sections under a
+//!    texel are splatted whole into one texel, [`splat`]); `slabs: sliced object images` — for
+//!    each slab k the objects projected onto tile k of the image atlas, clipped to the slab by
+//!    the near and far planes (the slab's offsets are the depth range), each texel the object's
+//!    radiance lit by the caustic of the slab's two planes interpolated in depth
+//!    (`glsl/surface_caustics/object_under.frag`) and its depth. Then `floor: cross-sections` and `floor image` (the floor plane is exact,
 //!    not sliced).
 //! 4. Reflective caustics (§5.2 with §4.2's figure 7): `G-buffer`, `reflective caustics:
 //!    objects' depth`, then in one pass, per batch of screen-disjoint reflected sub-volumes,
@@ -65,6 +66,7 @@ mod passes;
 mod programs;
 mod slabs;
 pub mod slices;
+mod splat;
 
 use crate::gl::*;
 use crate::render::{band_groups, Rendered};
@@ -153,9 +155,32 @@ fn check_scene(scene: &Scene) -> Result<(), crate::Error> {
     }
 }
 
+/// The atlases stack one tile a slab (or sample plane) vertically: their heights must fit
+/// GL_MAX_TEXTURE_SIZE.
+fn check_atlases(ctx: &Context, scene: &Scene) -> Result<(), crate::Error> {
+    let p = &scene.surface_caustics;
+    let max = ctx.info().max_texture_size.max(1) as usize;
+    for (what, tiles) in [
+        ("(planes + 1)", p.planes + 1),
+        ("reflection_planes", p.reflection_planes),
+    ] {
+        if tiles * p.slice_size > max {
+            return Err(crate::Error::Unsupported(format!(
+                "scene `{}`: surface_caustics {what} × slice_size = {} × {} = {} must be ≤ {max} (GL_MAX_TEXTURE_SIZE): lower the planes or slice_size",
+                scene.name,
+                tiles,
+                p.slice_size,
+                tiles * p.slice_size
+            )));
+        }
+    }
+    Ok(())
+}
+
 impl SurfaceCaustics {
     pub fn new(ctx: &Context, scene: &Scene) -> Result<SurfaceCaustics, crate::Error> {
         check_scene(scene)?;
+        check_atlases(ctx, scene)?;
         let light = Lighting::new(scene);
         let bands = Band::all(scene, &light);
         let under: Vec<_> = bands.iter().map(|b| b.under.clone()).collect();
@@ -184,7 +209,11 @@ impl SurfaceCaustics {
             sun_shadow: FloatTarget::new(ctx, "sun shadow map", sm, sm)?,
             water_shadow: FloatTarget::new(ctx, "water shadow map", sm, sm)?,
             refl_shadow: FloatTarget::new(ctx, "reflection shadow map", sm, sm)?,
-            caustic: mrt("slab caustics (E_h, direction), one tile a slab", s, s * p.planes)?,
+            caustic: mrt(
+                "sample-plane caustics (E_h, direction), one tile a plane",
+                s,
+                s * (p.planes + 1),
+            )?,
             under: mrt(
                 "sliced object images under the water (radiance, depth)",
                 s,

@@ -94,10 +94,12 @@ pub fn slab_depths(p: &SurfaceCausticsParams, k: usize) -> (f32, f32) {
     (k as f32 * p.spacing, (k + 1) as f32 * p.spacing)
 }
 
-/// The depths at which the illumination volumes are cut: the slabs' mid-planes (k + ½)Δ, then
-/// the floor's depth when it lies below the last slab (the floor's own image).
+/// The depths at which the illumination volumes are cut: the sample planes kΔ, k = 1 … planes
+/// (the slabs' lower boundaries; the upper boundary of the first slab, depth 0, is the surface
+/// itself, the volumes' level 0), then the floor's depth when it lies below the last plane (the
+/// floor's own image).
 pub fn illumination_planes(p: &SurfaceCausticsParams, floor: Option<f32>) -> Vec<f32> {
-    let mut planes: Vec<f32> = (0..p.planes).map(|k| (k as f32 + 0.5) * p.spacing).collect();
+    let mut planes: Vec<f32> = (1..=p.planes).map(|k| k as f32 * p.spacing).collect();
     if let Some(d) = floor {
         if d > planes.last().copied().unwrap_or(0.0) + 1e-4 {
             planes.push(d);

@@ -109,6 +109,7 @@ impl SurfaceCaustics {
             blocked_vertices: vols.blocked,
             slab_cross_sections: vols.slabs.iter().map(|s| s.count / 3).sum(),
             floor_cross_sections: vols.floor.as_ref().map_or(0, |f| f.count / 3),
+            splatted_cross_sections: vols.splatted,
             reflected_sub_volumes: vols.reflected.vertices.count / 6,
             reflected_batches: 0,
             under_slabs: fr.under.count,

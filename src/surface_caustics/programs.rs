@@ -150,7 +150,6 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
                 &[
                     ("tile_px", Int),
                     ("slab", Vec2),
-                    ("mid_depth", Float),
                     ("flat_dir", Vec3),
                     ("proj_dir", Vec3),
                     ("caustic_e", Sampler2d),

@@ -1,6 +1,5 @@
 //! The slabs' passes of §5: the sliced object images under the water with their caustics
 //! (§5.1), the floor's image, and the vertical slices above the water for the reflection (§5.2).
-use glam::Vec3;
 
 use super::frame::{Frame, Volumes};
 use super::passes::{ADD, DEPTH_DRAW};
@@ -56,7 +55,7 @@ impl SurfaceCaustics {
             // Every slab's cross-sections in one upload, each slab a vertex range.
             let mut ranges = Vec::with_capacity(st.count);
             let mut all = SlabVertices::empty(vols.slabs.first().map_or(1, |v| v.band_groups));
-            for v in &vols.slabs[..st.count] {
+            for v in &vols.slabs[..=st.count] {
                 ranges.push((all.count, v.count));
                 all.append(v);
             }
@@ -74,7 +73,7 @@ impl SurfaceCaustics {
             )?;
             if let Some(geo) = &geo {
                 for (k, &(first, count)) in ranges.iter().enumerate() {
-                    let mut cu: Vec<(&str, Uniform)> = st.slice_uniforms(k, p.planes).to_vec();
+                    let mut cu: Vec<(&str, Uniform)> = st.slice_uniforms(k, p.planes + 1).to_vec();
                     cu.push(("tile_px", Uniform::Int(st.size as i32)));
                     pass.draw_range(&pr.cross_section, geo, &cu, first, count)?;
                 }
@@ -97,7 +96,6 @@ impl SurfaceCaustics {
                 ou.extend([
                     ("tile_px", Uniform::Int(st.size as i32)),
                     ("slab", Uniform::Vec2([lo, hi])),
-                    ("mid_depth", Uniform::Float(st.mid(k))),
                     ("flat_dir", Uniform::Vec3(fr.flat_dir.to_array())),
                     ("proj_dir", Uniform::Vec3(st.proj.to_array())),
                     ("caustic_e", Uniform::Texture(t.caustic.color_at(0))),
@@ -120,18 +118,7 @@ impl SurfaceCaustics {
         })?;
         timer.time(ctx, "floor image", || {
             let (rect_min, rect_size) = Frame::floor_rect(&self.scene);
-            let frame = super::slices::Stack {
-                u: Vec3::X,
-                v: Vec3::Y,
-                n: Vec3::NEG_Z,
-                proj: Vec3::NEG_Z,
-                rect_min,
-                rect_size,
-                off0: 0.0,
-                step: fr.floor_depth.unwrap_or(1.0),
-                count: 1,
-                size: p.floor_size,
-            };
+            let frame = super::slices::Stack::floor(&self.scene, fr.floor_depth);
             let mut cu: Vec<(&str, Uniform)> = frame.slice_uniforms(0, 1).to_vec();
             cu.push(("tile_px", Uniform::Int(p.floor_size as i32)));
             let draws: Vec<Draw> = geo.iter().map(|o| (&pr.floor_cross_section, o, &cu[..])).collect();

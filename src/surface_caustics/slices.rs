@@ -9,8 +9,9 @@
 //!
 //! - **Under the water** (refraction mapping): n = −z (offset = depth), off0 = 0, step = Δ: slab
 //!   k is the part of the objects between the sample planes at depths kΔ and (k+1)Δ; its
-//!   caustic light comes from the illumination volumes cut at the mid-plane (k+½)Δ. Only slabs
-//!   down to the objects' deepest point are drawn. The images are projected along `proj`, the
+//!   caustic light comes from the illumination volumes cut at those two planes, interpolated in
+//!   depth (tiles k and k + 1 of the caustic atlas, which has one tile more than the images).
+//!   Only slabs down to the objects' deepest point are drawn. The images are projected along `proj`, the
 //!   camera's forward direction refracted by the flat surface (−z where that does not go down
 //!   by more than 0.05, as the thesis's straight-down images): u = (1, 0, −p_x/p_z), v = (0, 1,
 //!   −p_y/p_z), so (q·u, q·v) is where the line through q along `proj` meets z = 0 (an oblique
@@ -18,7 +19,7 @@
 //!   `proj`, so a face turned to the eye is seen in its slab's image as the ray sees it, where
 //!   straight down a steep face is a thin ring the rays slip past at the planes. The rectangle
 //!   holds the submerged surface's (u, v) and the caustic lookups of `object_under.frag` (taken
-//!   up to Δ/2 away along the refracted sun, at the slab's mid-plane).
+//!   up to Δ away along the refracted sun, at the slab's two planes).
 //! - **Above the water** (reflection mapping): n = the camera's forward direction made
 //!   horizontal, v = z, u = v × n; the slabs split the objects' parts above z = 0 along n into
 //!   `reflection_planes` equal parts. Seen along n they are what a reflected ray travelling
@@ -113,9 +114,9 @@ impl Stack {
             hi = hi.max(uv);
             deepest = deepest.max(-q.z);
         }
-        // A point up to Δ/2 from its slab's mid-plane looks its caustic up where the refracted
-        // sun through it meets that plane: (u, v) moved by up to Δ/2 |s_xy/s_z − p_xy/p_z|.
-        let reach = (sun.truncate() / sun.z - proj.truncate() / proj.z).abs() * (0.5 * p.spacing);
+        // A point looks its caustic up where the refracted sun through it meets its slab's two
+        // sample planes, up to Δ away: (u, v) moved by up to Δ |s_xy/s_z − p_xy/p_z|.
+        let reach = (sun.truncate() / sun.z - proj.truncate() / proj.z).abs() * p.spacing;
         let (rect_min, rect_size) = square(lo - reach, hi + reach, p.slice_size);
         let count = ((deepest / p.spacing).ceil() as usize).clamp(1, p.planes);
         Stack {
@@ -175,14 +176,27 @@ impl Stack {
         }
     }
 
+    /// The floor's image: one slab down to the floor at `depth` (1 m without one), seen
+    /// straight down over the surface mesh's rectangle, `floor_size`² texels.
+    pub fn floor(scene: &crate::scene::Scene, depth: Option<f32>) -> Stack {
+        let (rect_min, rect_size) = super::frame::Frame::floor_rect(scene);
+        Stack {
+            u: Vec3::X,
+            v: Vec3::Y,
+            n: Vec3::NEG_Z,
+            proj: Vec3::NEG_Z,
+            rect_min,
+            rect_size,
+            off0: 0.0,
+            step: depth.unwrap_or(1.0),
+            count: 1,
+            size: scene.surface_caustics.floor_size,
+        }
+    }
+
     /// Offsets [lo, hi) of slab j.
     pub fn slab(&self, j: usize) -> (f32, f32) {
         (self.off0 + j as f32 * self.step, self.off0 + (j + 1) as f32 * self.step)
-    }
-
-    /// Offset of slab j's mid-plane.
-    pub fn mid(&self, j: usize) -> f32 {
-        self.off0 + (j as f32 + 0.5) * self.step
     }
 
     /// Whether `p`'s (u, v) lies in the rectangle (grown by `grow` metres).

@@ -117,7 +117,10 @@ pub struct MatchedSettings {
     /// radiance comparison: 17.3% → 27.8% without glints).
     pub supersample: usize,
     /// The reference's sampling (rays launched only where light reaches the objects under the
-    /// water, see [`caustic_view`]); a radius well under the output pixels' footprint.
+    /// water, see [`caustic_view`]); a radius well under the output pixels' footprint. At
+    /// r = 5 mm (4·10⁶ rays per m²) the kernel, leaving the surface at rims and edges, read
+    /// fig12a's teapot 1.6% low against r = 2.5 mm; r = 2.5 mm against 1.25 mm differs by 1.2%
+    /// (bias 0.7%), seed against seed by 0.16% (fig12a at 3.5 s, 1280 × 960 sub-pixels).
     pub reference: Settings,
     /// The second GPU render's albedo, as a fraction of the objects' (0 < a < 1).
     pub albedo_ratio: f32,
@@ -127,14 +130,15 @@ pub struct MatchedSettings {
 }
 
 impl Default for MatchedSettings {
-    /// 8×8 sub-pixels, 4·10⁶ rays per m² near the objects with r = 5 mm, a = 0.5; the image
-    /// reference with 10⁶ rays per m² (r = 5.6 mm).
+    /// 8×8 sub-pixels, 1.6·10⁷ rays per m² near the objects with r = 2.5 mm (400 deposits a
+    /// disc), a = 0.5; the image reference with 10⁶ rays per m² (r = 5.6 mm; against 4·10⁶ rays
+    /// and r = 2.8 mm fig12a's floor radiance differs by 0.07%).
     fn default() -> MatchedSettings {
         MatchedSettings {
             supersample: 8,
             reference: Settings {
-                rays_per_m2: 4e6,
-                radius: Some(0.005),
+                rays_per_m2: 1.6e7,
+                radius: Some(0.0025),
                 seed: 1,
             },
             albedo_ratio: 0.5,
