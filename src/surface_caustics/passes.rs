@@ -4,6 +4,7 @@ use glam::Vec3;
 
 use super::frame::{Frame, FrameStats, Volumes};
 use super::programs::shadow_values;
+use super::slabs::SlicedObjects;
 use super::slices::{ABOVE, UNDER};
 use super::SurfaceCaustics;
 use crate::gl::*;
@@ -31,6 +32,7 @@ impl SurfaceCaustics {
             0 => None,
             _ => Some(mesh_geometry(ctx, "objects", &fr.objects, &fr.albedo)?),
         };
+        let sliced = SlicedObjects::new(ctx, &fr)?;
         let m = &fr.mesh;
         let zero = vec![0.0; m.positions.len()];
         let surface = mesh_arrays_geometry(ctx, "water surface mesh", &m.positions, &m.normals, &m.indices, &zero)?;
@@ -117,10 +119,10 @@ impl SurfaceCaustics {
         };
         let mut reads = Vec::new();
         for (gi, g) in self.groups.iter().enumerate() {
-            self.refraction_slices(ctx, &mut timer, &fr, &vols, objects.as_ref(), g, gi)?;
+            self.refraction_slices(ctx, &mut timer, &fr, &vols, &sliced, g, gi)?;
             stats.reflected_batches =
                 self.reflective_caustics(ctx, &mut timer, &fr, &vols, &corners, objects.as_ref(), gi)?;
-            self.reflection_slices(ctx, &mut timer, &fr, objects.as_ref(), g)?;
+            self.reflection_slices(ctx, &mut timer, &fr, &sliced, g)?;
             // The view.
             let mut ou = vec![
                 ("view_projection", Uniform::Mat4(vpa)),

@@ -9,6 +9,7 @@ use crate::gl::*;
 use crate::illumination::SlabVertices;
 use crate::render::Timer;
 use crate::scene::BottomPattern;
+use crate::underwater::mesh_arrays_geometry;
 /// The vertices of band group `g`: position, direction, E (E_h or E_⊥) as a vec4.
 fn group_geometry(
     ctx: &Context,
@@ -35,6 +36,36 @@ fn group_geometry(
     .map(Some)
 }
 
+/// The objects with, per slab of each stack, only the triangles that slab can hold
+/// ([`super::slices::Stack::slab_triangles`]): each slab's pass draws its index range, not the
+/// whole mesh once a slab (fig12b's statue: 12 + 16 slabs × its triangles before).
+pub(super) struct SlicedObjects {
+    geometry: Option<Geometry>,
+    /// Per slab (first index, index count): the refraction stack's, then the reflection's.
+    under: Vec<(usize, usize)>,
+    above: Vec<(usize, usize)>,
+}
+
+impl SlicedObjects {
+    pub fn new(ctx: &Context, fr: &Frame) -> Result<SlicedObjects, GlError> {
+        let mut indices = Vec::new();
+        let under = fr.under.slab_triangles(&fr.objects, true, &mut indices);
+        let above = fr.above.slab_triangles(&fr.objects, false, &mut indices);
+        let geometry = match indices.is_empty() {
+            true => None,
+            false => Some(mesh_arrays_geometry(
+                ctx,
+                "objects by slab",
+                &fr.objects.positions,
+                &fr.objects.normals,
+                &indices,
+                &fr.albedo,
+            )?),
+        };
+        Ok(SlicedObjects { geometry, under, above })
+    }
+}
+
 impl SurfaceCaustics {
     #[allow(clippy::too_many_arguments)]
     pub(super) fn refraction_slices(
@@ -43,7 +74,7 @@ impl SurfaceCaustics {
         timer: &mut Timer,
         fr: &Frame,
         vols: &Volumes,
-        objects: Option<&Geometry>,
+        objects: &SlicedObjects,
         g: &Group,
         gi: usize,
     ) -> Result<(), crate::Error> {
@@ -105,8 +136,8 @@ impl SurfaceCaustics {
                     ("k_d", Uniform::Vec4(g.k_d)),
                 ]);
                 ou.extend(shadow_values("water", &fr.water_frame, &t.water_shadow));
-                if let Some(o) = objects {
-                    pass.draw(&pr.object_under, o, &ou, 1)?;
+                if let (Some(o), Some(&(first, count))) = (&objects.geometry, objects.under.get(k)) {
+                    pass.draw_range(&pr.object_under, o, &ou, first, count)?;
                 }
             }
             pass.end()?;
@@ -175,7 +206,7 @@ impl SurfaceCaustics {
         ctx: &Context,
         timer: &mut Timer,
         fr: &Frame,
-        objects: Option<&Geometry>,
+        objects: &SlicedObjects,
         g: &Group,
     ) -> Result<(), crate::Error> {
         let t = &self.targets;
@@ -186,13 +217,16 @@ impl SurfaceCaustics {
             return Ok(()); // nothing above the water: the view never reads these images
         }
         timer.time(ctx, "reflection slices", || {
-            run(
+            // One pass: slab j's objects into tile j.
+            let mut pass = Pass::begin(
                 ctx,
-                ("reflection images: clear", "§5.2: empty sliced object images"),
-                &t.above,
-                Clear::ALL,
-                DEPTH_DRAW,
-                &[],
+                PassDesc {
+                    name: "reflection slabs: sliced object images",
+                    thesis: "§5.2: the objects above the water between two vertical planes, seen along the camera's horizontal direction, for the reflection mapping, slab j into tile j",
+                    target: &t.above,
+                    clear: Clear::ALL,
+                    state: DEPTH_DRAW,
+                },
             )?;
             for j in 0..st.count {
                 let (lo, hi) = st.slab(j);
@@ -205,19 +239,11 @@ impl SurfaceCaustics {
                     ("e_air", Uniform::Vec4(g.e_air)),
                 ]);
                 ou.extend(shadow_values("sun", &fr.sun_frame, &t.sun_shadow));
-                let draws: Vec<Draw> = objects.into_iter().map(|o| (&pr.object_above, o, &ou[..])).collect();
-                run(
-                    ctx,
-                    (
-                        "reflection slab: sliced object image",
-                        "§5.2: the objects above the water between two vertical planes, seen along the camera's horizontal direction, for the reflection mapping",
-                    ),
-                    &t.above,
-                    Clear::NONE,
-                    DEPTH_DRAW,
-                    &draws,
-                )?;
+                if let (Some(o), Some(&(first, count))) = (&objects.geometry, objects.above.get(j)) {
+                    pass.draw_range(&pr.object_above, o, &ou, first, count)?;
+                }
             }
+            pass.end()?;
             Ok(())
         })?;
         Ok(())

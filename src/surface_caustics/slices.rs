@@ -194,6 +194,42 @@ impl Stack {
         }
     }
 
+    /// The triangles of `mesh` each slab can hold: per slab j the index triples of the triangles
+    /// whose offset range meets [lo, hi) and that reach the stack's side of the water (below
+    /// z = 0 for `under`, above it otherwise), appended to `out`; returns per slab (first index,
+    /// index count) in `out`. A slab's pass then draws its range instead of the whole mesh
+    /// (the near and far planes and the fragment tests still clip to the slab exactly).
+    pub fn slab_triangles(&self, mesh: &TriangleMesh, under: bool, out: &mut Vec<u32>) -> Vec<(usize, usize)> {
+        // Per triangle its offset range, when it reaches the stack's side.
+        let ranges: Vec<Option<(f32, f32)>> = mesh
+            .triangles()
+            .map(|t| {
+                let reaches = if under {
+                    t.iter().any(|q| q.z < 0.0)
+                } else {
+                    t.iter().any(|q| q.z > 0.0)
+                };
+                reaches.then(|| {
+                    let o = t.map(|q| q.dot(self.n));
+                    (o[0].min(o[1]).min(o[2]), o[0].max(o[1]).max(o[2]))
+                })
+            })
+            .collect();
+        (0..self.count)
+            .map(|j| {
+                let (lo, hi) = self.slab(j);
+                let first = out.len();
+                for (t, r) in ranges.iter().enumerate() {
+                    // A margin of 10 µm for fragments interpolated a rounding past a corner.
+                    if r.is_some_and(|(a, b)| a < hi + 1e-5 && b >= lo - 1e-5) {
+                        out.extend_from_slice(&mesh.indices[3 * t..3 * t + 3]);
+                    }
+                }
+                (first, out.len() - first)
+            })
+            .collect()
+    }
+
     /// Offsets [lo, hi) of slab j.
     pub fn slab(&self, j: usize) -> (f32, f32) {
         (self.off0 + j as f32 * self.step, self.off0 + (j + 1) as f32 * self.step)
