@@ -108,6 +108,23 @@ fn bad_scene_gives_one_line_error_and_no_output() {
         .unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("image.width"));
+    // An output named for the other format: a PNG is not written under .exr, nor an EXR under .png.
+    let out = bin()
+        .args(["render", "surface", "-o"])
+        .arg(d.join("v.exr"))
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("give a name ending in .png"));
+    let out = bin()
+        .args(["render", "surface", "-o"])
+        .arg(d.join("v.png"))
+        .arg("--exr")
+        .arg(d.join("v.png.tmp"))
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("give a name ending in .exr"));
     assert_eq!(std::fs::read_dir(&d).unwrap().count(), 1, "only bad.toml remains");
 }
 

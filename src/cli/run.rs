@@ -51,6 +51,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             shard,
         } => {
             let scene = scene.load()?;
+            check_formats(&[(Some(&output), "png", "-o/--output"), (exr.as_ref(), "exr", "--exr")])?;
             if let Some(range) = frames {
                 return render_frames(&scene, backend, range, shard.unwrap_or((0, 1)), &output, exr.as_deref());
             }
@@ -149,6 +150,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             paths,
         } => {
             let scene = scene.load()?;
+            check_formats(&[(Some(&exr), "exr", "--exr"), (output.as_ref(), "png", "-o/--output")])?;
             check_outputs(&[Some(&exr), output.as_ref(), multiple.as_ref()])?;
             let t0 = Instant::now();
             let (image, _) = reference_image(&scene, scattering, true)?;
@@ -195,6 +197,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             scattering,
         } => {
             let scene = scene.load()?;
+            check_formats(&[(output.as_ref(), "png", "-o/--output")])?;
             check_outputs(&[output.as_ref()])?;
             let ctx = Context::new(backend)?;
             let opts = RenderOptions {
@@ -362,6 +365,27 @@ pub fn write_side_by_side(path: &Path, gpu: &Image, reference: &Image, display: 
 }
 
 /// Refuses outputs whose directory does not exist, before any work is done.
+/// Each image output's name ends in the format written there (case-insensitive): a PNG is not
+/// written under `x.exr`, nor an EXR under `x.png`.
+fn check_formats(outputs: &[(Option<&PathBuf>, &str, &str)]) -> Result<(), Error> {
+    for (p, ext, flag) in outputs {
+        let Some(p) = p else { continue };
+        let found = p.extension().and_then(|e| e.to_str()).unwrap_or("");
+        if !found.eq_ignore_ascii_case(ext) {
+            let other = match *ext {
+                "png" => " (an EXR goes to --exr)",
+                _ => " (a PNG goes to -o/--output)",
+            };
+            return Err(Error::Usage(format!(
+                "{flag} {}: writes {}; give a name ending in .{ext}{other}",
+                p.display(),
+                ext.to_uppercase()
+            )));
+        }
+    }
+    Ok(())
+}
+
 fn check_outputs(paths: &[Option<&PathBuf>]) -> Result<(), Error> {
     for p in paths.iter().flatten() {
         let dir = p
