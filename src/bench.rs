@@ -184,14 +184,44 @@ fn reference_run(
     let ms_measured = t0.elapsed().as_secs_f64() * 1e3;
     let d = compare(&gpu_small.image, &reference)?;
     let scale = (scene.image.width * scene.image.height) as f64 / (reference_size.0 * reference_size.1) as f64;
+    let mut error_lines = error_breakdown(ctx, &small, &reference_spectral)?;
+    if scene.pipeline == PipelineKind::SurfaceCaustics {
+        error_lines.push(validation_reference_time(scene, gpu_median_ms)?);
+    }
     Ok(ReferenceRun {
         size: [reference_size.0, reference_size.1],
         ms_measured,
         ms_full: ms_measured * scale,
         speedup: ms_measured * scale / gpu_median_ms,
         relative_rmse: d.relative_rmse,
-        error_lines: error_breakdown(ctx, &small, &reference_spectral)?,
+        error_lines,
     })
+}
+
+/// §5: the reference at the settings the matched comparison validates against
+/// ([`crate::reference::surface_caustics::MatchedSettings`]: converged to ~1% on the objects'
+/// caustics and ~0.1% on the floor at its 2 cm pixels), timed at the full size — what a
+/// reference good to the 3% the GPU is held to costs, against the default reference's blur of
+/// 1.8 cm.
+fn validation_reference_time(scene: &Scene, gpu_median_ms: f64) -> Result<String, crate::Error> {
+    use crate::reference::surface_caustics::{caustic_view, render_with, MatchedSettings};
+    let set = MatchedSettings::default();
+    let mut s = scene.clone();
+    crate::surface_caustics::animate::at_time(&mut s)?;
+    let t0 = Instant::now();
+    caustic_view(&s, set.reference, None)?;
+    let objects = t0.elapsed().as_secs_f64();
+    render_with(&s, set.image_reference, false)?;
+    let all = t0.elapsed().as_secs_f64();
+    Ok(format!(
+        "reference at the comparison's settings, {}×{}: {all:.1} s ({objects:.1} s the objects' caustics at {:.1e} rays/m², r = {} mm; the image at {:.0e} rays/m²): GPU is {:.0}× faster",
+        s.image.width,
+        s.image.height,
+        set.reference.rays_per_m2,
+        set.reference.radius() * 1e3,
+        set.image_reference.rays_per_m2,
+        all * 1e3 / gpu_median_ms
+    ))
 }
 
 impl std::fmt::Display for BenchRow {

@@ -176,8 +176,12 @@ impl Frame {
             };
             let texel = self.under.rect_size.x / self.under.size as f32;
             // The slabs' boundaries j = 0 … count at depth jΔ: level j of the volumes (level 0
-            // the surface triangles themselves, just under the water).
-            let slabs: Vec<(SlabVertices, usize)> = (0..=self.under.count)
+            // the surface triangles themselves, just under the water); none without slabs.
+            let planes_drawn = match self.under.count {
+                0 => 0,
+                n => n + 1,
+            };
+            let slabs: Vec<(SlabVertices, usize)> = (0..planes_drawn)
                 .map(|j| {
                     let keep: Vec<usize> = (0..vols.volume_count())
                         .filter(|&t| lit(t))

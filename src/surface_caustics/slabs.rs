@@ -83,20 +83,20 @@ impl SurfaceCaustics {
         let p = &self.scene.surface_caustics;
         let st = &fr.under;
         timer.time(ctx, "refraction slices", || {
-            // Every slab's cross-sections in one upload, each slab a vertex range.
-            let mut ranges = Vec::with_capacity(st.count);
+            // Every sample plane's cross-sections in one upload, each plane a vertex range.
+            let mut ranges = Vec::with_capacity(vols.slabs.len());
             let mut all = SlabVertices::empty(vols.slabs.first().map_or(1, |v| v.band_groups));
-            for v in &vols.slabs[..=st.count] {
+            for v in &vols.slabs {
                 ranges.push((all.count, v.count));
                 all.append(v);
             }
-            let geo = group_geometry(ctx, "cross-sections S′ of every slab", &all, &all.e_h, gi, None)?;
-            // One pass: slab k's cross-sections into tile k of the caustic atlas.
+            let geo = group_geometry(ctx, "cross-sections S′ of every sample plane", &all, &all.e_h, gi, None)?;
+            // One pass: plane j's cross-sections into tile j of the caustic atlas.
             let mut pass = Pass::begin(
                 ctx,
                 PassDesc {
                     name: "slabs: cross-sections S′",
-                    thesis: "§5.1: triangles where the illumination volumes meet each slab's sample plane, intensity E_h (flux conservation, attenuation), additive, slab k into tile k",
+                    thesis: "§5.1: triangles where the illumination volumes meet each sample plane (the slabs' boundaries), intensity E_h (flux conservation, attenuation), additive, plane j into tile j",
                     target: &t.caustic,
                     clear: Clear::ALL,
                     state: ADD,
