@@ -290,10 +290,7 @@ fn gpu_irradiance(scene: &Scene, view: &waterlight::reference::surface_caustics:
             .spectral
     };
     let full = render(scene);
-    let mut dim = scene.clone();
-    for o in &mut dim.objects {
-        o.albedo *= 0.5;
-    }
+    let dim = waterlight::reference::surface_caustics::dimmed_below_water(scene, 0.5);
     view.gpu_irradiance(&full, &render(&dim), 0.5)
 }
 
@@ -537,6 +534,33 @@ fn waves_and_the_sea_beyond_the_mesh_match_the_reference() {
     }
 }
 
+/// fig12b's statue under the water (its legs and base, 0.6 m down, seen through the waves in
+/// front of it): the caustic irradiance under the matched comparison at 160 × 120 (8 × 8
+/// sub-pixels), measured 5.1% (bias +0.8%, 86 pixels; 320 × 240: 8.7%, 421 pixels); the lookup
+/// alone 0.6%. Nearly every one of those pixels also reflects the statue's upper part: the
+/// second render dims only the part under the water (`dimmed_below_water`), so the reflection
+/// does not change between the two (with every albedo dimmed the reflection's change read as
+/// +37% of caustic light; leaving those pixels out, as before, left none).
+#[test]
+fn fig12b_submerged_statue_caustics_match_the_reference() {
+    use waterlight::reference::surface_caustics as rsc;
+    let mut scene = Scene::load("fig12b").expect("preset");
+    scene.set_size(160, 120).expect("size");
+    let ctx = ctx();
+    let m = rsc::matched_error(&scene, rsc::MatchedSettings::default(), &mut |s| {
+        Ok(SurfaceCaustics::new(&ctx, s)?.render(&ctx)?.spectral)
+    })
+    .expect("matched error");
+    eprintln!(
+        "fig12b submerged: caustic {:.4} (bias {:.4}, {} px), radiance without glints {:.4}",
+        m.caustic.nrmse, m.caustic.bias, m.caustic.pixels, m.image_nrmse_no_glints
+    );
+    assert!(m.caustic.pixels > 60, "{} pixels", m.caustic.pixels);
+    assert!(m.caustic.nrmse < 0.07, "caustic irradiance: {}", m.caustic.nrmse);
+    assert!(m.caustic.bias.abs() < 0.03, "caustic bias: {}", m.caustic.bias);
+    assert!(m.image_nrmse_no_glints < 0.06, "radiance: {}", m.image_nrmse_no_glints);
+}
+
 /// fig12b's statue where the camera sees it directly above the water, against ray + light
 /// tracing: direct sun (shadow map), sky, and the reflective caustics (§5.2: the reflected
 /// volumes with §4.2's stencil passes, the volume model evaluated at the object point as in §4;
@@ -705,4 +729,42 @@ fn caustic_is_continuous_across_a_sample_plane() {
     assert!(depthwise > 0.05, "the pattern changes with depth: {depthwise}");
     assert!(across < 0.02, "across the plane: {across}");
     assert!(across < 0.25 * depthwise, "across {across} vs with depth {depthwise}");
+}
+
+/// A vertical plate (0.6 m wide) standing in fig12b's water from the floor 0.6 m down to 0.3 m
+/// above it, facing the camera and the low sun: its caustic irradiance under the matched
+/// comparison, measured 1.0% (bias −0.1%, 106 pixels) and the same at every depth (GPU / reference
+/// 0.994–1.000 in 5 cm bands). The reference launched its rays only where the submerged
+/// *vertices* trace back to along the refracted sun; a face reaching down from above the water
+/// has its vertices at the ends, and the plate's upper 0.4 m got no light in the reference
+/// (GPU / reference 6.3 at 0.40–0.45 m, infinite above): now the waterline crossings count too.
+#[test]
+fn vertical_plate_through_the_surface_matches_the_reference() {
+    use waterlight::reference::surface_caustics as rsc;
+    let dir = std::env::temp_dir().join(format!("waterlight-vplate-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let obj = dir.join("vplate.obj");
+    std::fs::write(
+        &obj,
+        "v -0.3 0 -0.6\nv 0.3 0 -0.6\nv 0.3 0 0.3\nv -0.3 0 0.3\nvn 0 -1 0\nf 1//1 2//1 3//1\nf 1//1 3//1 4//1\n",
+    )
+    .expect("vplate.obj");
+    let mut scene = Scene::load("fig12b").expect("preset");
+    scene.objects[0].model = obj.display().to_string();
+    scene.objects[0].scale = 1.0;
+    scene.objects[0].position = glam::Vec3::new(0.0, 0.6, 0.0);
+    scene.set_size(160, 120).expect("size");
+    let ctx = ctx();
+    let m = rsc::matched_error(&scene, rsc::MatchedSettings::default(), &mut |s| {
+        Ok(SurfaceCaustics::new(&ctx, s)?.render(&ctx)?.spectral)
+    })
+    .expect("matched error");
+    std::fs::remove_dir_all(&dir).ok();
+    eprintln!(
+        "vertical plate: caustic {:.4} (bias {:.4}, {} px)",
+        m.caustic.nrmse, m.caustic.bias, m.caustic.pixels
+    );
+    assert!(m.caustic.pixels > 80, "{} pixels", m.caustic.pixels);
+    assert!(m.caustic.nrmse < 0.02, "caustic irradiance: {}", m.caustic.nrmse);
+    assert!(m.caustic.bias.abs() < 0.01, "caustic bias: {}", m.caustic.bias);
 }

@@ -274,6 +274,7 @@ fn model_errors_name_the_file() {
         scale: 2.0,
         rotation: Vec3::ZERO,
         albedo: 0.5,
+        albedo_below_water: None,
     };
     let m = models::load(&spec).unwrap();
     assert_eq!(m.triangle_count(), 1);

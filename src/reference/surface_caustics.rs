@@ -67,7 +67,7 @@ use density::{FloorBins, PhotonGrid};
 use geometry::{floor_hit, ObjectHit, Objects};
 use trace::Tracer;
 
-pub use matched::{box_compare, matched_error, Compared, Matched, MatchedSettings};
+pub use matched::{box_compare, dimmed_below_water, matched_error, Compared, Matched, MatchedSettings};
 pub use view::{caustic_view, caustic_view_with, CausticView, Lookup};
 
 /// Deposits in a disc of radius r on a surface under unfocused light, by default.

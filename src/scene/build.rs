@@ -302,6 +302,10 @@ pub(super) fn build(raw: RawScene, file: &str, base_dir: Option<&std::path::Path
                     .to_radians(),
             ),
             albedo: c.num(&k("albedo"), o.albedo, 0.5, 0.0, 1.0, false)?,
+            albedo_below_water: match o.albedo_below_water {
+                Some(a) => Some(c.num(&k("albedo_below_water"), Some(a), 0.5, 0.0, 1.0, false)?),
+                None => None,
+            },
         });
     }
     let sea_colour = SeaColourParams {

@@ -353,6 +353,10 @@ pub struct ObjectSpec {
     pub rotation: Vec3,
     /// Lambertian albedo.
     pub albedo: f32,
+    /// The albedo of the part under the mean surface z = 0, where it differs (a hull's
+    /// antifouling; the matched comparison of §5 dims only the submerged part with it): the
+    /// mesh is cut at z = 0 so that no triangle spans both albedos.
+    pub albedo_below_water: Option<f32>,
 }
 
 /// Parameters of §3's scattering maps (`[sea_colour]`), with their defaults.

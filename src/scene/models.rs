@@ -327,6 +327,7 @@ mod tests {
             scale: 0.5,
             rotation: Vec3::new(0.0, 0.0, std::f32::consts::FRAC_PI_2),
             albedo: 0.5,
+            albedo_below_water: None,
         }
     }
 

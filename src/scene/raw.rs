@@ -76,6 +76,7 @@ pub struct RawObject {
     pub scale: Option<f64>,
     pub rotation_deg: Option<[f64; 3]>,
     pub albedo: Option<f64>,
+    pub albedo_below_water: Option<f64>,
 }
 
 #[derive(Debug, Default, Deserialize)]

@@ -76,6 +76,20 @@ impl Objects {
         self.mesh.positions.iter().copied()
     }
 
+    /// The objects' surface under z = 0 as points: the vertices under it and where edges cross
+    /// it (a face reaching from above the water down has no vertex near the waterline).
+    pub fn submerged_points(&self) -> Vec<Vec3> {
+        let mut out: Vec<Vec3> = self.positions().filter(|p| p.z < 0.0).collect();
+        for t in self.mesh.triangles() {
+            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                if (a.z < 0.0) != (b.z < 0.0) {
+                    out.push(a + (b - a) * (a.z / (a.z - b.z)));
+                }
+            }
+        }
+        out
+    }
+
     /// Whether anything lies on the ray for t in (t_min, t_max).
     pub fn blocks(&self, o: Vec3, d: Vec3, t_min: f32, t_max: f32) -> bool {
         self.bvh.intersect(o, d, t_min, t_max).is_some()

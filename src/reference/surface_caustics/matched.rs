@@ -6,7 +6,8 @@
 //! fold lines. Here:
 //!
 //! - **The GPU's caustic irradiance, as it shows it at each pixel**, comes from two GPU renders
-//!   that differ only in the objects' albedo (ρ and a ρ, a = [`MatchedSettings::albedo_ratio`]):
+//!   that differ only in the albedo of the objects' parts under the water (ρ and a ρ, a =
+//!   [`MatchedSettings::albedo_ratio`]; [`dimmed_below_water`], the mesh cut at z = 0):
 //!   through the surface a pixel seeing an object has L = A + g ρ/ρ₀ (E + E_a), g = (1 − R)/n²
 //!   e^{−c l} ρ₀/π, with everything else (reflection, glints, the water's colour, the floor) in
 //!   A. So E_gpu = (L_ρ − L_aρ) / ((1 − a) g) − E_a, with g, E_a (the ambient at the point's
@@ -14,7 +15,9 @@
 //!   ([`CausticView`]). A pixel where the GPU's slices put the floor or another part of the
 //!   object has L_ρ − L_aρ of that point instead: the refraction mapping's errors (steep faces
 //!   between the planes) show as caustic-irradiance errors, as they show in the image.
-//!   Pixels whose mirrored ray meets an object (its radiance changes with ρ too) are left out.
+//!   A pixel whose mirrored ray meets an object counts too: what it reflects lies above the
+//!   water, where the albedo is the same in both renders (fig12b's submerged legs are seen only
+//!   through their reflection: with every albedo dimmed no pixel counted).
 //! - **The same filter on both**: the images are rendered `supersample`² times finer and both
 //!   irradiances box-filtered over each output pixel (object space: about the pixel's
 //!   footprint, ~1–2 cm in the tests); only output pixels whose sub-pixels all see an object
@@ -151,6 +154,17 @@ impl Default for MatchedSettings {
     }
 }
 
+/// `scene` with the albedo of the objects' parts under the water (only those) times `ratio`:
+/// the second render of the matched comparison. Light the objects reflect above the water, and
+/// their reflection in the surface, do not change with it.
+pub fn dimmed_below_water(scene: &Scene, ratio: f32) -> Scene {
+    let mut dim = scene.clone();
+    for o in &mut dim.objects {
+        o.albedo_below_water = Some(o.albedo_below_water.unwrap_or(o.albedo) * ratio);
+    }
+    dim
+}
+
 /// The matched comparison of the GPU against the reference (see the module's docs).
 #[derive(Clone, Debug)]
 pub struct Matched {
@@ -183,10 +197,7 @@ pub fn matched_error(
     fine.set_size(scene.image.width * ss, scene.image.height * ss)?;
     let view = caustic_view(&fine, set.reference, None)?;
     let full = gpu(&fine)?;
-    let mut dim = fine.clone();
-    for o in &mut dim.objects {
-        o.albedo *= set.albedo_ratio;
-    }
+    let dim = dimmed_below_water(&fine, set.albedo_ratio);
     let scaled = gpu(&dim)?;
     let e_gpu = view.gpu_irradiance(&full, &scaled, set.albedo_ratio);
     let caustic = box_compare(&view, &e_gpu, &view.irradiance, ss, &|i| view.valid(i));

@@ -53,9 +53,12 @@ pub struct CausticView {
 }
 
 /// The rectangle on z = 0 through which sunlight can reach the objects' parts under the
-/// water: each vertex traced back up the flat-water refracted sun, grown by its depth times
-/// the tangent of the steepest slope of the mesh (a refracted ray turns by less than the
-/// slope), plus 2 cm and twice the radius. None without objects under the water.
+/// water: each submerged vertex and each point where an edge crosses z = 0 traced back up the
+/// flat-water refracted sun, grown by its depth times the tangent of the steepest slope of the
+/// mesh (a refracted ray turns by less than the slope), plus 2 cm and twice the radius. None
+/// without objects under the water. (From the vertices alone, a face reaching down from above
+/// the water had the rectangle only where its deep corners trace back to: a vertical plate
+/// 0.6 m down got no light on its upper 0.4 m.)
 fn under_region(ctx: &Context, r: f32) -> Option<(Vec2, Vec2)> {
     let s = ctx.light.sun_dir.normalize();
     let t = refract(-s, Vec3::Z, 1.0 / ctx.n_path).filter(|t| t.z < 0.0)?;
@@ -68,7 +71,7 @@ fn under_region(ctx: &Context, r: f32) -> Option<(Vec2, Vec2)> {
     let tan = (1.0 - min_nz * min_nz).max(0.0).sqrt() / min_nz.max(0.05);
     let mut lo = Vec2::INFINITY;
     let mut hi = Vec2::NEG_INFINITY;
-    for p in ctx.objects.positions().filter(|p| p.z < 0.0) {
+    for p in ctx.objects.submerged_points() {
         let q = (p - t * (p.z / t.z)).truncate();
         let m = -p.z * tan + 0.02 + 2.0 * r;
         lo = lo.min(q - Vec2::splat(m));
@@ -338,10 +341,10 @@ fn sliced_lookup(
 
 impl CausticView {
     /// Whether pixel i takes part in the caustic comparison: an object under the water seen
-    /// through the surface, with no object in the mirror.
+    /// through the surface (with the second render dimmed only under the water,
+    /// [`super::dimmed_below_water`], an object in the mirror does not change between them).
     pub fn valid(&self, i: usize) -> bool {
         self.kind[i] == PixelKind::ObjectBelow
-            && !self.mirror_object[i]
             && self.gain[i * self.bands..(i + 1) * self.bands].iter().all(|&g| g > 0.0)
     }
 
