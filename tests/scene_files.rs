@@ -141,6 +141,11 @@ fn out_of_range_values_name_the_key_and_the_range() {
             "increasing",
         ),
         ("[spectrum]\nbands = 17\n", "spectrum.bands", "1..=16"),
+        (
+            "[[objects]]\nmodel = \"teapot\"\nalbedo_below_water = 1.5\n",
+            "objects[0].albedo_below_water",
+            "[0, 1]",
+        ),
     ] {
         let e = err(extra);
         if what == "unknown" {
