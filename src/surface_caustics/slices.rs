@@ -200,31 +200,36 @@ impl Stack {
     /// index count) in `out`. A slab's pass then draws its range instead of the whole mesh
     /// (the near and far planes and the fragment tests still clip to the slab exactly).
     pub fn slab_triangles(&self, mesh: &TriangleMesh, under: bool, out: &mut Vec<u32>) -> Vec<(usize, usize)> {
-        // Per triangle its offset range, when it reaches the stack's side.
-        let ranges: Vec<Option<(f32, f32)>> = mesh
-            .triangles()
-            .map(|t| {
+        // Per slab the triangles meeting it: each triangle's offset range (grown by 10 µm, for
+        // fragments interpolated a rounding past a corner) gives its first and last slab.
+        let mut per_slab: Vec<Vec<u32>> = vec![Vec::new(); self.count];
+        if self.count > 0 {
+            let last = self.count as f32 - 1.0;
+            for (t, c) in mesh.triangles().enumerate() {
                 let reaches = if under {
-                    t.iter().any(|q| q.z < 0.0)
+                    c.iter().any(|q| q.z < 0.0)
                 } else {
-                    t.iter().any(|q| q.z > 0.0)
+                    c.iter().any(|q| q.z > 0.0)
                 };
-                reaches.then(|| {
-                    let o = t.map(|q| q.dot(self.n));
-                    (o[0].min(o[1]).min(o[2]), o[0].max(o[1]).max(o[2]))
-                })
-            })
-            .collect();
-        (0..self.count)
-            .map(|j| {
-                let (lo, hi) = self.slab(j);
-                let first = out.len();
-                for (t, r) in ranges.iter().enumerate() {
-                    // A margin of 10 µm for fragments interpolated a rounding past a corner.
-                    if r.is_some_and(|(a, b)| a < hi + 1e-5 && b >= lo - 1e-5) {
-                        out.extend_from_slice(&mesh.indices[3 * t..3 * t + 3]);
-                    }
+                if !reaches {
+                    continue;
                 }
+                let o = c.map(|q| q.dot(self.n));
+                let (a, b) = (o[0].min(o[1]).min(o[2]) - 1e-5, o[0].max(o[1]).max(o[2]) + 1e-5);
+                let (j0, j1) = ((a - self.off0) / self.step, (b - self.off0) / self.step);
+                if j1 < 0.0 || j0 > last + 1.0 {
+                    continue;
+                }
+                for j in j0.floor().max(0.0) as usize..=(j1.floor().min(last) as usize) {
+                    per_slab[j].extend_from_slice(&mesh.indices[3 * t..3 * t + 3]);
+                }
+            }
+        }
+        per_slab
+            .into_iter()
+            .map(|tris| {
+                let first = out.len();
+                out.extend(tris);
                 (first, out.len() - first)
             })
             .collect()
