@@ -220,8 +220,9 @@ impl Stack {
                 if j1 < 0.0 || j0 > last + 1.0 {
                     continue;
                 }
-                for j in j0.floor().max(0.0) as usize..=(j1.floor().min(last) as usize) {
-                    per_slab[j].extend_from_slice(&mesh.indices[3 * t..3 * t + 3]);
+                let (first, last) = (j0.floor().max(0.0) as usize, j1.floor().min(last) as usize);
+                for slab in &mut per_slab[first..=last] {
+                    slab.extend_from_slice(&mesh.indices[3 * t..3 * t + 3]);
                 }
             }
         }
