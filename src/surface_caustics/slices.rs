@@ -220,8 +220,8 @@ impl Stack {
                 if j1 < 0.0 || j0 > last + 1.0 {
                     continue;
                 }
-                let (first, last) = (j0.floor().max(0.0) as usize, j1.floor().min(last) as usize);
-                for slab in &mut per_slab[first..=last] {
+                let (from, to) = (j0.floor().max(0.0) as usize, j1.floor().min(last) as usize);
+                for slab in &mut per_slab[from..=to] {
                     slab.extend_from_slice(&mesh.indices[3 * t..3 * t + 3]);
                 }
             }
