@@ -52,8 +52,29 @@ impl SurfaceCaustics {
                 ("light_dir", Uniform::Vec3(f.dir.to_array())),
                 ("clip", Uniform::Int(clip)),
             ];
-            let draws: Vec<Draw> = objects.iter().map(|o| (&pr.depth, o, &u[..])).collect();
-            run(ctx, name, target, far, DEPTH_DRAW, &draws)
+            // The parts under (clip 1) or above (clip 2) the water: only the triangles reaching
+            // there (the shader clips at z = 0 all the same).
+            let (geometry, range) = match clip {
+                1 => (sliced.geometry.as_ref(), Some(sliced.below_water)),
+                2 => (sliced.geometry.as_ref(), Some(sliced.above_water)),
+                _ => (objects.as_ref(), None),
+            };
+            let mut pass = Pass::begin(
+                ctx,
+                PassDesc {
+                    name: name.0,
+                    thesis: name.1,
+                    target,
+                    clear: far,
+                    state: DEPTH_DRAW,
+                },
+            )?;
+            match (geometry, range) {
+                (Some(g), Some((first, count))) => pass.draw_range(&pr.depth, g, &u, first, count)?,
+                (Some(g), None) => pass.draw(&pr.depth, g, &u, 1)?,
+                (None, _) => {}
+            }
+            pass.end()
         };
         let sm = p.shadow_map;
         timer.time(ctx, "shadow maps", || {

@@ -38,12 +38,17 @@ fn group_geometry(
 
 /// The objects with, per slab of each stack, only the triangles that slab can hold
 /// ([`super::slices::Stack::slab_triangles`]): each slab's pass draws its index range, not the
-/// whole mesh once a slab (fig12b's statue: 12 + 16 slabs × its triangles before).
+/// whole mesh once a slab (fig12b's statue: 12 + 16 slabs × its triangles before). Also the
+/// triangles reaching under z = 0 and those reaching above it, for the shadow maps of the
+/// parts under and above the water.
 pub(super) struct SlicedObjects {
-    geometry: Option<Geometry>,
+    pub geometry: Option<Geometry>,
     /// Per slab (first index, index count): the refraction stack's, then the reflection's.
     under: Vec<(usize, usize)>,
     above: Vec<(usize, usize)>,
+    /// (first index, index count) of the triangles reaching under z = 0, and above it.
+    pub below_water: (usize, usize),
+    pub above_water: (usize, usize),
 }
 
 impl SlicedObjects {
@@ -51,6 +56,17 @@ impl SlicedObjects {
         let mut indices = Vec::new();
         let under = fr.under.slab_triangles(&fr.objects, true, &mut indices);
         let above = fr.above.slab_triangles(&fr.objects, false, &mut indices);
+        let mut side = |below: bool| {
+            let first = indices.len();
+            for (t, c) in fr.objects.triangles().enumerate() {
+                // The shader keeps z = 0 on both sides.
+                if c.iter().any(|q| if below { q.z <= 0.0 } else { q.z >= 0.0 }) {
+                    indices.extend_from_slice(&fr.objects.indices[3 * t..3 * t + 3]);
+                }
+            }
+            (first, indices.len() - first)
+        };
+        let (below_water, above_water) = (side(true), side(false));
         let geometry = match indices.is_empty() {
             true => None,
             false => Some(mesh_arrays_geometry(
@@ -62,7 +78,13 @@ impl SlicedObjects {
                 &fr.albedo,
             )?),
         };
-        Ok(SlicedObjects { geometry, under, above })
+        Ok(SlicedObjects {
+            geometry,
+            under,
+            above,
+            below_water,
+            above_water,
+        })
     }
 }
 
