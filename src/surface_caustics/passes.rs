@@ -15,6 +15,35 @@ use crate::underwater::{mesh_arrays_geometry, mesh_geometry};
 pub(super) const DEPTH_DRAW: RenderState = RenderState::plain(None, Some(CompareFunc::Less), true, true);
 pub(super) const ADD: RenderState = RenderState::plain(Some(Blend::ADD), None, false, true);
 
+/// One pass (begin, clear, one ranged draw, end): `range` (first index, count) of `geometry`.
+#[allow(clippy::too_many_arguments)]
+fn run_range(
+    ctx: &Context,
+    (name, thesis): (&str, &str),
+    target: &FloatTarget,
+    clear: Clear,
+    state: RenderState,
+    program: &Program,
+    geometry: Option<&Geometry>,
+    range: (usize, usize),
+    uniforms: &[(&str, Uniform)],
+) -> Result<(), GlError> {
+    let mut pass = Pass::begin(
+        ctx,
+        PassDesc {
+            name,
+            thesis,
+            target,
+            clear,
+            state,
+        },
+    )?;
+    if let Some(g) = geometry {
+        pass.draw_range(program, g, uniforms, range.0, range.1)?;
+    }
+    pass.end()
+}
+
 impl SurfaceCaustics {
     /// Renders the current scene: the image, and the frame's counts.
     pub fn render_detail(&self, ctx: &Context) -> Result<(Rendered, FrameStats), crate::Error> {
@@ -54,27 +83,21 @@ impl SurfaceCaustics {
             ];
             // The parts under (clip 1) or above (clip 2) the water: only the triangles reaching
             // there (the shader clips at z = 0 all the same).
-            let (geometry, range) = match clip {
-                1 => (sliced.geometry.as_ref(), Some(sliced.below_water)),
-                2 => (sliced.geometry.as_ref(), Some(sliced.above_water)),
-                _ => (objects.as_ref(), None),
-            };
-            let mut pass = Pass::begin(
-                ctx,
-                PassDesc {
-                    name: name.0,
-                    thesis: name.1,
-                    target,
-                    clear: far,
-                    state: DEPTH_DRAW,
-                },
-            )?;
-            match (geometry, range) {
-                (Some(g), Some((first, count))) => pass.draw_range(&pr.depth, g, &u, first, count)?,
-                (Some(g), None) => pass.draw(&pr.depth, g, &u, 1)?,
-                (None, _) => {}
+            match clip {
+                1 | 2 => {
+                    let range = if clip == 1 {
+                        sliced.below_water
+                    } else {
+                        sliced.above_water
+                    };
+                    let g = sliced.geometry.as_ref();
+                    run_range(ctx, name, target, far, DEPTH_DRAW, &pr.depth, g, range, &u)
+                }
+                _ => {
+                    let draws: Vec<Draw> = objects.iter().map(|o| (&pr.depth, o, &u[..])).collect();
+                    run(ctx, name, target, far, DEPTH_DRAW, &draws)
+                }
             }
-            pass.end()
         };
         let sm = p.shadow_map;
         timer.time(ctx, "shadow maps", || {
@@ -141,8 +164,7 @@ impl SurfaceCaustics {
         let mut reads = Vec::new();
         for (gi, g) in self.groups.iter().enumerate() {
             self.refraction_slices(ctx, &mut timer, &fr, &vols, &sliced, g, gi)?;
-            stats.reflected_batches =
-                self.reflective_caustics(ctx, &mut timer, &fr, &vols, &corners, objects.as_ref(), gi)?;
+            stats.reflected_batches = self.reflective_caustics(ctx, &mut timer, &fr, &vols, &corners, &sliced, gi)?;
             self.reflection_slices(ctx, &mut timer, &fr, &sliced, g)?;
             // The view.
             let mut ou = vec![
@@ -242,9 +264,12 @@ impl SurfaceCaustics {
         fr: &Frame,
         vols: &Volumes,
         corners: &[[Vec3; 6]],
-        objects: Option<&Geometry>,
+        sliced: &SlicedObjects,
         gi: usize,
     ) -> Result<usize, crate::Error> {
+        // Only the parts above the water take reflective caustics, and a camera above the water
+        // never sees a part under it in front of one above: the triangles reaching z ≥ 0.
+        let (objects, above) = (sliced.geometry.as_ref(), sliced.above_water);
         let t = &self.targets;
         let pr = &self.programs;
         let sc = &self.scene;
@@ -269,14 +294,16 @@ impl SurfaceCaustics {
             }
             let mut gu: Vec<(&str, Uniform)> = vec![("view_projection", Uniform::Mat4(vpa))];
             gu.extend(cam);
-            let draws: Vec<Draw> = objects.into_iter().map(|o| (&pr.gbuffer, o, &gu[..])).collect();
-            run(
+            run_range(
                 ctx,
                 ("G-buffer", "§5.2: object normals and eye distances for the reflective caustics"),
                 &t.gbuffer,
                 Clear::ALL,
                 DEPTH_DRAW,
-                &draws,
+                &pr.gbuffer,
+                objects,
+                above,
+                &gu,
             )?;
             // Conservative culling against the objects' depth, as §4's caustics
             // (`underwater::cull`): only sub-volumes that can hold a visible object point.
@@ -293,8 +320,7 @@ impl SurfaceCaustics {
                 ("light_dir", Uniform::Vec3(Vec3::Z.to_array())),
                 ("clip", Uniform::Int(0)),
             ];
-            let draws: Vec<Draw> = objects.into_iter().map(|o| (&pr.depth, o, &du[..])).collect();
-            run(
+            run_range(
                 ctx,
                 (
                     "reflective caustics: objects' depth",
@@ -303,7 +329,10 @@ impl SurfaceCaustics {
                 &t.reflective,
                 Clear::ALL,
                 RenderState::plain(None, Some(CompareFunc::Less), true, false),
-                &draws,
+                &pr.depth,
+                objects,
+                above,
+                &du,
             )?;
             let sub = &vols.reflected;
             let mut ru: Vec<(&str, Uniform)> = vec![
