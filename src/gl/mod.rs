@@ -28,7 +28,7 @@ pub use accum::Accumulator;
 pub use context::{BackendChoice, BackendKind, Context, GlInfo};
 pub use error::GlError;
 pub use objects::{Geometry, Primitive, Texture2d, TextureFormat};
-pub use pass::{run, Clear, Draw, Pass, PassDesc};
+pub use pass::{run, run_range, Clear, Draw, Pass, PassDesc};
 pub use program::{Program, ShaderSource, ShaderText, Uniform, UniformKind};
 pub use state::{Blend, BlendFactor, CompareFunc, CullFace, DepthState, RenderState, StencilOp, StencilState};
 pub use target::FloatTarget;

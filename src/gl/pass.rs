@@ -197,13 +197,45 @@ pub type Draw<'a> = (&'a Program, &'a Geometry, &'a [(&'a str, Uniform<'a>)]);
 /// order, end. `(name, thesis)` name the pass and the thesis step it implements.
 pub fn run(
     ctx: &Context,
-    (name, thesis): (&str, &str),
+    names: (&str, &str),
     target: &FloatTarget,
     clear: Clear,
     state: RenderState,
     draws: &[Draw],
 ) -> Result<(), GlError> {
-    let mut p = Pass::begin(
+    let mut p = begin(ctx, names, target, clear, state)?;
+    for (prog, geo, u) in draws {
+        p.draw(prog, geo, u, 1)?;
+    }
+    p.end()
+}
+
+/// [`run`] with one ranged draw: `range` = (first, count) of `geometry`'s indices (vertices
+/// when it has none); without a geometry the pass only clears.
+pub fn run_range(
+    ctx: &Context,
+    names: (&str, &str),
+    target: &FloatTarget,
+    clear: Clear,
+    state: RenderState,
+    (program, geometry, uniforms): (&Program, Option<&Geometry>, &[(&str, Uniform)]),
+    (first, count): (usize, usize),
+) -> Result<(), GlError> {
+    let mut p = begin(ctx, names, target, clear, state)?;
+    if let Some(g) = geometry {
+        p.draw_range(program, g, uniforms, first, count)?;
+    }
+    p.end()
+}
+
+fn begin<'a>(
+    ctx: &'a Context,
+    (name, thesis): (&'a str, &'a str),
+    target: &'a FloatTarget,
+    clear: Clear,
+    state: RenderState,
+) -> Result<Pass<'a>, GlError> {
+    Pass::begin(
         ctx,
         PassDesc {
             name,
@@ -212,9 +244,5 @@ pub fn run(
             clear,
             state,
         },
-    )?;
-    for (prog, geo, u) in draws {
-        p.draw(prog, geo, u, 1)?;
-    }
-    p.end()
+    )
 }

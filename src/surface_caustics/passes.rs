@@ -15,35 +15,6 @@ use crate::underwater::{mesh_arrays_geometry, mesh_geometry};
 pub(super) const DEPTH_DRAW: RenderState = RenderState::plain(None, Some(CompareFunc::Less), true, true);
 pub(super) const ADD: RenderState = RenderState::plain(Some(Blend::ADD), None, false, true);
 
-/// One pass (begin, clear, one ranged draw, end): `range` (first index, count) of `geometry`.
-#[allow(clippy::too_many_arguments)]
-fn run_range(
-    ctx: &Context,
-    (name, thesis): (&str, &str),
-    target: &FloatTarget,
-    clear: Clear,
-    state: RenderState,
-    program: &Program,
-    geometry: Option<&Geometry>,
-    range: (usize, usize),
-    uniforms: &[(&str, Uniform)],
-) -> Result<(), GlError> {
-    let mut pass = Pass::begin(
-        ctx,
-        PassDesc {
-            name,
-            thesis,
-            target,
-            clear,
-            state,
-        },
-    )?;
-    if let Some(g) = geometry {
-        pass.draw_range(program, g, uniforms, range.0, range.1)?;
-    }
-    pass.end()
-}
-
 impl SurfaceCaustics {
     /// Renders the current scene: the image, and the frame's counts.
     pub fn render_detail(&self, ctx: &Context) -> Result<(Rendered, FrameStats), crate::Error> {
@@ -91,7 +62,7 @@ impl SurfaceCaustics {
                         sliced.above_water
                     };
                     let g = sliced.geometry.as_ref();
-                    run_range(ctx, name, target, far, DEPTH_DRAW, &pr.depth, g, range, &u)
+                    run_range(ctx, name, target, far, DEPTH_DRAW, (&pr.depth, g, &u), range)
                 }
                 _ => {
                     let draws: Vec<Draw> = objects.iter().map(|o| (&pr.depth, o, &u[..])).collect();
@@ -300,10 +271,8 @@ impl SurfaceCaustics {
                 &t.gbuffer,
                 Clear::ALL,
                 DEPTH_DRAW,
-                &pr.gbuffer,
-                objects,
+                (&pr.gbuffer, objects, &gu),
                 above,
-                &gu,
             )?;
             // Conservative culling against the objects' depth, as §4's caustics
             // (`underwater::cull`): only sub-volumes that can hold a visible object point.
@@ -329,10 +298,8 @@ impl SurfaceCaustics {
                 &t.reflective,
                 Clear::ALL,
                 RenderState::plain(None, Some(CompareFunc::Less), true, false),
-                &pr.depth,
-                objects,
+                (&pr.depth, objects, &du),
                 above,
-                &du,
             )?;
             let sub = &vols.reflected;
             let mut ru: Vec<(&str, Uniform)> = vec![
