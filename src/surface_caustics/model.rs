@@ -89,11 +89,6 @@ impl Band {
     }
 }
 
-/// Slab k of the refraction slices spans depths [kΔ, (k+1)Δ]; this gives (top, bottom) depths.
-pub fn slab_depths(p: &SurfaceCausticsParams, k: usize) -> (f32, f32) {
-    (k as f32 * p.spacing, (k + 1) as f32 * p.spacing)
-}
-
 /// The depths at which the illumination volumes are cut: the sample planes kΔ, k = 1 … planes
 /// (the slabs' lower boundaries; the upper boundary of the first slab, depth 0, is the surface
 /// itself, the volumes' level 0), then the floor's depth when it lies below the last plane (the

@@ -9,8 +9,8 @@ use super::slices::{ABOVE, UNDER};
 use super::SurfaceCaustics;
 use crate::gl::*;
 use crate::render::{assemble, camera_uniforms, PassTime, Rendered, Timer};
+use crate::underwater::mesh_arrays_geometry;
 use crate::underwater::model::ShadowFrame;
-use crate::underwater::{mesh_arrays_geometry, mesh_geometry};
 
 pub(super) const DEPTH_DRAW: RenderState = RenderState::plain(None, Some(CompareFunc::Less), true, true);
 pub(super) const ADD: RenderState = RenderState::plain(Some(Blend::ADD), None, false, true);
@@ -28,10 +28,6 @@ impl SurfaceCaustics {
         let mut timer = Timer::default();
         let t0 = std::time::Instant::now();
         let fr = Frame::new(sc, &self.bands, self.n_path)?;
-        let objects = match fr.objects.triangle_count() {
-            0 => None,
-            _ => Some(mesh_geometry(ctx, "objects", &fr.objects, &fr.albedo)?),
-        };
         let sliced = SlicedObjects::new(ctx, &fr)?;
         let m = &fr.mesh;
         let zero = vec![0.0; m.positions.len()];
@@ -54,21 +50,13 @@ impl SurfaceCaustics {
             ];
             // The parts under (clip 1) or above (clip 2) the water: only the triangles reaching
             // there (the shader clips at z = 0 all the same).
-            match clip {
-                1 | 2 => {
-                    let range = if clip == 1 {
-                        sliced.below_water
-                    } else {
-                        sliced.above_water
-                    };
-                    let g = sliced.geometry.as_ref();
-                    run_range(ctx, name, target, far, DEPTH_DRAW, (&pr.depth, g, &u), range)
-                }
-                _ => {
-                    let draws: Vec<Draw> = objects.iter().map(|o| (&pr.depth, o, &u[..])).collect();
-                    run(ctx, name, target, far, DEPTH_DRAW, &draws)
-                }
-            }
+            let range = match clip {
+                1 => sliced.below_water,
+                2 => sliced.above_water,
+                _ => sliced.all,
+            };
+            let g = sliced.geometry.as_ref();
+            run_range(ctx, name, target, far, DEPTH_DRAW, (&pr.depth, g, &u), range)
         };
         let sm = p.shadow_map;
         timer.time(ctx, "shadow maps", || {
@@ -199,8 +187,8 @@ impl SurfaceCaustics {
                         state: DEPTH_DRAW,
                     },
                 )?;
-                for o in objects.iter() {
-                    pass.draw(&pr.object_view, o, &ou, 1)?;
+                if let Some(o) = &sliced.geometry {
+                    pass.draw_range(&pr.object_view, o, &ou, sliced.all.0, sliced.all.1)?;
                 }
                 let (surface_p, beyond_p) = if above {
                     (&pr.surface, &pr.beyond)

@@ -39,10 +39,12 @@ fn group_geometry(
 /// The objects with, per slab of each stack, only the triangles that slab can hold
 /// ([`super::slices::Stack::slab_triangles`]): each slab's pass draws its index range, not the
 /// whole mesh once a slab (fig12b's statue: 12 + 16 slabs × its triangles before). Also the
-/// triangles reaching under z = 0 and those reaching above it, for the shadow maps of the
-/// parts under and above the water.
+/// whole mesh, and the triangles reaching under z = 0 and those reaching above it (the shadow
+/// maps of the parts under and above the water): one upload of the objects a frame.
 pub(super) struct SlicedObjects {
     pub geometry: Option<Geometry>,
+    /// (first index, index count) of every triangle.
+    pub all: (usize, usize),
     /// Per slab (first index, index count): the refraction stack's, then the reflection's.
     under: Vec<(usize, usize)>,
     above: Vec<(usize, usize)>,
@@ -53,7 +55,8 @@ pub(super) struct SlicedObjects {
 
 impl SlicedObjects {
     pub fn new(ctx: &Context, fr: &Frame) -> Result<SlicedObjects, GlError> {
-        let mut indices = Vec::new();
+        let mut indices = fr.objects.indices.clone();
+        let all = (0, indices.len());
         let under = fr.under.slab_triangles(&fr.objects, true, &mut indices);
         let above = fr.above.slab_triangles(&fr.objects, false, &mut indices);
         let mut side = |below: bool| {
@@ -71,7 +74,7 @@ impl SlicedObjects {
             true => None,
             false => Some(mesh_arrays_geometry(
                 ctx,
-                "objects by slab",
+                "objects (whole, by slab, by side of the water)",
                 &fr.objects.positions,
                 &fr.objects.normals,
                 &indices,
@@ -80,6 +83,7 @@ impl SlicedObjects {
         };
         Ok(SlicedObjects {
             geometry,
+            all,
             under,
             above,
             below_water,
