@@ -622,6 +622,28 @@ fn atlases_past_the_texture_limit_are_refused() {
     assert!(err.contains("reflection_planes × slice_size"), "{err}");
 }
 
+/// An OBJ file `name`.obj with `text` in a directory of its own, removed when dropped.
+struct TempObj {
+    dir: std::path::PathBuf,
+    path: std::path::PathBuf,
+}
+
+impl TempObj {
+    fn new(name: &str, text: &str) -> TempObj {
+        let dir = std::env::temp_dir().join(format!("waterlight-{name}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        let path = dir.join(format!("{name}.obj"));
+        std::fs::write(&path, text).expect("obj file");
+        TempObj { dir, path }
+    }
+}
+
+impl Drop for TempObj {
+    fn drop(&mut self) {
+        std::fs::remove_dir_all(&self.dir).ok();
+    }
+}
+
 /// A horizontal plate (0.5 m square, albedo 0.5) at `depth` under short waves (12 cm and 9 cm,
 /// focusing ~0.3 m down), seen straight down through the surface by an orthographic camera that
 /// sees only the plate; 8 slabs × 5 cm.
@@ -688,28 +710,23 @@ bands = 4
 /// planes' interpolated in depth, so a plate 1 mm above the plane at 0.25 m (slab 4, its lower
 /// plane) and 1 mm below it (slab 5, its upper plane) show the same pattern, while the pattern
 /// itself changes with depth (the plate at 0.225 m, mid-slab). Measured (radiance, 4 × 4 pixel
-/// blocks, relative RMSE): 0.249 vs 0.251 m 0.9%, 0.249 vs 0.225 m 10.4%; with one mid-plane a
-/// slab (before) the two sides of the plane took the caustic 5 cm apart: 9.5% and 7.1%.
+/// blocks, relative RMSE): 0.249 vs 0.251 m 1.4%, 0.249 vs 0.225 m 47%; with one mid-plane a
+/// slab (before) the two sides of the plane took the caustic 5 cm apart: 19.2% and 42.4%.
 #[test]
 fn caustic_is_continuous_across_a_sample_plane() {
-    let dir = std::env::temp_dir().join(format!("waterlight-plate-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let obj = dir.join("plate.obj");
-    std::fs::write(
-        &obj,
+    let obj = TempObj::new(
+        "plate",
         "v -0.25 -0.25 0\nv 0.25 -0.25 0\nv 0.25 0.25 0\nv -0.25 0.25 0\nvn 0 0 1\nf 1//1 2//1 3//1\nf 1//1 3//1 4//1\n",
-    )
-    .expect("plate.obj");
+    );
     let ctx = ctx();
     let render = |depth: f32| {
-        SurfaceCaustics::new(&ctx, &plate(depth, &obj))
+        SurfaceCaustics::new(&ctx, &plate(depth, &obj.path))
             .expect("pipeline")
             .render(&ctx)
             .expect("render")
             .spectral
     };
     let (above, below, mid) = (render(0.249), render(0.251), render(0.225));
-    std::fs::remove_dir_all(&dir).ok();
     // Band sums box-filtered over 4 × 4 pixels.
     let boxed = |a: &[f32]| -> Vec<f32> {
         let mut o = vec![0.0f32; 32 * 32];
@@ -741,16 +758,12 @@ fn caustic_is_continuous_across_a_sample_plane() {
 #[test]
 fn vertical_plate_through_the_surface_matches_the_reference() {
     use waterlight::reference::surface_caustics as rsc;
-    let dir = std::env::temp_dir().join(format!("waterlight-vplate-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let obj = dir.join("vplate.obj");
-    std::fs::write(
-        &obj,
+    let obj = TempObj::new(
+        "vplate",
         "v -0.3 0 -0.6\nv 0.3 0 -0.6\nv 0.3 0 0.3\nv -0.3 0 0.3\nvn 0 -1 0\nf 1//1 2//1 3//1\nf 1//1 3//1 4//1\n",
-    )
-    .expect("vplate.obj");
+    );
     let mut scene = Scene::load("fig12b").expect("preset");
-    scene.objects[0].model = obj.display().to_string();
+    scene.objects[0].model = obj.path.display().to_string();
     scene.objects[0].scale = 1.0;
     scene.objects[0].position = glam::Vec3::new(0.0, 0.6, 0.0);
     scene.set_size(160, 120).expect("size");
@@ -759,7 +772,6 @@ fn vertical_plate_through_the_surface_matches_the_reference() {
         Ok(SurfaceCaustics::new(&ctx, s)?.render(&ctx)?.spectral)
     })
     .expect("matched error");
-    std::fs::remove_dir_all(&dir).ok();
     eprintln!(
         "vertical plate: caustic {:.4} (bias {:.4}, {} px)",
         m.caustic.nrmse, m.caustic.bias, m.caustic.pixels
