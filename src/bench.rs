@@ -38,13 +38,22 @@ pub struct BenchRow {
     pub gpu_median_ms: f64,
     pub gpu_min_ms: f64,
     pub gpu_max_ms: f64,
-    /// Median per pass, ms.
-    pub passes: Vec<(String, f64)>,
+    /// Per pass its median time and what the GL pipeline did in it.
+    pub passes: Vec<BenchPass>,
     /// The CPU reference's run (none with `--gpu-only`).
     pub reference: Option<ReferenceRun>,
     pub thesis_s: Option<f64>,
     pub thesis_machine: Option<&'static str>,
     pub ratio_to_thesis: Option<f64>,
+}
+
+/// One pass of a [`BenchRow`]: its median time over the timed runs, and its pipeline counts
+/// (of the warm-up run; none for CPU work).
+#[derive(Clone, Debug, Serialize)]
+pub struct BenchPass {
+    pub name: String,
+    pub ms: f64,
+    pub counts: Option<crate::gl::PipelineCounts>,
 }
 
 /// The reference's time and the GPU's error against it, in a [`BenchRow`].
@@ -117,7 +126,12 @@ pub fn bench(
 ) -> Result<BenchRow, crate::Error> {
     let opts = RenderOptions::default();
     let pipeline = Pipeline::new(ctx, scene)?;
-    let _warm = pipeline.render(ctx, &opts)?;
+    // The warm-up frame counts what the GL pipeline does per pass; the timed ones run without
+    // the queries (llvmpipe is ~10% slower with them active).
+    ctx.set_counting(true);
+    let warm = pipeline.render(ctx, &opts);
+    ctx.set_counting(false);
+    let counted = warm?.timings;
     let mut times = Vec::new();
     let mut per_pass: Vec<(String, Vec<f64>)> = Vec::new();
     for _ in 0..runs.max(1) {
@@ -147,7 +161,14 @@ pub fn bench(
         gpu_median_ms,
         gpu_min_ms: times.iter().cloned().fold(f64::INFINITY, f64::min),
         gpu_max_ms: times.iter().cloned().fold(0.0, f64::max),
-        passes: per_pass.into_iter().map(|(n, mut v)| (n, median(&mut v))).collect(),
+        passes: per_pass
+            .into_iter()
+            .map(|(name, mut v)| BenchPass {
+                counts: counted.iter().find(|p| p.name == name).and_then(|p| p.counts),
+                name,
+                ms: median(&mut v),
+            })
+            .collect(),
         reference,
         thesis_s: thesis.map(|t| t.0),
         thesis_machine: thesis.map(|t| t.1),
@@ -241,8 +262,19 @@ impl std::fmt::Display for BenchRow {
             "  GPU method: median {:.1} ms over {} runs (min {:.1}, max {:.1})",
             self.gpu_median_ms, self.runs, self.gpu_min_ms, self.gpu_max_ms
         )?;
-        for (n, ms) in &self.passes {
-            writeln!(f, "    {n:<52} {ms:9.1} ms")?;
+        if self.passes.iter().any(|p| p.counts.is_some()) {
+            writeln!(
+                f,
+                "    {:<52} {:>12} {:>11} {:>13}",
+                "pass", "median", "primitives", "FS lanes"
+            )?;
+        }
+        for p in &self.passes {
+            write!(f, "    {:<52} {:9.1} ms", p.name, p.ms)?;
+            match p.counts {
+                Some(c) => writeln!(f, " {:>11} {:>13}", c.primitives, c.fragments)?,
+                None => writeln!(f)?,
+            }
         }
         if let Some(r) = &self.reference {
             if r.size == [self.width, self.height] {

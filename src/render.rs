@@ -4,15 +4,29 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::gl::{Context, GlError, Uniform};
+use crate::gl::{Context, GlError, PipelineCounts, Uniform};
 use crate::optics::spectrum::{Bands, SpectralToRgb};
 use crate::output::Image;
 
-/// Wall time of one pass (GL work included: the timer waits with glFinish).
+/// Wall time of one pass (GL work included: the timer waits with glFinish), and what the GL
+/// pipeline did in it (none for CPU work, or where the driver has no pipeline statistics).
 #[derive(Clone, Debug, Serialize)]
 pub struct PassTime {
     pub name: String,
     pub ms: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub counts: Option<PipelineCounts>,
+}
+
+impl PassTime {
+    /// CPU work, timed by the caller.
+    pub fn cpu(name: &str, since: Instant) -> PassTime {
+        PassTime {
+            name: name.to_string(),
+            ms: since.elapsed().as_secs_f64() * 1e3,
+            counts: None,
+        }
+    }
 }
 
 #[derive(Default)]
@@ -21,21 +35,33 @@ pub struct Timer {
 }
 
 impl Timer {
-    /// Runs `f`, waits for the GL work it issued, and records its time under `name` (summing
-    /// repeated names).
+    /// Runs `f`, waits for the GL work it issued, and records its time and pipeline counts
+    /// under `name` (summing repeated names).
     pub fn time<T>(&mut self, ctx: &Context, name: &str, f: impl FnOnce() -> Result<T, GlError>) -> Result<T, GlError> {
         let t0 = Instant::now();
-        let r = f()?;
+        let (r, counts) = ctx.pipeline_counts(f)?;
         ctx.finish();
         let ms = t0.elapsed().as_secs_f64() * 1e3;
         match self.passes.iter_mut().find(|p| p.name == name) {
-            Some(p) => p.ms += ms,
+            Some(p) => {
+                p.ms += ms;
+                p.counts = match (p.counts, counts) {
+                    (Some(a), Some(b)) => Some(a + b),
+                    (a, b) => a.or(b),
+                };
+            }
             None => self.passes.push(PassTime {
                 name: name.to_string(),
                 ms,
+                counts,
             }),
         }
         Ok(r)
+    }
+
+    /// Records CPU work timed by the caller.
+    pub fn cpu(&mut self, name: &str, since: Instant) {
+        self.passes.push(PassTime::cpu(name, since));
     }
 
     pub fn total_ms(&self) -> f64 {

@@ -210,8 +210,19 @@ fn bench_gpu_only_times_without_the_reference() {
     assert!(row["gpu_median_ms"].as_f64().unwrap() > 0.0);
     assert!(row["reference"].is_null(), "{row}");
     let passes = row["passes"].as_array().unwrap();
+    // The view draws the surface mesh (its 128 × 128 cells: 32 768 triangles) and more, and
+    // shades at least the image's pixels; the CPU passes have no counts.
     assert!(
-        passes.iter().any(|p| p[0] == "view" && p[1].as_f64().unwrap() > 0.0),
+        passes.iter().any(|p| p["name"] == "view"
+            && p["ms"].as_f64().unwrap() > 0.0
+            && p["counts"]["primitives"].as_u64().unwrap() > 32_768
+            && p["counts"]["fragments"].as_u64().unwrap() >= 640 * 480),
+        "{passes:?}"
+    );
+    assert!(
+        passes
+            .iter()
+            .any(|p| p["name"].as_str().unwrap().contains("(CPU)") && p["counts"].is_null()),
         "{passes:?}"
     );
 }

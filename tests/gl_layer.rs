@@ -395,3 +395,61 @@ fn debug_output_is_on_in_tests() {
         assert!(c.debug_output(), "{:?}: KHR_debug output enabled", b);
     }
 }
+
+/// The pipeline statistics the benchmark prints per pass (`Context::pipeline_counts`): two
+/// triangles covering a 64 × 64 target are 2 primitives and at least its 4096 pixels of
+/// fragment-shader invocations, at most the pixels of the 4 × 4 blocks each triangle touches
+/// (llvmpipe shades whole blocks: measured 4096 + the 16 blocks on the diagonal, twice); one
+/// more triangle over 512 pixels (36 blocks) adds 1 primitive and 512..=576 invocations.
+/// Only with counting on (`Context::set_counting`).
+#[test]
+fn pipeline_counts_count_primitives_and_fragments() {
+    let c = ctx(BackendChoice::Egl);
+    let t = FloatTarget::new(&c, "counts", 64, 64).unwrap();
+    // Off by default: nothing counted.
+    let (_, off) = c.pipeline_counts(|| Ok::<(), GlError>(())).unwrap();
+    assert!(off.is_none());
+    c.set_counting(true);
+    let prog = flat_program(&c);
+    let full = quad(-1.0, 1.0, -1.0, 1.0, 0.0, true);
+    let full = Geometry::new(&c, "full", Primitive::Triangles, &[(0, 3, &full)], None).unwrap();
+    // Lower-left triangle of the lower-left quarter: (-1,-1), (0,-1), (-1,0).
+    let tri = [-1.0f32, -1.0, 0.0, 0.0, -1.0, 0.0, -1.0, 0.0, 0.0];
+    let tri = Geometry::new(&c, "tri", Primitive::Triangles, &[(0, 3, &tri)], None).unwrap();
+    let u = [
+        ("transform", Uniform::Mat4(IDENTITY)),
+        ("colour", Uniform::Vec4([1.0; 4])),
+    ];
+    let (_, one) = c
+        .pipeline_counts(|| {
+            run(
+                &c,
+                ("full", "-"),
+                &t,
+                Clear::ALL,
+                RenderState::OVERWRITE,
+                &[(&prog, &full, &u)],
+            )
+        })
+        .unwrap();
+    let (_, two) = c
+        .pipeline_counts(|| {
+            run(
+                &c,
+                ("full and a triangle", "-"),
+                &t,
+                Clear::ALL,
+                RenderState::OVERWRITE,
+                &[(&prog, &full, &u), (&prog, &tri, &u)],
+            )
+        })
+        .unwrap();
+    let (one, two) = (one.expect("pipeline statistics on llvmpipe"), two.unwrap());
+    assert_eq!((one.primitives, two.primitives), (2, 3), "{one:?} {two:?}");
+    assert_eq!((one.vertices, two.vertices), (6, 9), "{one:?} {two:?}");
+    assert!((4096..=4096 + 16 * 16).contains(&one.fragments), "{one:?}");
+    assert!(
+        (512..=36 * 16).contains(&(two.fragments - one.fragments)),
+        "{one:?} {two:?}"
+    );
+}

@@ -49,6 +49,9 @@ pub struct GlInfo {
     pub max_color_attachments: i32,
     pub max_draw_buffers: i32,
     pub khr_debug: bool,
+    /// Pipeline-statistics queries (GL 4.6 or ARB_pipeline_statistics_query): the benchmark's
+    /// per-pass counts.
+    pub pipeline_statistics: bool,
 }
 
 /// One headless OpenGL context, current on the thread that made it. Owns the display/library
@@ -58,6 +61,7 @@ pub struct Context {
     info: GlInfo,
     trace: RefCell<Option<Vec<String>>>,
     pass_count: RefCell<usize>,
+    counting: std::cell::Cell<bool>,
     debug_messages: Option<Arc<Mutex<Vec<String>>>>,
     // Declared last: dropped after `gl`.
     _platform: Platform,
@@ -105,6 +109,9 @@ impl Context {
         let khr_debug = gl.supported_extensions().contains("GL_KHR_debug")
             || gl.version().major > 4
             || (gl.version().major == 4 && gl.version().minor >= 3);
+        let pipeline_statistics = gl.supported_extensions().contains("GL_ARB_pipeline_statistics_query")
+            || gl.version().major > 4
+            || (gl.version().major == 4 && gl.version().minor >= 6);
         // SAFETY: plain queries on the current context.
         let info = unsafe {
             let mut vp = [0i32; 2];
@@ -122,6 +129,7 @@ impl Context {
                 max_color_attachments: gl.get_parameter_i32(glow::MAX_COLOR_ATTACHMENTS),
                 max_draw_buffers: gl.get_parameter_i32(glow::MAX_DRAW_BUFFERS),
                 khr_debug,
+                pipeline_statistics,
             }
         };
         let debug_messages = if debug && khr_debug {
@@ -163,6 +171,7 @@ impl Context {
             info,
             trace: RefCell::new(None),
             pass_count: RefCell::new(0),
+            counting: std::cell::Cell::new(false),
             debug_messages,
             _platform: platform,
         };
@@ -247,5 +256,89 @@ impl Context {
     pub fn finish(&self) {
         // SAFETY: glFinish has no preconditions.
         unsafe { self.gl.finish() }
+    }
+}
+
+/// What the GL pipeline did for some work (`ARB_pipeline_statistics_query`, core in GL 4.6,
+/// an extension on llvmpipe's 4.5), for reading a pass's time against the rasteriser's
+/// throughput (README, "Speed").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct PipelineCounts {
+    /// Vertex-shader invocations.
+    pub vertices: u64,
+    /// Primitives entering the clipper (before face culling).
+    pub primitives: u64,
+    /// Fragment-shader invocations: llvmpipe shades whole 4 × 4 pixel blocks, so a block a
+    /// triangle touches counts 16 (tests/gl_layer.rs measures it).
+    pub fragments: u64,
+}
+
+impl std::ops::Add for PipelineCounts {
+    type Output = PipelineCounts;
+    fn add(self, o: PipelineCounts) -> PipelineCounts {
+        PipelineCounts {
+            vertices: self.vertices + o.vertices,
+            primitives: self.primitives + o.primitives,
+            fragments: self.fragments + o.fragments,
+        }
+    }
+}
+
+impl Context {
+    /// Whether [`Context::pipeline_counts`] counts (off by default: llvmpipe runs ~10% slower
+    /// with the queries active, so the benchmark counts in its warm-up frame and times the
+    /// others without them).
+    pub fn set_counting(&self, on: bool) {
+        self.counting.set(on);
+    }
+
+    /// Runs `f` inside pipeline-statistics queries (waiting for their results, as glFinish
+    /// would) when counting is on ([`Context::set_counting`]); None when it is off or the
+    /// driver does not support them.
+    pub fn pipeline_counts<T, E>(&self, f: impl FnOnce() -> Result<T, E>) -> Result<(T, Option<PipelineCounts>), E> {
+        // GL_VERTEX_SHADER_INVOCATIONS, GL_CLIPPING_INPUT_PRIMITIVES, GL_FRAGMENT_SHADER_INVOCATIONS.
+        const TARGETS: [u32; 3] = [0x82F0, 0x82F6, 0x82F4];
+        let gl = &self.gl;
+        if !self.info.pipeline_statistics || !self.counting.get() {
+            return Ok((f()?, None));
+        }
+        // SAFETY: one query a target, created, begun and (below) ended on this context, with
+        // the targets supported (checked at creation).
+        let qs: Vec<glow::Query> = unsafe {
+            TARGETS
+                .iter()
+                .filter_map(|&t| {
+                    let q = gl.create_query().ok()?;
+                    gl.begin_query(t, q);
+                    Some(q)
+                })
+                .collect()
+        };
+        let r = f();
+        // SAFETY: the queries begun above, ended once (also when `f` failed, so the targets
+        // are free for the next pass) and deleted after their results.
+        let all = qs.len() == TARGETS.len();
+        let counts = unsafe {
+            for (&t, _) in TARGETS.iter().zip(&qs) {
+                gl.end_query(t);
+            }
+            let c: Vec<u64> = qs
+                .iter()
+                .map(|&q| {
+                    let n = match r.is_ok() && all {
+                        true => gl.get_query_parameter_u32(q, glow::QUERY_RESULT) as u64,
+                        false => 0,
+                    };
+                    gl.delete_query(q);
+                    n
+                })
+                .collect();
+            (r.is_ok() && all).then(|| PipelineCounts {
+                vertices: c[0],
+                primitives: c[1],
+                fragments: c[2],
+            })
+        };
+        Ok((r?, counts))
     }
 }

@@ -25,7 +25,7 @@ pub mod state;
 pub mod target;
 
 pub use accum::Accumulator;
-pub use context::{BackendChoice, BackendKind, Context, GlInfo};
+pub use context::{BackendChoice, BackendKind, Context, GlInfo, PipelineCounts};
 pub use error::GlError;
 pub use objects::{Geometry, Primitive, Texture2d, TextureFormat};
 pub use pass::{run, run_range, Clear, Draw, Pass, PassDesc};

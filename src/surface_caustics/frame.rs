@@ -175,6 +175,7 @@ impl Frame {
                 (lo, hi)
             };
             let texel = self.under.rect_size.x / self.under.size as f32;
+            let masks = PlaneMasks::new(&self.under, &self.objects, self.flat_dir);
             // The slabs' boundaries j = 0 … count at depth jΔ: level j of the volumes (level 0
             // the surface triangles themselves, just under the water); none without slabs.
             let planes_drawn = match self.under.count {
@@ -187,7 +188,8 @@ impl Frame {
                         .filter(|&t| lit(t))
                         .filter(|&t| {
                             let (lo, hi) = tri_bounds(&vols, t, j);
-                            self.under.covers(lo, hi, 2.0 * texel)
+                            let grow = Vec2::splat(2.0 * texel);
+                            self.under.covers(lo, hi, 2.0 * texel) && masks.touches(j, lo - grow, hi + grow)
                         })
                         .collect();
                     let mut cut = vols.level_triangles(&keep, j);
@@ -282,5 +284,170 @@ impl Occupancy {
         let (i0, i1) = (self.index(a), self.index(b));
         let n = self.n;
         (i0[2]..=i1[2]).any(|z| (i0[1]..=i1[1]).any(|y| (i0[0]..=i1[0]).any(|x| self.full[(z * n + y) * n + x])))
+    }
+}
+
+/// Per sample plane of the refraction stack, the cells of its image (4 × 4 texels) that the
+/// sliced object images can read: `object_under.frag` looks plane j up (slabs j − 1 and j
+/// read it) where the flat-water refracted sun `dir` through an object point of those slabs
+/// meets the plane. A cross-section S′ whose box meets none of them lights no texel that is
+/// read, so it is not drawn (fig12b's legs cover a small part of their rectangle); the texels
+/// that are read get the same triangles in the same order, so the images are the same bit for
+/// bit. Conservative: a triangle's part in a slab projects inside the projection of its
+/// corners (the projection along `dir` onto a plane is affine), and the marks grow by a cell.
+pub(super) struct PlaneMasks {
+    /// Cells per side.
+    n: usize,
+    /// Per plane, the summed-area table of marked cells, (n + 1)² entries.
+    sums: Vec<Vec<u32>>,
+    rect_min: Vec2,
+    cell: f32,
+}
+
+impl PlaneMasks {
+    pub fn new(stack: &Stack, objects: &TriangleMesh, dir: Vec3) -> PlaneMasks {
+        let n = (stack.size / 4).max(1);
+        let planes = if stack.count == 0 { 0 } else { stack.count + 1 };
+        let cell = stack.rect_size.x / n as f32;
+        let mut marks = vec![vec![false; n * n]; planes];
+        let index = |uv: Vec2| {
+            let f = ((uv - stack.rect_min) / cell).floor();
+            (f.x as i64, f.y as i64)
+        };
+        for c in objects.triangles() {
+            if !c.iter().any(|q| q.z < 0.0) {
+                continue;
+            }
+            // The slabs its depth range meets (grown as `Stack::slab_triangles`), and so the
+            // planes read there.
+            let d = c.map(|q| -q.z);
+            let (a, b) = (d[0].min(d[1]).min(d[2]) - 1e-5, d[0].max(d[1]).max(d[2]) + 1e-5);
+            let (j0, j1) = ((a - stack.off0) / stack.step, (b - stack.off0) / stack.step);
+            if j1 < 0.0 || j0 > stack.count as f32 {
+                continue;
+            }
+            let from = j0.floor().max(0.0) as usize;
+            let to = (j1.floor().max(0.0) as usize).min(stack.count - 1) + 1;
+            for (j, mark) in marks.iter_mut().enumerate().take(to + 1).skip(from) {
+                let depth = stack.off0 + j as f32 * stack.step;
+                let uv = c.map(|q| stack.uv(q + dir * ((-depth - q.z) / dir.z)));
+                let (lo, hi) = (uv[0].min(uv[1]).min(uv[2]), uv[0].max(uv[1]).max(uv[2]));
+                let ((x0, y0), (x1, y1)) = (index(lo), index(hi));
+                let clampi = |v: i64| v.clamp(0, n as i64 - 1) as usize;
+                if x1 < -1 || y1 < -1 || x0 > n as i64 || y0 > n as i64 {
+                    continue;
+                }
+                for y in clampi(y0 - 1)..=clampi(y1 + 1) {
+                    for x in clampi(x0 - 1)..=clampi(x1 + 1) {
+                        mark[y * n + x] = true;
+                    }
+                }
+            }
+        }
+        let sums = marks
+            .iter()
+            .map(|m| {
+                let mut s = vec![0u32; (n + 1) * (n + 1)];
+                for y in 0..n {
+                    for x in 0..n {
+                        s[(y + 1) * (n + 1) + x + 1] =
+                            m[y * n + x] as u32 + s[y * (n + 1) + x + 1] + s[(y + 1) * (n + 1) + x]
+                                - s[y * (n + 1) + x];
+                    }
+                }
+                s
+            })
+            .collect();
+        PlaneMasks {
+            n,
+            sums,
+            rect_min: stack.rect_min,
+            cell,
+        }
+    }
+
+    /// Whether the (u, v) box lo..hi of plane `j` meets a marked cell.
+    pub fn touches(&self, j: usize, lo: Vec2, hi: Vec2) -> bool {
+        let Some(s) = self.sums.get(j) else {
+            return false;
+        };
+        let n = self.n as i64;
+        let f = |v: Vec2| ((v - self.rect_min) / self.cell).floor();
+        let (a, b) = (f(lo), f(hi));
+        let (x0, y0) = ((a.x as i64).max(0), (a.y as i64).max(0));
+        let (x1, y1) = ((b.x as i64).min(n - 1), (b.y as i64).min(n - 1));
+        if x0 > x1 || y0 > y1 {
+            return false;
+        }
+        let w = self.n + 1;
+        let at = |x: i64, y: i64| s[y as usize * w + x as usize] as i64;
+        at(x1 + 1, y1 + 1) - at(x0, y1 + 1) - at(x1 + 1, y0) + at(x0, y0) > 0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A small triangle 1.2 m deep under a stack of 0.5 m slabs, the sun refracted at 45°: the
+    /// cells where its points project along the sun onto the planes it reads (1.0 m and 1.5 m,
+    /// slab 2) are marked; plane 0, the point straight under it on plane 3 (0.3 m from where
+    /// the sun takes it), and a box half-way to a second triangle are not.
+    #[test]
+    fn plane_masks_mark_where_the_objects_look_the_caustic_up() {
+        let p = crate::scene::SurfaceCausticsParams {
+            planes: 4,
+            spacing: 0.5,
+            slice_size: 256,
+            floor_size: 256,
+            reflection_planes: 1,
+            reflected_planes: 1,
+            reflected_spacing: 0.1,
+            shadow_map: 256,
+        };
+        let mut objects = TriangleMesh::default();
+        let tri = [
+            Vec3::new(-1.0, -1.0, -1.2),
+            Vec3::new(-0.98, -1.0, -1.2),
+            Vec3::new(-1.0, -0.98, -1.19),
+        ];
+        // A second, far triangle widens the stack's rectangle.
+        let far = [
+            Vec3::new(1.0, 1.0, -1.8),
+            Vec3::new(1.02, 1.0, -1.8),
+            Vec3::new(1.0, 1.02, -1.8),
+        ];
+        for (k, q) in tri.iter().chain(&far).enumerate() {
+            objects.positions.push(*q);
+            objects.normals.push(Vec3::Z);
+            objects.indices.push(k as u32);
+        }
+        let dir = Vec3::new(1.0, 0.0, -1.0).normalize();
+        let st = Stack::refraction(&p, &objects, Vec3::NEG_Z, dir);
+        let masks = PlaneMasks::new(&st, &objects, dir);
+        let at = |j: usize, q: Vec3| {
+            let d = j as f32 * st.step;
+            let uv = st.uv(q + dir * ((-d - q.z) / dir.z));
+            masks.touches(j, uv, uv)
+        };
+        for (wa, wb) in [(0.2, 0.3), (0.5, 0.1), (0.1, 0.8), (0.0, 0.0)] {
+            let q = tri[0] + (tri[1] - tri[0]) * wa + (tri[2] - tri[0]) * wb;
+            assert!(at(2, q) && at(3, q), "a point of the triangle: planes 2 and 3 read it");
+        }
+        assert!(
+            !at(0, tri[0]),
+            "plane 0 is read only by slab 0, which the triangle misses"
+        );
+        let under = st.uv(Vec3::new(tri[0].x, tri[0].y, -1.5));
+        assert!(
+            !masks.touches(3, under, under),
+            "straight under it: not where the sun goes"
+        );
+        let uv = st.uv(Vec3::new(0.0, 0.0, -0.1));
+        assert!(
+            !masks.touches(2, uv, uv),
+            "half-way between the triangles: nothing to read"
+        );
+        assert!(!masks.touches(99, uv, uv), "no such plane");
     }
 }

@@ -8,7 +8,7 @@ use super::slabs::SlicedObjects;
 use super::slices::{ABOVE, UNDER};
 use super::SurfaceCaustics;
 use crate::gl::*;
-use crate::render::{assemble, camera_uniforms, PassTime, Rendered, Timer};
+use crate::render::{assemble, camera_uniforms, Rendered, Timer};
 use crate::underwater::mesh_arrays_geometry;
 use crate::underwater::model::ShadowFrame;
 
@@ -32,10 +32,7 @@ impl SurfaceCaustics {
         let m = &fr.mesh;
         let zero = vec![0.0; m.positions.len()];
         let surface = mesh_arrays_geometry(ctx, "water surface mesh", &m.positions, &m.normals, &m.indices, &zero)?;
-        timer.passes.push(PassTime {
-            name: "surface mesh, objects (CPU) + upload".into(),
-            ms: t0.elapsed().as_secs_f64() * 1e3,
-        });
+        timer.cpu("surface mesh, objects (CPU) + upload", t0);
         let far = Clear {
             color: Some([1e30; 4]),
             depth: Some(1.0),
@@ -81,10 +78,7 @@ impl SurfaceCaustics {
             .chunks_exact(18)
             .map(|c| std::array::from_fn(|i| Vec3::new(c[3 * i], c[3 * i + 1], c[3 * i + 2])))
             .collect();
-        timer.passes.push(PassTime {
-            name: "illumination volumes, culling, batching (CPU)".into(),
-            ms: t0.elapsed().as_secs_f64() * 1e3,
-        });
+        timer.cpu("illumination volumes, culling, batching (CPU)", t0);
         timer.time(ctx, "shadow maps", || {
             depth_pass(
                 (
@@ -303,11 +297,7 @@ impl SurfaceCaustics {
                 ("shadow_bias", Uniform::Float(rf.bias)),
                 ("attenuation", Uniform::Vec4([0.0; 4])), // no attenuation in air
             ]);
-            let su = [
-                ("view_projection", Uniform::Mat4(vpa)),
-                ("light_dir", Uniform::Vec3(Vec3::Z.to_array())),
-                ("clip", Uniform::Int(0)),
-            ];
+            let su = [("view_projection", Uniform::Mat4(vpa))];
             let (rv, keys) = (&vols.reflected_volumes, &vols.reflected_keys);
             let terms = |i: usize| crate::underwater::caustics::slab_terms(rv, keys[i].0, keys[i].1, gi);
             let Some(batched) = crate::underwater::caustics::batched_geometry(
@@ -319,6 +309,7 @@ impl SurfaceCaustics {
                 |i| 6 * i,
                 gi,
                 Some(&terms),
+                &cf,
             )?
             else {
                 return Ok(0);

@@ -200,12 +200,7 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
             crate::glsl!("surface_caustics/gbuffer.frag").with_libraries(&[cam]),
             &with(&[("view_projection", Mat4)], &[&CAMERA_UNIFORMS]),
         )?,
-        stencil: Program::new(
-            ctx,
-            crate::glsl!("underwater/caustic.vert"),
-            crate::glsl!("surface_caustics/depth.frag").with_libraries(&[]),
-            &[("view_projection", Mat4), ("light_dir", Vec3), ("clip", Int)],
-        )?,
+        stencil: crate::underwater::caustics::stencil_program(ctx)?,
         // §4's front-face shader: the volume model at the object point P (for the reflected
         // volumes with no attenuation in air and the reflection shadow map).
         reflective: Program::new(

@@ -98,6 +98,8 @@ struct Programs {
     scene: Program,
     surface: Program,
     caustic: Program,
+    /// Figure 7 step 2 (`caustics::stencil_program`).
+    stencil: Program,
     shafts: Program,
     /// Faces between two neighbouring sub-volumes, drawn once (`shafts::tetra_geometry`).
     shafts_pair: Program,
@@ -241,6 +243,7 @@ impl Underwater {
                     ("attenuation", UniformKind::Vec4),
                 ],
             )?,
+            stencil: caustics::stencil_program(ctx)?,
             shafts: program(
                 ctx,
                 crate::glsl!("underwater/shafts.vert"),

@@ -134,10 +134,7 @@ impl Underwater {
             }
         };
         drop(gbuffer);
-        timer.passes.push(crate::render::PassTime {
-            name: "culling, caustic batching (CPU)".into(),
-            ms: t0.elapsed().as_secs_f64() * 1e3,
-        });
+        timer.cpu("culling, caustic batching (CPU)", t0);
         let batches = culled.batches;
         let sm = sc.underwater.shadow_map;
         let visible = |x: glam::Vec3| {
@@ -190,6 +187,7 @@ impl Underwater {
                     |slab| (slab / planes * levels + slab % planes) * 3,
                     gi,
                     Some(&|slab| caustics::slab_terms(&self.vols, slab / planes, slab % planes, gi)),
+                    &f,
                 )
             })?;
             let cu = with_cam(&[
@@ -211,7 +209,7 @@ impl Underwater {
                     ),
                     &t.irradiance,
                     b,
-                    (&self.programs.caustic, &cu2),
+                    (&self.programs.stencil, &[("view_projection", Uniform::Mat4(vpa))]),
                     (&self.programs.caustic, &cu2),
                 ),
                 None => Ok(()),
@@ -247,10 +245,7 @@ impl Underwater {
                     pairs: Vec::new(),
                 }
             };
-            timer.passes.push(crate::render::PassTime {
-                name: "shaft vertex radiance (CPU) + upload".into(),
-                ms: t0.elapsed().as_secs_f64() * 1e3,
-            });
+            timer.cpu("shaft vertex radiance (CPU) + upload", t0);
             let mut su: Vec<(&str, Uniform)> = with_cam(&[("view_projection", Uniform::Mat4(vpa))]);
             su.push(("gbuffer", Uniform::Texture(t.gbuffer.color())));
             su.push(("phase_table", Uniform::Texture(&g.phase)));

@@ -60,9 +60,11 @@
 //! §5's reflective caustics use the same code on the reflected volumes.
 use glam::Vec3;
 
+use crate::scene::camera::CameraFrame;
+
 use crate::gl::{
     Blend, Clear, CompareFunc, Context, CullFace, FloatTarget, Geometry, GlError, Pass, PassDesc, Primitive, Program,
-    RenderState, StencilOp, StencilState, Uniform,
+    RenderState, StencilOp, StencilState, Uniform, UniformKind,
 };
 use crate::illumination::{clamp_area, IlluminationVolumes, SlabVertices, BAND_GROUP};
 
@@ -106,8 +108,9 @@ pub const FRONT_FACES: RenderState = RenderState {
 /// batch's index range and near flag (for [`stencil_passes`]).
 pub struct Batched {
     pub geometry: Geometry,
-    /// Per batch: first index and index count (24 a sub-volume).
-    pub ranges: Vec<(usize, usize)>,
+    /// Per batch: first index and index count of the faces facing away from the camera
+    /// (step 2), then of those facing it (step 3) (`facing`).
+    pub ranges: Vec<[(usize, usize); 2]>,
     /// Per batch: [`Batch::near`].
     pub near: Vec<bool>,
 }
@@ -189,8 +192,33 @@ pub fn slab_terms(vols: &IlluminationVolumes, t: usize, s: usize, group: usize) 
     }
 }
 
+/// Which way a triangle (corners a, b, c, counter-clockwise seen from its front) faces the
+/// camera `cam`: 1 towards it, -1 away, 0 within rounding of edge-on (1e-4 of the lengths).
+/// The rasteriser's face culling decides from the signed area of the projected triangle,
+/// whose sign is that of (b − a) × (c − a) · (eye − a) for a perspective camera (any point of
+/// the triangle's plane gives the same sign, so a triangle clipped by the near plane keeps it)
+/// and of −forward's for an orthographic one.
+pub fn facing(a: Vec3, b: Vec3, c: Vec3, cam: &CameraFrame) -> i8 {
+    let n = (b - a).cross(c - a);
+    let to_eye = if cam.orthographic {
+        -cam.forward
+    } else {
+        cam.position - a
+    };
+    let s = n.dot(to_eye);
+    if s.abs() <= 1e-4 * n.length() * to_eye.length() {
+        0
+    } else {
+        s.signum() as i8
+    }
+}
+
 /// The closed outward surfaces of the batches' sub-volumes for band group `group`: per
-/// sub-volume its 6 corners (position, ray direction, E_⊥ of 4 bands) and 8 triangles. `first`
+/// sub-volume its 6 corners (position, ray direction, E_⊥ of 4 bands) and 8 triangles, each
+/// batch's triangles split by [`facing`] the camera `cam`: those facing away for step 2 and
+/// those facing it for step 3 (edge-on ones in both), so each draw sends the rasteriser only
+/// the triangles its face culling keeps — the same fragments as all 8 in both draws, half the
+/// primitives (fig12b's reflective caustics: 240 000 → 120 000 a frame). `first`
 /// gives a sub-volume's first vertex in `verts` and `faces` its 24 indices (into `verts`);
 /// None when no batch holds a sub-volume. With `terms` (sub-volume index → its
 /// [`SlabTerms`]) every corner also carries its slab's terms, the same on all six (flat
@@ -208,6 +236,7 @@ pub fn batched_geometry(
     first: impl Fn(usize) -> usize,
     group: usize,
     terms: Option<&dyn Fn(usize) -> SlabTerms>,
+    cam: &CameraFrame,
 ) -> Result<Option<Batched>, GlError> {
     let n: usize = batches.iter().map(|b| b.slabs.len()).sum();
     if n == 0 {
@@ -228,8 +257,10 @@ pub fn batched_geometry(
     let mut idx = Vec::with_capacity(24 * n);
     let mut ranges = Vec::with_capacity(batches.len());
     let mut k = 0u32;
+    let mut front = Vec::new();
     for b in batches {
-        ranges.push((idx.len(), 24 * b.slabs.len()));
+        let start = idx.len();
+        front.clear();
         for &slab in &b.slabs {
             let f = first(slab);
             let vt = terms.map(|terms| terms(slab));
@@ -261,9 +292,22 @@ pub fn batched_geometry(
                     levels.extend(vt.levels);
                 }
             }
-            idx.extend(faces[24 * slab..24 * slab + 24].iter().map(|&g| g - f as u32 + 6 * k));
+            for t in faces[24 * slab..24 * slab + 24].chunks_exact(3) {
+                let tri = [0, 1, 2].map(|i| t[i] - f as u32 + 6 * k);
+                let at = |i: u32| Vec3::from_slice(&pos[3 * i as usize..3 * i as usize + 3]);
+                let side = facing(at(tri[0]), at(tri[1]), at(tri[2]), cam);
+                if side <= 0 {
+                    idx.extend(tri);
+                }
+                if side >= 0 {
+                    front.extend(tri);
+                }
+            }
             k += 1;
         }
+        let back = (start, idx.len() - start);
+        ranges.push([back, (idx.len(), front.len())]);
+        idx.extend_from_slice(&front);
     }
     let mut attributes: Vec<(u32, i32, &[f32])> = vec![(0, 3, &pos), (1, 3, &dir), (2, 4, &e)];
     if terms.is_some() {
@@ -281,6 +325,19 @@ pub fn batched_geometry(
         ranges,
         near: batches.iter().map(|b| b.near).collect(),
     }))
+}
+
+/// Figure 7 step 2's program: positions only and an empty fragment shader (the stencil does
+/// the work, colour writes are off), its one uniform `view_projection`. The back faces cover
+/// as much of the screen as the front faces, and with the front faces' program they ran its
+/// vertex outputs and shading for nothing.
+pub fn stencil_program(ctx: &Context) -> Result<Program, GlError> {
+    Program::new(
+        ctx,
+        crate::glsl!("underwater/stencil.vert"),
+        crate::glsl!("underwater/stencil.frag"),
+        &[("view_projection", UniformKind::Mat4)],
+    )
 }
 
 /// Figure 7 steps 2 and 3 for every batch, in one pass on `target` (whose depth already holds
@@ -308,15 +365,60 @@ pub fn stencil_passes(
     )?;
     let g = &batched.geometry;
     let mut dirty = false;
-    for (&(first, count), &near) in batched.ranges.iter().zip(&batched.near) {
+    for (&[(b0, bn), (f0, fn_)], &near) in batched.ranges.iter().zip(&batched.near) {
         if dirty {
             pass.clear_stencil(0);
         }
         dirty = near;
         pass.set_state(BACK_FACES);
-        pass.draw_range(back.0, g, back.1, first, count)?;
+        pass.draw_range(back.0, g, back.1, b0, bn)?;
         pass.set_state(FRONT_FACES);
-        pass.draw_range(front.0, g, front.1, first, count)?;
+        pass.draw_range(front.0, g, front.1, f0, fn_)?;
     }
     pass.end()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cam(orthographic: bool) -> CameraFrame {
+        CameraFrame {
+            position: Vec3::new(0.0, 0.0, 5.0),
+            forward: Vec3::NEG_Z,
+            right: Vec3::X,
+            up: Vec3::Y,
+            half: [1.0, 1.0],
+            orthographic,
+        }
+    }
+
+    /// Counter-clockwise seen from the camera faces it, clockwise faces away, edge-on is
+    /// neither; a perspective camera judges from its position, an orthographic one along
+    /// `forward` (a triangle off the axis can face away from the one and be edge-on to the
+    /// other).
+    #[test]
+    fn facing_follows_the_winding_seen_from_the_camera() {
+        let (a, b, c) = (Vec3::ZERO, Vec3::X, Vec3::Y);
+        for ortho in [false, true] {
+            assert_eq!(facing(a, b, c, &cam(ortho)), 1);
+            assert_eq!(facing(a, c, b, &cam(ortho)), -1);
+            // In a plane through the eye (perspective) or along forward (orthographic).
+            let (p, q, r) = (
+                Vec3::new(0.0, 0.0, 0.0),
+                Vec3::new(0.0, 1.0, 0.0),
+                Vec3::new(0.0, 0.0, 1.0),
+            );
+            assert_eq!(facing(p, q, r, &cam(ortho)), 0);
+        }
+        // A triangle in the plane x = 1 whose normal points to +x: seen from the eye at the
+        // origin side (x < 1) it faces away in perspective; along -z it is edge-on.
+        let (p, q, r) = (
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::new(1.0, 0.0, 1.0),
+        );
+        assert_eq!(facing(p, q, r, &cam(false)), -1);
+        assert_eq!(facing(p, q, r, &cam(true)), 0);
+    }
 }
