@@ -140,16 +140,25 @@ pub fn caustic_batches(
     (width, height): (usize, usize),
     depth: &DepthTiles,
 ) -> Vec<Batch> {
-    let mut batcher = Batcher::new(width, height);
-    let mut tiles = Vec::new();
-    for (index, corners) in items {
-        let Some(near) = footprint(&corners, view_projection, [width, height], &mut tiles) else {
-            continue;
-        };
-        let (lo, hi) = depth_bounds(&corners, cam);
-        if depth.meets(&tiles, lo, hi) {
-            batcher.push(index, &tiles, near);
+    let items: Vec<(usize, [Vec3; 6])> = items.into_iter().collect();
+    // The footprints on the cores (independent), then the first-fit batching in order.
+    let kept = crate::parallel::map_ranges(items.len(), 512, |range| {
+        let mut out = Vec::new();
+        let mut tiles = Vec::new();
+        for (index, corners) in &items[range] {
+            let Some(near) = footprint(corners, view_projection, [width, height], &mut tiles) else {
+                continue;
+            };
+            let (lo, hi) = depth_bounds(corners, cam);
+            if depth.meets(&tiles, lo, hi) {
+                out.push((*index, near, tiles.clone()));
+            }
         }
+        out
+    });
+    let mut batcher = Batcher::new(width, height);
+    for (index, near, tiles) in kept.iter().flatten() {
+        batcher.push(*index, tiles, *near);
     }
     batcher.finish()
 }
@@ -188,26 +197,40 @@ pub fn cull(
 ) -> Culled {
     let planes = vols.planes().len();
     let bands = vols.bands();
-    let mut batcher = Batcher::new(width, height);
     let mut shafts = vec![false; vols.slab_count()];
-    let mut tiles = Vec::new();
-    for t in 0..vols.volume_count() {
-        if !(0..bands).any(|b| vols.flux(t, b) > 0.0) {
-            continue;
-        }
-        for s in 0..planes {
-            let corners = vols.slab_corners(t, s);
-            let Some(near) = footprint(&corners, view_projection, [width, height], &mut tiles) else {
+    // The footprints on the cores, volume ranges in order (independent); then the shaft flags
+    // and the first-fit batching in that order, as one loop would.
+    let parts = crate::parallel::map_ranges(vols.volume_count(), 256, |range| {
+        let (mut shaft, mut kept) = (Vec::new(), Vec::new());
+        let mut tiles = Vec::new();
+        for t in range {
+            if !(0..bands).any(|b| vols.flux(t, b) > 0.0) {
                 continue;
-            };
-            let (lo, hi) = depth_bounds(&corners, cam);
-            let index = t * planes + s;
-            // On screen (module docs: no depth culling for the shafts), and not wholly under
-            // the floor.
-            shafts[index] = under_floor.is_none_or(|f| !f.holds(&corners));
-            if caustics && depth.meets(&tiles, lo, hi) {
-                batcher.push(index, &tiles, near);
             }
+            for s in 0..planes {
+                let corners = vols.slab_corners(t, s);
+                let Some(near) = footprint(&corners, view_projection, [width, height], &mut tiles) else {
+                    continue;
+                };
+                let (lo, hi) = depth_bounds(&corners, cam);
+                let index = t * planes + s;
+                // On screen (module docs: no depth culling for the shafts), and not wholly
+                // under the floor.
+                shaft.push((index, under_floor.is_none_or(|f| !f.holds(&corners))));
+                if caustics && depth.meets(&tiles, lo, hi) {
+                    kept.push((index, near, tiles.clone()));
+                }
+            }
+        }
+        (shaft, kept)
+    });
+    let mut batcher = Batcher::new(width, height);
+    for (shaft, kept) in &parts {
+        for &(index, on) in shaft {
+            shafts[index] = on;
+        }
+        for (index, near, tiles) in kept {
+            batcher.push(*index, tiles, *near);
         }
     }
     let batches = batcher.finish();

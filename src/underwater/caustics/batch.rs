@@ -5,6 +5,9 @@ use glam::{Mat4, Vec2, Vec3, Vec4};
 /// Screen tile size for the batching, pixels.
 pub const TILE: usize = 4;
 
+/// The most corners [`footprint`] takes (sub-volumes have 6).
+const MAX_CORNERS: usize = 8;
+
 /// One batch of screen-disjoint sub-volumes.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Batch {
@@ -82,7 +85,13 @@ pub(in crate::underwater) fn footprint(
 ) -> Option<bool> {
     let (tx, ty) = (size[0].div_ceil(TILE), size[1].div_ceil(TILE));
     tiles.clear();
-    let clip: Vec<Vec4> = corners.iter().map(|p| vp * p.extend(1.0)).collect();
+    // Fixed-size scratch (no allocation a call: ~10⁵ calls a frame): up to 8 corners.
+    assert!(corners.len() <= MAX_CORNERS, "footprint of more than {MAX_CORNERS} corners");
+    let mut clip_buf = [Vec4::ZERO; MAX_CORNERS];
+    for (c, p) in clip_buf.iter_mut().zip(corners) {
+        *c = vp * p.extend(1.0);
+    }
+    let clip = &clip_buf[..corners.len()];
     // Wholly outside one clip plane: invisible.
     for axis in 0..3 {
         if clip.iter().all(|c| c[axis] > c.w) || clip.iter().all(|c| c[axis] < -c.w) {
@@ -95,17 +104,16 @@ pub(in crate::underwater) fn footprint(
         return Some(true);
     }
     // NDC → tile units.
-    let pts: Vec<Vec2> = clip
-        .iter()
-        .map(|c| {
-            let n = Vec2::new(c.x, c.y) / c.w;
-            (n * 0.5 + 0.5) * Vec2::new(size[0] as f32, size[1] as f32) / TILE as f32
-        })
-        .collect();
-    let hull = convex_hull(&pts);
+    let mut pts = [Vec2::ZERO; MAX_CORNERS];
+    for (q, c) in pts.iter_mut().zip(clip) {
+        let n = Vec2::new(c.x, c.y) / c.w;
+        *q = (n * 0.5 + 0.5) * Vec2::new(size[0] as f32, size[1] as f32) / TILE as f32;
+    }
+    let mut hull_buf = [Vec2::ZERO; 2 * MAX_CORNERS];
+    let hull = convex_hull(&mut pts[..clip.len()], &mut hull_buf);
     let margin = 1.0 / TILE as f32; // one pixel, in tiles
     let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
-    for p in &hull {
+    for p in hull {
         lo = lo.min(*p);
         hi = hi.max(*p);
     }
@@ -116,14 +124,17 @@ pub(in crate::underwater) fn footprint(
     let (x0, x1) = (clampi(lo.x - margin, tx), clampi(hi.x + margin, tx));
     let (y0, y1) = (clampi(lo.y - margin, ty), clampi(hi.y + margin, ty));
     // Hull edges as outward half-planes n·p ≤ d (CCW hull), grown by the margin.
-    let edges: Vec<(Vec2, f32)> = (0..hull.len())
-        .filter_map(|i| {
-            let (a, b) = (hull[i], hull[(i + 1) % hull.len()]);
-            let e = b - a;
-            let n = Vec2::new(e.y, -e.x).try_normalize()?;
-            Some((n, n.dot(a) + margin))
-        })
-        .collect();
+    let mut edge_buf = [(Vec2::ZERO, 0.0f32); 2 * MAX_CORNERS];
+    let mut n_edges = 0;
+    for i in 0..hull.len() {
+        let (a, b) = (hull[i], hull[(i + 1) % hull.len()]);
+        let e = b - a;
+        if let Some(n) = Vec2::new(e.y, -e.x).try_normalize() {
+            edge_buf[n_edges] = (n, n.dot(a) + margin);
+            n_edges += 1;
+        }
+    }
+    let edges = &edge_buf[..n_edges];
     for y in y0..=y1 {
         for x in x0..=x1 {
             let (a, b) = (Vec2::new(x as f32, y as f32), Vec2::new(x as f32 + 1.0, y as f32 + 1.0));
@@ -140,28 +151,38 @@ pub(in crate::underwater) fn footprint(
     Some(near)
 }
 
-/// Convex hull (counter-clockwise, Andrew's monotone chain) of a few points.
-fn convex_hull(pts: &[Vec2]) -> Vec<Vec2> {
-    let mut p = pts.to_vec();
+/// Convex hull (counter-clockwise, Andrew's monotone chain) of a few points (sorted in
+/// place), written into `out` (room for twice the points); the hull's points.
+fn convex_hull<'a>(p: &mut [Vec2], out: &'a mut [Vec2]) -> &'a [Vec2] {
     p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
-    p.dedup();
+    // Dedup in place (as Vec::dedup: equal neighbours).
+    let mut m = 0;
+    for i in 0..p.len() {
+        if m == 0 || p[i] != p[m - 1] {
+            p[m] = p[i];
+            m += 1;
+        }
+    }
+    let p = &mut p[..m];
     if p.len() < 3 {
-        return p;
+        out[..p.len()].copy_from_slice(p);
+        return &out[..p.len()];
     }
     let cross = |o: Vec2, a: Vec2, b: Vec2| (a - o).perp_dot(b - o);
-    let mut h: Vec<Vec2> = Vec::with_capacity(2 * p.len());
+    let mut h = 0;
     for pass in 0..2 {
-        let start = h.len();
+        let start = h;
         for &q in p.iter() {
-            while h.len() >= start + 2 && cross(h[h.len() - 2], h[h.len() - 1], q) <= 0.0 {
-                h.pop();
+            while h >= start + 2 && cross(out[h - 2], out[h - 1], q) <= 0.0 {
+                h -= 1;
             }
-            h.push(q);
+            out[h] = q;
+            h += 1;
         }
-        h.pop();
+        h -= 1;
         if pass == 0 {
             p.reverse();
         }
     }
-    h
+    &out[..h]
 }
