@@ -61,6 +61,7 @@
 //! from the slab above (`stacks.glsl`).
 pub mod animate;
 mod frame;
+mod masks;
 pub mod model;
 mod passes;
 mod programs;

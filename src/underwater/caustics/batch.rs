@@ -86,7 +86,10 @@ pub(in crate::underwater) fn footprint(
     let (tx, ty) = (size[0].div_ceil(TILE), size[1].div_ceil(TILE));
     tiles.clear();
     // Fixed-size scratch (no allocation a call: ~10⁵ calls a frame): up to 8 corners.
-    assert!(corners.len() <= MAX_CORNERS, "footprint of more than {MAX_CORNERS} corners");
+    assert!(
+        corners.len() <= MAX_CORNERS,
+        "footprint of more than {MAX_CORNERS} corners"
+    );
     let mut clip_buf = [Vec4::ZERO; MAX_CORNERS];
     for (c, p) in clip_buf.iter_mut().zip(corners) {
         *c = vp * p.extend(1.0);

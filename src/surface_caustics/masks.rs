@@ -1,0 +1,183 @@
+//! Which texels of the sample planes' caustic images the sliced object images read, so that
+//! the cross-sections S′ lighting no read texel are not drawn. Conservative (a texel that can
+//! be read is always marked; cells of 4 × 4 texels, grown by a cell); the texels that are read
+//! get the same triangles in the same order as without it, so the images are the same bit for
+//! bit. (The floor's image is read nearly everywhere the view sees through the waves —
+//! fig12b 85%, fig12a 96% of its cells by the same kind of bound — so it is drawn whole.)
+use glam::{Vec2, Vec3};
+
+use super::slices::Stack;
+use crate::scene::models::TriangleMesh;
+
+/// Marks of `n` × `n` cells with a summed-area table: box queries in O(1).
+struct Marks {
+    n: usize,
+    /// (n + 1)² entries.
+    sums: Vec<u32>,
+}
+
+impl Marks {
+    fn new(n: usize, marked: &[bool]) -> Marks {
+        let mut s = vec![0u32; (n + 1) * (n + 1)];
+        for y in 0..n {
+            for x in 0..n {
+                s[(y + 1) * (n + 1) + x + 1] =
+                    marked[y * n + x] as u32 + s[y * (n + 1) + x + 1] + s[(y + 1) * (n + 1) + x] - s[y * (n + 1) + x];
+            }
+        }
+        Marks { n, sums: s }
+    }
+
+    /// Whether the cells (x0..=x1, y0..=y1), clamped to the grid, hold a mark.
+    fn any(&self, (x0, y0): (i64, i64), (x1, y1): (i64, i64)) -> bool {
+        let n = self.n as i64;
+        let (x0, y0, x1, y1) = (x0.max(0), y0.max(0), x1.min(n - 1), y1.min(n - 1));
+        if x0 > x1 || y0 > y1 {
+            return false;
+        }
+        let w = self.n + 1;
+        let at = |x: i64, y: i64| self.sums[y as usize * w + x as usize] as i64;
+        at(x1 + 1, y1 + 1) - at(x0, y1 + 1) - at(x1 + 1, y0) + at(x0, y0) > 0
+    }
+}
+
+/// Marks the cells of the box lo..hi (cell units), grown by one cell, clamped to the grid.
+fn mark_box(marked: &mut [bool], n: usize, lo: Vec2, hi: Vec2) {
+    let (a, b) = (lo.floor(), hi.floor());
+    if b.x < -1.0 || b.y < -1.0 || a.x > n as f32 || a.y > n as f32 {
+        return;
+    }
+    let c = |v: f32| (v as i64).clamp(0, n as i64 - 1) as usize;
+    for y in c(a.y - 1.0)..=c(b.y + 1.0) {
+        for x in c(a.x - 1.0)..=c(b.x + 1.0) {
+            marked[y * n + x] = true;
+        }
+    }
+}
+
+/// Per sample plane of the refraction stack, the cells of its image that the sliced object
+/// images can read: `object_under.frag` looks plane j up (slabs j − 1 and j read it) where the
+/// flat-water refracted sun `dir` through an object point of those slabs meets the plane
+/// (fig12b's legs cover a small part of their rectangle: 73 700 → 17 568 cross-sections).
+/// Conservative: a triangle's part in a slab projects inside the projection of its corners
+/// (the projection along `dir` onto a plane is affine).
+pub(super) struct PlaneMasks {
+    /// Per plane its marks.
+    planes: Vec<Marks>,
+    rect_min: Vec2,
+    cell: f32,
+}
+
+impl PlaneMasks {
+    pub fn new(stack: &Stack, objects: &TriangleMesh, dir: Vec3) -> PlaneMasks {
+        let n = (stack.size / 4).max(1);
+        let planes = if stack.count == 0 { 0 } else { stack.count + 1 };
+        let cell = stack.rect_size.x / n as f32;
+        let mut marks = vec![vec![false; n * n]; planes];
+        for c in objects.triangles() {
+            if !c.iter().any(|q| q.z < 0.0) {
+                continue;
+            }
+            // The slabs its depth range meets (grown as `Stack::slab_triangles`), and so the
+            // planes read there.
+            let d = c.map(|q| -q.z);
+            let (a, b) = (d[0].min(d[1]).min(d[2]) - 1e-5, d[0].max(d[1]).max(d[2]) + 1e-5);
+            let (j0, j1) = ((a - stack.off0) / stack.step, (b - stack.off0) / stack.step);
+            if j1 < 0.0 || j0 > stack.count as f32 {
+                continue;
+            }
+            let from = j0.floor().max(0.0) as usize;
+            let to = (j1.floor().max(0.0) as usize).min(stack.count - 1) + 1;
+            for (j, mark) in marks.iter_mut().enumerate().take(to + 1).skip(from) {
+                let depth = stack.off0 + j as f32 * stack.step;
+                let uv = c.map(|q| (stack.uv(q + dir * ((-depth - q.z) / dir.z)) - stack.rect_min) / cell);
+                let (lo, hi) = (uv[0].min(uv[1]).min(uv[2]), uv[0].max(uv[1]).max(uv[2]));
+                mark_box(mark, n, lo, hi);
+            }
+        }
+        PlaneMasks {
+            planes: marks.iter().map(|m| Marks::new(n, m)).collect(),
+            rect_min: stack.rect_min,
+            cell,
+        }
+    }
+
+    /// Whether the (u, v) box lo..hi of plane `j` meets a marked cell.
+    pub fn touches(&self, j: usize, lo: Vec2, hi: Vec2) -> bool {
+        let Some(m) = self.planes.get(j) else {
+            return false;
+        };
+        let f = |v: Vec2| {
+            let c = ((v - self.rect_min) / self.cell).floor();
+            (c.x as i64, c.y as i64)
+        };
+        m.any(f(lo), f(hi))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A small triangle 1.2 m deep under a stack of 0.5 m slabs, the sun refracted at 45°: the
+    /// cells where its points project along the sun onto the planes it reads (1.0 m and 1.5 m,
+    /// slab 2) are marked; plane 0, the point straight under it on plane 3 (0.3 m from where
+    /// the sun takes it), and a box half-way to a second triangle are not.
+    #[test]
+    fn plane_masks_mark_where_the_objects_look_the_caustic_up() {
+        let p = crate::scene::SurfaceCausticsParams {
+            planes: 4,
+            spacing: 0.5,
+            slice_size: 256,
+            floor_size: 256,
+            reflection_planes: 1,
+            reflected_planes: 1,
+            reflected_spacing: 0.1,
+            shadow_map: 256,
+        };
+        let mut objects = TriangleMesh::default();
+        let tri = [
+            Vec3::new(-1.0, -1.0, -1.2),
+            Vec3::new(-0.98, -1.0, -1.2),
+            Vec3::new(-1.0, -0.98, -1.19),
+        ];
+        // A second, far triangle widens the stack's rectangle.
+        let far = [
+            Vec3::new(1.0, 1.0, -1.8),
+            Vec3::new(1.02, 1.0, -1.8),
+            Vec3::new(1.0, 1.02, -1.8),
+        ];
+        for (k, q) in tri.iter().chain(&far).enumerate() {
+            objects.positions.push(*q);
+            objects.normals.push(Vec3::Z);
+            objects.indices.push(k as u32);
+        }
+        let dir = Vec3::new(1.0, 0.0, -1.0).normalize();
+        let st = Stack::refraction(&p, &objects, Vec3::NEG_Z, dir);
+        let masks = PlaneMasks::new(&st, &objects, dir);
+        let at = |j: usize, q: Vec3| {
+            let d = j as f32 * st.step;
+            let uv = st.uv(q + dir * ((-d - q.z) / dir.z));
+            masks.touches(j, uv, uv)
+        };
+        for (wa, wb) in [(0.2, 0.3), (0.5, 0.1), (0.1, 0.8), (0.0, 0.0)] {
+            let q = tri[0] + (tri[1] - tri[0]) * wa + (tri[2] - tri[0]) * wb;
+            assert!(at(2, q) && at(3, q), "a point of the triangle: planes 2 and 3 read it");
+        }
+        assert!(
+            !at(0, tri[0]),
+            "plane 0 is read only by slab 0, which the triangle misses"
+        );
+        let under = st.uv(Vec3::new(tri[0].x, tri[0].y, -1.5));
+        assert!(
+            !masks.touches(3, under, under),
+            "straight under it: not where the sun goes"
+        );
+        let uv = st.uv(Vec3::new(0.0, 0.0, -0.1));
+        assert!(
+            !masks.touches(2, uv, uv),
+            "half-way between the triangles: nothing to read"
+        );
+        assert!(!masks.touches(99, uv, uv), "no such plane");
+    }
+}
