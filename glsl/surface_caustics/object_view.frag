@@ -14,8 +14,15 @@ uniform sampler2D sun_shadow;
 uniform mat4 sun_shadow_matrix;
 uniform float sun_shadow_bias;
 uniform sampler2D reflective;
-out vec4 radiance;
+layout(location = 0) out vec4 radiance;
+// The view's G-buffer (resolve.frag): kind 2 = an object, its radiance as written here.
+layout(location = 1) out vec4 point;
+layout(location = 2) out vec4 normal;
+layout(location = 3) out vec4 refracted;
 void main() {
+    point = vec4(world, 2.0);
+    normal = vec4(0.0);
+    refracted = vec4(0.0);
     vec3 n = normalize(nrm);
     if (dot(n, world - eye) > 0.0) n = -n; // two-sided: the side the eye sees
     float v = lit(sun_shadow, sun_shadow_matrix, -sun_dir, sun_shadow_bias, world);

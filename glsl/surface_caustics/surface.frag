@@ -1,21 +1,29 @@
 #version 330 core
 // §5.1 refraction mapping and §5.2 reflection mapping on the water surface mesh seen from
-// above. The vertex shader refracts the viewing ray at every surface grid point P_S (the
-// interpolated ray is the refraction mapping's); the reflected ray is formed here from the
-// interpolated normal; both are shaded by water_shade.glsl.
+// above, first half: the vertex shader refracts the viewing ray at every surface grid point
+// P_S (the interpolated ray is the refraction mapping's); here the point, the normal facing
+// the eye and the refracted ray are written to the view's G-buffer (attachments 1-3,
+// kind 1 = surface), and resolve.frag shades them once a pixel (water_shade.glsl). Shading
+// here instead ran the lookups for every fragment of the surface's small triangles, which
+// llvmpipe shades in whole 4 x 4 blocks (~3.5 lanes a pixel of surface on fig12a): the view
+// 49-54 -> 44-48 ms in A/B runs, the image bit for bit the same.
 in vec3 world;
 in vec3 nrm;
 in vec3 refr;
 uniform vec3 eye;
 uniform vec3 forward;
 uniform int ortho;
-out vec4 radiance;
+layout(location = 0) out vec4 radiance;
+layout(location = 1) out vec4 point;
+layout(location = 2) out vec4 normal;
+layout(location = 3) out vec4 refracted;
 
 void main() {
     vec3 d = ortho == 1 ? forward : normalize(world - eye);
     vec3 n = normalize(nrm);
     if (dot(n, d) > 0.0) n = -n;
-    vec3 r = reflect(d, n);
-    r.z = abs(r.z); // a downward reflection would meet the water again: mirror it
-    radiance = shade_water(world, d, n, normalize(refr), r);
+    radiance = vec4(0.0);
+    point = vec4(world, 1.0);
+    normal = vec4(n, 0.0);
+    refracted = vec4(normalize(refr), 0.0);
 }

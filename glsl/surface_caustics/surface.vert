@@ -1,7 +1,8 @@
 #version 330 core
 // The water surface seen from above (§5): at every grid point P_S the viewing ray is refracted
 // (index n_path, the band mean) at the vertex normal and interpolated (the thesis's per-vertex
-// refraction mapping); the reflected ray is formed per fragment from the interpolated normal.
+// refraction mapping); the reflected ray is formed per pixel from the interpolated normal
+// (resolve.frag, over the G-buffer surface.frag writes).
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
 layout(location = 2) in float albedo;

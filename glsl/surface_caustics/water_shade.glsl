@@ -1,5 +1,5 @@
 // The water surface seen from above at one point (§5.1 refraction mapping, §5.2 reflection
-// mapping), shared by the surface mesh (surface.frag) and the flat sea beyond it (beyond.frag):
+// mapping), for the surface mesh's pixels and the flat sea beyond it (resolve.frag):
 // the refracted ray t is traced through the sliced object images under the water
 // (stacks.glsl), then the floor's image, else the floor beyond its image (lit by the ambient
 // light only: no sun ray reaches it through the mesh) or deep water; the reflected ray r

@@ -35,14 +35,16 @@
 //!    attenuation in air and the reflection shadow map), not E_⊥ interpolated on the face.
 //! 5. `reflection slabs` — the parts above the water between vertical planes along the
 //!    camera's horizontal forward direction, lit by the sun and sky, clipped to their slab.
-//! 6. `view` — the objects (their parts above the water, with the reflective caustics), the
-//!    water surface (per grid vertex the refracted viewing ray, per fragment the reflected one
-//!    from the interpolated normal; their lookups in the stacks, first covered slab along the
-//!    ray, `stacks.glsl`, skipping the slabs the ray crosses outside the images' rectangle;
-//!    composited with Fresnel, the water's attenuation and colour, and the sky), and last, at
-//!    the far plane where nothing was drawn, the sky and the flat sea z = 0 beyond the mesh
-//!    with the same mapping (`beyond.frag`; the floor beyond its image is lit by the ambient
-//!    light only, as in the reference: no sun ray is traced there).
+//! 6. `view` — two passes. The objects (their parts above the water, with the reflective
+//!    caustics: radiance) and the water surface (per grid vertex the refracted viewing ray:
+//!    the point, the normal facing the eye and the interpolated refracted ray) into the view's
+//!    G-buffer (`surface.frag`, `object_view.frag`); then `view: shading` once a pixel
+//!    (`resolve.frag`): the surface's reflected ray from its normal, the lookups in the stacks
+//!    (first covered slab along the ray, `stacks.glsl`, skipping the slabs the ray crosses
+//!    outside the images' rectangle), composited with Fresnel, the water's attenuation and
+//!    colour, and the sky; where nothing was drawn, the sky and the flat sea z = 0 beyond the
+//!    mesh with the same mapping (the floor beyond its image is lit by the ambient light only,
+//!    as in the reference: no sun ray is traced there).
 //!
 //! **Choosing the slice per pixel.** The refracted ray crosses the slabs in depth order; the
 //! first slab whose image is covered where the ray crosses its mid-plane holds what the ray
@@ -101,12 +103,13 @@ struct Programs {
     stencil: Program,
     reflective: Program,
     object_view: Program,
+    /// The view's surface mesh into its G-buffer, and the pass shading the G-buffer once a
+    /// pixel (`view`, step 6).
     surface: Program,
-    beyond: Program,
-    /// `surface` and `beyond` without the stack above the water (`ABOVE_STACK 0`), for frames
-    /// with nothing above it: its lookup costs ~5–8 ms of fig12a's view even when empty.
-    surface_water_only: Program,
-    beyond_water_only: Program,
+    resolve: Program,
+    /// `resolve` without the stack above the water (`ABOVE_STACK 0`), for frames with nothing
+    /// above it: its lookup costs ~5–8 ms of fig12a's view even when empty.
+    resolve_water_only: Program,
 }
 
 struct Targets {
@@ -120,6 +123,8 @@ struct Targets {
     above: FloatTarget,
     gbuffer: FloatTarget,
     reflective: FloatTarget,
+    /// The objects' radiance and the surface's point, normal and refracted ray a pixel.
+    view: FloatTarget,
     radiance: FloatTarget,
 }
 
@@ -229,6 +234,13 @@ impl SurfaceCaustics {
             )?,
             gbuffer: FloatTarget::new(ctx, "G-buffer (normal, distance)", w, h)?,
             reflective: FloatTarget::new(ctx, "reflective caustic irradiance", w, h)?,
+            view: FloatTarget::with_attachments(
+                ctx,
+                "view G-buffer (objects' radiance; surface point + kind, normal, refracted ray)",
+                w,
+                h,
+                4,
+            )?,
             radiance: FloatTarget::new(ctx, "radiance", w, h)?,
         };
         Ok(SurfaceCaustics {

@@ -162,21 +162,27 @@ impl SurfaceCaustics {
                 sky: &g.sky,
             };
             su.extend(light.uniforms(&self.light, sc.surface.slope_variance));
-            let mut bu = su.clone();
-            bu.extend(camera_uniforms(&cf, w, h));
+            su.extend(camera_uniforms(&cf, w, h));
             su.extend([
+                ("view_radiance", Uniform::Texture(t.view.color_at(0))),
+                ("view_point", Uniform::Texture(t.view.color_at(1))),
+                ("view_normal", Uniform::Texture(t.view.color_at(2))),
+                ("view_refracted", Uniform::Texture(t.view.color_at(3))),
+            ]);
+            let gu = [
                 ("view_projection", Uniform::Mat4(vpa)),
                 ("eye", Uniform::Vec3(cf.position.to_array())),
                 ("forward", Uniform::Vec3(cf.forward.to_array())),
                 ("ortho", Uniform::Int(cf.orthographic as i32)),
-            ]);
+                ("n_path", Uniform::Float(self.n_path)),
+            ];
             timer.time(ctx, "view", || {
                 let mut pass = Pass::begin(
                     ctx,
                     PassDesc {
-                        name: "view: objects, water surface, then the sky and the sea beyond the mesh",
-                        thesis: "§5.1 refraction mapping / §5.2 reflection mapping of the sliced object images; objects above the water with their reflective caustics; last, at the far plane where nothing was drawn, the sky and the flat sea z = 0 beyond the mesh with the same mapping",
-                        target: &t.radiance,
+                        name: "view: objects and the water surface into the view's G-buffer",
+                        thesis: "§5: the objects seen directly, with their reflective caustics (radiance); the surface mesh with the refracted viewing ray of every grid point P_S (§5.1 refraction mapping), its point and normal",
+                        target: &t.view,
                         clear: Clear::ALL,
                         state: DEPTH_DRAW,
                     },
@@ -184,15 +190,20 @@ impl SurfaceCaustics {
                 if let Some(o) = &sliced.geometry {
                     pass.draw_range(&pr.object_view, o, &ou, sliced.all.0, sliced.all.1)?;
                 }
-                let (surface_p, beyond_p) = if above {
-                    (&pr.surface, &pr.beyond)
-                } else {
-                    (&pr.surface_water_only, &pr.beyond_water_only)
-                };
-                pass.draw(surface_p, &surface, &su, 1)?;
-                pass.set_state(RenderState::plain(None, Some(CompareFunc::LessEqual), false, true));
-                pass.draw(beyond_p, &self.quad, &bu, 1)?;
-                pass.end()
+                pass.draw(&pr.surface, &surface, &gu, 1)?;
+                pass.end()?;
+                let resolve = if above { &pr.resolve } else { &pr.resolve_water_only };
+                run(
+                    ctx,
+                    (
+                        "view: shading",
+                        "§5.1 refraction mapping / §5.2 reflection mapping of the sliced object images once a pixel of the surface, Fresnel-composited with the water's colour and the sky; where nothing was drawn the sky and the flat sea z = 0 beyond the mesh with the same mapping",
+                    ),
+                    &t.radiance,
+                    Clear::NONE,
+                    RenderState::plain(None, None, false, true),
+                    &[(resolve, &self.quad, &su[..])],
+                )
             })?;
             reads.push(timer.time(ctx, "read back", || t.radiance.read_rgba(ctx))?);
         }

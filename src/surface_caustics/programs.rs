@@ -106,21 +106,20 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
         ("forward", Vec3),
         ("ortho", Int),
     ];
-    let surface_frag = || {
-        crate::glsl!("surface_caustics/surface.frag").with_libraries(&[
-            crate::glsl!("common/surface_light.glsl"),
-            crate::glsl!("surface_caustics/stacks.glsl"),
-            crate::glsl!("surface_caustics/water_shade.glsl"),
-        ])
-    };
-    let beyond_frag = || {
-        crate::glsl!("surface_caustics/beyond.frag").with_libraries(&[
+    let resolve_frag = || {
+        crate::glsl!("surface_caustics/resolve.frag").with_libraries(&[
             cam,
             crate::glsl!("common/surface_light.glsl"),
             crate::glsl!("surface_caustics/stacks.glsl"),
             crate::glsl!("surface_caustics/water_shade.glsl"),
         ])
     };
+    let view_gbuffer = [
+        ("view_radiance", Sampler2d),
+        ("view_point", Sampler2d),
+        ("view_normal", Sampler2d),
+        ("view_refracted", Sampler2d),
+    ];
     Ok(Programs {
         depth: Program::new(
             ctx,
@@ -239,26 +238,20 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
         surface: Program::new(
             ctx,
             crate::glsl!("surface_caustics/surface.vert"),
-            surface_frag().define("ABOVE_STACK", 1),
-            &with(&surface_cam, &[&shade_above_u]),
+            crate::glsl!("surface_caustics/surface.frag").with_libraries(&[]),
+            &with(&surface_cam, &[&[("n_path", Float)]]),
         )?,
-        beyond: Program::new(
+        resolve: Program::new(
             ctx,
-            crate::glsl!("common/fullscreen_far.vert"),
-            beyond_frag().define("ABOVE_STACK", 1),
-            &with(&CAMERA_UNIFORMS, &[&shade_above_u]),
+            crate::glsl!("common/fullscreen.vert"),
+            resolve_frag().define("ABOVE_STACK", 1),
+            &with(&CAMERA_UNIFORMS, &[&shade_above_u, &view_gbuffer]),
         )?,
-        surface_water_only: Program::new(
+        resolve_water_only: Program::new(
             ctx,
-            crate::glsl!("surface_caustics/surface.vert"),
-            surface_frag().define("ABOVE_STACK", 0),
-            &with(&surface_cam, &[&shade_u]),
-        )?,
-        beyond_water_only: Program::new(
-            ctx,
-            crate::glsl!("common/fullscreen_far.vert"),
-            beyond_frag().define("ABOVE_STACK", 0),
-            &with(&CAMERA_UNIFORMS, &[&shade_u]),
+            crate::glsl!("common/fullscreen.vert"),
+            resolve_frag().define("ABOVE_STACK", 0),
+            &with(&CAMERA_UNIFORMS, &[&shade_u, &view_gbuffer]),
         )?,
     })
 }

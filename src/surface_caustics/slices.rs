@@ -303,7 +303,7 @@ impl Stack {
     }
 }
 
-/// Uniform names of the two stacks in `surface.frag`.
+/// Uniform names of the two stacks in `water_shade.glsl` (the view's `resolve.frag`).
 pub const UNDER: [&str; 8] = [
     "under_u",
     "under_v",
