@@ -325,10 +325,13 @@ impl Context {
             let c: Vec<u64> = qs
                 .iter()
                 .map(|&q| {
-                    let n = match r.is_ok() && all {
-                        true => gl.get_query_parameter_u32(q, glow::QUERY_RESULT) as u64,
-                        false => 0,
-                    };
+                    let mut n = 0u64;
+                    if r.is_ok() && all {
+                        // 64-bit results (a pass can shade over 2³² lanes): with no buffer
+                        // bound to GL_QUERY_BUFFER (none is, ever, here) glGetQueryObjectui64v
+                        // takes a client pointer, which glow passes as its `offset`.
+                        gl.get_query_parameter_u64_with_offset(q, glow::QUERY_RESULT, &mut n as *mut u64 as usize);
+                    }
                     gl.delete_query(q);
                     n
                 })

@@ -320,7 +320,10 @@ impl SurfaceCaustics {
                 |i| 6 * i,
                 gi,
                 Some(&terms),
-                &cf,
+                &crate::underwater::caustics::ScreenFacing {
+                    view_projection: vp,
+                    size: (w, h),
+                },
             )?
             else {
                 return Ok(0);

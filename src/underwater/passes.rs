@@ -187,7 +187,10 @@ impl Underwater {
                     |slab| (slab / planes * levels + slab % planes) * 3,
                     gi,
                     Some(&|slab| caustics::slab_terms(&self.vols, slab / planes, slab % planes, gi)),
-                    &f,
+                    &caustics::ScreenFacing {
+                        view_projection: vp,
+                        size: (w, h),
+                    },
                 )
             })?;
             let cu = with_cam(&[

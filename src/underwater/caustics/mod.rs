@@ -58,9 +58,7 @@
 //! the render state switched between them. Rebinding the framebuffer per step would make
 //! llvmpipe flush and rasterise each step on its own (~0.6 ms each, whatever its size).
 //! §5's reflective caustics use the same code on the reflected volumes.
-use glam::Vec3;
-
-use crate::scene::camera::CameraFrame;
+use glam::{Mat4, Vec2, Vec3};
 
 use crate::gl::{
     Blend, Clear, CompareFunc, Context, CullFace, FloatTarget, Geometry, GlError, Pass, PassDesc, Primitive, Program,
@@ -192,33 +190,46 @@ pub fn slab_terms(vols: &IlluminationVolumes, t: usize, s: usize, group: usize) 
     }
 }
 
-/// Which way a triangle (corners a, b, c, counter-clockwise seen from its front) faces the
-/// camera `cam`: 1 towards it, -1 away, 0 within rounding of edge-on (1e-4 of the lengths).
-/// The rasteriser's face culling decides from the signed area of the projected triangle,
-/// whose sign is that of (b − a) × (c − a) · (eye − a) for a perspective camera (any point of
-/// the triangle's plane gives the same sign, so a triangle clipped by the near plane keeps it)
-/// and of −forward's for an orthographic one.
-pub fn facing(a: Vec3, b: Vec3, c: Vec3, cam: &CameraFrame) -> i8 {
-    let n = (b - a).cross(c - a);
-    let to_eye = if cam.orthographic {
-        -cam.forward
-    } else {
-        cam.position - a
-    };
-    let s = n.dot(to_eye);
-    if s.abs() <= 1e-4 * n.length() * to_eye.length() {
-        0
-    } else {
-        s.signum() as i8
+/// Which way triangles face the camera on screen, as the rasteriser's face culling decides it:
+/// by the sign of the projected triangle's area in window coordinates (counter-clockwise:
+/// facing the camera).
+pub struct ScreenFacing {
+    pub view_projection: Mat4,
+    /// The viewport, pixels.
+    pub size: (usize, usize),
+}
+
+impl ScreenFacing {
+    /// 1 facing the camera, −1 facing away, 0 when the rasteriser could decide either way: a
+    /// corner on or behind the eye plane (the triangle is clipped), or a projected area within
+    /// what snapping the corners to the rasteriser's sub-pixel grid can change (llvmpipe snaps
+    /// to 1/256 pixel; bounded here by the perimeter / 64 pixels², four times over).
+    pub fn of(&self, a: Vec3, b: Vec3, c: Vec3) -> i8 {
+        let half = Vec2::new(self.size.0 as f32, self.size.1 as f32) * 0.5;
+        let mut w = [Vec2::ZERO; 3];
+        for (o, p) in w.iter_mut().zip([a, b, c]) {
+            let q = self.view_projection * p.extend(1.0);
+            if q.w <= 1e-6 {
+                return 0;
+            }
+            *o = Vec2::new(q.x, q.y) / q.w * half;
+        }
+        let area = 0.5 * (w[1] - w[0]).perp_dot(w[2] - w[0]);
+        let perimeter = w[0].distance(w[1]) + w[1].distance(w[2]) + w[2].distance(w[0]);
+        if !area.is_finite() || area.abs() <= perimeter / 64.0 + 1e-3 {
+            0
+        } else {
+            area.signum() as i8
+        }
     }
 }
 
 /// The closed outward surfaces of the batches' sub-volumes for band group `group`: per
 /// sub-volume its 6 corners (position, ray direction, E_⊥ of 4 bands) and 8 triangles, each
-/// batch's triangles split by [`facing`] the camera `cam`: those facing away for step 2 and
-/// those facing it for step 3 (edge-on ones in both), so each draw sends the rasteriser only
-/// the triangles its face culling keeps — the same fragments as all 8 in both draws, half the
-/// primitives (fig12b's reflective caustics: 240 000 → 120 000 a frame). `first`
+/// batch's triangles split by how they face the camera on screen (`facing`): those facing away
+/// for step 2 and those facing it for step 3 (the undecided ones in both), so each draw sends
+/// the rasteriser only the triangles its face culling keeps — the same fragments as all 8 in
+/// both draws, half the primitives (fig12b's reflective caustics: 240 000 → 120 000 a frame). `first`
 /// gives a sub-volume's first vertex in `verts` and `faces` its 24 indices (into `verts`);
 /// None when no batch holds a sub-volume. With `terms` (sub-volume index → its
 /// [`SlabTerms`]) every corner also carries its slab's terms, the same on all six (flat
@@ -236,7 +247,7 @@ pub fn batched_geometry(
     first: impl Fn(usize) -> usize,
     group: usize,
     terms: Option<&dyn Fn(usize) -> SlabTerms>,
-    cam: &CameraFrame,
+    facing: &ScreenFacing,
 ) -> Result<Option<Batched>, GlError> {
     let n: usize = batches.iter().map(|b| b.slabs.len()).sum();
     if n == 0 {
@@ -295,7 +306,7 @@ pub fn batched_geometry(
             for t in faces[24 * slab..24 * slab + 24].chunks_exact(3) {
                 let tri = [0, 1, 2].map(|i| t[i] - f as u32 + 6 * k);
                 let at = |i: u32| Vec3::from_slice(&pos[3 * i as usize..3 * i as usize + 3]);
-                let side = facing(at(tri[0]), at(tri[1]), at(tri[2]), cam);
+                let side = facing.of(at(tri[0]), at(tri[1]), at(tri[2]));
                 if side <= 0 {
                     idx.extend(tri);
                 }
@@ -382,43 +393,30 @@ pub fn stencil_passes(
 mod tests {
     use super::*;
 
-    fn cam(orthographic: bool) -> CameraFrame {
-        CameraFrame {
-            position: Vec3::new(0.0, 0.0, 5.0),
-            forward: Vec3::NEG_Z,
-            right: Vec3::X,
-            up: Vec3::Y,
-            half: [1.0, 1.0],
-            orthographic,
-        }
-    }
-
-    /// Counter-clockwise seen from the camera faces it, clockwise faces away, edge-on is
-    /// neither; a perspective camera judges from its position, an orthographic one along
-    /// `forward` (a triangle off the axis can face away from the one and be edge-on to the
-    /// other).
+    /// A camera at z = 5 looking down −z over a 100 × 100 viewport: a triangle counter-clockwise
+    /// seen from it faces it, clockwise faces away; edge-on, a sliver under the snapping
+    /// bound, and a corner behind the eye are undecided.
     #[test]
-    fn facing_follows_the_winding_seen_from_the_camera() {
+    fn screen_facing_follows_the_winding_on_screen() {
+        let cam = crate::scene::camera::Camera {
+            projection: crate::scene::camera::Projection::Perspective { fov_y: 1.0 },
+            position: Vec3::new(0.0, 0.0, 5.0),
+            look_at: Vec3::ZERO,
+            up: Vec3::Y,
+            near: 0.1,
+            far: 100.0,
+        };
+        let f = ScreenFacing {
+            view_projection: cam.view_projection(1.0),
+            size: (100, 100),
+        };
         let (a, b, c) = (Vec3::ZERO, Vec3::X, Vec3::Y);
-        for ortho in [false, true] {
-            assert_eq!(facing(a, b, c, &cam(ortho)), 1);
-            assert_eq!(facing(a, c, b, &cam(ortho)), -1);
-            // In a plane through the eye (perspective) or along forward (orthographic).
-            let (p, q, r) = (
-                Vec3::new(0.0, 0.0, 0.0),
-                Vec3::new(0.0, 1.0, 0.0),
-                Vec3::new(0.0, 0.0, 1.0),
-            );
-            assert_eq!(facing(p, q, r, &cam(ortho)), 0);
-        }
-        // A triangle in the plane x = 1 whose normal points to +x: seen from the eye at the
-        // origin side (x < 1) it faces away in perspective; along -z it is edge-on.
-        let (p, q, r) = (
-            Vec3::new(1.0, 0.0, 0.0),
-            Vec3::new(1.0, 1.0, 0.0),
-            Vec3::new(1.0, 0.0, 1.0),
-        );
-        assert_eq!(facing(p, q, r, &cam(false)), -1);
-        assert_eq!(facing(p, q, r, &cam(true)), 0);
+        assert_eq!(f.of(a, b, c), 1);
+        assert_eq!(f.of(a, c, b), -1);
+        // In a plane through the eye: a line on screen.
+        assert_eq!(f.of(Vec3::ZERO, Vec3::Y, Vec3::new(0.0, 0.5, 2.5)), 0);
+        // 1 m long, 10 µm wide at 5 m: ~0.002 px² on ~40 px of perimeter.
+        assert_eq!(f.of(Vec3::ZERO, Vec3::X, Vec3::new(0.5, 1e-5, 0.0)), 0);
+        assert_eq!(f.of(Vec3::ZERO, Vec3::X, Vec3::new(0.0, 0.0, 6.0)), 0, "behind the eye");
     }
 }
