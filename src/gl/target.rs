@@ -171,14 +171,25 @@ impl FloatTarget {
 
     /// Reads colour attachment `i` back as RGBA f32, row 0 at the bottom.
     pub fn read_rgba_at(&self, ctx: &Context, i: usize) -> Result<Vec<f32>, GlError> {
+        self.read_at(ctx, i, glow::RGBA, 4)
+    }
+
+    /// Reads the red channel of the colour attachment back, one f32 a texel, row 0 at the
+    /// bottom (a quarter of [`FloatTarget::read_rgba`]'s bytes: a shadow map's depth).
+    pub fn read_red(&self, ctx: &Context) -> Result<Vec<f32>, GlError> {
+        self.read_at(ctx, 0, glow::RED, 1)
+    }
+
+    fn read_at(&self, ctx: &Context, i: usize, format: u32, channels: usize) -> Result<Vec<f32>, GlError> {
         if i >= self.attachments() {
             return Err(GlError::Invalid(format!(
                 "target `{}` has no attachment {i}",
                 self.name
             )));
         }
-        let mut out = vec![0f32; self.width * self.height * 4];
-        // SAFETY: `out` holds width × height RGBA floats; PACK_ALIGNMENT 4 matches f32 rows.
+        let mut out = vec![0f32; self.width * self.height * channels];
+        // SAFETY: `out` holds width × height × channels floats; PACK_ALIGNMENT 4 matches f32
+        // rows.
         unsafe {
             let gl = ctx.gl();
             gl.bind_framebuffer(glow::READ_FRAMEBUFFER, Some(self.fbo.id));
@@ -190,7 +201,7 @@ impl FloatTarget {
                 0,
                 self.width as i32,
                 self.height as i32,
-                glow::RGBA,
+                format,
                 glow::FLOAT,
                 glow::PixelPackData::Slice(Some(bytes)),
             );

@@ -110,7 +110,7 @@ impl Frame {
     }
 
     /// Surface vertices hidden from the sun by an object, from the read-back sun shadow map
-    /// (light-space depth in channel 0 of `map`, `size`² texels).
+    /// (light-space depth, one value a texel of `map`, `size`² texels).
     pub fn blocked_vertices(&self, map: &[f32], size: usize) -> Vec<bool> {
         let sf = &self.sun_frame;
         self.mesh
@@ -122,7 +122,7 @@ impl Frame {
                     return false;
                 }
                 let (i, j) = ((uv.x * size as f32) as usize, (uv.y * size as f32) as usize);
-                sf.shadowed(x, map[(j * size + i) * 4])
+                sf.shadowed(x, map[j * size + i])
             })
             .collect()
     }

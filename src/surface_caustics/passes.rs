@@ -67,7 +67,7 @@ impl SurfaceCaustics {
                 0,
             )
         })?;
-        let sun_map = timer.time(ctx, "shadow map read back", || t.sun_shadow.read_rgba(ctx))?;
+        let sun_map = timer.time(ctx, "shadow map read back", || t.sun_shadow.read_red(ctx))?;
         let t0 = std::time::Instant::now();
         let blocked = fr.blocked_vertices(&sun_map, sm);
         let vols = fr.volumes(sc, &self.bands, self.n_path, &blocked);
