@@ -86,6 +86,40 @@ impl TriangleMesh {
 
 /// Loads `spec` as a world-space mesh.
 pub fn load(spec: &ObjectSpec) -> Result<TriangleMesh, SceneError> {
+    Ok(load_model(spec)?.transformed(spec))
+}
+
+/// The models of a scene's objects in their own units, loaded (parsed, tessellated) once and
+/// placed per frame: an animation's frames only move them (§5 reads fig12b's statue from its
+/// OBJ text and tessellates fig12a's teapot from its patches every frame otherwise).
+#[derive(Clone, Debug, Default)]
+pub struct ModelCache {
+    models: Vec<(String, TriangleMesh)>,
+}
+
+impl ModelCache {
+    /// Loads every model of `objects` not yet held.
+    pub fn load(&mut self, objects: &[ObjectSpec]) -> Result<(), SceneError> {
+        for o in objects {
+            if !self.models.iter().any(|(n, _)| *n == o.model) {
+                self.models.push((o.model.clone(), load_model(o)?));
+            }
+        }
+        Ok(())
+    }
+
+    /// `spec` as a world-space mesh, as [`load`] gives it, from the held model (loaded when
+    /// not held).
+    pub fn placed(&self, spec: &ObjectSpec) -> Result<TriangleMesh, SceneError> {
+        match self.models.iter().find(|(n, _)| *n == spec.model) {
+            Some((_, m)) => Ok(m.clone().transformed(spec)),
+            None => load(spec),
+        }
+    }
+}
+
+/// The model of `spec` in its own units, before its scale, rotation and position.
+fn load_model(spec: &ObjectSpec) -> Result<TriangleMesh, SceneError> {
     let mesh = match spec.model.as_str() {
         "teapot" => teapot(TEAPOT_RESOLUTION).map_err(|m| parse_err("model `teapot`", m))?,
         "lion" => {
@@ -100,7 +134,7 @@ pub fn load(spec: &ObjectSpec) -> Result<TriangleMesh, SceneError> {
             parse_obj(&text, &format!("object model `{path}`"))?
         }
     };
-    Ok(mesh.transformed(spec))
+    Ok(mesh)
 }
 
 fn parse_err(file: &str, message: impl Into<String>) -> SceneError {
@@ -329,6 +363,36 @@ mod tests {
             albedo: 0.5,
             albedo_below_water: None,
         }
+    }
+
+    /// The cache places a held model exactly as `load` does, moved or not, and keeps it:
+    /// an OBJ file deleted after `ModelCache::load` still places (nothing is read per frame);
+    /// one never loaded is read then, and a missing one is the usual error.
+    #[test]
+    fn model_cache_places_what_load_gives_without_reading_again() {
+        let dir = std::env::temp_dir().join(format!("waterlight-cache-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("tri.obj");
+        std::fs::write(&path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+        let obj = spec(path.to_str().unwrap());
+        let mut cache = ModelCache::default();
+        cache.load(&[obj.clone(), spec("teapot")]).unwrap();
+        assert_eq!(cache.placed(&spec("teapot")).unwrap(), load(&spec("teapot")).unwrap());
+        let first = load(&obj).unwrap();
+        std::fs::remove_file(&path).unwrap();
+        let mut moved = obj.clone();
+        moved.position.z += 1.0;
+        let placed = cache.placed(&moved).unwrap();
+        assert_eq!(placed.indices, first.indices);
+        for (p, q) in placed.positions.iter().zip(&first.positions) {
+            assert_eq!(*p, *q + Vec3::Z);
+        }
+        assert!(load(&obj).is_err(), "the file is gone");
+        assert!(
+            ModelCache::default().placed(&obj).is_err(),
+            "not held: read, and missing"
+        );
+        std::fs::remove_dir_all(&dir).ok();
     }
 
     #[test]

@@ -7,7 +7,7 @@ use super::masks::PlaneMasks;
 use super::model::{self, refracted_sun, Band};
 use super::slices::Stack;
 use crate::illumination::{IlluminationVolumes, SlabSubset, SlabVertices};
-use crate::scene::models::TriangleMesh;
+use crate::scene::models::{ModelCache, TriangleMesh};
 use crate::scene::Scene;
 use crate::surface::SurfaceMesh;
 use crate::underwater::model::{SceneGeometry, ShadowFrame};
@@ -62,10 +62,10 @@ pub(super) struct Volumes {
 }
 
 impl Frame {
-    pub fn new(scene: &Scene, bands: &[Band], n_path: f32) -> Result<Frame, crate::Error> {
+    pub fn new(scene: &Scene, n_path: f32, models: &ModelCache) -> Result<Frame, crate::Error> {
         let s = &scene.surface;
         let mesh = SurfaceMesh::build(&s.field, s.time, s.min, s.max, s.cells[0], s.cells[1])?;
-        let geo = SceneGeometry::build(scene)?;
+        let geo = SceneGeometry::build_with(scene, models)?;
         let p = &scene.surface_caustics;
         let aspect = scene.image.width as f32 / scene.image.height as f32;
         let forward = scene.camera.frame(aspect).forward;
@@ -94,7 +94,6 @@ impl Frame {
         };
         let sm = p.shadow_map;
         let floor_depth = model::floor_depth(&scene.bottom, Vec2::ZERO);
-        let _ = bands;
         Ok(Frame {
             sun_frame: ShadowFrame::new(-sun, bounds(&|_| true), sm),
             water_frame: ShadowFrame::new(flat_dir, bounds(&|q| q.z < 0.0), sm),

@@ -139,6 +139,8 @@ pub struct SurfaceCaustics {
     groups: Vec<Group>,
     targets: Targets,
     quad: Geometry,
+    /// The objects' models, loaded once; each frame places them.
+    models: crate::scene::models::ModelCache,
 }
 
 fn pack(bands: &[Band], g: usize, f: impl Fn(&Band) -> f32) -> [f32; 4] {
@@ -252,6 +254,11 @@ impl SurfaceCaustics {
             groups,
             targets,
             quad: Geometry::fullscreen_quad(ctx)?,
+            models: {
+                let mut m = crate::scene::models::ModelCache::default();
+                m.load(&scene.objects)?;
+                m
+            },
         })
     }
 
@@ -268,6 +275,7 @@ impl SurfaceCaustics {
                 "set_scene: the image size, bands and [surface_caustics] must stay the same".into(),
             ));
         }
+        self.models.load(&scene.objects)?;
         self.scene = scene.clone();
         Ok(())
     }

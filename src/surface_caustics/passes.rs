@@ -27,7 +27,7 @@ impl SurfaceCaustics {
         let vpa = sc.camera.view_projection(aspect).to_cols_array();
         let mut timer = Timer::default();
         let t0 = std::time::Instant::now();
-        let fr = Frame::new(sc, &self.bands, self.n_path)?;
+        let fr = Frame::new(sc, self.n_path, &self.models)?;
         let sliced = SlicedObjects::new(ctx, &fr)?;
         let m = &fr.mesh;
         let zero = vec![0.0; m.positions.len()];

@@ -212,9 +212,15 @@ pub struct SceneGeometry {
 
 impl SceneGeometry {
     pub fn build(scene: &Scene) -> Result<SceneGeometry, crate::Error> {
+        SceneGeometry::build_with(scene, &models::ModelCache::default())
+    }
+
+    /// [`SceneGeometry::build`] with the objects' models taken from `cache` where it holds
+    /// them.
+    pub fn build_with(scene: &Scene, cache: &models::ModelCache) -> Result<SceneGeometry, crate::Error> {
         let mut g = SceneGeometry::default();
         for o in &scene.objects {
-            let m = models::load(o)?;
+            let m = cache.placed(o)?;
             match o.albedo_below_water {
                 Some(below) if below != o.albedo => {
                     let (m, albedo) = split_at_waterline(&m, o.albedo, below);
