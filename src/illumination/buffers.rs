@@ -157,21 +157,23 @@ impl IlluminationVolumes {
         out.count += 1;
     }
 
-    fn empty_vertices(&self) -> SlabVertices {
+    /// No vertices yet, with room for `n`.
+    fn empty_vertices(&self, n: usize) -> SlabVertices {
+        let width = self.bands.div_ceil(BAND_GROUP) * BAND_GROUP;
         SlabVertices {
             count: 0,
             band_groups: self.bands.div_ceil(BAND_GROUP),
-            positions: Vec::new(),
-            directions: Vec::new(),
-            e_h: Vec::new(),
-            e_perp: Vec::new(),
+            positions: Vec::with_capacity(3 * n),
+            directions: Vec::with_capacity(3 * n),
+            e_h: Vec::with_capacity(width * n),
+            e_perp: Vec::with_capacity(width * n),
         }
     }
 
     /// The cross-sections S′ of volumes `volumes` at `level` (§5.1: where each volume meets a
     /// sample plane), 3 vertices per triangle in the volume's corner order.
     pub fn level_triangles(&self, volumes: &[usize], level: usize) -> SlabVertices {
-        let mut out = self.empty_vertices();
+        let mut out = self.empty_vertices(3 * volumes.len());
         for &t in volumes {
             for corner in 0..3 {
                 self.push_vertex(&mut out, t, level, corner);
@@ -182,7 +184,7 @@ impl IlluminationVolumes {
 
     /// The slabs `slabs` (as (volume, slab) pairs) with their outward faces.
     pub fn slab_subset(&self, slabs: &[(usize, usize)]) -> SlabSubset {
-        let mut vertices = self.empty_vertices();
+        let mut vertices = self.empty_vertices(6 * slabs.len());
         let mut faces = Vec::with_capacity(24 * slabs.len());
         for &(t, s) in slabs {
             let base = vertices.count as u32;

@@ -23,9 +23,10 @@ fn group_geometry(
         return Ok(None);
     }
     let w = v.band_groups * 4;
-    let eg: Vec<f32> = (0..v.count)
-        .flat_map(|i| e[i * w + g * 4..i * w + g * 4 + 4].to_vec())
-        .collect();
+    let mut eg = Vec::with_capacity(4 * v.count);
+    for i in 0..v.count {
+        eg.extend_from_slice(&e[i * w + g * 4..i * w + g * 4 + 4]);
+    }
     Geometry::new(
         ctx,
         name,
