@@ -42,6 +42,8 @@ pub(super) struct Frame {
     pub water_frame: ShadowFrame,
     pub refl_frame: ShadowFrame,
     pub flat_dir: Vec3,
+    /// The camera's position, None for an orthographic camera.
+    pub eye: Option<Vec3>,
 }
 
 /// The sub-volume data the GL passes draw.
@@ -105,6 +107,7 @@ impl Frame {
             under,
             above,
             flat_dir,
+            eye: (!scene.camera.frame(aspect).orthographic).then_some(scene.camera.position),
         })
     }
 
@@ -220,6 +223,32 @@ impl Frame {
         }
     }
 
+    /// Whether the camera certainly sees triangle `c` only through the surface mesh, so that
+    /// the mesh hides it in the view's depth test: every corner deeper than the mesh's lowest
+    /// vertex (by 1 mm, ~100 depth-buffer steps at these distances), and the line of sight to
+    /// every corner crossing the mesh's height range [z_min, z_max] inside its extent (by 1 mm).
+    /// The lines of sight to the triangle's points cross those two planes inside the convex
+    /// hull of the corners' crossings, so inside the extent: each such line passes from above
+    /// the piecewise-linear surface to under it there, and meets it nearer than the triangle.
+    /// (A perspective camera above z_max only; fig12a's submerged teapot: all of it.)
+    pub fn hidden_under_the_surface(&self, c: &[Vec3; 3]) -> bool {
+        const MARGIN: f32 = 1e-3;
+        let m = &self.mesh;
+        let Some(e) = self.eye else {
+            return false;
+        };
+        if e.z <= m.z_max + MARGIN {
+            return false;
+        }
+        c.iter().all(|q| {
+            q.z < m.z_min - MARGIN
+                && [m.z_min, m.z_max].iter().all(|&z| {
+                    let p = e + (*q - e) * ((e.z - z) / (e.z - q.z));
+                    p.x > m.min.x + MARGIN && p.y > m.min.y + MARGIN && p.x < m.max.x - MARGIN && p.y < m.max.y - MARGIN
+                })
+        })
+    }
+
     /// Which cells of a 32³ grid over the objects' parts above the water hold object surface.
     pub fn above_occupancy(&self) -> Option<Occupancy> {
         let m = &self.objects;
@@ -284,5 +313,36 @@ impl Occupancy {
         let (i0, i1) = (self.index(a), self.index(b));
         let n = self.n;
         (i0[2]..=i1[2]).any(|z| (i0[1]..=i1[1]).any(|y| (i0[0]..=i1[0]).any(|x| self.full[(z * n + y) * n + x])))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// fig12a's camera (at (0, −1.45, 1.25), over a mesh on [−1.6, 1.6]²): a triangle 0.3 m
+    /// down under the middle, or deep beyond the mesh's edge, is seen only through the mesh;
+    /// one reaching above the lowest wave, one whose line of sight enters the water beyond the
+    /// mesh's edge, and any triangle seen by an orthographic camera are drawn.
+    #[test]
+    fn hidden_under_the_surface_only_where_the_mesh_covers_the_view() {
+        let mut scene = Scene::load("fig12a").unwrap();
+        let fr = Frame::new(&scene, 1.34, &ModelCache::default()).unwrap();
+        let tri = |x: f32, y: f32, z: f32| [Vec3::new(x, y, z), Vec3::new(x + 0.05, y, z), Vec3::new(x, y + 0.05, z)];
+        assert!(fr.hidden_under_the_surface(&tri(0.0, 0.0, -0.3)));
+        assert!(
+            !fr.hidden_under_the_surface(&tri(0.0, 0.0, fr.mesh.z_min + 1e-4)),
+            "within the waves' range"
+        );
+        // Deep beyond the far edge, yet seen through the mesh (the line of sight enters the
+        // water at y ≈ 1.35): hidden; shallow beyond it, the line of sight enters past y = 1.6.
+        assert!(fr.hidden_under_the_surface(&tri(0.0, 2.5, -0.5)));
+        assert!(
+            !fr.hidden_under_the_surface(&tri(0.0, 1.9, -0.05)),
+            "seen past the mesh's edge"
+        );
+        scene.camera.projection = crate::scene::camera::Projection::Orthographic { height: 2.0 };
+        let ortho = Frame::new(&scene, 1.34, &ModelCache::default()).unwrap();
+        assert!(!ortho.hidden_under_the_surface(&tri(0.0, 0.0, -0.3)));
     }
 }

@@ -188,7 +188,7 @@ impl SurfaceCaustics {
                     },
                 )?;
                 if let Some(o) = &sliced.geometry {
-                    pass.draw_range(&pr.object_view, o, &ou, sliced.all.0, sliced.all.1)?;
+                    pass.draw_range(&pr.object_view, o, &ou, sliced.seen.0, sliced.seen.1)?;
                 }
                 pass.draw(&pr.surface, &surface, &gu, 1)?;
                 pass.end()?;

@@ -52,6 +52,9 @@ pub(super) struct SlicedObjects {
     /// (first index, index count) of the triangles reaching under z = 0, and above it.
     pub below_water: (usize, usize),
     pub above_water: (usize, usize),
+    /// (first index, index count) of the triangles the view draws: all but those the surface
+    /// mesh certainly hides ([`Frame::hidden_under_the_surface`]; they lost the depth test).
+    pub seen: (usize, usize),
 }
 
 impl SlicedObjects {
@@ -71,6 +74,13 @@ impl SlicedObjects {
             (first, indices.len() - first)
         };
         let (below_water, above_water) = (side(true), side(false));
+        let first = indices.len();
+        for (t, c) in fr.objects.triangles().enumerate() {
+            if !fr.hidden_under_the_surface(&c) {
+                indices.extend_from_slice(&fr.objects.indices[3 * t..3 * t + 3]);
+            }
+        }
+        let seen = (first, indices.len() - first);
         let geometry = match indices.is_empty() {
             true => None,
             false => Some(mesh_arrays_geometry(
@@ -89,6 +99,7 @@ impl SlicedObjects {
             above,
             below_water,
             above_water,
+            seen,
         })
     }
 }
