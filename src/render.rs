@@ -18,17 +18,6 @@ pub struct PassTime {
     pub counts: Option<PipelineCounts>,
 }
 
-impl PassTime {
-    /// CPU work, timed by the caller.
-    pub fn cpu(name: &str, since: Instant) -> PassTime {
-        PassTime {
-            name: name.to_string(),
-            ms: since.elapsed().as_secs_f64() * 1e3,
-            counts: None,
-        }
-    }
-}
-
 #[derive(Default)]
 pub struct Timer {
     pub passes: Vec<PassTime>,
@@ -59,9 +48,13 @@ impl Timer {
         Ok(r)
     }
 
-    /// Records CPU work timed by the caller.
+    /// Records CPU work timed by the caller (from `since`; no pipeline counts).
     pub fn cpu(&mut self, name: &str, since: Instant) {
-        self.passes.push(PassTime::cpu(name, since));
+        self.passes.push(PassTime {
+            name: name.to_string(),
+            ms: since.elapsed().as_secs_f64() * 1e3,
+            counts: None,
+        });
     }
 
     pub fn total_ms(&self) -> f64 {

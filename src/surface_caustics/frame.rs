@@ -70,7 +70,8 @@ impl Frame {
         let geo = SceneGeometry::build_with(scene, models)?;
         let p = &scene.surface_caustics;
         let aspect = scene.image.width as f32 / scene.image.height as f32;
-        let forward = scene.camera.frame(aspect).forward;
+        let cam = scene.camera.frame(aspect);
+        let forward = cam.forward;
         let sun = crate::scene::lighting::Lighting::new(scene).sun_dir;
         let flat_dir = refracted_sun(sun, n_path);
         let under = Stack::refraction(p, &geo.objects, Stack::refraction_direction(forward, n_path), flat_dir);
@@ -107,7 +108,7 @@ impl Frame {
             under,
             above,
             flat_dir,
-            eye: (!scene.camera.frame(aspect).orthographic).then_some(scene.camera.position),
+            eye: (!cam.orthographic).then_some(cam.position),
         })
     }
 
