@@ -35,7 +35,10 @@ pub struct BenchRow {
     pub parameters: String,
     pub runs: usize,
     pub precompute_ms: f64,
+    /// Frames as `render` runs them (passes not waited for one by one).
     pub gpu_median_ms: f64,
+    /// Profiled frames: the sum of the passes, each timed to its end, no CPU work overlapped.
+    pub profiled_median_ms: f64,
     pub gpu_min_ms: f64,
     pub gpu_max_ms: f64,
     /// Per pass its median time and what the GL pipeline did in it.
@@ -47,7 +50,7 @@ pub struct BenchRow {
     pub ratio_to_thesis: Option<f64>,
 }
 
-/// One pass of a [`BenchRow`]: its median time over the timed runs, and its pipeline counts
+/// One pass of a [`BenchRow`]: its median time over the profiled runs, and its pipeline counts
 /// (of the warm-up run; none for CPU work).
 #[derive(Clone, Debug, Serialize)]
 pub struct BenchPass {
@@ -126,24 +129,34 @@ pub fn bench(
 ) -> Result<BenchRow, crate::Error> {
     let opts = RenderOptions::default();
     let pipeline = Pipeline::new(ctx, scene)?;
-    // The warm-up frame counts what the GL pipeline does per pass; the timed ones run without
-    // the queries (llvmpipe is ~10% slower with them active).
+    // The warm-up frame counts what the GL pipeline does per pass; the others run without
+    // the queries (llvmpipe is ~10% slower with them active). The frame times are of frames
+    // as `render` runs them (no wait between passes, CPU work beside the GL where a pipeline
+    // overlaps them); the per-pass times come from as many profiled frames (each pass timed to
+    // its end, nothing overlapped), whose sum is the profiled frame.
+    ctx.set_profiling(true);
     ctx.set_counting(true);
     let warm = pipeline.render(ctx, &opts);
     ctx.set_counting(false);
     let counted = warm?.timings;
-    let mut times = Vec::new();
     let mut per_pass: Vec<(String, Vec<f64>)> = Vec::new();
+    let mut profiled = Vec::new();
     for _ in 0..runs.max(1) {
-        let t0 = Instant::now();
         let r = pipeline.render(ctx, &opts)?;
-        times.push(t0.elapsed().as_secs_f64() * 1e3);
+        profiled.push(r.timings.iter().map(|p| p.ms).sum::<f64>());
         for p in r.timings {
             match per_pass.iter_mut().find(|(n, _)| *n == p.name) {
                 Some((_, v)) => v.push(p.ms),
                 None => per_pass.push((p.name, vec![p.ms])),
             }
         }
+    }
+    ctx.set_profiling(false);
+    let mut times = Vec::new();
+    for _ in 0..runs.max(1) {
+        let t0 = Instant::now();
+        pipeline.render(ctx, &opts)?;
+        times.push(t0.elapsed().as_secs_f64() * 1e3);
     }
     let gpu_median_ms = median(&mut times.clone());
     let reference = match reference_size {
@@ -159,6 +172,7 @@ pub fn bench(
         runs: times.len(),
         precompute_ms: pipeline.precompute_ms(),
         gpu_median_ms,
+        profiled_median_ms: median(&mut profiled),
         gpu_min_ms: times.iter().cloned().fold(f64::INFINITY, f64::min),
         gpu_max_ms: times.iter().cloned().fold(0.0, f64::max),
         passes: per_pass
@@ -259,8 +273,17 @@ impl std::fmt::Display for BenchRow {
         )?;
         writeln!(
             f,
-            "  GPU method: median {:.1} ms over {} runs (min {:.1}, max {:.1})",
-            self.gpu_median_ms, self.runs, self.gpu_min_ms, self.gpu_max_ms
+            "  GPU method: median {:.1} ms over {} runs (min {:.1}, max {:.1}), {:.1} frames/s",
+            self.gpu_median_ms,
+            self.runs,
+            self.gpu_min_ms,
+            self.gpu_max_ms,
+            1e3 / self.gpu_median_ms
+        )?;
+        writeln!(
+            f,
+            "  profiled (each pass waited for, CPU work in line): median {:.1} ms, by pass:",
+            self.profiled_median_ms
         )?;
         if self.passes.iter().any(|p| p.counts.is_some()) {
             writeln!(

@@ -18,15 +18,27 @@ pub struct PassTime {
     pub counts: Option<PipelineCounts>,
 }
 
-#[derive(Default)]
+/// Per-pass times of a frame while the context profiles ([`Context::set_profiling`]); while it
+/// does not, the timer records nothing and adds no wait.
 pub struct Timer {
     pub passes: Vec<PassTime>,
+    profiling: bool,
 }
 
 impl Timer {
-    /// Runs `f`, waits for the GL work it issued, and records its time and pipeline counts
-    /// under `name` (summing repeated names).
+    pub fn new(ctx: &Context) -> Timer {
+        Timer {
+            passes: Vec::new(),
+            profiling: ctx.profiling(),
+        }
+    }
+
+    /// Runs `f`; when profiling, waits for the GL work it issued and records its time and
+    /// pipeline counts under `name` (summing repeated names).
     pub fn time<T>(&mut self, ctx: &Context, name: &str, f: impl FnOnce() -> Result<T, GlError>) -> Result<T, GlError> {
+        if !self.profiling {
+            return f();
+        }
         let t0 = Instant::now();
         let (r, counts) = ctx.pipeline_counts(f)?;
         ctx.finish();
@@ -48,17 +60,38 @@ impl Timer {
         Ok(r)
     }
 
-    /// Records CPU work timed by the caller (from `since`; no pipeline counts).
+    /// Records CPU work timed by the caller (from `since`; no pipeline counts) when profiling.
     pub fn cpu(&mut self, name: &str, since: Instant) {
-        self.passes.push(PassTime {
-            name: name.to_string(),
-            ms: since.elapsed().as_secs_f64() * 1e3,
-            counts: None,
-        });
+        if self.profiling {
+            self.passes.push(PassTime {
+                name: name.to_string(),
+                ms: since.elapsed().as_secs_f64() * 1e3,
+                counts: None,
+            });
+        }
     }
 
-    pub fn total_ms(&self) -> f64 {
-        self.passes.iter().map(|p| p.ms).sum()
+    /// Runs the CPU work `cpu` and the GL work `gl` (which may time its passes): while
+    /// profiling one after the other, `cpu` timed under `name`; otherwise `cpu` on a second
+    /// thread while this one issues `gl` (llvmpipe's rasteriser threads leave a core idle for
+    /// part of every pass). `cpu` must not depend on `gl`: the results are the same either way.
+    pub fn beside<A: Send, B>(
+        &mut self,
+        name: &str,
+        cpu: impl FnOnce() -> A + Send,
+        gl: impl FnOnce(&mut Timer) -> B,
+    ) -> (A, B) {
+        if self.profiling {
+            let t0 = Instant::now();
+            let a = cpu();
+            self.cpu(name, t0);
+            return (a, gl(self));
+        }
+        std::thread::scope(|s| {
+            let h = s.spawn(cpu);
+            let b = gl(self);
+            (h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)), b)
+        })
     }
 }
 

@@ -199,7 +199,10 @@ fn bench_gpu_only_times_without_the_reference() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
-        text.contains("GPU method: median") && text.contains("thesis: 0.13 s"),
+        text.contains("GPU method: median")
+            && text.contains("frames/s")
+            && text.contains("profiled (each pass waited for")
+            && text.contains("thesis: 0.13 s"),
         "{text}"
     );
     assert!(!text.contains("CPU reference"), "{text}");
@@ -208,6 +211,7 @@ fn bench_gpu_only_times_without_the_reference() {
     assert_eq!(row["preset"], "fig12a");
     assert_eq!(row["runs"], 2);
     assert!(row["gpu_median_ms"].as_f64().unwrap() > 0.0);
+    assert!(row["profiled_median_ms"].as_f64().unwrap() > 0.0);
     assert!(row["reference"].is_null(), "{row}");
     let passes = row["passes"].as_array().unwrap();
     // The view draws the surface mesh (its 128 × 128 cells: 32 768 triangles) and more, and

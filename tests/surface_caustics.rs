@@ -601,6 +601,39 @@ fn fig12b_statue_above_water_matches_the_reference() {
     assert!(rmse < 0.16, "per-pixel relative RMSE {rmse}");
 }
 
+/// A frame rendered as `render` runs it (the CPU work — volumes, culling, the reflected
+/// sub-volumes' arrays — on a second thread while the GL renders, no wait between passes) is
+/// bit for bit the profiled frame (each pass waited for and timed, the CPU work in line), on
+/// fig12b, which has both overlaps (its statue takes reflective caustics); only the profiled
+/// frame carries pass times.
+#[test]
+fn overlapped_frame_equals_the_profiled_frame() {
+    let mut scene = Scene::load("fig12b").unwrap();
+    scene.set_size(160, 120).unwrap();
+    let c = ctx();
+    let p = SurfaceCaustics::new(&c, &scene).unwrap();
+    c.set_profiling(true);
+    let (profiled, stats) = p.render_detail(&c).unwrap();
+    c.set_profiling(false);
+    let (overlapped, _) = p.render_detail(&c).unwrap();
+    assert!(stats.reflected_batches > 0, "{stats:?}");
+    assert!(profiled.spectral.iter().any(|&v| v > 0.0));
+    assert!(
+        profiled.spectral == overlapped.spectral,
+        "overlapped frame differs from the profiled one"
+    );
+    let names: Vec<&str> = profiled.timings.iter().map(|t| t.name.as_str()).collect();
+    for n in [
+        "illumination volumes, culling, batching (CPU)",
+        "reflected sub-volume arrays (CPU)",
+        "reflective caustics",
+        "view",
+    ] {
+        assert!(names.contains(&n), "{n} not in {names:?}");
+    }
+    assert!(overlapped.timings.is_empty(), "{:?}", overlapped.timings);
+}
+
 /// The atlases stack a tile per sample plane (and per reflection slab) vertically: a scene
 /// whose tiles cannot fit GL_MAX_TEXTURE_SIZE is refused with the keys to change, before any
 /// GL object is made.

@@ -119,7 +119,7 @@ impl AboveWater {
             Bottom::Infinite | Bottom::Slope { .. } | Bottom::HeightMap { .. } => (0.0, 0),
             Bottom::Constant { depth, pattern, .. } => (*depth, (*pattern == BottomPattern::Ripples) as i32),
         };
-        let mut timer = Timer::default();
+        let mut timer = Timer::new(ctx);
         let mut reads = Vec::new();
         for g in &self.groups {
             let surface = SurfaceLight {

@@ -78,6 +78,8 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             if trace_passes.is_some() {
                 ctx.enable_trace();
             }
+            // The statistics' per-pass times need each pass timed to its end.
+            ctx.set_profiling(stats.is_some());
             let pipeline = Pipeline::new(&ctx, &scene)?;
             let setup_ms = t0.elapsed().as_secs_f64() * 1e3;
             let t1 = Instant::now();

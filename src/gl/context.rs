@@ -62,6 +62,7 @@ pub struct Context {
     trace: RefCell<Option<Vec<String>>>,
     pass_count: RefCell<usize>,
     counting: std::cell::Cell<bool>,
+    profiling: std::cell::Cell<bool>,
     debug_messages: Option<Arc<Mutex<Vec<String>>>>,
     // Declared last: dropped after `gl`.
     _platform: Platform,
@@ -172,6 +173,7 @@ impl Context {
             trace: RefCell::new(None),
             pass_count: RefCell::new(0),
             counting: std::cell::Cell::new(false),
+            profiling: std::cell::Cell::new(false),
             debug_messages,
             _platform: platform,
         };
@@ -290,6 +292,19 @@ impl Context {
     /// others without them).
     pub fn set_counting(&self, on: bool) {
         self.counting.set(on);
+    }
+
+    /// Whether frames are profiled pass by pass (off by default): each pass timed to its end
+    /// (glFinish after it) and CPU work run in line between the GL passes, so that the times
+    /// add up to the frame. Off, a frame waits for the GL only where it reads a result back,
+    /// and a pipeline may run its CPU work on another core while the GL renders (the frame is
+    /// faster, its passes overlap and are not timed). The images are the same either way.
+    pub fn set_profiling(&self, on: bool) {
+        self.profiling.set(on);
+    }
+
+    pub fn profiling(&self) -> bool {
+        self.profiling.get()
     }
 
     /// Runs `f` inside pipeline-statistics queries (waiting for their results, as glFinish

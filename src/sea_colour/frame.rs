@@ -39,7 +39,7 @@ impl SeaColour {
     pub fn render(&self, ctx: &Context, scattering: Scattering, dump: Option<&Path>) -> Result<Rendered, crate::Error> {
         let sc = &self.scene;
         let p = &sc.sea_colour;
-        let mut timer = Timer::default();
+        let mut timer = Timer::new(ctx);
         let (origin_tex, dir_tex) =
             timer.time(ctx, "sample points (CPU, surface grid)", || self.sample_textures(ctx))?;
         let nd = self.dirs.len();

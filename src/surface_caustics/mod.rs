@@ -9,13 +9,18 @@
 //! Per frame (`--trace-passes` lists them):
 //! 1. CPU: the surface mesh; `sun shadow map` (objects' depth along the sun, read back): a
 //!    surface vertex an object hides from the sun lets no light in or out
-//!    ([`crate::illumination::IlluminationVolumes::block_vertices`]); the refracted volumes cut at the sample
-//!    planes (the slabs' boundaries) and the floor (`illumination`, shared with §4), the reflected volumes cut at
-//!    heights above the water; which cross-sections and sub-volumes lie near the objects.
-//! 2. `water shadow map` (the objects' parts under z = 0 along the mean refracted sun) and
-//!    `reflection shadow map` (parts above z = 0 along the mean reflected sun).
+//!    ([`crate::illumination::IlluminationVolumes::block_vertices`]); the reflective caustics'
+//!    `G-buffer` of the objects above the water (normals, eye distances), read back.
+//! 2. CPU: the refracted volumes cut at the sample planes (the slabs' boundaries) and the
+//!    floor (`illumination`, shared with §4), the reflected volumes cut at heights above the
+//!    water; which cross-sections and sub-volumes lie near the objects; the reflected
+//!    sub-volumes culled against the G-buffer's depth and batched (`underwater::cull`).
+//!    Meanwhile the GL renders `water shadow map` (the objects' parts under z = 0 along the
+//!    mean refracted sun) and `reflection shadow map` (parts above z = 0 along the mean
+//!    reflected sun).
 //!
-//! Per group of four bands:
+//! Per group of four bands (the reflected sub-volumes' vertex arrays for the group are built
+//! on the CPU meanwhile, steps 3 and 4):
 //! 3. Refractive caustics into the sliced object images (thesis §5.1), two passes for all
 //!    slabs: `slabs: cross-sections S′` — for each sample plane j (depth jΔ, j = 0 the surface)
 //!    the triangles where the volumes meet it, additive into tile j of the caustic atlas (E_h,
@@ -26,15 +31,15 @@
 //!    radiance lit by the caustic of the slab's two planes interpolated in depth
 //!    (`glsl/surface_caustics/object_under.frag`) and its depth. Then `floor: cross-sections` and `floor image` (the floor plane is exact,
 //!    not sliced).
-//! 4. Reflective caustics (§5.2 with §4.2's figure 7): `G-buffer`, `reflective caustics:
-//!    objects' depth`, then in one pass, per batch of screen-disjoint reflected sub-volumes,
+//! 4. `reflection slabs` — the parts above the water between vertical planes along the
+//!    camera's horizontal forward direction, lit by the sun and sky, clipped to their slab.
+//! 5. Reflective caustics (§5.2 with §4.2's figure 7): `reflective caustics: objects' depth`,
+//!    then in one pass, per batch of screen-disjoint reflected sub-volumes,
 //!    back faces (stencil := 1 behind the object) and front faces (where stencil = 1 in front
 //!    of it: add E_⊥ max(0, −r·n) V, reset the stencil) — `underwater::caustics::stencil_passes`.
 //!    The value added is the reflected volume's model evaluated at the object point, as in
 //!    §4 (`underwater::caustics`, "Shading at P"; `glsl/underwater/caustic.frag` with no
 //!    attenuation in air and the reflection shadow map), not E_⊥ interpolated on the face.
-//! 5. `reflection slabs` — the parts above the water between vertical planes along the
-//!    camera's horizontal forward direction, lit by the sun and sky, clipped to their slab.
 //! 6. `view` — two passes. The objects (their parts above the water, with the reflective
 //!    caustics: radiance) and the water surface (per grid vertex the refracted viewing ray:
 //!    the point, the normal facing the eye and the interpolated refracted ray) into the view's
@@ -45,6 +50,10 @@
 //!    colour, and the sky; where nothing was drawn, the sky and the flat sea z = 0 beyond the
 //!    mesh with the same mapping (the floor beyond its image is lit by the ambient light only,
 //!    as in the reference: no sun ray is traced there).
+//!
+//! The CPU work beside the GL ([`crate::render::Timer::beside`]) runs in line instead while
+//! the context profiles (`bench`'s per-pass times, `render --stats`); the image is the same
+//! (`tests/surface_caustics.rs`: `overlapped_frame_equals_the_profiled_frame`).
 //!
 //! **Choosing the slice per pixel.** The refracted ray crosses the slabs in depth order; the
 //! first slab whose image is covered where the ray crosses its mid-plane holds what the ray

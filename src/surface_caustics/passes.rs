@@ -2,7 +2,7 @@
 //! maps, reflective caustics and the view; the slabs' passes are in [`super::slabs`].
 use glam::Vec3;
 
-use super::frame::{Frame, FrameStats, Volumes};
+use super::frame::{Frame, FrameStats};
 use super::programs::shadow_values;
 use super::slabs::SlicedObjects;
 use super::slices::{ABOVE, UNDER};
@@ -25,7 +25,7 @@ impl SurfaceCaustics {
         let aspect = w as f32 / h as f32;
         let cf = sc.camera.frame(aspect);
         let vpa = sc.camera.view_projection(aspect).to_cols_array();
-        let mut timer = Timer::default();
+        let mut timer = Timer::new(ctx);
         let t0 = std::time::Instant::now();
         let fr = Frame::new(sc, self.n_path, &self.models)?;
         let sliced = SlicedObjects::new(ctx, &fr)?;
@@ -68,40 +68,69 @@ impl SurfaceCaustics {
             )
         })?;
         let sun_map = timer.time(ctx, "shadow map read back", || t.sun_shadow.read_red(ctx))?;
-        let t0 = std::time::Instant::now();
         let blocked = fr.blocked_vertices(&sun_map, sm);
-        let vols = fr.volumes(sc, &self.bands, self.n_path, &blocked);
-        let corners: Vec<[Vec3; 6]> = vols
-            .reflected
-            .vertices
-            .positions
-            .chunks_exact(18)
-            .map(|c| std::array::from_fn(|i| Vec3::new(c[3 * i], c[3 * i + 1], c[3 * i + 2])))
-            .collect();
-        timer.cpu("illumination volumes, culling, batching (CPU)", t0);
-        timer.time(ctx, "shadow maps", || {
-            depth_pass(
-                (
-                    "water shadow map",
-                    "§5.1 shadows: objects under z = 0, depth along the mean refracted sun",
-                ),
-                &t.water_shadow,
-                &fr.water_frame,
-                1,
-            )?;
-            if corners.is_empty() {
-                return Ok(()); // no reflective caustics: nothing reads it
-            }
-            depth_pass(
-                (
-                    "reflection shadow map",
-                    "§5.2 shadows: objects above z = 0, depth along the mean reflected sun",
-                ),
-                &t.refl_shadow,
-                &fr.refl_frame,
-                2,
-            )
-        })?;
+        // The reflective caustics' G-buffer of the objects above the water (the same for every
+        // band group), read back for culling the reflected sub-volumes.
+        let vp = sc.camera.view_projection(aspect);
+        let gbuffer = timer.time(ctx, "reflective caustics", || self.reflective_gbuffer(ctx, &sliced))?;
+        // CPU: the volumes, and the reflected sub-volumes culled and batched; the GL meanwhile
+        // renders the other two shadow maps (nothing here reads them).
+        let (bands, n_path) = (&self.bands, self.n_path);
+        let ((vols, batches), shadows) = timer.beside(
+            "illumination volumes, culling, batching (CPU)",
+            || {
+                let vols = fr.volumes(sc, bands, n_path, &blocked);
+                let corners: Vec<[Vec3; 6]> = vols
+                    .reflected
+                    .vertices
+                    .positions
+                    .chunks_exact(18)
+                    .map(|c| std::array::from_fn(|i| Vec3::new(c[3 * i], c[3 * i + 1], c[3 * i + 2])))
+                    .collect();
+                // Conservative culling against the objects' depth, as §4's caustics
+                // (`underwater::cull`): only sub-volumes that can hold a visible object point.
+                let batches = match (&gbuffer, corners.is_empty()) {
+                    (Some(g), false) => {
+                        let depth = crate::underwater::cull::DepthTiles::from_gbuffer(g, w, h, &cf);
+                        crate::underwater::cull::caustic_batches(
+                            corners.iter().copied().enumerate(),
+                            vp,
+                            &cf,
+                            (w, h),
+                            &depth,
+                        )
+                    }
+                    _ => Vec::new(),
+                };
+                (vols, batches)
+            },
+            |timer| {
+                timer.time(ctx, "shadow maps", || {
+                    depth_pass(
+                        (
+                            "water shadow map",
+                            "§5.1 shadows: objects under z = 0, depth along the mean refracted sun",
+                        ),
+                        &t.water_shadow,
+                        &fr.water_frame,
+                        1,
+                    )?;
+                    if gbuffer.is_none() {
+                        return Ok(()); // no reflective caustics: nothing reads it
+                    }
+                    depth_pass(
+                        (
+                            "reflection shadow map",
+                            "§5.2 shadows: objects above z = 0, depth along the mean reflected sun",
+                        ),
+                        &t.refl_shadow,
+                        &fr.refl_frame,
+                        2,
+                    )
+                })
+            },
+        );
+        shadows?;
         let mut stats = FrameStats {
             surface_triangles: fr.mesh.triangle_count(),
             object_triangles: fr.objects.triangle_count(),
@@ -116,9 +145,34 @@ impl SurfaceCaustics {
         };
         let mut reads = Vec::new();
         for (gi, g) in self.groups.iter().enumerate() {
-            self.refraction_slices(ctx, &mut timer, &fr, &vols, &sliced, g, gi)?;
-            stats.reflected_batches = self.reflective_caustics(ctx, &mut timer, &fr, &vols, &corners, &sliced, gi)?;
-            self.reflection_slices(ctx, &mut timer, &fr, &sliced, g)?;
+            // CPU: the reflected sub-volumes' arrays for this band group; the GL meanwhile
+            // renders the slabs, the floor and the reflection slices (which do not read them).
+            let facing = crate::underwater::caustics::ScreenFacing {
+                view_projection: vp,
+                size: (w, h),
+            };
+            let (rv, keys) = (&vols.reflected_volumes, &vols.reflected_keys);
+            let terms = |i: usize| crate::underwater::caustics::slab_terms(rv, keys[i].0, keys[i].1, gi);
+            let (arrays, slices) = timer.beside(
+                "reflected sub-volume arrays (CPU)",
+                || {
+                    crate::underwater::caustics::batched_arrays(
+                        &vols.reflected.vertices,
+                        &vols.reflected.faces,
+                        &batches,
+                        |i| 6 * i,
+                        gi,
+                        Some(&terms),
+                        &facing,
+                    )
+                },
+                |timer| -> Result<(), crate::Error> {
+                    self.refraction_slices(ctx, timer, &fr, &vols, &sliced, g, gi)?;
+                    self.reflection_slices(ctx, timer, &fr, &sliced, g)
+                },
+            );
+            slices?;
+            stats.reflected_batches = self.reflective_caustics(ctx, &mut timer, &fr, arrays, batches.len(), &sliced)?;
             // The view.
             let mut ou = vec![
                 ("view_projection", Uniform::Mat4(vpa)),
@@ -220,19 +274,53 @@ impl SurfaceCaustics {
         ))
     }
 
-    #[allow(clippy::too_many_arguments)]
+    /// The objects above the water (the parts that take reflective caustics; a camera above
+    /// the water never sees a part under it in front of one above) into the reflective
+    /// caustics' G-buffer, read back; None when there are none.
+    fn reflective_gbuffer(&self, ctx: &Context, sliced: &SlicedObjects) -> Result<Option<Vec<f32>>, GlError> {
+        let (Some(objects), above) = (sliced.geometry.as_ref(), sliced.above_water) else {
+            return Ok(None);
+        };
+        if above.1 == 0 {
+            return Ok(None);
+        }
+        let sc = &self.scene;
+        let (w, h) = (sc.image.width, sc.image.height);
+        let aspect = w as f32 / h as f32;
+        let cf = sc.camera.frame(aspect);
+        let mut gu: Vec<(&str, Uniform)> = vec![(
+            "view_projection",
+            Uniform::Mat4(sc.camera.view_projection(aspect).to_cols_array()),
+        )];
+        gu.extend(camera_uniforms(&cf, w, h));
+        let g = &self.targets.gbuffer;
+        run_range(
+            ctx,
+            (
+                "G-buffer",
+                "§5.2: object normals and eye distances for the reflective caustics",
+            ),
+            g,
+            Clear::ALL,
+            DEPTH_DRAW,
+            (&self.programs.gbuffer, Some(objects), &gu),
+            above,
+        )?;
+        g.read_rgba(ctx).map(Some)
+    }
+
+    /// §5.2's reflective caustics into `targets.reflective`: the batched reflected sub-volumes
+    /// `arrays` (none: the target cleared) with figure 7's stencil passes over the objects
+    /// above the water; the number of batches.
     fn reflective_caustics(
         &self,
         ctx: &Context,
         timer: &mut Timer,
         fr: &Frame,
-        vols: &Volumes,
-        corners: &[[Vec3; 6]],
+        arrays: Option<crate::underwater::caustics::BatchedArrays>,
+        batches: usize,
         sliced: &SlicedObjects,
-        gi: usize,
     ) -> Result<usize, crate::Error> {
-        // Only the parts above the water take reflective caustics, and a camera above the water
-        // never sees a part under it in front of one above: the triangles reaching z ≥ 0.
         let (objects, above) = (sliced.geometry.as_ref(), sliced.above_water);
         let t = &self.targets;
         let pr = &self.programs;
@@ -240,11 +328,10 @@ impl SurfaceCaustics {
         let (w, h) = (sc.image.width, sc.image.height);
         let aspect = w as f32 / h as f32;
         let cf = sc.camera.frame(aspect);
-        let vp = sc.camera.view_projection(aspect);
-        let vpa = vp.to_cols_array();
+        let vpa = sc.camera.view_projection(aspect).to_cols_array();
         let cam = camera_uniforms(&cf, w, h);
         timer.time(ctx, "reflective caustics", || {
-            if corners.is_empty() || objects.is_none() {
+            let (Some(arrays), Some(objects)) = (arrays, objects) else {
                 // Nothing above the water to light: the view reads a cleared target.
                 run(
                     ctx,
@@ -255,28 +342,7 @@ impl SurfaceCaustics {
                     &[],
                 )?;
                 return Ok(0);
-            }
-            let mut gu: Vec<(&str, Uniform)> = vec![("view_projection", Uniform::Mat4(vpa))];
-            gu.extend(cam);
-            run_range(
-                ctx,
-                ("G-buffer", "§5.2: object normals and eye distances for the reflective caustics"),
-                &t.gbuffer,
-                Clear::ALL,
-                DEPTH_DRAW,
-                (&pr.gbuffer, objects, &gu),
-                above,
-            )?;
-            // Conservative culling against the objects' depth, as §4's caustics
-            // (`underwater::cull`): only sub-volumes that can hold a visible object point.
-            let depth = crate::underwater::cull::DepthTiles::from_gbuffer(&t.gbuffer.read_rgba(ctx)?, w, h, &cf);
-            let batches = crate::underwater::cull::caustic_batches(
-                corners.iter().copied().enumerate(),
-                vp,
-                &cf,
-                (w, h),
-                &depth,
-            );
+            };
             let du = [
                 ("view_projection", Uniform::Mat4(vpa)),
                 ("light_dir", Uniform::Vec3(Vec3::Z.to_array())),
@@ -291,10 +357,9 @@ impl SurfaceCaustics {
                 &t.reflective,
                 Clear::ALL,
                 RenderState::plain(None, Some(CompareFunc::Less), true, false),
-                (&pr.depth, objects, &du),
+                (&pr.depth, Some(objects), &du),
                 above,
             )?;
-            let sub = &vols.reflected;
             let mut ru: Vec<(&str, Uniform)> = vec![
                 ("view_projection", Uniform::Mat4(vpa)),
                 ("gbuffer", Uniform::Texture(t.gbuffer.color())),
@@ -309,25 +374,7 @@ impl SurfaceCaustics {
                 ("attenuation", Uniform::Vec4([0.0; 4])), // no attenuation in air
             ]);
             let su = [("view_projection", Uniform::Mat4(vpa))];
-            let (rv, keys) = (&vols.reflected_volumes, &vols.reflected_keys);
-            let terms = |i: usize| crate::underwater::caustics::slab_terms(rv, keys[i].0, keys[i].1, gi);
-            let Some(batched) = crate::underwater::caustics::batched_geometry(
-                ctx,
-                "reflected sub-volume faces",
-                &sub.vertices,
-                &sub.faces,
-                &batches,
-                |i| 6 * i,
-                gi,
-                Some(&terms),
-                &crate::underwater::caustics::ScreenFacing {
-                    view_projection: vp,
-                    size: (w, h),
-                },
-            )?
-            else {
-                return Ok(0);
-            };
+            let batched = arrays.upload(ctx, "reflected sub-volume faces")?;
             crate::underwater::caustics::stencil_passes(
                 ctx,
                 (
@@ -339,7 +386,7 @@ impl SurfaceCaustics {
                 (&pr.stencil, &su),
                 (&pr.reflective, &ru),
             )?;
-            Ok(batches.len())
+            Ok(batches)
         })
         .map_err(Into::into)
     }

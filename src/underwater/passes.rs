@@ -83,7 +83,7 @@ impl Underwater {
             }
             d
         };
-        let mut timer = Timer::default();
+        let mut timer = Timer::new(ctx);
         let g0 = &self.groups[0];
         let far = Clear {
             color: Some([1e30; 4]),

@@ -249,9 +249,43 @@ pub fn batched_geometry(
     terms: Option<&dyn Fn(usize) -> SlabTerms>,
     facing: &ScreenFacing,
 ) -> Result<Option<Batched>, GlError> {
+    batched_arrays(verts, faces, batches, first, group, terms, facing)
+        .map(|a| a.upload(ctx, name))
+        .transpose()
+}
+
+/// The vertex arrays of [`batched_geometry`], built on the CPU (no GL: any thread), for
+/// [`BatchedArrays::upload`].
+pub struct BatchedArrays {
+    pos: Vec<f32>,
+    dir: Vec<f32>,
+    e: Vec<f32>,
+    /// Per corner: o_v (3 × vec3), r_v (3 × vec3), K_v (3 × vec4), A_min, the slab's levels
+    /// (empty without terms).
+    origin: [Vec<f32>; 3],
+    ray: [Vec<f32>; 3],
+    flux: [Vec<f32>; 3],
+    area_min: Vec<f32>,
+    levels: Vec<f32>,
+    terms: bool,
+    idx: Vec<u32>,
+    ranges: Vec<[(usize, usize); 2]>,
+    near: Vec<bool>,
+}
+
+/// [`batched_geometry`]'s arrays; None when the batches are empty.
+pub fn batched_arrays(
+    verts: &SlabVertices,
+    faces: &[u32],
+    batches: &[Batch],
+    first: impl Fn(usize) -> usize,
+    group: usize,
+    terms: Option<&dyn Fn(usize) -> SlabTerms>,
+    facing: &ScreenFacing,
+) -> Option<BatchedArrays> {
     let n: usize = batches.iter().map(|b| b.slabs.len()).sum();
     if n == 0 {
-        return Ok(None);
+        return None;
     }
     let (mut pos, mut dir, mut e) = (
         Vec::with_capacity(18 * n),
@@ -259,7 +293,6 @@ pub fn batched_geometry(
         Vec::with_capacity(24 * n),
     );
     let m = if terms.is_some() { 6 * n } else { 0 };
-    // Per corner: o_v (3 × vec3), r_v (3 × vec3), K_v (3 × vec4), A_min, the slab's levels.
     let mut origin: [Vec<f32>; 3] = std::array::from_fn(|_| Vec::with_capacity(3 * m));
     let mut ray: [Vec<f32>; 3] = std::array::from_fn(|_| Vec::with_capacity(3 * m));
     let mut flux: [Vec<f32>; 3] = std::array::from_fn(|_| Vec::with_capacity(4 * m));
@@ -320,22 +353,42 @@ pub fn batched_geometry(
         ranges.push([back, (idx.len(), front.len())]);
         idx.extend_from_slice(&front);
     }
-    let mut attributes: Vec<(u32, i32, &[f32])> = vec![(0, 3, &pos), (1, 3, &dir), (2, 4, &e)];
-    if terms.is_some() {
-        for c in 0..3 {
-            attributes.push((3 + c as u32, 3, &origin[c]));
-            attributes.push((6 + c as u32, 3, &ray[c]));
-            attributes.push((9 + c as u32, 4, &flux[c]));
-        }
-        attributes.push((12, 1, &area_min));
-        attributes.push((13, 2, &levels));
-    }
-    let geometry = Geometry::new(ctx, name, Primitive::Triangles, &attributes, Some(&idx))?;
-    Ok(Some(Batched {
-        geometry,
+    Some(BatchedArrays {
+        pos,
+        dir,
+        e,
+        origin,
+        ray,
+        flux,
+        area_min,
+        levels,
+        terms: terms.is_some(),
+        idx,
         ranges,
         near: batches.iter().map(|b| b.near).collect(),
-    }))
+    })
+}
+
+impl BatchedArrays {
+    /// Uploads the arrays as one geometry (`name` for errors and the trace).
+    pub fn upload(self, ctx: &Context, name: &str) -> Result<Batched, GlError> {
+        let mut attributes: Vec<(u32, i32, &[f32])> = vec![(0, 3, &self.pos), (1, 3, &self.dir), (2, 4, &self.e)];
+        if self.terms {
+            for c in 0..3 {
+                attributes.push((3 + c as u32, 3, &self.origin[c]));
+                attributes.push((6 + c as u32, 3, &self.ray[c]));
+                attributes.push((9 + c as u32, 4, &self.flux[c]));
+            }
+            attributes.push((12, 1, &self.area_min));
+            attributes.push((13, 2, &self.levels));
+        }
+        let geometry = Geometry::new(ctx, name, Primitive::Triangles, &attributes, Some(&self.idx))?;
+        Ok(Batched {
+            geometry,
+            ranges: self.ranges,
+            near: self.near,
+        })
+    }
 }
 
 /// Figure 7 step 2's program: positions only and an empty fragment shader (the stencil does
