@@ -37,7 +37,7 @@ pub struct BenchRow {
     pub precompute_ms: f64,
     /// Frames as `render` runs them (passes not waited for one by one).
     pub gpu_median_ms: f64,
-    /// Profiled frames: the sum of the passes, each timed to its end, no CPU work overlapped.
+    /// Profiled frames: each pass timed to its end, no CPU work overlapped.
     pub profiled_median_ms: f64,
     pub gpu_min_ms: f64,
     pub gpu_max_ms: f64,
@@ -49,6 +49,9 @@ pub struct BenchRow {
     pub thesis_machine: Option<&'static str>,
     pub ratio_to_thesis: Option<f64>,
 }
+
+/// The row of a profiled frame's time outside its timed passes.
+const REST: &str = "the rest of the frame (CPU: uniforms, the image's assembly)";
 
 /// One pass of a [`BenchRow`]: its median time over the profiled runs, and its pipeline counts
 /// (of the warm-up run; none for CPU work).
@@ -133,7 +136,7 @@ pub fn bench(
     // the queries (llvmpipe is ~10% slower with them active). The frame times are of frames
     // as `render` runs them (no wait between passes, CPU work beside the GL where a pipeline
     // overlaps them); the per-pass times come from as many profiled frames (each pass timed to
-    // its end, nothing overlapped), whose sum is the profiled frame.
+    // its end, nothing overlapped), with what no pass timed as one more row.
     ctx.set_profiling(true);
     ctx.set_counting(true);
     let warm = pipeline.render(ctx, &opts);
@@ -142,8 +145,16 @@ pub fn bench(
     let mut per_pass: Vec<(String, Vec<f64>)> = Vec::new();
     let mut profiled = Vec::new();
     for _ in 0..runs.max(1) {
-        let r = pipeline.render(ctx, &opts)?;
-        profiled.push(r.timings.iter().map(|p| p.ms).sum::<f64>());
+        let t0 = Instant::now();
+        let mut r = pipeline.render(ctx, &opts)?;
+        let wall = t0.elapsed().as_secs_f64() * 1e3;
+        profiled.push(wall);
+        let timed: f64 = r.timings.iter().map(|p| p.ms).sum();
+        r.timings.push(crate::render::PassTime {
+            name: REST.into(),
+            ms: (wall - timed).max(0.0),
+            counts: None,
+        });
         for p in r.timings {
             match per_pass.iter_mut().find(|(n, _)| *n == p.name) {
                 Some((_, v)) => v.push(p.ms),

@@ -5,6 +5,8 @@
 //! multiplication is (DST_COLOR, ZERO) — see [`super::Blend`]. RGBA16F is never used for
 //! accumulation: it rounds toward zero on every blend (1000 × 0.1 gives 84.06 on llvmpipe),
 //! whereas RGBA32F blending equals a sequential f32 sum.
+use std::rc::Rc;
+
 use glow::HasContext;
 
 use super::objects::{Framebuffer, Renderbuffer, Sampling, Texture2d, TextureFormat};
@@ -15,7 +17,8 @@ pub struct FloatTarget {
     color: Texture2d,
     /// Further colour attachments (COLOR_ATTACHMENT1…), written by `out` locations 1….
     extra: Vec<Texture2d>,
-    _depth_stencil: Renderbuffer,
+    /// Shared with the targets made by [`FloatTarget::sharing_depth_stencil`].
+    depth_stencil: Rc<Renderbuffer>,
     pub width: usize,
     pub height: usize,
     pub name: String,
@@ -34,6 +37,31 @@ impl FloatTarget {
         width: usize,
         height: usize,
         attachments: usize,
+    ) -> Result<FloatTarget, GlError> {
+        FloatTarget::build(ctx, name, width, height, attachments, None)
+    }
+
+    /// A target with one RGBA32F colour texture of its own and `other`'s depth-stencil buffer
+    /// (its size): a pass into it tests against the depth and stencil that passes into
+    /// `other` left, while sampling `other`'s colour textures (not attached here).
+    pub fn sharing_depth_stencil(ctx: &Context, name: &str, other: &FloatTarget) -> Result<FloatTarget, GlError> {
+        FloatTarget::build(
+            ctx,
+            name,
+            other.width,
+            other.height,
+            1,
+            Some(other.depth_stencil.clone()),
+        )
+    }
+
+    fn build(
+        ctx: &Context,
+        name: &str,
+        width: usize,
+        height: usize,
+        attachments: usize,
+        shared: Option<Rc<Renderbuffer>>,
     ) -> Result<FloatTarget, GlError> {
         if !(1..=4).contains(&attachments) {
             return Err(GlError::Invalid(format!(
@@ -70,7 +98,10 @@ impl FloatTarget {
         let extra = (1..attachments)
             .map(|_| Texture2d::new(ctx, width, height, TextureFormat::Rgba32f, sampling, None))
             .collect::<Result<Vec<_>, _>>()?;
-        let ds = Renderbuffer::depth_stencil(ctx, width, height)?;
+        let ds = match shared {
+            Some(ds) => ds,
+            None => Rc::new(Renderbuffer::depth_stencil(ctx, width, height)?),
+        };
         let fbo = Framebuffer::new(ctx)?;
         let gl = ctx.gl();
         // SAFETY: attaching objects of this context to a new FBO, then unbinding it.
@@ -113,7 +144,7 @@ impl FloatTarget {
             fbo,
             color,
             extra,
-            _depth_stencil: ds,
+            depth_stencil: ds,
             width,
             height,
             name: name.into(),

@@ -112,13 +112,15 @@ struct Programs {
     stencil: Program,
     reflective: Program,
     object_view: Program,
-    /// The view's surface mesh into its G-buffer, and the pass shading the G-buffer once a
-    /// pixel (`view`, step 6).
+    /// The view's surface mesh into its G-buffer (`view`, step 6).
     surface: Program,
-    resolve: Program,
-    /// `resolve` without the stack above the water (`ABOVE_STACK 0`), for frames with nothing
-    /// above it: its lookup costs ~5–8 ms of fig12a's view even when empty.
-    resolve_water_only: Program,
+    /// The view's shading of its G-buffer (`resolve.frag`), `[kind][above]`: kind 0 where
+    /// nothing was drawn, 1 the surface (the stencil tells them apart); above 0 without the
+    /// stack above the water, for frames with nothing above it (its lookup cost ~5–8 ms of
+    /// fig12a's view even when empty).
+    resolve: [[Program; 2]; 2],
+    /// The objects' pixels of the view, copied (kind 2).
+    resolve_objects: Program,
 }
 
 struct Targets {
@@ -222,6 +224,14 @@ impl SurfaceCaustics {
         let (s, f, sm) = (p.slice_size, p.floor_size, p.shadow_map);
         let (w, h) = (scene.image.width, scene.image.height);
         let mrt = |name: &str, w: usize, h: usize| FloatTarget::with_attachments(ctx, name, w, h, 2);
+        // The view's G-buffer; the kind of each pixel stays in its stencil for the shading.
+        let view = FloatTarget::with_attachments(
+            ctx,
+            "view G-buffer (objects' radiance; surface point + kind, normal, refracted ray)",
+            w,
+            h,
+            4,
+        )?;
         let targets = Targets {
             sun_shadow: FloatTarget::new(ctx, "sun shadow map", sm, sm)?,
             water_shadow: FloatTarget::new(ctx, "water shadow map", sm, sm)?,
@@ -245,14 +255,8 @@ impl SurfaceCaustics {
             )?,
             gbuffer: FloatTarget::new(ctx, "G-buffer (normal, distance)", w, h)?,
             reflective: FloatTarget::new(ctx, "reflective caustic irradiance", w, h)?,
-            view: FloatTarget::with_attachments(
-                ctx,
-                "view G-buffer (objects' radiance; surface point + kind, normal, refracted ray)",
-                w,
-                h,
-                4,
-            )?,
-            radiance: FloatTarget::new(ctx, "radiance", w, h)?,
+            radiance: FloatTarget::sharing_depth_stencil(ctx, "radiance (the view's depth and stencil)", &view)?,
+            view,
         };
         Ok(SurfaceCaustics {
             scene: scene.clone(),

@@ -3,7 +3,7 @@
 use glam::Vec3;
 
 use super::frame::{Frame, FrameStats};
-use super::programs::shadow_values;
+use super::programs::{shadow_values, surface_shading_uses};
 use super::slabs::SlicedObjects;
 use super::slices::{ABOVE, UNDER};
 use super::SurfaceCaustics;
@@ -13,6 +13,43 @@ use crate::underwater::mesh_arrays_geometry;
 use crate::underwater::model::ShadowFrame;
 
 pub(super) const DEPTH_DRAW: RenderState = RenderState::plain(None, Some(CompareFunc::Less), true, true);
+/// What a pixel of the view shows, as the view's pass leaves it in the stencil.
+const KIND_NOTHING: i32 = 0;
+const KIND_SURFACE: i32 = 1;
+const KIND_OBJECT: i32 = 2;
+
+/// The view's pass: depth-tested drawing that leaves `kind` in the stencil where it draws.
+const fn kind_written(kind: i32) -> RenderState {
+    RenderState {
+        stencil: Some(StencilState {
+            func: CompareFunc::Always,
+            reference: kind,
+            mask: 0xff,
+            fail: StencilOp::Keep,
+            depth_fail: StencilOp::Keep,
+            pass: StencilOp::Replace,
+            write_mask: 0xff,
+        }),
+        ..DEPTH_DRAW
+    }
+}
+
+/// The view's shading: only where the stencil holds `kind`.
+const fn kind_tested(kind: i32) -> RenderState {
+    RenderState {
+        stencil: Some(StencilState {
+            func: CompareFunc::Equal,
+            reference: kind,
+            mask: 0xff,
+            fail: StencilOp::Keep,
+            depth_fail: StencilOp::Keep,
+            pass: StencilOp::Keep,
+            write_mask: 0,
+        }),
+        ..RenderState::OVERWRITE
+    }
+}
+
 pub(super) const ADD: RenderState = RenderState::plain(Some(Blend::ADD), None, false, true);
 
 impl SurfaceCaustics {
@@ -217,12 +254,15 @@ impl SurfaceCaustics {
             };
             su.extend(light.uniforms(&self.light, sc.surface.slope_variance));
             su.extend(camera_uniforms(&cf, w, h));
-            su.extend([
-                ("view_radiance", Uniform::Texture(t.view.color_at(0))),
+            // The surface's shading reads its G-buffer; where nothing was drawn it forms the
+            // camera's ray instead.
+            let mut surface_u: Vec<_> = su.iter().filter(|(n, _)| surface_shading_uses(n)).cloned().collect();
+            surface_u.extend([
                 ("view_point", Uniform::Texture(t.view.color_at(1))),
                 ("view_normal", Uniform::Texture(t.view.color_at(2))),
                 ("view_refracted", Uniform::Texture(t.view.color_at(3))),
             ]);
+            let objects_u = [("view_radiance", Uniform::Texture(t.view.color_at(0)))];
             let gu = [
                 ("view_projection", Uniform::Mat4(vpa)),
                 ("eye", Uniform::Vec3(cf.position.to_array())),
@@ -235,29 +275,48 @@ impl SurfaceCaustics {
                     ctx,
                     PassDesc {
                         name: "view: objects and the water surface into the view's G-buffer",
-                        thesis: "§5: the objects seen directly, with their reflective caustics (radiance); the surface mesh with the refracted viewing ray of every grid point P_S (§5.1 refraction mapping), its point and normal",
+                        thesis: "§5: the objects seen directly, with their reflective caustics (radiance); the surface mesh with the refracted viewing ray of every grid point P_S (§5.1 refraction mapping), its point and normal; the stencil holds what each pixel shows (2 an object, 1 the surface, 0 nothing)",
                         target: &t.view,
                         clear: Clear::ALL,
-                        state: DEPTH_DRAW,
+                        state: kind_written(KIND_OBJECT),
                     },
                 )?;
                 if let Some(o) = &sliced.geometry {
                     pass.draw_range(&pr.object_view, o, &ou, sliced.seen.0, sliced.seen.1)?;
                 }
+                pass.set_state(kind_written(KIND_SURFACE));
                 pass.draw(&pr.surface, &surface, &gu, 1)?;
-                pass.end()?;
-                let resolve = if above { &pr.resolve } else { &pr.resolve_water_only };
-                run(
-                    ctx,
+                pass.end()
+            })?;
+            timer.time(ctx, "view: shading", || {
+                let above = above as usize;
+                let passes: [(&str, i32, Draw); 3] = [
                     (
-                        "view: shading",
-                        "§5.1 refraction mapping / §5.2 reflection mapping of the sliced object images once a pixel of the surface, Fresnel-composited with the water's colour and the sky; where nothing was drawn the sky and the flat sea z = 0 beyond the mesh with the same mapping",
+                        "view: shading the surface",
+                        KIND_SURFACE,
+                        (&pr.resolve[1][above], &self.quad, &surface_u[..]),
                     ),
-                    &t.radiance,
-                    Clear::NONE,
-                    RenderState::plain(None, None, false, true),
-                    &[(resolve, &self.quad, &su[..])],
-                )
+                    (
+                        "view: shading where nothing was drawn",
+                        KIND_NOTHING,
+                        (&pr.resolve[0][above], &self.quad, &su[..]),
+                    ),
+                    ("view: the objects", KIND_OBJECT, (&pr.resolve_objects, &self.quad, &objects_u[..])),
+                ];
+                for (name, kind, draw) in passes {
+                    run(
+                        ctx,
+                        (
+                            name,
+                            "§5.1 refraction mapping / §5.2 reflection mapping of the sliced object images once a pixel of the surface, Fresnel-composited with the water's colour and the sky; where nothing was drawn the sky and the flat sea z = 0 beyond the mesh with the same mapping; the objects as drawn. Each only where the stencil holds its kind",
+                        ),
+                        &t.radiance,
+                        Clear::NONE,
+                        kind_tested(kind),
+                        &[draw],
+                    )?;
+                }
+                Ok(())
             })?;
             reads.push(timer.time(ctx, "read back", || t.radiance.read_rgba(ctx))?);
         }

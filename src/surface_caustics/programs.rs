@@ -61,6 +61,16 @@ pub(super) fn shadow_values<'a>(
         .collect()
 }
 
+/// Whether the view's shading of the surface (`resolve.frag`, kind 1) takes the uniform
+/// `name` of those where nothing was drawn (kind 0): of the camera's only the eye, its
+/// forward direction and whether it is orthographic (the viewing ray runs from the eye to the
+/// surface point; kind 0 forms the camera's ray), and not n_path (the refracted ray is the
+/// G-buffer's).
+pub(super) fn surface_shading_uses(name: &str) -> bool {
+    let camera = name.starts_with("cam_") || name == "viewport";
+    name != "n_path" && (!camera || ["cam_pos", "cam_forward", "cam_ortho"].contains(&name))
+}
+
 pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
     use UniformKind::*;
     let light = crate::glsl!("surface_caustics/light.glsl");
@@ -115,11 +125,30 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
         ])
     };
     let view_gbuffer = [
-        ("view_radiance", Sampler2d),
         ("view_point", Sampler2d),
         ("view_normal", Sampler2d),
         ("view_refracted", Sampler2d),
     ];
+    // The view's shading where nothing was drawn (kind 0) or on the surface (kind 1), without
+    // or with the stack above the water.
+    let resolve = |kind: i32, above: i32| {
+        let (shade, gbuffer): (&[(&str, UniformKind)], &[(&str, UniformKind)]) = match (kind, above) {
+            (0, 0) => (&shade_u, &[]),
+            (0, _) => (&shade_above_u, &[]),
+            (_, 0) => (&shade_u, &view_gbuffer),
+            _ => (&shade_above_u, &view_gbuffer),
+        };
+        let declared: Vec<_> = with(&CAMERA_UNIFORMS, &[shade, gbuffer])
+            .into_iter()
+            .filter(|(n, _)| kind == 0 || surface_shading_uses(n))
+            .collect();
+        Program::new(
+            ctx,
+            crate::glsl!("common/fullscreen.vert"),
+            resolve_frag().define("KIND", kind).define("ABOVE_STACK", above),
+            &declared,
+        )
+    };
     Ok(Programs {
         depth: Program::new(
             ctx,
@@ -241,17 +270,12 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
             crate::glsl!("surface_caustics/surface.frag").with_libraries(&[]),
             &with(&surface_cam, &[&[("n_path", Float)]]),
         )?,
-        resolve: Program::new(
+        resolve: [[resolve(0, 0)?, resolve(0, 1)?], [resolve(1, 0)?, resolve(1, 1)?]],
+        resolve_objects: Program::new(
             ctx,
             crate::glsl!("common/fullscreen.vert"),
-            resolve_frag().define("ABOVE_STACK", 1),
-            &with(&CAMERA_UNIFORMS, &[&shade_above_u, &view_gbuffer]),
-        )?,
-        resolve_water_only: Program::new(
-            ctx,
-            crate::glsl!("common/fullscreen.vert"),
-            resolve_frag().define("ABOVE_STACK", 0),
-            &with(&CAMERA_UNIFORMS, &[&shade_u, &view_gbuffer]),
+            resolve_frag().define("KIND", 2).define("ABOVE_STACK", 0),
+            &[("view_radiance", Sampler2d)],
         )?,
     })
 }
