@@ -119,24 +119,33 @@ pub fn band_groups(bands: &Bands) -> Vec<[f32; 4]> {
 }
 
 /// Combines per-group RGBA read-backs (row 0 at the bottom) into spectral values and a
-/// linear sRGB image (row 0 at the top).
+/// linear sRGB image (row 0 at the top); rows on the machine's cores (~7 ms of a 640×480
+/// frame on one).
 pub fn assemble(width: usize, height: usize, bands: &Bands, groups: &[Vec<f32>]) -> (Image, Vec<f32>) {
     let nb = bands.len();
     let conv = SpectralToRgb::new(bands);
-    let mut image = Image::new(width, height);
-    let mut spectral = vec![0f32; width * height * nb];
-    let mut vals = vec![0f32; nb];
-    for y in 0..height {
-        let gl_row = height - 1 - y;
-        for x in 0..width {
-            for (b, v) in vals.iter_mut().enumerate() {
-                *v = groups[b / 4][(gl_row * width + x) * 4 + b % 4];
+    let parts = crate::parallel::map_ranges(height, 64, |rows| {
+        let mut spectral = vec![0f32; rows.len() * width * nb];
+        let mut pixels = Vec::with_capacity(rows.len() * width);
+        for (k, y) in rows.enumerate() {
+            let gl_row = height - 1 - y;
+            for x in 0..width {
+                let vals = &mut spectral[(k * width + x) * nb..(k * width + x + 1) * nb];
+                for (b, v) in vals.iter_mut().enumerate() {
+                    *v = groups[b / 4][(gl_row * width + x) * 4 + b % 4];
+                }
+                pixels.push(conv.to_linear_srgb(vals));
             }
-            spectral[(y * width + x) * nb..(y * width + x + 1) * nb].copy_from_slice(&vals);
-            image.set(x, y, conv.to_linear_srgb(&vals));
         }
+        (spectral, pixels)
+    });
+    let mut spectral = Vec::with_capacity(width * height * nb);
+    let mut pixels = Vec::with_capacity(width * height);
+    for (s, p) in parts {
+        spectral.extend_from_slice(&s);
+        pixels.extend_from_slice(&p);
     }
-    (image, spectral)
+    (Image { width, height, pixels }, spectral)
 }
 
 /// Converts spectral values (row 0 at the top) to a linear sRGB image.

@@ -132,12 +132,8 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
     // The view's shading where nothing was drawn (kind 0) or on the surface (kind 1), without
     // or with the stack above the water.
     let resolve = |kind: i32, above: i32| {
-        let (shade, gbuffer): (&[(&str, UniformKind)], &[(&str, UniformKind)]) = match (kind, above) {
-            (0, 0) => (&shade_u, &[]),
-            (0, _) => (&shade_above_u, &[]),
-            (_, 0) => (&shade_u, &view_gbuffer),
-            _ => (&shade_above_u, &view_gbuffer),
-        };
+        let shade = if above == 0 { &shade_u } else { &shade_above_u };
+        let gbuffer = if kind == 1 { &view_gbuffer[..] } else { &[] };
         let declared: Vec<_> = with(&CAMERA_UNIFORMS, &[shade, gbuffer])
             .into_iter()
             .filter(|(n, _)| kind == 0 || surface_shading_uses(n))
