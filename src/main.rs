@@ -5,6 +5,7 @@ use std::process::ExitCode;
 use clap::Parser;
 
 fn main() -> ExitCode {
+    keep_freed_memory();
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("waterlight=info,warn")).init();
     let cli = waterlight::cli::Cli::parse();
     match waterlight::cli::run(cli) {
@@ -16,3 +17,23 @@ fn main() -> ExitCode {
         }
     }
 }
+
+/// glibc returns freed blocks over 128 KiB (and a heap top over 128 KiB) to the kernel, and the
+/// next frame's buffers of the same sizes (vertex arrays, read-backs, llvmpipe's copies of
+/// them) fault their pages in again, zeroed: ~6000 page faults a 640×480 §5 frame, ~10 ms of
+/// system time. Blocks up to 32 MiB (glibc's largest threshold) come from the heap instead and
+/// freed memory stays for reuse (up to 1 GiB at the heap's top). Measured on fig12a
+/// (`bench --runs 15`, 31 frames): system time 0.45–0.53 → 0.16–0.18 s, wall 4.1–4.4 → 3.9 s.
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+#[allow(unsafe_code)]
+fn keep_freed_memory() {
+    // SAFETY: mallopt only sets the allocator's parameters; it is called first thing in main,
+    // before any other thread exists. A refused value (return 0) leaves glibc's default.
+    unsafe {
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 32 << 20);
+        libc::mallopt(libc::M_TRIM_THRESHOLD, 1 << 30);
+    }
+}
+
+#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+fn keep_freed_memory() {}
