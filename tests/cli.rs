@@ -214,15 +214,22 @@ fn bench_gpu_only_times_without_the_reference() {
     assert!(row["profiled_median_ms"].as_f64().unwrap() > 0.0);
     assert!(row["reference"].is_null(), "{row}");
     let passes = row["passes"].as_array().unwrap();
-    // The view draws the surface mesh (its 128 × 128 cells: 32 768 triangles) and more, and
-    // shades at least the image's pixels; the CPU passes have no counts.
-    assert!(
-        passes.iter().any(|p| p["name"] == "view"
-            && p["ms"].as_f64().unwrap() > 0.0
-            && p["counts"]["primitives"].as_u64().unwrap() > 32_768
-            && p["counts"]["fragments"].as_u64().unwrap() >= 640 * 480),
-        "{passes:?}"
-    );
+    // The view draws the surface mesh (its 128 × 128 cells: 32 768 triangles; the teapot is
+    // under it) over the whole image, and its shading three full-screen quads (each pass only
+    // where the stencil holds its kind); the CPU passes have no counts.
+    let counts = |name: &str| {
+        let p = passes
+            .iter()
+            .find(|p| p["name"] == name)
+            .unwrap_or_else(|| panic!("{name}: {passes:?}"));
+        assert!(p["ms"].as_f64().unwrap() > 0.0, "{p}");
+        let c = &p["counts"];
+        (c["primitives"].as_u64().unwrap(), c["fragments"].as_u64().unwrap())
+    };
+    let (prims, lanes) = counts("view");
+    assert!(prims >= 32_768 && lanes >= 640 * 480, "{passes:?}");
+    let (prims, lanes) = counts("view: shading");
+    assert!(prims == 6 && lanes >= 3 * 640 * 480, "{passes:?}");
     assert!(
         passes
             .iter()
