@@ -17,10 +17,11 @@
 //!    sub-volumes culled against the G-buffer's depth and batched (`underwater::cull`).
 //!    Meanwhile the GL renders `water shadow map` (the objects' parts under z = 0 along the
 //!    mean refracted sun) and `reflection shadow map` (parts above z = 0 along the mean
-//!    reflected sun).
+//!    reflected sun), and the first band group's steps 4 and 5's first pass (they read no
+//!    volume).
 //!
 //! Per group of four bands (the reflected sub-volumes' vertex arrays for the group are built
-//! on the CPU meanwhile, steps 3 and 4):
+//! on the CPU during step 3):
 //! 3. Refractive caustics into the sliced object images (thesis §5.1), two passes for all
 //!    slabs: `slabs: cross-sections S′` — for each sample plane j (depth jΔ, j = 0 the surface)
 //!    the triangles where the volumes meet it, additive into tile j of the caustic atlas (E_h,
@@ -33,8 +34,8 @@
 //!    not sliced).
 //! 4. `reflection slabs` — the parts above the water between vertical planes along the
 //!    camera's horizontal forward direction, lit by the sun and sky, clipped to their slab.
-//! 5. Reflective caustics (§5.2 with §4.2's figure 7): `reflective caustics: objects' depth`,
-//!    then in one pass, per batch of screen-disjoint reflected sub-volumes,
+//! 5. Reflective caustics (§5.2 with §4.2's figure 7): `reflective caustics: objects' depth`
+//!    (the parts above the water in the Z-buffer), then in one pass, per batch of screen-disjoint reflected sub-volumes,
 //!    back faces (stencil := 1 behind the object) and front faces (where stencil = 1 in front
 //!    of it: add E_⊥ max(0, −r·n) V, reset the stencil) — `underwater::caustics::stencil_passes`.
 //!    The value added is the reflected volume's model evaluated at the object point, as in

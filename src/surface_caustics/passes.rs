@@ -141,7 +141,7 @@ impl SurfaceCaustics {
                 };
                 (vols, batches)
             },
-            |timer| {
+            |timer| -> Result<(), crate::Error> {
                 timer.time(ctx, "shadow maps", || {
                     depth_pass(
                         (
@@ -164,7 +164,11 @@ impl SurfaceCaustics {
                         &fr.refl_frame,
                         2,
                     )
-                })
+                })?;
+                // The first band group's passes that do not read the volumes.
+                self.reflection_slices(ctx, timer, &fr, &sliced, &self.groups[0])?;
+                timer.time(ctx, "reflective caustics", || self.reflective_depth(ctx, &sliced))?;
+                Ok(())
             },
         );
         shadows?;
@@ -182,8 +186,12 @@ impl SurfaceCaustics {
         };
         let mut reads = Vec::new();
         for (gi, g) in self.groups.iter().enumerate() {
+            if gi > 0 {
+                self.reflection_slices(ctx, &mut timer, &fr, &sliced, g)?;
+                timer.time(ctx, "reflective caustics", || self.reflective_depth(ctx, &sliced))?;
+            }
             // CPU: the reflected sub-volumes' arrays for this band group; the GL meanwhile
-            // renders the slabs, the floor and the reflection slices (which do not read them).
+            // renders the slabs and the floor (which do not read them).
             let facing = crate::underwater::caustics::ScreenFacing {
                 view_projection: vp,
                 size: (w, h),
@@ -203,10 +211,7 @@ impl SurfaceCaustics {
                         &facing,
                     )
                 },
-                |timer| -> Result<(), crate::Error> {
-                    self.refraction_slices(ctx, timer, &fr, &vols, &sliced, g, gi)?;
-                    self.reflection_slices(ctx, timer, &fr, &sliced, g)
-                },
+                |timer| self.refraction_slices(ctx, timer, &fr, &vols, &sliced, g, gi),
             );
             slices?;
             stats.reflected_batches = self.reflective_caustics(ctx, &mut timer, &fr, arrays, batches.len(), &sliced)?;
@@ -368,9 +373,47 @@ impl SurfaceCaustics {
         g.read_rgba(ctx).map(Some)
     }
 
-    /// §5.2's reflective caustics into `targets.reflective`: the batched reflected sub-volumes
-    /// `arrays` (none: the target cleared) with figure 7's stencil passes over the objects
-    /// above the water; the number of batches.
+    /// Figure 7's step 1 for §5.2's reflective caustics: `targets.reflective` cleared, the
+    /// objects above the water in its Z-buffer (nothing drawn without them).
+    fn reflective_depth(&self, ctx: &Context, sliced: &SlicedObjects) -> Result<(), GlError> {
+        let t = &self.targets;
+        let sc = &self.scene;
+        let Some(objects) = sliced.geometry.as_ref() else {
+            return run(
+                ctx,
+                ("reflective caustics: none", "§5.2: nothing above the water to light"),
+                &t.reflective,
+                Clear::ALL,
+                DEPTH_DRAW,
+                &[],
+            );
+        };
+        let aspect = sc.image.width as f32 / sc.image.height as f32;
+        let du = [
+            (
+                "view_projection",
+                Uniform::Mat4(sc.camera.view_projection(aspect).to_cols_array()),
+            ),
+            ("light_dir", Uniform::Vec3(Vec3::Z.to_array())),
+            ("clip", Uniform::Int(0)),
+        ];
+        run_range(
+            ctx,
+            (
+                "reflective caustics: objects' depth",
+                "§5.2 with §4.2 fig. 7 step 1: the objects' depth in the Z-buffer",
+            ),
+            &t.reflective,
+            Clear::ALL,
+            RenderState::plain(None, Some(CompareFunc::Less), true, false),
+            (&self.programs.depth, Some(objects), &du),
+            sliced.above_water,
+        )
+    }
+
+    /// §5.2's reflective caustics added into `targets.reflective` (its Z-buffer holding the
+    /// objects, [`Self::reflective_depth`]): the batched reflected sub-volumes `arrays` (none:
+    /// nothing added) with figure 7's stencil passes; the number of batches.
     fn reflective_caustics(
         &self,
         ctx: &Context,
@@ -380,7 +423,7 @@ impl SurfaceCaustics {
         batches: usize,
         sliced: &SlicedObjects,
     ) -> Result<usize, crate::Error> {
-        let (objects, above) = (sliced.geometry.as_ref(), sliced.above_water);
+        let objects = sliced.geometry.as_ref();
         let t = &self.targets;
         let pr = &self.programs;
         let sc = &self.scene;
@@ -390,35 +433,9 @@ impl SurfaceCaustics {
         let vpa = sc.camera.view_projection(aspect).to_cols_array();
         let cam = camera_uniforms(&cf, w, h);
         timer.time(ctx, "reflective caustics", || {
-            let (Some(arrays), Some(objects)) = (arrays, objects) else {
-                // Nothing above the water to light: the view reads a cleared target.
-                run(
-                    ctx,
-                    ("reflective caustics: none", "§5.2: no reflected sub-volume meets an object"),
-                    &t.reflective,
-                    Clear::ALL,
-                    DEPTH_DRAW,
-                    &[],
-                )?;
-                return Ok(0);
+            let (Some(arrays), Some(_)) = (arrays, objects) else {
+                return Ok(0); // nothing above the water to light: the target stays clear
             };
-            let du = [
-                ("view_projection", Uniform::Mat4(vpa)),
-                ("light_dir", Uniform::Vec3(Vec3::Z.to_array())),
-                ("clip", Uniform::Int(0)),
-            ];
-            run_range(
-                ctx,
-                (
-                    "reflective caustics: objects' depth",
-                    "§5.2 with §4.2 fig. 7 step 1: the objects' depth in the Z-buffer",
-                ),
-                &t.reflective,
-                Clear::ALL,
-                RenderState::plain(None, Some(CompareFunc::Less), true, false),
-                (&pr.depth, Some(objects), &du),
-                above,
-            )?;
             let mut ru: Vec<(&str, Uniform)> = vec![
                 ("view_projection", Uniform::Mat4(vpa)),
                 ("gbuffer", Uniform::Texture(t.gbuffer.color())),
