@@ -102,7 +102,10 @@ struct Group {
 }
 
 struct Programs {
+    /// Objects' depth along a light (or the camera): everything, and (`depth_clipped`) only
+    /// the parts under or above z = 0.
     depth: Program,
+    depth_clipped: Program,
     cross_section: Program,
     /// The same writing E_h only, for the floor's caustics.
     floor_cross_section: Program,

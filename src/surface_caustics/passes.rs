@@ -82,6 +82,10 @@ impl SurfaceCaustics {
                 ("light_dir", Uniform::Vec3(f.dir.to_array())),
                 ("clip", Uniform::Int(clip)),
             ];
+            let (program, u) = match clip {
+                0 => (&pr.depth, &u[..2]),
+                _ => (&pr.depth_clipped, &u[..]),
+            };
             // The parts under (clip 1) or above (clip 2) the water: only the triangles reaching
             // there (the shader clips at z = 0 all the same).
             let range = match clip {
@@ -90,7 +94,7 @@ impl SurfaceCaustics {
                 _ => sliced.all,
             };
             let g = sliced.geometry.as_ref();
-            run_range(ctx, name, target, far, DEPTH_DRAW, (&pr.depth, g, &u), range)
+            run_range(ctx, name, target, far, DEPTH_DRAW, (program, g, u), range)
         };
         let sm = p.shadow_map;
         timer.time(ctx, "shadow maps", || {
@@ -395,7 +399,6 @@ impl SurfaceCaustics {
                 Uniform::Mat4(sc.camera.view_projection(aspect).to_cols_array()),
             ),
             ("light_dir", Uniform::Vec3(Vec3::Z.to_array())),
-            ("clip", Uniform::Int(0)),
         ];
         run_range(
             ctx,

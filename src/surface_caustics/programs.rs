@@ -149,7 +149,17 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
         depth: Program::new(
             ctx,
             view(),
-            crate::glsl!("surface_caustics/depth.frag").with_libraries(&[]),
+            crate::glsl!("surface_caustics/depth.frag")
+                .with_libraries(&[])
+                .define("CLIP", 0),
+            &[("view_projection", Mat4), ("light_dir", Vec3)],
+        )?,
+        depth_clipped: Program::new(
+            ctx,
+            view(),
+            crate::glsl!("surface_caustics/depth.frag")
+                .with_libraries(&[])
+                .define("CLIP", 1),
             &[("view_projection", Mat4), ("light_dir", Vec3), ("clip", Int)],
         )?,
         cross_section: Program::new(
