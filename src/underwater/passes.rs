@@ -178,9 +178,7 @@ impl Underwater {
             let planes = self.vols.planes().len();
             let levels = self.vols.level_count();
             let batched = timer.time(ctx, "caustic upload", || {
-                caustics::batched_geometry(
-                    ctx,
-                    "sub-volume faces",
+                caustics::batched_arrays(
                     &self.verts,
                     &self.faces,
                     &batches,
@@ -192,6 +190,8 @@ impl Underwater {
                         size: (w, h),
                     },
                 )
+                .map(|a| a.upload(ctx, "sub-volume faces"))
+                .transpose()
             })?;
             let cu = with_cam(&[
                 ("view_projection", Uniform::Mat4(vpa)),

@@ -224,38 +224,7 @@ impl ScreenFacing {
     }
 }
 
-/// The closed outward surfaces of the batches' sub-volumes for band group `group`: per
-/// sub-volume its 6 corners (position, ray direction, E_⊥ of 4 bands) and 8 triangles, each
-/// batch's triangles split by how they face the camera on screen (`facing`): those facing away
-/// for step 2 and those facing it for step 3 (the undecided ones in both), so each draw sends
-/// the rasteriser only the triangles its face culling keeps — the same fragments as all 8 in
-/// both draws, half the primitives (fig12b's reflective caustics: 240 000 → 120 000 a frame). `first`
-/// gives a sub-volume's first vertex in `verts` and `faces` its 24 indices (into `verts`);
-/// None when no batch holds a sub-volume. With `terms` (sub-volume index → its
-/// [`SlabTerms`]) every corner also carries its slab's terms, the same on all six (flat
-/// attributes 3..=13 of `caustic.vert`, for the shading at P), and the corners on a sample
-/// plane are moved out of the slab by [`OVERLAP`] along their rays (module docs); without,
-/// those attributes are left unset (a shader shading with the interpolated E_⊥)
-/// and the corners stay.
-#[allow(clippy::too_many_arguments)]
-pub fn batched_geometry(
-    ctx: &Context,
-    name: &str,
-    verts: &SlabVertices,
-    faces: &[u32],
-    batches: &[Batch],
-    first: impl Fn(usize) -> usize,
-    group: usize,
-    terms: Option<&dyn Fn(usize) -> SlabTerms>,
-    facing: &ScreenFacing,
-) -> Result<Option<Batched>, GlError> {
-    batched_arrays(verts, faces, batches, first, group, terms, facing)
-        .map(|a| a.upload(ctx, name))
-        .transpose()
-}
-
-/// The vertex arrays of [`batched_geometry`], built on the CPU (no GL: any thread), for
-/// [`BatchedArrays::upload`].
+/// The vertex arrays of [`batched_arrays`], for [`BatchedArrays::upload`].
 pub struct BatchedArrays {
     pos: Vec<f32>,
     dir: Vec<f32>,
@@ -273,7 +242,20 @@ pub struct BatchedArrays {
     near: Vec<bool>,
 }
 
-/// [`batched_geometry`]'s arrays; None when the batches are empty.
+/// The closed outward surfaces of the batches' sub-volumes for band group `group`: per
+/// sub-volume its 6 corners (position, ray direction, E_⊥ of 4 bands) and 8 triangles, each
+/// batch's triangles split by how they face the camera on screen (`facing`): those facing away
+/// for step 2 and those facing it for step 3 (the undecided ones in both), so each draw sends
+/// the rasteriser only the triangles its face culling keeps — the same fragments as all 8 in
+/// both draws, half the primitives (fig12b's reflective caustics: 240 000 → 120 000 a frame). `first`
+/// gives a sub-volume's first vertex in `verts` and `faces` its 24 indices (into `verts`);
+/// None when no batch holds a sub-volume. With `terms` (sub-volume index → its
+/// [`SlabTerms`]) every corner also carries its slab's terms, the same on all six (flat
+/// attributes 3..=13 of `caustic.vert`, for the shading at P), and the corners on a sample
+/// plane are moved out of the slab by [`OVERLAP`] along their rays (module docs); without,
+/// those attributes are left unset (a shader shading with the interpolated E_⊥)
+/// and the corners stay. Built on the CPU (any thread); [`BatchedArrays::upload`] makes the
+/// geometry.
 pub fn batched_arrays(
     verts: &SlabVertices,
     faces: &[u32],
