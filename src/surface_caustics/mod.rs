@@ -80,6 +80,7 @@ mod programs;
 mod slabs;
 pub mod slices;
 mod splat;
+mod view;
 
 use crate::gl::*;
 use crate::render::{band_groups, Rendered};
