@@ -76,7 +76,8 @@ impl SurfaceCaustics {
         let vp = sc.camera.view_projection(aspect);
         let gbuffer = timer.time(ctx, "reflective caustics", || self.reflective_gbuffer(ctx, &sliced))?;
         // CPU: the volumes, and the reflected sub-volumes culled and batched; the GL meanwhile
-        // renders the other two shadow maps (nothing here reads them).
+        // renders the other two shadow maps, the first band group's reflection slices and the
+        // reflective caustics' Z-buffer (the CPU work reads none of them, nor they a volume).
         let (bands, n_path) = (&self.bands, self.n_path);
         let ((vols, batches), shadows) = timer.beside(
             "illumination volumes, culling, batching (CPU)",
