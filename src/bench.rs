@@ -429,6 +429,17 @@ fn surface_caustics_breakdown(ctx: &Context, scene: &Scene) -> Result<Vec<String
             m.glint_pixels,
             100.0 * m.image_nrmse_no_glints
         ));
+        if !m.image_by_kind.is_empty() {
+            let parts: Vec<String> = m
+                .image_by_kind
+                .iter()
+                .map(|(kind, e, n)| format!("{kind:?} {:.1}% ({n} px)", 100.0 * e))
+                .collect();
+            lines.push(format!(
+                "{at}radiance without the glints, by what every sub-pixel of an output pixel sees: {}",
+                parts.join(", ")
+            ));
+        }
     }
     Ok(lines)
 }
