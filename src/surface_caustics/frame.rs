@@ -1,12 +1,13 @@
 //! One frame's CPU data for §5: the surface mesh, the sun's visibility at its vertices, the
 //! refracted and reflected illumination volumes, and which of their cross-sections and
 //! sub-volumes lie near the objects (only those are drawn).
-use glam::{Vec2, Vec3};
+use glam::{Mat4, Vec2, Vec3};
 
 use super::masks::PlaneMasks;
 use super::model::{self, refracted_sun, Band};
 use super::slices::Stack;
 use crate::illumination::{IlluminationVolumes, SlabSubset, SlabVertices};
+use crate::scene::camera::CameraFrame;
 use crate::scene::models::{ModelCache, TriangleMesh};
 use crate::scene::Scene;
 use crate::surface::SurfaceMesh;
@@ -44,6 +45,9 @@ pub(super) struct Frame {
     pub flat_dir: Vec3,
     /// The camera's position, None for an orthographic camera.
     pub eye: Option<Vec3>,
+    /// The camera's frame and view-projection matrix at the image's aspect.
+    pub camera: CameraFrame,
+    pub view_projection: Mat4,
 }
 
 /// The sub-volume data the GL passes draw.
@@ -109,6 +113,8 @@ impl Frame {
             above,
             flat_dir,
             eye: (!cam.orthographic).then_some(cam.position),
+            camera: cam,
+            view_projection: scene.camera.view_projection(aspect),
         })
     }
 

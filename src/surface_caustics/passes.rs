@@ -21,8 +21,6 @@ impl SurfaceCaustics {
         let t = &self.targets;
         let p = &sc.surface_caustics;
         let (w, h) = (sc.image.width, sc.image.height);
-        let aspect = w as f32 / h as f32;
-        let cf = sc.camera.frame(aspect);
         let mut timer = Timer::new(ctx);
         let t0 = std::time::Instant::now();
         let fr = Frame::new(sc, self.n_path, &self.models)?;
@@ -73,8 +71,10 @@ impl SurfaceCaustics {
         let blocked = fr.blocked_vertices(&sun_map, sm);
         // The reflective caustics' G-buffer of the objects above the water (the same for every
         // band group), read back for culling the reflected sub-volumes.
-        let vp = sc.camera.view_projection(aspect);
-        let gbuffer = timer.time(ctx, "reflective caustics", || self.reflective_gbuffer(ctx, &sliced))?;
+        let (cf, vp) = (fr.camera, fr.view_projection);
+        let gbuffer = timer.time(ctx, "reflective caustics", || {
+            self.reflective_gbuffer(ctx, &fr, &sliced)
+        })?;
         // CPU: the volumes, and the reflected sub-volumes culled and batched; the GL meanwhile
         // renders the other two shadow maps, the first band group's reflection slices and the
         // reflective caustics' Z-buffer (the CPU work reads none of them, nor they a volume).
@@ -133,12 +133,12 @@ impl SurfaceCaustics {
                 })?;
                 // The first band group's passes that do not read the volumes.
                 self.reflection_slices(ctx, timer, &fr, &sliced, &self.groups[0])?;
-                timer.time(ctx, "reflective caustics", || self.reflective_depth(ctx, &sliced))?;
+                timer.time(ctx, "reflective caustics", || self.reflective_depth(ctx, &fr, &sliced))?;
                 Ok(())
             },
         );
         shadows?;
-        let mut stats = FrameStats {
+        let stats = FrameStats {
             surface_triangles: fr.mesh.triangle_count(),
             object_triangles: fr.objects.triangle_count(),
             blocked_vertices: vols.blocked,
@@ -146,7 +146,7 @@ impl SurfaceCaustics {
             floor_cross_sections: vols.floor.as_ref().map_or(0, |f| f.count / 3),
             splatted_cross_sections: vols.splatted,
             reflected_sub_volumes: vols.reflected.vertices.count / 6,
-            reflected_batches: 0,
+            reflected_batches: batches.len(),
             under_slabs: fr.under.count,
             above_slabs: fr.above.count,
         };
@@ -154,7 +154,7 @@ impl SurfaceCaustics {
         for (gi, g) in self.groups.iter().enumerate() {
             if gi > 0 {
                 self.reflection_slices(ctx, &mut timer, &fr, &sliced, g)?;
-                timer.time(ctx, "reflective caustics", || self.reflective_depth(ctx, &sliced))?;
+                timer.time(ctx, "reflective caustics", || self.reflective_depth(ctx, &fr, &sliced))?;
             }
             // CPU: the reflected sub-volumes' arrays for this band group; the GL meanwhile
             // renders the slabs and the floor (which do not read them).
@@ -180,12 +180,11 @@ impl SurfaceCaustics {
                 |timer| self.refraction_slices(ctx, timer, &fr, &vols, &sliced, g, gi),
             );
             slices?;
-            stats.reflected_batches = self.reflective_caustics(ctx, &mut timer, &fr, arrays, batches.len(), &sliced)?;
+            self.reflective_caustics(ctx, &mut timer, &fr, arrays)?;
             self.view(ctx, &mut timer, &fr, &sliced, &surface, g)?;
             reads.push(timer.time(ctx, "read back", || t.radiance.read_rgba(ctx))?);
         }
         let (image, spectral) = assemble(w, h, &sc.bands, &reads);
-        stats.under_slabs = fr.under.count;
         log::info!("§5 frame: {stats:?}");
         Ok((
             Rendered {
@@ -200,22 +199,21 @@ impl SurfaceCaustics {
     /// The objects above the water (the parts that take reflective caustics; a camera above
     /// the water never sees a part under it in front of one above) into the reflective
     /// caustics' G-buffer, read back; None when there are none.
-    fn reflective_gbuffer(&self, ctx: &Context, sliced: &SlicedObjects) -> Result<Option<Vec<f32>>, GlError> {
+    fn reflective_gbuffer(
+        &self,
+        ctx: &Context,
+        fr: &Frame,
+        sliced: &SlicedObjects,
+    ) -> Result<Option<Vec<f32>>, GlError> {
         let (Some(objects), above) = (sliced.geometry.as_ref(), sliced.above_water) else {
             return Ok(None);
         };
         if above.1 == 0 {
             return Ok(None);
         }
-        let sc = &self.scene;
-        let (w, h) = (sc.image.width, sc.image.height);
-        let aspect = w as f32 / h as f32;
-        let cf = sc.camera.frame(aspect);
-        let mut gu: Vec<(&str, Uniform)> = vec![(
-            "view_projection",
-            Uniform::Mat4(sc.camera.view_projection(aspect).to_cols_array()),
-        )];
-        gu.extend(camera_uniforms(&cf, w, h));
+        let (w, h) = (self.scene.image.width, self.scene.image.height);
+        let mut gu: Vec<(&str, Uniform)> = vec![("view_projection", Uniform::Mat4(fr.view_projection.to_cols_array()))];
+        gu.extend(camera_uniforms(&fr.camera, w, h));
         let g = &self.targets.gbuffer;
         run_range(
             ctx,
@@ -234,9 +232,8 @@ impl SurfaceCaustics {
 
     /// Figure 7's step 1 for §5.2's reflective caustics: `targets.reflective` cleared, the
     /// objects above the water in its Z-buffer (nothing drawn without them).
-    fn reflective_depth(&self, ctx: &Context, sliced: &SlicedObjects) -> Result<(), GlError> {
+    fn reflective_depth(&self, ctx: &Context, fr: &Frame, sliced: &SlicedObjects) -> Result<(), GlError> {
         let t = &self.targets;
-        let sc = &self.scene;
         let Some(objects) = sliced.geometry.as_ref() else {
             return run(
                 ctx,
@@ -247,12 +244,8 @@ impl SurfaceCaustics {
                 &[],
             );
         };
-        let aspect = sc.image.width as f32 / sc.image.height as f32;
         let du = [
-            (
-                "view_projection",
-                Uniform::Mat4(sc.camera.view_projection(aspect).to_cols_array()),
-            ),
+            ("view_projection", Uniform::Mat4(fr.view_projection.to_cols_array())),
             ("light_dir", Uniform::Vec3(Vec3::Z.to_array())),
         ];
         run_range(
@@ -271,28 +264,22 @@ impl SurfaceCaustics {
 
     /// §5.2's reflective caustics added into `targets.reflective` (its Z-buffer holding the
     /// objects, [`Self::reflective_depth`]): the batched reflected sub-volumes `arrays` (none:
-    /// nothing added) with figure 7's stencil passes; the number of batches.
+    /// nothing added) with figure 7's stencil passes.
     fn reflective_caustics(
         &self,
         ctx: &Context,
         timer: &mut Timer,
         fr: &Frame,
         arrays: Option<crate::underwater::caustics::BatchedArrays>,
-        batches: usize,
-        sliced: &SlicedObjects,
-    ) -> Result<usize, crate::Error> {
-        let objects = sliced.geometry.as_ref();
+    ) -> Result<(), crate::Error> {
         let t = &self.targets;
         let pr = &self.programs;
-        let sc = &self.scene;
-        let (w, h) = (sc.image.width, sc.image.height);
-        let aspect = w as f32 / h as f32;
-        let cf = sc.camera.frame(aspect);
-        let vpa = sc.camera.view_projection(aspect).to_cols_array();
-        let cam = camera_uniforms(&cf, w, h);
+        let (w, h) = (self.scene.image.width, self.scene.image.height);
+        let vpa = fr.view_projection.to_cols_array();
+        let cam = camera_uniforms(&fr.camera, w, h);
         timer.time(ctx, "reflective caustics", || {
-            let (Some(arrays), Some(_)) = (arrays, objects) else {
-                return Ok(0); // nothing above the water to light: the target stays clear
+            let Some(arrays) = arrays else {
+                return Ok(()); // nothing above the water to light: the target stays clear
             };
             let mut ru: Vec<(&str, Uniform)> = vec![
                 ("view_projection", Uniform::Mat4(vpa)),
@@ -319,8 +306,7 @@ impl SurfaceCaustics {
                 &batched,
                 (&pr.stencil, &su),
                 (&pr.reflective, &ru),
-            )?;
-            Ok(batches)
+            )
         })
         .map_err(Into::into)
     }

@@ -145,23 +145,21 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
             &declared,
         )
     };
+    // The objects' depth along a light: everything (CLIP 0), or the parts a `clip` uniform keeps.
+    let depth = |clip: i32| {
+        let u = [("view_projection", Mat4), ("light_dir", Vec3), ("clip", Int)];
+        Program::new(
+            ctx,
+            view(),
+            crate::glsl!("surface_caustics/depth.frag")
+                .with_libraries(&[])
+                .define("CLIP", clip),
+            &u[..2 + clip as usize],
+        )
+    };
     Ok(Programs {
-        depth: Program::new(
-            ctx,
-            view(),
-            crate::glsl!("surface_caustics/depth.frag")
-                .with_libraries(&[])
-                .define("CLIP", 0),
-            &[("view_projection", Mat4), ("light_dir", Vec3)],
-        )?,
-        depth_clipped: Program::new(
-            ctx,
-            view(),
-            crate::glsl!("surface_caustics/depth.frag")
-                .with_libraries(&[])
-                .define("CLIP", 1),
-            &[("view_projection", Mat4), ("light_dir", Vec3), ("clip", Int)],
-        )?,
+        depth: depth(0)?,
+        depth_clipped: depth(1)?,
         cross_section: Program::new(
             ctx,
             slice(),

@@ -63,9 +63,7 @@ impl SurfaceCaustics {
         let t = &self.targets;
         let pr = &self.programs;
         let (w, h) = (sc.image.width, sc.image.height);
-        let aspect = w as f32 / h as f32;
-        let cf = sc.camera.frame(aspect);
-        let vpa = sc.camera.view_projection(aspect).to_cols_array();
+        let (cf, vpa) = (fr.camera, fr.view_projection.to_cols_array());
         let mut ou = vec![
             ("view_projection", Uniform::Mat4(vpa)),
             ("eye", Uniform::Vec3(cf.position.to_array())),
