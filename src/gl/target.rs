@@ -1,7 +1,7 @@
 //! The float accumulation target: the thesis's accumulation buffer.
 //!
 //! One RGBA32F colour texture (so later passes can sample it) and a DEPTH24_STENCIL8
-//! renderbuffer in one FBO. Accumulation is additive blending (ONE, ONE) and map-by-map
+//! renderbuffer in one FBO (an R32F one for a shadow map's depth, [`FloatTarget::red`]). Accumulation is additive blending (ONE, ONE) and map-by-map
 //! multiplication is (DST_COLOR, ZERO) — see [`super::Blend`]. RGBA16F is never used for
 //! accumulation: it rounds toward zero on every blend (1000 × 0.1 gives 84.06 on llvmpipe),
 //! whereas RGBA32F blending equals a sequential f32 sum.
@@ -19,6 +19,8 @@ pub struct FloatTarget {
     extra: Vec<Texture2d>,
     /// Shared with the targets made by [`FloatTarget::sharing_depth_stencil`].
     depth_stencil: Rc<Renderbuffer>,
+    /// RGBA32F, or R32F for [`FloatTarget::red`].
+    format: TextureFormat,
     pub width: usize,
     pub height: usize,
     pub name: String,
@@ -38,7 +40,14 @@ impl FloatTarget {
         height: usize,
         attachments: usize,
     ) -> Result<FloatTarget, GlError> {
-        FloatTarget::build(ctx, name, width, height, attachments, None)
+        FloatTarget::build(ctx, name, width, height, (attachments, TextureFormat::Rgba32f), None)
+    }
+
+    /// A target with one R32F colour texture: a shadow map's depth (a quarter of RGBA32F's
+    /// bytes to clear and write; llvmpipe clears RGBA32F texel by texel). Sampled, it reads
+    /// (r, 0, 0, 1).
+    pub fn red(ctx: &Context, name: &str, width: usize, height: usize) -> Result<FloatTarget, GlError> {
+        FloatTarget::build(ctx, name, width, height, (1, TextureFormat::R32f), None)
     }
 
     /// A target with one RGBA32F colour texture of its own and `other`'s depth-stencil buffer
@@ -50,7 +59,7 @@ impl FloatTarget {
             name,
             other.width,
             other.height,
-            1,
+            (1, TextureFormat::Rgba32f),
             Some(other.depth_stencil.clone()),
         )
     }
@@ -60,7 +69,7 @@ impl FloatTarget {
         name: &str,
         width: usize,
         height: usize,
-        attachments: usize,
+        (attachments, format): (usize, TextureFormat),
         shared: Option<Rc<Renderbuffer>>,
     ) -> Result<FloatTarget, GlError> {
         if !(1..=4).contains(&attachments) {
@@ -80,23 +89,13 @@ impl FloatTarget {
                 max,
             });
         }
-        let color = Texture2d::new(
-            ctx,
-            width,
-            height,
-            TextureFormat::Rgba32f,
-            Sampling {
-                linear: false,
-                repeat_s: false,
-            },
-            None,
-        )?;
         let sampling = Sampling {
             linear: false,
             repeat_s: false,
         };
+        let color = Texture2d::new(ctx, width, height, format, sampling, None)?;
         let extra = (1..attachments)
-            .map(|_| Texture2d::new(ctx, width, height, TextureFormat::Rgba32f, sampling, None))
+            .map(|_| Texture2d::new(ctx, width, height, format, sampling, None))
             .collect::<Result<Vec<_>, _>>()?;
         let ds = match shared {
             Some(ds) => ds,
@@ -145,6 +144,7 @@ impl FloatTarget {
             color,
             extra,
             depth_stencil: ds,
+            format,
             width,
             height,
             name: name.into(),
@@ -190,8 +190,11 @@ impl FloatTarget {
             .collect::<Vec<_>>()
             .join(", ");
         format!(
-            "FBO `{}` {}x{}: {colour} RGBA32F texture, DEPTH_STENCIL_ATTACHMENT DEPTH24_STENCIL8 renderbuffer",
-            self.name, self.width, self.height
+            "FBO `{}` {}x{}: {colour} {} texture, DEPTH_STENCIL_ATTACHMENT DEPTH24_STENCIL8 renderbuffer",
+            self.name,
+            self.width,
+            self.height,
+            self.format.name()
         )
     }
 

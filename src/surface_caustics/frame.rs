@@ -144,7 +144,7 @@ impl Frame {
         let c: Vec<f32> = bands.iter().map(|b| b.under.c).collect();
         let p = &scene.surface_caustics;
         // The reflected volumes on a second thread while this one builds the refracted ones
-        // (independent; the GPU is idle meanwhile, and the result does not depend on it).
+        // (independent, and neither reads the GL's work that runs beside them).
         let (slabs, floor, reflected) = std::thread::scope(|scope| {
             let reflected = scope.spawn(|| {
                 let heights = model::reflected_heights(p);
@@ -156,6 +156,12 @@ impl Frame {
                         let mut keep = Vec::new();
                         for t in 0..refl.volume_count() {
                             if !(0..refl.bands()).any(|b| refl.flux(t, b) > 0.0) {
+                                continue;
+                            }
+                            // The whole volume's box first: most volumes miss the objects.
+                            let c = spanning_corners(&refl, t, heights.len());
+                            let (a, b) = c.iter().fold((c[0], c[0]), |(a, b), q| (a.min(*q), b.max(*q)));
+                            if !occ.meets_box(a - Vec3::splat(ROUNDING), b + Vec3::splat(ROUNDING)) {
                                 continue;
                             }
                             for s in 0..heights.len() {
@@ -192,10 +198,24 @@ impl Frame {
                 0 => 0,
                 n => n + 1,
             };
+            // The lit volumes whose box over all the drawn planes meets the stack's rectangle
+            // (most of the mesh is far from the objects); then plane by plane as before.
+            let near_stack: Vec<usize> = match planes_drawn {
+                0 => Vec::new(),
+                n => (0..vols.volume_count())
+                    .filter(|&t| lit(t))
+                    .filter(|&t| {
+                        let uv = spanning_corners(&vols, t, n - 1).map(|q| self.under.uv(q));
+                        let (lo, hi) = uv.iter().fold((uv[0], uv[0]), |(a, b), q| (a.min(*q), b.max(*q)));
+                        self.under.covers(lo, hi, 2.0 * texel + ROUNDING)
+                    })
+                    .collect(),
+            };
             let slabs: Vec<(SlabVertices, usize)> = (0..planes_drawn)
                 .map(|j| {
-                    let keep: Vec<usize> = (0..vols.volume_count())
-                        .filter(|&t| lit(t))
+                    let keep: Vec<usize> = near_stack
+                        .iter()
+                        .copied()
                         .filter(|&t| {
                             let (lo, hi) = tri_bounds(&vols, t, j);
                             let grow = Vec2::splat(2.0 * texel);
@@ -269,6 +289,21 @@ impl Frame {
     }
 }
 
+/// Slack for the rounding of the level positions in the whole-volume tests of
+/// [`Frame::volumes`] (metres; far under a texel or an occupancy cell), so that they reject
+/// only volumes that every per-plane test would reject too ([`spanning_corners`]).
+const ROUNDING: f32 = 1e-4;
+
+/// Volume `t`'s corners on the levels 0, 1 and `last`, which span every level 0 … `last`: each
+/// corner's points on levels 1 … `last` lie on its ray between those on levels 1 and `last`
+/// (the position is linear in the plane's height), and level 0 is the surface vertex itself.
+/// Their box (in any coordinates linear in the position) holds the volume's.
+fn spanning_corners(v: &IlluminationVolumes, t: usize, last: usize) -> [Vec3; 9] {
+    let tri = v.volume_triangle(t);
+    let k = [0, 1.min(last), last];
+    std::array::from_fn(|i| v.level_position(tri[i % 3] as usize, k[i / 3]))
+}
+
 /// A conservative occupancy grid of triangles (each marks the cells its bounding box meets):
 /// culls the reflected sub-volumes that cannot meet an object.
 pub(super) struct Occupancy {
@@ -311,10 +346,15 @@ impl Occupancy {
         [f.x, f.y, f.z].map(|v| (v.max(0.0) as usize).min(self.n - 1))
     }
 
+    /// Whether the box a..b meets the grid's box (a box that does not meets no cell).
+    pub fn meets_box(&self, a: Vec3, b: Vec3) -> bool {
+        let hi = self.lo + self.cell * self.n as f32;
+        !(a.cmpgt(hi).any() || b.cmplt(self.lo).any())
+    }
+
     /// Whether the box a..b meets an occupied cell.
     pub fn touches(&self, a: Vec3, b: Vec3) -> bool {
-        let hi = self.lo + self.cell * self.n as f32;
-        if a.cmpgt(hi).any() || b.cmplt(self.lo).any() {
+        if !self.meets_box(a, b) {
             return false;
         }
         let (i0, i1) = (self.index(a), self.index(b));

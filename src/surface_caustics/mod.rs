@@ -238,9 +238,9 @@ impl SurfaceCaustics {
             4,
         )?;
         let targets = Targets {
-            sun_shadow: FloatTarget::new(ctx, "sun shadow map", sm, sm)?,
-            water_shadow: FloatTarget::new(ctx, "water shadow map", sm, sm)?,
-            refl_shadow: FloatTarget::new(ctx, "reflection shadow map", sm, sm)?,
+            sun_shadow: FloatTarget::red(ctx, "sun shadow map", sm, sm)?,
+            water_shadow: FloatTarget::red(ctx, "water shadow map", sm, sm)?,
+            refl_shadow: FloatTarget::red(ctx, "reflection shadow map", sm, sm)?,
             caustic: mrt(
                 "sample-plane caustics (E_h, direction), one tile a plane",
                 s,

@@ -309,7 +309,7 @@ impl Underwater {
         let sm = scene.underwater.shadow_map;
         let (w, h) = (scene.image.width, scene.image.height);
         let targets = Targets {
-            shadow: FloatTarget::new(ctx, "shadow map", sm, sm)?,
+            shadow: FloatTarget::red(ctx, "shadow map", sm, sm)?,
             gbuffer: FloatTarget::new(ctx, "G-buffer (normal, distance)", w, h)?,
             albedo: FloatTarget::new(ctx, "G-buffer (albedo)", w, h)?,
             irradiance: FloatTarget::new(ctx, "caustic irradiance", w, h)?,

@@ -99,7 +99,7 @@ impl Underwater {
             );
             run(ctx, name, &t.shadow, far, DEPTH_DRAW, &dr)
         })?;
-        let shadow = timer.time(ctx, "shadow map read back", || t.shadow.read_rgba(ctx))?;
+        let shadow = timer.time(ctx, "shadow map read back", || t.shadow.read_red(ctx))?;
         let d = scene_draws(&scene_u(0, vpa, g0), true);
         let dr: Vec<_> = d.iter().map(|(p, g, u)| (*p, *g, u.as_slice())).collect();
         timer.time(ctx, "G-buffer", || {
@@ -143,7 +143,7 @@ impl Underwater {
                 return 1.0;
             }
             let (i, j) = ((uv.x * sm as f32) as usize, (uv.y * sm as f32) as usize);
-            if sf.shadowed(x, shadow[(j * sm + i) * 4]) {
+            if sf.shadowed(x, shadow[j * sm + i]) {
                 0.0
             } else {
                 1.0
