@@ -27,6 +27,13 @@ impl Clear {
         depth: Some(1.0),
         stencil: Some(0),
     };
+    /// Depth and stencil only: for targets whose colour is read only where this pass writes
+    /// it (the stencil or another attachment says where).
+    pub const DEPTH_STENCIL: Clear = Clear {
+        color: None,
+        depth: Some(1.0),
+        stencil: Some(0),
+    };
 }
 
 /// A pass: its name, the thesis step it implements, its target, clear and render state.
@@ -155,6 +162,22 @@ impl<'a> Pass<'a> {
         self.state.apply(gl);
         if self.ctx.tracing() {
             self.draws.push(format!("  clear: stencil {value}"));
+        }
+    }
+
+    /// Clears colour attachment `i` alone to `value` (glClearBufferfv, all channels, no
+    /// scissor), then re-applies the current state: for a pass that begins clearing only depth
+    /// and stencil because it reads an attachment only where another says it was written.
+    pub fn clear_attachment(&mut self, i: usize, value: [f32; 4]) {
+        let gl = self.ctx.gl();
+        // SAFETY: clearing a draw buffer of the bound FBO with its colour mask on.
+        unsafe {
+            gl.color_mask(true, true, true, true);
+            gl.clear_buffer_f32_slice(glow::COLOR, i as u32, &value);
+        }
+        self.state.apply(gl);
+        if self.ctx.tracing() {
+            self.draws.push(format!("  clear: COLOR_ATTACHMENT{i} only, colour {value:?}"));
         }
     }
 

@@ -10,6 +10,7 @@ use crate::illumination::SlabVertices;
 use crate::render::Timer;
 use crate::scene::BottomPattern;
 use crate::underwater::mesh_arrays_geometry;
+
 /// The vertices of band group `g`: position, direction, E (E_h or E_⊥) as a vec4.
 fn group_geometry(
     ctx: &Context,
@@ -155,10 +156,13 @@ impl SurfaceCaustics {
                     name: "slabs: sliced object images",
                     thesis: "§5.1: the object surface between two sample planes projected onto the plane, lit by the caustic stored there, slab k into tile k",
                     target: &t.under,
-                    clear: Clear::ALL,
+                    clear: Clear::DEPTH_STENCIL,
                     state: DEPTH_DRAW,
                 },
             )?;
+            // The radiance (attachment 0) is read only where the aux image says a slab holds
+            // object surface (stacks.glsl), so only the aux image is cleared.
+            pass.clear_attachment(1, [0.0; 4]);
             for k in 0..st.count {
                 let (lo, hi) = st.slab(k);
                 let mut ou: Vec<(&str, Uniform)> = st.slab_uniforms(k, p.planes).to_vec();
@@ -262,10 +266,11 @@ impl SurfaceCaustics {
                     name: "reflection slabs: sliced object images",
                     thesis: "§5.2: the objects above the water between two vertical planes, seen along the camera's horizontal direction, for the reflection mapping, slab j into tile j",
                     target: &t.above,
-                    clear: Clear::ALL,
+                    clear: Clear::DEPTH_STENCIL,
                     state: DEPTH_DRAW,
                 },
             )?;
+            pass.clear_attachment(1, [0.0; 4]); // as the slabs' images: only aux is read unwritten
             for j in 0..st.count {
                 let (lo, hi) = st.slab(j);
                 let mut ou: Vec<(&str, Uniform)> = st.slab_uniforms(j, p.reflection_planes).to_vec();

@@ -130,7 +130,9 @@ impl SurfaceCaustics {
                     name: "view: objects and the water surface into the view's G-buffer",
                     thesis: "§5: the objects seen directly, with their reflective caustics (radiance); the surface mesh with the refracted viewing ray of every grid point P_S (§5.1 refraction mapping), its point and normal; the stencil holds what each pixel shows (2 an object, 1 the surface, 0 nothing)",
                     target: &t.view,
-                    clear: Clear::ALL,
+                    // Each attachment is read only where the stencil says the object or the
+                    // surface that wrote it was drawn last: no colour to clear.
+                    clear: Clear::DEPTH_STENCIL,
                     state: kind_written(KIND_OBJECT),
                 },
             )?;
