@@ -177,7 +177,8 @@ impl<'a> Pass<'a> {
         }
         self.state.apply(gl);
         if self.ctx.tracing() {
-            self.draws.push(format!("  clear: COLOR_ATTACHMENT{i} only, colour {value:?}"));
+            self.draws
+                .push(format!("  clear: COLOR_ATTACHMENT{i} only, colour {value:?}"));
         }
     }
 
