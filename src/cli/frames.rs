@@ -7,7 +7,13 @@
 //! animation by passing its task index as i.
 use std::ops::Range;
 use std::path::{Path, PathBuf};
+use std::time::Instant;
 
+use super::display_of;
+use crate::gl::Context;
+use crate::output;
+use crate::render::{Pipeline, RenderOptions};
+use crate::scene::{PipelineKind, Scene};
 use crate::Error;
 
 /// `A..B` (B exclusive) or `A..=B`.
@@ -72,6 +78,72 @@ pub fn frame_path(pattern: &Path, k: usize) -> Result<PathBuf, Error> {
         }
     };
     Ok(PathBuf::from(format!("{}{}{}", &s[..start], num, &s[end + 1..])))
+}
+
+/// `render --frames`: the shard's frames of an animated scene (`[animation]`), each written
+/// whole: §5's pipeline is kept and given each frame's scene, the others are built per frame.
+pub(super) fn render_frames(
+    scene: &Scene,
+    backend: crate::gl::BackendChoice,
+    range: std::ops::Range<usize>,
+    shard: (usize, usize),
+    output: &Path,
+    exr: Option<&Path>,
+) -> Result<(), Error> {
+    if scene.animation.is_none() {
+        return Err(Error::Usage(format!(
+            "--frames: scene `{}` is not an animation (it has no [animation] table)",
+            scene.name
+        )));
+    }
+    // Check the patterns before any work.
+    frame_path(output, 0)?;
+    if let Some(e) = exr {
+        frame_path(e, 0)?;
+    }
+    let list = shard_frames(range, shard);
+    let mut anim = crate::surface_caustics::animate::Animation::new(scene)?;
+    let ctx = Context::new(backend)?;
+    let first = anim.scene_at(*list.first().unwrap_or(&0))?;
+    let mut section = match scene.pipeline {
+        PipelineKind::SurfaceCaustics => Some(crate::surface_caustics::SurfaceCaustics::new(&ctx, &first)?),
+        _ => None,
+    };
+    let bar = indicatif::ProgressBar::new(list.len() as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} frames, {eta} left")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar.set_message(format!("{} shard {}/{}", scene.name, shard.0, shard.1));
+    let display = display_of(scene);
+    let t0 = Instant::now();
+    for &k in &list {
+        let s = anim.scene_at(k)?;
+        let image = match &mut section {
+            Some(p) => {
+                p.set_scene(&s)?;
+                p.render(&ctx)?.image
+            }
+            None => Pipeline::new(&ctx, &s)?.render(&ctx, &RenderOptions::default())?.image,
+        };
+        output::write_png(&frame_path(output, k)?, &image, &display)?;
+        if let Some(e) = exr {
+            output::write_exr(&frame_path(e, k)?, &image)?;
+        }
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    println!(
+        "rendered {} frames of `{}` (shard {}/{}) on {} in {:.1} s → {}",
+        list.len(),
+        scene.name,
+        shard.0,
+        shard.1,
+        ctx.info().renderer,
+        t0.elapsed().as_secs_f64(),
+        output.display()
+    );
+    Ok(())
 }
 
 #[cfg(test)]

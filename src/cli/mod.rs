@@ -12,6 +12,7 @@ use crate::sea_colour::Scattering;
 use crate::Error;
 
 mod frames;
+mod render;
 mod run;
 pub use run::{reference_image, run, write_side_by_side};
 
@@ -45,43 +46,7 @@ pub enum Command {
         backend: BackendChoice,
     },
     /// Render a scene with the GPU method.
-    Render {
-        #[command(flatten)]
-        scene: SceneArgs,
-        /// Display-referred PNG (sRGB, after the scene's exposure and tone map).
-        #[arg(short, long)]
-        output: PathBuf,
-        /// Scene-referred EXR: linear sRGB primaries, spectral radiance weighted by the CIE
-        /// matching functions (W m⁻² sr⁻¹; Y = ∫ L ȳ dλ).
-        #[arg(long)]
-        exr: Option<PathBuf>,
-        /// JSON statistics: scene, size, backend, renderer, per-pass milliseconds, total.
-        #[arg(long)]
-        stats: Option<PathBuf>,
-        #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
-        backend: BackendChoice,
-        /// Write a plain-text log of every pass: thesis step, target, full render state, draws.
-        #[arg(long)]
-        trace_passes: Option<PathBuf>,
-        /// §3: scattering in the water — none, single, second (order alone), double (both).
-        #[arg(long, value_enum, default_value_t = Scattering::Double)]
-        scattering: Scattering,
-        /// §3: write the luminance, VSF, attenuation and scattering maps as EXR into DIR.
-        #[arg(long, value_name = "DIR")]
-        dump_maps: Option<PathBuf>,
-        /// §4: write the irradiance on every sample plane (plane_NN.exr, planes.json) and on
-        /// the objects as seen (objects.exr, with world positions) as EXR into DIR.
-        #[arg(long, value_name = "DIR")]
-        dump_caustics: Option<PathBuf>,
-        /// §5 animations: render frames A..B (or A..=B) of the scene's `[animation]` table; -o then
-        /// needs a frame-number placeholder, e.g. out/frame_{:04}.png (--exr likewise).
-        #[arg(long, value_name = "A..B", value_parser = frames::parse_frames)]
-        frames: Option<std::ops::Range<usize>>,
-        /// With --frames: render only frames k with k mod n = i (0 <= i < n); every shard gives
-        /// the same files a single run would.
-        #[arg(long, value_name = "i/n", value_parser = frames::parse_shard, requires = "frames")]
-        shard: Option<(usize, usize)>,
-    },
+    Render(RenderArgs),
     /// Render a scene with the CPU reference (slow, brute force).
     Reference {
         #[command(flatten)]
@@ -148,6 +113,46 @@ pub enum Command {
         #[arg(long)]
         heatmap: Option<PathBuf>,
     },
+}
+
+/// `waterlight render`'s arguments.
+#[derive(clap::Args, Debug)]
+pub struct RenderArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Display-referred PNG (sRGB, after the scene's exposure and tone map).
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Scene-referred EXR: linear sRGB primaries, spectral radiance weighted by the CIE
+    /// matching functions (W m⁻² sr⁻¹; Y = ∫ L ȳ dλ).
+    #[arg(long)]
+    pub exr: Option<PathBuf>,
+    /// JSON statistics: scene, size, backend, renderer, per-pass milliseconds, total.
+    #[arg(long)]
+    pub stats: Option<PathBuf>,
+    #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
+    pub backend: BackendChoice,
+    /// Write a plain-text log of every pass: thesis step, target, full render state, draws.
+    #[arg(long)]
+    pub trace_passes: Option<PathBuf>,
+    /// §3: scattering in the water — none, single, second (order alone), double (both).
+    #[arg(long, value_enum, default_value_t = Scattering::Double)]
+    pub scattering: Scattering,
+    /// §3: write the luminance, VSF, attenuation and scattering maps as EXR into DIR.
+    #[arg(long, value_name = "DIR")]
+    pub dump_maps: Option<PathBuf>,
+    /// §4: write the irradiance on every sample plane (plane_NN.exr, planes.json) and on
+    /// the objects as seen (objects.exr, with world positions) as EXR into DIR.
+    #[arg(long, value_name = "DIR")]
+    pub dump_caustics: Option<PathBuf>,
+    /// §5 animations: render frames A..B (or A..=B) of the scene's `[animation]` table; -o then
+    /// needs a frame-number placeholder, e.g. out/frame_{:04}.png (--exr likewise).
+    #[arg(long, value_name = "A..B", value_parser = frames::parse_frames)]
+    pub frames: Option<std::ops::Range<usize>>,
+    /// With --frames: render only frames k with k mod n = i (0 <= i < n); every shard gives
+    /// the same files a single run would.
+    #[arg(long, value_name = "i/n", value_parser = frames::parse_shard, requires = "frames")]
+    pub shard: Option<(usize, usize)>,
 }
 
 fn parse_size(s: &str) -> Result<(usize, usize), String> {

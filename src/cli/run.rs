@@ -37,112 +37,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             println!("KHR_debug:        {}", i.khr_debug);
             Ok(())
         }
-        Command::Render {
-            scene,
-            output,
-            exr,
-            stats,
-            backend,
-            trace_passes,
-            scattering,
-            dump_maps,
-            dump_caustics,
-            frames,
-            shard,
-        } => {
-            let scene = scene.load()?;
-            check_formats(&[(Some(&output), "png", "-o/--output"), (exr.as_ref(), "exr", "--exr")])?;
-            if let Some(range) = frames {
-                return render_frames(&scene, backend, range, shard.unwrap_or((0, 1)), &output, exr.as_deref());
-            }
-            check_outputs(&[Some(&output), exr.as_ref(), stats.as_ref(), trace_passes.as_ref()])?;
-            if let Some(d) = &dump_maps {
-                if !d.is_dir() {
-                    return Err(Error::Usage(format!("--dump-maps {}: not a directory", d.display())));
-                }
-            }
-            if let Some(d) = &dump_caustics {
-                if scene.pipeline != PipelineKind::Underwater {
-                    return Err(Error::Usage("--dump-caustics is for under-water (§4) scenes".into()));
-                }
-                if !d.is_dir() {
-                    return Err(Error::Usage(format!(
-                        "--dump-caustics {}: not a directory",
-                        d.display()
-                    )));
-                }
-            }
-            let opts = RenderOptions { scattering, dump_maps };
-            let t0 = Instant::now();
-            let ctx = Context::new(backend)?;
-            if trace_passes.is_some() {
-                ctx.enable_trace();
-            }
-            // The statistics' per-pass times need each pass timed to its end.
-            ctx.set_profiling(stats.is_some());
-            let pipeline = Pipeline::new(&ctx, &scene)?;
-            let setup_ms = t0.elapsed().as_secs_f64() * 1e3;
-            let t1 = Instant::now();
-            let r = pipeline.render(&ctx, &opts)?;
-            let render_ms = t1.elapsed().as_secs_f64() * 1e3;
-            if let (Some(d), Pipeline::Underwater(p)) = (&dump_caustics, &pipeline) {
-                p.dump_caustics(&ctx, d)?;
-            }
-            output::write_png(&output, &r.image, &display_of(&scene))?;
-            if let Some(p) = &exr {
-                output::write_exr(p, &r.image)?;
-            }
-            if let Some(p) = &trace_passes {
-                let text = format!(
-                    "# waterlight pass trace: scene `{}`, {}x{}, {} ({})\n\n{}",
-                    scene.name,
-                    scene.image.width,
-                    scene.image.height,
-                    ctx.info().renderer,
-                    ctx.info().version,
-                    ctx.take_trace().join("\n")
-                );
-                output::write_atomic(p, |f| {
-                    use std::io::Write;
-                    f.write_all(text.as_bytes()).map_err(|source| output::OutputError::Io {
-                        path: p.clone(),
-                        source,
-                    })
-                })?;
-            }
-            let i = ctx.info();
-            if let Some(p) = &stats {
-                output::write_json(
-                    p,
-                    &Stats {
-                        scene: &scene.name,
-                        width: scene.image.width,
-                        height: scene.image.height,
-                        bands: &scene.bands.centres,
-                        backend: i.backend,
-                        display: &i.display,
-                        renderer: &i.renderer,
-                        gl_version: &i.version,
-                        passes: &r.timings,
-                        mean_rgb: r.image.mean(),
-                        setup_ms,
-                        render_ms,
-                        total_ms: t0.elapsed().as_secs_f64() * 1e3,
-                    },
-                )?;
-            }
-            eprintln!(
-                "rendered `{}` {}x{} on {} in {:.1} ms (setup {:.1} ms) → {}",
-                scene.name,
-                scene.image.width,
-                scene.image.height,
-                i.renderer,
-                render_ms,
-                setup_ms,
-                output.display()
-            );
-            Ok(())
-        }
+        Command::Render(args) => super::render::render(args),
         Command::Reference {
             scene,
             exr,
@@ -369,7 +264,7 @@ pub fn write_side_by_side(path: &Path, gpu: &Image, reference: &Image, display: 
 /// Refuses outputs whose directory does not exist, before any work is done.
 /// Each image output's name ends in the format written there (case-insensitive): a PNG is not
 /// written under `x.exr`, nor an EXR under `x.png`.
-fn check_formats(outputs: &[(Option<&PathBuf>, &str, &str)]) -> Result<(), Error> {
+pub(super) fn check_formats(outputs: &[(Option<&PathBuf>, &str, &str)]) -> Result<(), Error> {
     for (p, ext, flag) in outputs {
         let Some(p) = p else { continue };
         let found = p.extension().and_then(|e| e.to_str()).unwrap_or("");
@@ -388,7 +283,7 @@ fn check_formats(outputs: &[(Option<&PathBuf>, &str, &str)]) -> Result<(), Error
     Ok(())
 }
 
-fn check_outputs(paths: &[Option<&PathBuf>]) -> Result<(), Error> {
+pub(super) fn check_outputs(paths: &[Option<&PathBuf>]) -> Result<(), Error> {
     for p in paths.iter().flatten() {
         let dir = p
             .parent()
@@ -402,72 +297,5 @@ fn check_outputs(paths: &[Option<&PathBuf>]) -> Result<(), Error> {
             )));
         }
     }
-    Ok(())
-}
-
-/// `render --frames`: the shard's frames of an animated scene (`[animation]`), each written
-/// whole: §5's pipeline is kept and given each frame's scene, the others are built per frame.
-fn render_frames(
-    scene: &Scene,
-    backend: crate::gl::BackendChoice,
-    range: std::ops::Range<usize>,
-    shard: (usize, usize),
-    output: &Path,
-    exr: Option<&Path>,
-) -> Result<(), Error> {
-    use super::frames::{frame_path, shard_frames};
-    if scene.animation.is_none() {
-        return Err(Error::Usage(format!(
-            "--frames: scene `{}` is not an animation (it has no [animation] table)",
-            scene.name
-        )));
-    }
-    // Check the patterns before any work.
-    frame_path(output, 0)?;
-    if let Some(e) = exr {
-        frame_path(e, 0)?;
-    }
-    let list = shard_frames(range, shard);
-    let mut anim = crate::surface_caustics::animate::Animation::new(scene)?;
-    let ctx = Context::new(backend)?;
-    let first = anim.scene_at(*list.first().unwrap_or(&0))?;
-    let mut section = match scene.pipeline {
-        PipelineKind::SurfaceCaustics => Some(crate::surface_caustics::SurfaceCaustics::new(&ctx, &first)?),
-        _ => None,
-    };
-    let bar = indicatif::ProgressBar::new(list.len() as u64);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} frames, {eta} left")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    bar.set_message(format!("{} shard {}/{}", scene.name, shard.0, shard.1));
-    let display = display_of(scene);
-    let t0 = Instant::now();
-    for &k in &list {
-        let s = anim.scene_at(k)?;
-        let image = match &mut section {
-            Some(p) => {
-                p.set_scene(&s)?;
-                p.render(&ctx)?.image
-            }
-            None => Pipeline::new(&ctx, &s)?.render(&ctx, &RenderOptions::default())?.image,
-        };
-        output::write_png(&frame_path(output, k)?, &image, &display)?;
-        if let Some(e) = exr {
-            output::write_exr(&frame_path(e, k)?, &image)?;
-        }
-        bar.inc(1);
-    }
-    bar.finish_and_clear();
-    println!(
-        "rendered {} frames of `{}` (shard {}/{}) on {} in {:.1} s → {}",
-        list.len(),
-        scene.name,
-        shard.0,
-        shard.1,
-        ctx.info().renderer,
-        t0.elapsed().as_secs_f64(),
-        output.display()
-    );
     Ok(())
 }
