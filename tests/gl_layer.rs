@@ -453,3 +453,60 @@ fn pipeline_counts_count_primitives_and_fragments() {
         "{one:?} {two:?}"
     );
 }
+
+/// `Pass::clear_attachment` clears one colour attachment of a multiple-render-target FBO and
+/// leaves the others as they were (the sliced object images clear only their aux image);
+/// `Clear::DEPTH_STENCIL` clears no colour; an R32F target (`FloatTarget::red`, the shadow
+/// maps) holds the red channel and says so in the trace.
+#[test]
+fn one_attachment_cleared_alone_and_red_targets() {
+    let c = ctx(BackendChoice::Auto);
+    let t = FloatTarget::with_attachments(&c, "two", 4, 3, 2).unwrap();
+    let all = |v: f32| Clear {
+        color: Some([v, v + 1.0, v + 2.0, v + 3.0]),
+        depth: Some(1.0),
+        stencil: Some(0),
+    };
+    let desc = |clear| PassDesc {
+        name: "clear",
+        thesis: "-",
+        target: &t,
+        clear,
+        state: RenderState::OVERWRITE,
+    };
+    Pass::begin(&c, desc(all(3.0))).unwrap().end().unwrap();
+    let mut p = Pass::begin(&c, desc(Clear::DEPTH_STENCIL)).unwrap();
+    p.clear_attachment(1, [0.5, 0.25, 0.125, 2.0]);
+    p.end().unwrap();
+    let a0 = t.read_rgba_at(&c, 0).unwrap();
+    let a1 = t.read_rgba_at(&c, 1).unwrap();
+    assert_eq!(a0.len(), 4 * 3 * 4);
+    for (i, px) in a0.chunks_exact(4).enumerate() {
+        assert_eq!(px, [3.0, 4.0, 5.0, 6.0], "attachment 0, texel {i}: left as cleared before");
+    }
+    for (i, px) in a1.chunks_exact(4).enumerate() {
+        assert_eq!(px, [0.5, 0.25, 0.125, 2.0], "attachment 1, texel {i}: cleared alone");
+    }
+    let r = FloatTarget::red(&c, "depth along the sun", 5, 2).unwrap();
+    assert!(r.describe().contains("COLOR_ATTACHMENT0 R32F texture"), "{}", r.describe());
+    Pass::begin(
+        &c,
+        PassDesc {
+            name: "far",
+            thesis: "-",
+            target: &r,
+            clear: Clear {
+                color: Some([1e30, 7.0, 8.0, 9.0]),
+                depth: Some(1.0),
+                stencil: Some(0),
+            },
+            state: RenderState::OVERWRITE,
+        },
+    )
+    .unwrap()
+    .end()
+    .unwrap();
+    assert_eq!(r.read_red(&c).unwrap(), vec![1e30; 10]);
+    // Read as RGBA, an R32F texel is (r, 0, 0, 1): nothing but red is stored.
+    assert_eq!(&r.read_rgba(&c).unwrap()[..4], &[1e30, 0.0, 0.0, 1.0]);
+}
