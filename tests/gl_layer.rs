@@ -482,13 +482,21 @@ fn one_attachment_cleared_alone_and_red_targets() {
     let a1 = t.read_rgba_at(&c, 1).unwrap();
     assert_eq!(a0.len(), 4 * 3 * 4);
     for (i, px) in a0.chunks_exact(4).enumerate() {
-        assert_eq!(px, [3.0, 4.0, 5.0, 6.0], "attachment 0, texel {i}: left as cleared before");
+        assert_eq!(
+            px,
+            [3.0, 4.0, 5.0, 6.0],
+            "attachment 0, texel {i}: left as cleared before"
+        );
     }
     for (i, px) in a1.chunks_exact(4).enumerate() {
         assert_eq!(px, [0.5, 0.25, 0.125, 2.0], "attachment 1, texel {i}: cleared alone");
     }
     let r = FloatTarget::red(&c, "depth along the sun", 5, 2).unwrap();
-    assert!(r.describe().contains("COLOR_ATTACHMENT0 R32F texture"), "{}", r.describe());
+    assert!(
+        r.describe().contains("COLOR_ATTACHMENT0 R32F texture"),
+        "{}",
+        r.describe()
+    );
     Pass::begin(
         &c,
         PassDesc {

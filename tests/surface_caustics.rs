@@ -74,8 +74,25 @@ fn closed_form(scene: &Scene, band: &Band, depth: f32) -> f32 {
 
 #[test]
 fn flat_floor_matches_the_closed_form() {
+    flat_floor_matches_with_planes(None);
+}
+
+/// The floor's light does not depend on where the sample planes lie: planes reaching below the
+/// floor (7 × 0.09 m over a 0.5 m floor: cut between two planes), and planes whose depth only
+/// rounds to the floor's (6 × 0.083333 m), which once left the view without a floor (deep water).
+#[test]
+fn flat_floor_matches_the_closed_form_whatever_the_planes() {
+    flat_floor_matches_with_planes(Some((7, 0.09)));
+    flat_floor_matches_with_planes(Some((6, 0.083333)));
+}
+
+fn flat_floor_matches_with_planes(planes: Option<(usize, f32)>) {
     let ctx = ctx();
-    let scene = flat(0.5, 30.0, "");
+    let mut scene = flat(0.5, 30.0, "");
+    if let Some((n, spacing)) = planes {
+        scene.surface_caustics.planes = n;
+        scene.surface_caustics.spacing = spacing;
+    }
     let light = waterlight::scene::lighting::Lighting::new(&scene);
     let bands = Band::all(&scene, &light);
     let p = SurfaceCaustics::new(&ctx, &scene).expect("pipeline");
@@ -88,7 +105,7 @@ fn flat_floor_matches_the_closed_form() {
             let got = out.spectral[px * nb + b];
             assert!(
                 (got - want).abs() <= 2e-3 * want,
-                "band {b} pixel {px}: {got} vs closed form {want}"
+                "planes {planes:?}, band {b} pixel {px}: {got} vs closed form {want}"
             );
         }
     }

@@ -159,7 +159,7 @@ impl Frame {
                                 continue;
                             }
                             // The whole volume's box first: most volumes miss the objects.
-                            let c = spanning_corners(&refl, t, heights.len());
+                            let c = spanning_corners(&refl, t, [0, 1.min(heights.len()), heights.len()]);
                             let (a, b) = c.iter().fold((c[0], c[0]), |(a, b), q| (a.min(*q), b.max(*q)));
                             if !occ.meets_box(a - Vec3::splat(ROUNDING), b + Vec3::splat(ROUNDING)) {
                                 continue;
@@ -178,7 +178,7 @@ impl Frame {
                 (refl.slab_subset(&keep), keep, refl)
             });
             let planes = model::illumination_planes(p, self.floor_depth);
-            let mut vols = IlluminationVolumes::build(&self.mesh, sun, &e, n_path, &n, &c, &planes);
+            let mut vols = IlluminationVolumes::build(&self.mesh, sun, &e, n_path, &n, &c, &planes.depths);
             vols.block_vertices(blocked);
             let lit = |t: usize| (0..vols.bands()).any(|b| vols.flux(t, b) > 0.0);
             // A cross-section's box in the refraction stack's (u, v) (where slice.vert draws it).
@@ -192,8 +192,9 @@ impl Frame {
             };
             let texel = self.under.rect_size.x / self.under.size as f32;
             let masks = PlaneMasks::new(&self.under, &self.objects, self.flat_dir);
-            // The slabs' boundaries j = 0 … count at depth jΔ: level j of the volumes (level 0
-            // the surface triangles themselves, just under the water); none without slabs.
+            // The slabs' boundaries j = 0 … count at depth jΔ: level `planes.stack[j]` of the
+            // volumes (level 0 the surface triangles themselves, just under the water); none
+            // without slabs.
             let planes_drawn = match self.under.count {
                 0 => 0,
                 n => n + 1,
@@ -205,7 +206,8 @@ impl Frame {
                 n => (0..vols.volume_count())
                     .filter(|&t| lit(t))
                     .filter(|&t| {
-                        let uv = spanning_corners(&vols, t, n - 1).map(|q| self.under.uv(q));
+                        let span = [0, planes.stack[1.min(n - 1)], planes.stack[n - 1]];
+                        let uv = spanning_corners(&vols, t, span).map(|q| self.under.uv(q));
                         let (lo, hi) = uv.iter().fold((uv[0], uv[0]), |(a, b), q| (a.min(*q), b.max(*q)));
                         self.under.covers(lo, hi, 2.0 * texel + ROUNDING)
                     })
@@ -217,18 +219,18 @@ impl Frame {
                         .iter()
                         .copied()
                         .filter(|&t| {
-                            let (lo, hi) = tri_bounds(&vols, t, j);
+                            let (lo, hi) = tri_bounds(&vols, t, planes.stack[j]);
                             let grow = Vec2::splat(2.0 * texel);
                             self.under.covers(lo, hi, 2.0 * texel) && masks.touches(j, lo - grow, hi + grow)
                         })
                         .collect();
-                    let mut cut = vols.level_triangles(&keep, j);
+                    let mut cut = vols.level_triangles(&keep, planes.stack[j]);
                     let n = super::splat::splat_small(&mut cut, &self.under);
                     (cut, n)
                 })
                 .collect();
             let floor = self.floor_depth.and_then(|d| {
-                let level = planes.iter().position(|&q| (q - d).abs() < 1e-6)? + 1;
+                let level = planes.floor?;
                 let keep: Vec<usize> = (0..vols.volume_count()).filter(|&t| lit(t)).collect();
                 let mut cut = vols.level_triangles(&keep, level);
                 let n = super::splat::splat_small(&mut cut, &Stack::floor(scene, Some(d)));
@@ -294,14 +296,14 @@ impl Frame {
 /// only volumes that every per-plane test would reject too ([`spanning_corners`]).
 const ROUNDING: f32 = 1e-4;
 
-/// Volume `t`'s corners on the levels 0, 1 and `last`, which span every level 0 … `last`: each
-/// corner's points on levels 1 … `last` lie on its ray between those on levels 1 and `last`
-/// (the position is linear in the plane's height), and level 0 is the surface vertex itself.
-/// Their box (in any coordinates linear in the position) holds the volume's.
-fn spanning_corners(v: &IlluminationVolumes, t: usize, last: usize) -> [Vec3; 9] {
+/// Volume `t`'s corners on the levels `[0, first, last]`, which span level 0 and every level
+/// from `first` to `last`: each corner's points on those lie on its ray between the points on
+/// `first` and `last` (the position is linear in the plane's depth), and level 0 is the surface
+/// vertex itself. Their box (in any coordinates linear in the position) holds the volume's
+/// cross-sections on those levels.
+fn spanning_corners(v: &IlluminationVolumes, t: usize, levels: [usize; 3]) -> [Vec3; 9] {
     let tri = v.volume_triangle(t);
-    let k = [0, 1.min(last), last];
-    std::array::from_fn(|i| v.level_position(tri[i % 3] as usize, k[i / 3]))
+    std::array::from_fn(|i| v.level_position(tri[i % 3] as usize, levels[i / 3]))
 }
 
 /// A conservative occupancy grid of triangles (each marks the cells its bounding box meets):

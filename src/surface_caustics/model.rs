@@ -89,18 +89,49 @@ impl Band {
     }
 }
 
-/// The depths at which the illumination volumes are cut: the sample planes kΔ, k = 1 … planes
-/// (the slabs' lower boundaries; the upper boundary of the first slab, depth 0, is the surface
-/// itself, the volumes' level 0), then the floor's depth when it lies below the last plane (the
-/// floor's own image).
-pub fn illumination_planes(p: &SurfaceCausticsParams, floor: Option<f32>) -> Vec<f32> {
-    let mut planes: Vec<f32> = (1..=p.planes).map(|k| k as f32 * p.spacing).collect();
+/// Depths closer than this are one plane (metres): a floor this near a sample plane is cut
+/// there (at most 0.1 mm off; `planes × spacing` rounded, e.g. 12 × 0.033333 for 0.4 m).
+pub const SAME_PLANE: f32 = 1e-4;
+
+/// The depths at which the illumination volumes are cut, increasing: the sample planes kΔ,
+/// k = 1 … planes (the slabs' lower boundaries; the upper boundary of the first slab, depth 0,
+/// is the surface itself, the volumes' level 0), and the floor's depth unless a sample plane
+/// lies within [`SAME_PLANE`] of it — below the last plane, or between two when the planes reach
+/// below the floor. Level i ≥ 1 of the volumes is `depths[i − 1]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IlluminationPlanes {
+    pub depths: Vec<f32>,
+    /// The level of each slab boundary j = 0 … planes (0: the surface).
+    pub stack: Vec<usize>,
+    /// The level the floor's image takes its cross-sections from (None: no floor).
+    pub floor: Option<usize>,
+}
+
+pub fn illumination_planes(p: &SurfaceCausticsParams, floor: Option<f32>) -> IlluminationPlanes {
+    let stack: Vec<f32> = (1..=p.planes).map(|k| k as f32 * p.spacing).collect();
+    let mut depths = stack.clone();
+    let floor = floor.filter(|&d| d > 0.0);
     if let Some(d) = floor {
-        if d > planes.last().copied().unwrap_or(0.0) + 1e-4 {
-            planes.push(d);
+        if !depths.iter().any(|&q| (q - d).abs() <= SAME_PLANE) {
+            depths.push(d);
+            depths.sort_by(f32::total_cmp);
         }
     }
-    planes
+    // The level of the plane nearest depth d (d itself, or within SAME_PLANE of it).
+    let level = |d: f32| {
+        depths
+            .iter()
+            .enumerate()
+            .min_by(|a, b| (a.1 - d).abs().total_cmp(&(b.1 - d).abs()))
+            .map(|(i, _)| i + 1)
+    };
+    IlluminationPlanes {
+        stack: std::iter::once(0)
+            .chain(stack.iter().filter_map(|&q| level(q)))
+            .collect(),
+        floor: floor.and_then(level),
+        depths,
+    }
 }
 
 /// Heights of the reflected illumination volumes' planes above the mean surface: (k + 1) δ.
@@ -113,4 +144,47 @@ pub fn reflected_heights(p: &SurfaceCausticsParams) -> Vec<f32> {
 /// The flat-water refracted sun direction (unit, z < 0), for index `n`.
 pub fn refracted_sun(sun_dir: Vec3, n: f32) -> Vec3 {
     crate::optics::interface::refract(-sun_dir, Vec3::Z, 1.0 / n).unwrap_or(Vec3::NEG_Z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn params(planes: usize, spacing: f32) -> SurfaceCausticsParams {
+        SurfaceCausticsParams {
+            planes,
+            spacing,
+            slice_size: 64,
+            floor_size: 64,
+            reflection_planes: 1,
+            reflected_planes: 1,
+            reflected_spacing: 0.1,
+            shadow_map: 64,
+        }
+    }
+
+    /// The floor gets its own level below the planes, shares a plane within 0.1 mm (the planes'
+    /// depth rounded: 12 × 0.033333 for a 0.4 m floor once lost the floor's light), and is cut
+    /// between two planes when they reach below it; the slabs' boundaries keep their depths.
+    #[test]
+    fn the_floor_always_has_a_level() {
+        let below = illumination_planes(&params(4, 0.05), Some(0.4));
+        assert_eq!(below.depths, vec![0.05, 0.1, 0.15, 0.2, 0.4]);
+        assert_eq!((below.stack, below.floor), (vec![0, 1, 2, 3, 4], Some(5)));
+        let rounded = illumination_planes(&params(12, 0.033333), Some(0.4));
+        assert_eq!(rounded.depths.len(), 12, "no second plane 4 µm under the last");
+        assert_eq!(rounded.floor, Some(12));
+        let between = illumination_planes(&params(7, 0.06), Some(0.4));
+        assert_eq!(between.depths.len(), 8);
+        assert_eq!(between.depths[6], 0.4);
+        assert_eq!(
+            (between.stack.clone(), between.floor),
+            (vec![0, 1, 2, 3, 4, 5, 6, 8], Some(7))
+        );
+        for (j, &l) in between.stack.iter().enumerate().skip(1) {
+            assert!((between.depths[l - 1] - j as f32 * 0.06).abs() < 1e-6);
+        }
+        let none = illumination_planes(&params(3, 0.1), None);
+        assert_eq!((none.depths.len(), none.floor), (3, None));
+    }
 }
