@@ -334,9 +334,9 @@ fn matched_errors(
     )
 }
 
-/// The caustic irradiance on the submerged teapot (8 slabs × 5 cm, as fig12a), GPU against the
-/// reference under the matched comparison, normalised RMSE of the band sums over the 262
-/// output pixels that see only the teapot, 4 × 4 box (measured):
+/// The caustic irradiance on the submerged teapot (8 slabs × 5 cm, fig12a's earlier setting),
+/// GPU against the reference under the matched comparison, normalised RMSE of the band sums
+/// over the 262 output pixels that see only the teapot, 4 × 4 box (measured):
 ///
 /// | comparison | now | one mid-plane a slab, r = 5 mm reference | straight down (before) |
 /// |---|---|---|---|
@@ -471,23 +471,23 @@ fn fig12a_matched(t: f32, planes: usize) -> waterlight::reference::surface_caust
     m
 }
 
-/// fig12a's still (1.5 s, half a second after the drop, the ripples at their strongest),
-/// measured: caustic irradiance on the teapot 18.2% (bias −5.8%, 85 pixels), radiance 0.45% over
-/// the whole image, 13.9% with the 230 glint pixels masked (floor 13.9%, the teapot 13.9%; the
-/// floor was 17.3% before sub-texel cross-sections were splatted whole, `surface_caustics::splat`).
-/// The caustic error here is a few pixels on the lid's knob: focused light near a sample plane
-/// lands on the knob's steep faces, which the slab's plane patterns light along the whole face
-/// (one output pixel, (79, 57), at +7 × the mean at 32 slabs; 16 slabs 12.3%, 32 slabs 48%: where
-/// the foci fall against the planes), the sliced approximation's weakness the thesis's method
-/// has (`fig12a_calm_frame_is_within_three_percent` for the frames after). Before the caustic
-/// was interpolated between the slab's two planes (one mid-plane a slab): 16.1% / 34.8% / 16.8%
-/// at 8 / 16 / 32 slabs. These limits guard the present pipeline.
+/// fig12a's still (1.5 s, half a second after the drop, the ripples at their strongest) with
+/// the preset's 16 slabs × 2.5 cm, measured: caustic irradiance on the teapot 12.3% (bias
+/// −7.1%, 85 pixels), radiance 13.9% with the 230 glint pixels masked (floor 13.9%, the teapot
+/// 7.0%); with 8 slabs × 5 cm (the preset's earlier setting) 18.2% (bias −5.8%), the teapot's
+/// radiance 13.9%. The caustic error here is a few pixels on the lid's knob: focused light near
+/// a sample plane lands on the knob's steep faces, which the slab's plane patterns light along
+/// the whole face (one output pixel, (79, 57), at +7 × the mean at 32 slabs, 48%: where the foci
+/// fall against the planes), the sliced approximation's weakness the thesis's method has
+/// (`fig12a_calm_frame_is_within_three_percent` for the frames after). Before the caustic was
+/// interpolated between the slab's two planes (one mid-plane a slab): 16.1% / 34.8% / 16.8% at
+/// 8 / 16 / 32 slabs. These limits guard the present pipeline.
 #[test]
 fn fig12a_matched_error() {
-    let m = fig12a_matched(1.5, 8);
+    let m = fig12a_matched(1.5, 16);
     assert!(m.caustic.pixels > 60, "{} pixels", m.caustic.pixels);
-    assert!(m.caustic.nrmse < 0.20, "caustic irradiance: {}", m.caustic.nrmse);
-    assert!(m.caustic.bias.abs() < 0.08, "caustic bias: {}", m.caustic.bias);
+    assert!(m.caustic.nrmse < 0.14, "caustic irradiance: {}", m.caustic.nrmse);
+    assert!(m.caustic.bias.abs() < 0.09, "caustic bias: {}", m.caustic.bias);
     assert!(
         m.image_nrmse_no_glints < 0.16,
         "radiance without glints: {}",
@@ -497,22 +497,23 @@ fn fig12a_matched_error() {
 }
 
 /// fig12a two seconds on (3.5 s: the teapot at rest, the ripples spread and calmer), the
-/// caustic irradiance on the teapot against the reference, measured (134 pixels): 3.3% (bias
-/// +0.5%) with the preset's 8 slabs × 5 cm, 2.8% (+0.8%) with 16 × 2.5 cm, 2.5% with 32; at
-/// 2.5 s 6.3%, 4.2%, 3.8%. The reference itself: seed against seed 0.16%, r = 2.5 mm against
-/// 1.25 mm 1.2% (the GPU at 16 slabs against the 1.25 mm one: 2.8%).
+/// caustic irradiance on the teapot against the reference, measured (134 pixels): 2.8% (bias
+/// +0.8%) with the preset's 16 slabs × 2.5 cm, 3.3% (+0.5%) with 8 × 5 cm, 2.5% with 32; at
+/// 2.5 s 4.2%, 6.3%, 3.8%; at 3.0 s 3.1% (16) and 3.6% (8). The reference itself: seed against
+/// seed 0.16%, r = 2.5 mm against 1.25 mm 1.2% (the GPU at 16 slabs against the 1.25 mm one:
+/// 2.8%).
 #[test]
 fn fig12a_calm_frame_is_within_three_percent() {
-    let preset = fig12a_matched(3.5, 8);
-    let finer = fig12a_matched(3.5, 16);
+    let preset = fig12a_matched(3.5, 16);
+    let coarser = fig12a_matched(3.5, 8);
     assert!(preset.caustic.pixels > 100, "{} pixels", preset.caustic.pixels);
-    assert!(preset.caustic.nrmse < 0.04, "8 slabs: {}", preset.caustic.nrmse);
-    assert!(finer.caustic.nrmse < 0.03, "16 slabs: {}", finer.caustic.nrmse);
+    assert!(preset.caustic.nrmse < 0.03, "16 slabs: {}", preset.caustic.nrmse);
     assert!(
-        finer.caustic.bias.abs() < 0.015,
+        preset.caustic.bias.abs() < 0.015,
         "16 slabs: bias {}",
-        finer.caustic.bias
+        preset.caustic.bias
     );
+    assert!(coarser.caustic.nrmse < 0.04, "8 slabs: {}", coarser.caustic.nrmse);
 }
 
 /// fig12b's waves and view, the statue removed and the floor 30 m down (its light all but
