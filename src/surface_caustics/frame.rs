@@ -348,7 +348,7 @@ impl Occupancy {
         [f.x, f.y, f.z].map(|v| (v.max(0.0) as usize).min(self.n - 1))
     }
 
-    /// Whether the box a..b meets the grid's box (a box that does not meets no cell).
+    /// Whether the box a..b meets the grid's box (one outside it meets no cell).
     pub fn meets_box(&self, a: Vec3, b: Vec3) -> bool {
         let hi = self.lo + self.cell * self.n as f32;
         !(a.cmpgt(hi).any() || b.cmplt(self.lo).any())

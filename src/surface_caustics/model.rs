@@ -107,6 +107,7 @@ pub struct IlluminationPlanes {
     pub floor: Option<usize>,
 }
 
+/// The planes of the sample-plane parameters `p` and a floor `floor` metres deep (None: none).
 pub fn illumination_planes(p: &SurfaceCausticsParams, floor: Option<f32>) -> IlluminationPlanes {
     let stack: Vec<f32> = (1..=p.planes).map(|k| k as f32 * p.spacing).collect();
     let mut depths = stack.clone();
