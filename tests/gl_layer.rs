@@ -518,3 +518,38 @@ fn one_attachment_cleared_alone_and_red_targets() {
     // Read as RGBA, an R32F texel is (r, 0, 0, 1): nothing but red is stored.
     assert_eq!(&r.read_rgba(&c).unwrap()[..4], &[1e30, 0.0, 0.0, 1.0]);
 }
+
+/// `Pass::clear_color_rect` clears every colour attachment inside its rectangle only (the
+/// caustic atlas clears just the texels the object images read).
+#[test]
+fn a_scissored_clear_clears_its_rectangle_only() {
+    let c = ctx(BackendChoice::Auto);
+    let (w, h) = (5, 4);
+    let t = FloatTarget::with_attachments(&c, "two", w, h, 2).unwrap();
+    let desc = |clear| PassDesc {
+        name: "clear",
+        thesis: "-",
+        target: &t,
+        clear,
+        state: RenderState::OVERWRITE,
+    };
+    let five = Clear {
+        color: Some([5.0; 4]),
+        depth: Some(1.0),
+        stencil: Some(0),
+    };
+    Pass::begin(&c, desc(five)).unwrap().end().unwrap();
+    let mut p = Pass::begin(&c, desc(Clear::NONE)).unwrap();
+    p.clear_color_rect([1, 2, 3, 1], [0.5; 4]);
+    p.end().unwrap();
+    for a in 0..2 {
+        let got = t.read_rgba_at(&c, a).unwrap();
+        for y in 0..h {
+            for x in 0..w {
+                let inside = (1..4).contains(&x) && y == 2;
+                let want = if inside { 0.5 } else { 5.0 };
+                assert_eq!(got[(y * w + x) * 4], want, "attachment {a}, texel ({x}, {y})");
+            }
+        }
+    }
+}

@@ -182,6 +182,28 @@ impl<'a> Pass<'a> {
         }
     }
 
+    /// Clears every colour attachment to `value` inside the rectangle `[x, y, width, height]`
+    /// (pixels from the lower left; a scissored glClear), then re-applies the current state
+    /// (scissor off): for a target of which a pass reads only known parts.
+    pub fn clear_color_rect(&mut self, [x, y, w, h]: [usize; 4], value: [f32; 4]) {
+        let gl = self.ctx.gl();
+        // SAFETY: a scissored colour clear of the bound FBO with its colour mask on.
+        unsafe {
+            gl.enable(glow::SCISSOR_TEST);
+            gl.scissor(x as i32, y as i32, w as i32, h as i32);
+            gl.color_mask(true, true, true, true);
+            gl.clear_color(value[0], value[1], value[2], value[3]);
+            gl.clear(glow::COLOR_BUFFER_BIT);
+            gl.disable(glow::SCISSOR_TEST);
+        }
+        self.state.apply(gl);
+        if self.ctx.tracing() {
+            self.draws.push(format!(
+                "  clear: colour {value:?} in x {x}, y {y}, {w} × {h} (scissored)"
+            ));
+        }
+    }
+
     /// Ends the pass: restores the neutral state, records the trace and checks GL errors.
     pub fn end(self) -> Result<(), GlError> {
         let d = &self.desc;

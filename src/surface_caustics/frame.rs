@@ -55,6 +55,9 @@ pub(super) struct Volumes {
     /// Per sample plane of the refraction stack (the slabs' boundaries, j = 0 the surface):
     /// its cross-sections S′.
     pub slabs: Vec<SlabVertices>,
+    /// Per sample plane the texels of its caustic tile the sliced object images can read
+    /// ([`PlaneMasks::marked_texels`]): the rest is neither cleared nor read.
+    pub read_texels: Vec<Option<[usize; 4]>>,
     pub floor: Option<SlabVertices>,
     /// Cross-sections splatted into one texel (`splat`), planes and floor.
     pub splatted: usize,
@@ -145,7 +148,7 @@ impl Frame {
         let p = &scene.surface_caustics;
         // The reflected volumes on a second thread while this one builds the refracted ones
         // (independent, and neither reads the GL's work that runs beside them).
-        let (slabs, floor, reflected) = std::thread::scope(|scope| {
+        let (slabs, read_texels, floor, reflected) = std::thread::scope(|scope| {
             let reflected = scope.spawn(|| {
                 let heights = model::reflected_heights(p);
                 let mut refl = IlluminationVolumes::build_reflected(&self.mesh, sun, &e, &n, &heights);
@@ -236,13 +239,22 @@ impl Frame {
                 let n = super::splat::splat_small(&mut cut, &Stack::floor(scene, Some(d)));
                 Some((cut, n))
             });
-            (slabs, floor, reflected.join().expect("reflected volumes thread"))
+            let read_texels = (0..planes_drawn)
+                .map(|j| masks.marked_texels(j, self.under.size))
+                .collect();
+            (
+                slabs,
+                read_texels,
+                floor,
+                reflected.join().expect("reflected volumes thread"),
+            )
         });
         let (reflected, reflected_keys, reflected_volumes) = reflected;
         let (slabs, splatted): (Vec<SlabVertices>, Vec<usize>) = slabs.into_iter().unzip();
         let splatted = splatted.iter().sum::<usize>() + floor.as_ref().map_or(0, |f| f.1);
         Volumes {
             slabs,
+            read_texels,
             floor: floor.map(|f| f.0),
             splatted,
             reflected,

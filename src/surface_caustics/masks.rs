@@ -102,6 +102,25 @@ impl PlaneMasks {
         }
     }
 
+    /// The texels of plane `j`'s tile that hold every marked cell, as (x0, y0, width, height)
+    /// within the tile of `size`² texels (None: nothing marked): all that the sliced object
+    /// images can read there (the stack's rectangle is square; cell c covers the texels
+    /// ⌊c size / n⌋ … ⌈(c + 1) size / n⌉ − 1, and the marks are grown by a cell), so all that
+    /// needs clearing.
+    pub fn marked_texels(&self, j: usize, size: usize) -> Option<[usize; 4]> {
+        let m = self.planes.get(j)?;
+        let n = m.n as i64;
+        let span = |hit: &dyn Fn(i64) -> bool| {
+            let first = (0..n).find(|&c| hit(c))?;
+            let last = (0..n).rev().find(|&c| hit(c))?;
+            let (a, b) = (first as usize * size / m.n, ((last as usize + 1) * size).div_ceil(m.n));
+            Some((a, b.min(size) - a))
+        };
+        let (x, w) = span(&|c| m.any((c, 0), (c, n - 1)))?;
+        let (y, h) = span(&|c| m.any((0, c), (n - 1, c)))?;
+        Some([x, y, w, h])
+    }
+
     /// Whether the (u, v) box lo..hi of plane `j` meets a marked cell.
     pub fn touches(&self, j: usize, lo: Vec2, hi: Vec2) -> bool {
         let Some(m) = self.planes.get(j) else {
@@ -179,5 +198,22 @@ mod tests {
             "half-way between the triangles: nothing to read"
         );
         assert!(!masks.touches(99, uv, uv), "no such plane");
+        // The texels to clear: every texel a point of the triangle reads on plane 2 lies in
+        // the box, which is a small part of the tile; plane 0 has none.
+        let size = st.size;
+        let [x, y, w, h] = masks.marked_texels(2, size).expect("plane 2 is read");
+        assert!(w * h < size * size / 16, "{w} × {h} of {size}²");
+        for (wa, wb) in [(0.2, 0.3), (0.5, 0.1), (0.1, 0.8), (0.0, 0.0), (1.0, 0.0), (0.0, 1.0)] {
+            let q = tri[0] + (tri[1] - tri[0]) * wa + (tri[2] - tri[0]) * wb;
+            let m = q + dir * ((-2.0 * st.step - q.z) / dir.z);
+            let t = ((st.uv(m) - st.rect_min) / st.rect_size * size as f32).floor();
+            let (tx, ty) = (t.x as usize, t.y as usize);
+            assert!(
+                (x..x + w).contains(&tx) && (y..y + h).contains(&ty),
+                "texel ({tx}, {ty}) outside {x}, {y}, {w} × {h}"
+            );
+        }
+        assert_eq!(masks.marked_texels(0, size), None);
+        assert_eq!(masks.marked_texels(99, size), None);
     }
 }

@@ -137,12 +137,19 @@ impl SurfaceCaustics {
                     name: "slabs: cross-sections S′",
                     thesis: "§5.1: triangles where the illumination volumes meet each sample plane (the slabs' boundaries), intensity E_h (flux conservation, attenuation), additive, plane j into tile j",
                     target: &t.caustic,
-                    clear: Clear::ALL,
+                    // Per tile only the texels the object images can read are cleared
+                    // (`PlaneMasks::marked_texels`; ~30% of the atlas on fig12a and fig12b):
+                    // the cross-sections drawn outside them add to texels nothing reads.
+                    clear: Clear::NONE,
                     state: ADD,
                 },
             )?;
-            if let Some(geo) = &geo {
-                for (k, &(first, count)) in ranges.iter().enumerate() {
+            for (k, &(first, count)) in ranges.iter().enumerate() {
+                let Some([x, y, w, h]) = vols.read_texels[k] else {
+                    continue; // nothing reads this plane: none of its cross-sections was kept
+                };
+                pass.clear_color_rect([x, y + k * st.size, w, h], [0.0; 4]);
+                if let (Some(geo), true) = (&geo, count > 0) {
                     let mut cu: Vec<(&str, Uniform)> = st.slice_uniforms(k, p.planes + 1).to_vec();
                     cu.push(("tile_px", Uniform::Int(st.size as i32)));
                     pass.draw_range(&pr.cross_section, geo, &cu, first, count)?;
