@@ -454,6 +454,17 @@ fn pipeline_counts_count_primitives_and_fragments() {
     );
 }
 
+/// A pass into `target` that only clears (`clear`).
+fn clearing(target: &FloatTarget, clear: Clear) -> PassDesc<'_> {
+    PassDesc {
+        name: "clear",
+        thesis: "-",
+        target,
+        clear,
+        state: RenderState::OVERWRITE,
+    }
+}
+
 /// `Pass::clear_attachment` clears one colour attachment of a multiple-render-target FBO and
 /// leaves the others as they were (the sliced object images clear only their aux image);
 /// `Clear::DEPTH_STENCIL` clears no colour; an R32F target (`FloatTarget::red`, the shadow
@@ -467,13 +478,7 @@ fn one_attachment_cleared_alone_and_red_targets() {
         depth: Some(1.0),
         stencil: Some(0),
     };
-    let desc = |clear| PassDesc {
-        name: "clear",
-        thesis: "-",
-        target: &t,
-        clear,
-        state: RenderState::OVERWRITE,
-    };
+    let desc = |clear| clearing(&t, clear);
     Pass::begin(&c, desc(all(3.0))).unwrap().end().unwrap();
     let mut p = Pass::begin(&c, desc(Clear::DEPTH_STENCIL)).unwrap();
     p.clear_attachment(1, [0.5, 0.25, 0.125, 2.0]);
@@ -526,13 +531,7 @@ fn a_scissored_clear_clears_its_rectangle_only() {
     let c = ctx(BackendChoice::Auto);
     let (w, h) = (5, 4);
     let t = FloatTarget::with_attachments(&c, "two", w, h, 2).unwrap();
-    let desc = |clear| PassDesc {
-        name: "clear",
-        thesis: "-",
-        target: &t,
-        clear,
-        state: RenderState::OVERWRITE,
-    };
+    let desc = |clear| clearing(&t, clear);
     let five = Clear {
         color: Some([5.0; 4]),
         depth: Some(1.0),
