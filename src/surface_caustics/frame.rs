@@ -156,13 +156,14 @@ impl Frame {
                 let keep = match self.above_occupancy() {
                     None => Vec::new(),
                     Some(occ) => {
+                        let span = [0, 1.min(heights.len()), heights.len()];
                         let mut keep = Vec::new();
                         for t in 0..refl.volume_count() {
                             if !(0..refl.bands()).any(|b| refl.flux(t, b) > 0.0) {
                                 continue;
                             }
                             // The whole volume's box first: most volumes miss the objects.
-                            let c = spanning_corners(&refl, t, [0, 1.min(heights.len()), heights.len()]);
+                            let c = spanning_corners(&refl, t, span);
                             let (a, b) = c.iter().fold((c[0], c[0]), |(a, b), q| (a.min(*q), b.max(*q)));
                             if !occ.meets_box(a - Vec3::splat(ROUNDING), b + Vec3::splat(ROUNDING)) {
                                 continue;
@@ -206,15 +207,17 @@ impl Frame {
             // (most of the mesh is far from the objects); then plane by plane as before.
             let near_stack: Vec<usize> = match planes_drawn {
                 0 => Vec::new(),
-                n => (0..vols.volume_count())
-                    .filter(|&t| lit(t))
-                    .filter(|&t| {
-                        let span = [0, planes.stack[1.min(n - 1)], planes.stack[n - 1]];
-                        let uv = spanning_corners(&vols, t, span).map(|q| self.under.uv(q));
-                        let (lo, hi) = uv.iter().fold((uv[0], uv[0]), |(a, b), q| (a.min(*q), b.max(*q)));
-                        self.under.covers(lo, hi, 2.0 * texel + ROUNDING)
-                    })
-                    .collect(),
+                n => {
+                    let span = [0, planes.stack[1.min(n - 1)], planes.stack[n - 1]];
+                    (0..vols.volume_count())
+                        .filter(|&t| lit(t))
+                        .filter(|&t| {
+                            let uv = spanning_corners(&vols, t, span).map(|q| self.under.uv(q));
+                            let (lo, hi) = uv.iter().fold((uv[0], uv[0]), |(a, b), q| (a.min(*q), b.max(*q)));
+                            self.under.covers(lo, hi, 2.0 * texel + ROUNDING)
+                        })
+                        .collect()
+                }
             };
             let slabs: Vec<(SlabVertices, usize)> = (0..planes_drawn)
                 .map(|j| {
