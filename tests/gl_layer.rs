@@ -552,3 +552,65 @@ fn a_scissored_clear_clears_its_rectangle_only() {
         }
     }
 }
+
+/// `Pass::set_scissor` limits the draws that follow to its rectangle, across state changes and
+/// the pass's clears (which themselves ignore it: `clear_stencil` clears the whole stencil,
+/// `clear_color_rect` its own rectangle), until lifted (figure 7's batches are scissored to the
+/// tiles they can light).
+#[test]
+fn a_scissor_limits_the_draws_across_states_and_clears() {
+    let c = ctx(BackendChoice::Auto);
+    let (w, h) = (8, 6);
+    let t = FloatTarget::new(&c, "scissored", w, h).unwrap();
+    let prog = flat_program(&c);
+    let full = quad(-1.0, 1.0, -1.0, 1.0, 0.0, true);
+    let full = Geometry::new(&c, "full screen", Primitive::Triangles, &[(0, 3, &full)], None).unwrap();
+    let u = [
+        ("transform", Uniform::Mat4(IDENTITY)),
+        ("colour", Uniform::Vec4([1.0; 4])),
+    ];
+    let add = RenderState::plain(Some(Blend::ADD), None, false, true);
+    // The stencil 1 everywhere first.
+    let mark = RenderState {
+        stencil: Some(StencilState {
+            func: CompareFunc::Always,
+            reference: 1,
+            mask: 0xff,
+            fail: StencilOp::Keep,
+            depth_fail: StencilOp::Keep,
+            pass: StencilOp::Replace,
+            write_mask: 0xff,
+        }),
+        ..add
+    };
+    let mut p = Pass::begin(&c, clearing(&t, Clear::ALL)).unwrap();
+    p.set_state(mark);
+    p.set_scissor(Some([2, 1, 3, 2])); // x 2..5, y 1..3
+    p.draw(&prog, &full, &u, 1).unwrap(); // 1 inside
+    p.set_state(add);
+    p.draw(&prog, &full, &u, 1).unwrap(); // 2 inside: the scissor stayed
+    p.clear_stencil(0);
+    p.draw(&prog, &full, &u, 1).unwrap(); // 3 inside
+    p.clear_color_rect([0, 0, 1, 1], [7.0; 4]);
+    p.draw(&prog, &full, &u, 1).unwrap(); // 4 inside
+    p.set_scissor(None);
+    p.draw(&prog, &full, &u, 1).unwrap(); // +1 everywhere
+    p.end().unwrap();
+    let got = t.read_rgba(&c).unwrap();
+    for y in 0..h {
+        for x in 0..w {
+            let inside = (2..5).contains(&x) && (1..3).contains(&y);
+            let want = match (x, y) {
+                (0, 0) => 8.0,
+                _ if inside => 5.0,
+                _ => 1.0,
+            };
+            assert_eq!(got[(y * w + x) * 4], want, "pixel ({x}, {y})");
+        }
+    }
+    // The stencil was set inside the rectangle only, and cleared whole by `clear_stencil`.
+    assert!(
+        t.read_stencil(&c).unwrap().iter().all(|&s| s == 0),
+        "stencil cleared whole"
+    );
+}

@@ -51,6 +51,8 @@ pub struct Pass<'a> {
     desc: PassDesc<'a>,
     /// The state now applied (the pass's, or the last [`Pass::set_state`]).
     state: RenderState,
+    /// The scissor rectangle now applied ([`Pass::set_scissor`]; None: off).
+    scissor: Option<[usize; 4]>,
     draws: Vec<String>,
 }
 
@@ -87,6 +89,7 @@ impl<'a> Pass<'a> {
         Ok(Pass {
             ctx,
             state: desc.state,
+            scissor: None,
             desc,
             draws: Vec::new(),
         })
@@ -140,26 +143,58 @@ impl<'a> Pass<'a> {
         Ok(())
     }
 
-    /// Changes the render state between draws of the pass (recorded in the trace).
+    /// Changes the render state between draws of the pass (recorded in the trace); the
+    /// scissor rectangle stays.
     pub fn set_state(&mut self, state: RenderState) {
-        state.apply(self.ctx.gl());
         self.state = state;
+        self.reapply();
         if self.ctx.tracing() {
             self.draws.push(format!("  state →\n{}", state.describe()));
         }
     }
 
-    /// Clears the stencil to `value` between draws (all stencil bits, no scissor), then
-    /// re-applies the current state.
+    /// Limits the following draws to the rectangle `[x, y, width, height]` (pixels from the
+    /// lower left; glScissor), or lifts the limit (None), until the next call; the clears of
+    /// the pass ignore it.
+    pub fn set_scissor(&mut self, rect: Option<[usize; 4]>) {
+        if rect == self.scissor {
+            return;
+        }
+        self.scissor = rect;
+        self.reapply();
+        if self.ctx.tracing() {
+            self.draws.push(match rect {
+                Some([x, y, w, h]) => format!("  scissor → x {x}, y {y}, {w} × {h}"),
+                None => "  scissor → off".to_string(),
+            });
+        }
+    }
+
+    /// Applies the current state and scissor (after a clear changed the masks).
+    fn reapply(&self) {
+        let gl = self.ctx.gl();
+        self.state.apply(gl); // scissor off
+        if let Some([x, y, w, h]) = self.scissor {
+            // SAFETY: setting the scissor rectangle of the bound FBO.
+            unsafe {
+                gl.enable(glow::SCISSOR_TEST);
+                gl.scissor(x as i32, y as i32, w as i32, h as i32);
+            }
+        }
+    }
+
+    /// Clears the stencil to `value` between draws (all stencil bits, the whole target: no
+    /// scissor), then re-applies the current state and scissor.
     pub fn clear_stencil(&mut self, value: i32) {
         let gl = self.ctx.gl();
-        // SAFETY: clearing the bound FBO's stencil with its write mask on.
+        // SAFETY: clearing the bound FBO's stencil with its write mask on and no scissor.
         unsafe {
+            gl.disable(glow::SCISSOR_TEST);
             gl.stencil_mask(0xff);
             gl.clear_stencil(value);
             gl.clear(glow::STENCIL_BUFFER_BIT);
         }
-        self.state.apply(gl);
+        self.reapply();
         if self.ctx.tracing() {
             self.draws.push(format!("  clear: stencil {value}"));
         }
@@ -170,12 +205,13 @@ impl<'a> Pass<'a> {
     /// and stencil because it reads an attachment only where another says it was written.
     pub fn clear_attachment(&mut self, i: usize, value: [f32; 4]) {
         let gl = self.ctx.gl();
-        // SAFETY: clearing a draw buffer of the bound FBO with its colour mask on.
+        // SAFETY: clearing a draw buffer of the bound FBO with its colour mask on, no scissor.
         unsafe {
+            gl.disable(glow::SCISSOR_TEST);
             gl.color_mask(true, true, true, true);
             gl.clear_buffer_f32_slice(glow::COLOR, i as u32, &value);
         }
-        self.state.apply(gl);
+        self.reapply();
         if self.ctx.tracing() {
             self.draws
                 .push(format!("  clear: COLOR_ATTACHMENT{i} only, colour {value:?}"));
@@ -184,7 +220,7 @@ impl<'a> Pass<'a> {
 
     /// Clears every colour attachment to `value` inside the rectangle `[x, y, width, height]`
     /// (pixels from the lower left; a scissored glClear), then re-applies the current state
-    /// (scissor off): for a target of which a pass reads only known parts.
+    /// and scissor: for a target of which a pass reads only known parts.
     pub fn clear_color_rect(&mut self, [x, y, w, h]: [usize; 4], value: [f32; 4]) {
         let gl = self.ctx.gl();
         // SAFETY: a scissored colour clear of the bound FBO with its colour mask on.
@@ -194,9 +230,8 @@ impl<'a> Pass<'a> {
             gl.color_mask(true, true, true, true);
             gl.clear_color(value[0], value[1], value[2], value[3]);
             gl.clear(glow::COLOR_BUFFER_BIT);
-            gl.disable(glow::SCISSOR_TEST);
         }
-        self.state.apply(gl);
+        self.reapply();
         if self.ctx.tracing() {
             self.draws.push(format!(
                 "  clear: colour {value:?} in x {x}, y {y}, {w} × {h} (scissored)"
@@ -207,8 +242,11 @@ impl<'a> Pass<'a> {
     /// Ends the pass: restores the neutral state, records the trace and checks GL errors.
     pub fn end(self) -> Result<(), GlError> {
         let d = &self.desc;
-        // SAFETY: unbinding the FBO.
-        unsafe { self.ctx.gl().bind_framebuffer(glow::FRAMEBUFFER, None) };
+        // SAFETY: lifting the scissor, unbinding the FBO.
+        unsafe {
+            self.ctx.gl().disable(glow::SCISSOR_TEST);
+            self.ctx.gl().bind_framebuffer(glow::FRAMEBUFFER, None);
+        }
         self.ctx.record_trace(|n| {
             let c = d.clear;
             let clear = match (c.color, c.depth, c.stencil) {

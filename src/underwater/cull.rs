@@ -59,6 +59,8 @@ pub const MARGIN_ABS: f32 = 1e-3;
 
 /// Per tile the nearest and farthest view depth of the scene surfaces (module docs).
 pub struct DepthTiles {
+    /// Tiles a row.
+    tiles_x: usize,
     /// Nearest surface view depth over the tile's pixels (+∞ when none).
     near: Vec<f32>,
     /// Farthest surface view depth over the tile's pixels (−∞ when none).
@@ -71,6 +73,7 @@ impl DepthTiles {
     pub fn from_gbuffer(gbuffer: &[f32], width: usize, height: usize, cam: &CameraFrame) -> DepthTiles {
         let (tx, ty) = (width.div_ceil(TILE), height.div_ceil(TILE));
         let mut out = DepthTiles {
+            tiles_x: tx,
             near: vec![f32::INFINITY; tx * ty],
             far: vec![f32::NEG_INFINITY; tx * ty],
         };
@@ -124,9 +127,20 @@ fn depth_bounds(corners: &[Vec3; 6], cam: &CameraFrame) -> (f32, f32) {
 }
 
 impl DepthTiles {
-    /// Whether a surface point of some tile of `tiles` can lie at a view depth in [lo, hi].
-    fn meets(&self, tiles: &[usize], lo: f32, hi: f32) -> bool {
-        tiles.iter().any(|&i| self.near[i] <= hi && self.far[i] >= lo)
+    /// The box `[x0, y0, x1, y1]` (tiles, inclusive) of the tiles of `tiles` where a surface
+    /// point can lie at a view depth in [lo, hi]; None when there are none.
+    fn meeting_box(&self, tiles: &[usize], lo: f32, hi: f32) -> Option<[usize; 4]> {
+        let mut out: Option<[usize; 4]> = None;
+        for &i in tiles {
+            if self.near[i] <= hi && self.far[i] >= lo {
+                let (x, y) = (i % self.tiles_x, i / self.tiles_x);
+                out = Some(match out {
+                    None => [x, y, x, y],
+                    Some(r) => [r[0].min(x), r[1].min(y), r[2].max(x), r[3].max(y)],
+                });
+            }
+        }
+        out
     }
 }
 
@@ -150,15 +164,15 @@ pub fn caustic_batches(
                 continue;
             };
             let (lo, hi) = depth_bounds(corners, cam);
-            if depth.meets(&tiles, lo, hi) {
-                out.push((*index, near, tiles.clone()));
+            if let Some(lit) = depth.meeting_box(&tiles, lo, hi) {
+                out.push((*index, near, tiles.clone(), lit));
             }
         }
         out
     });
     let mut batcher = Batcher::new(width, height);
-    for (index, near, tiles) in kept.iter().flatten() {
-        batcher.push(*index, tiles, *near);
+    for (index, near, tiles, lit) in kept.iter().flatten() {
+        batcher.push(*index, tiles, *near, *lit);
     }
     batcher.finish()
 }
@@ -217,8 +231,8 @@ pub fn cull(
                 // On screen (module docs: no depth culling for the shafts), and not wholly
                 // under the floor.
                 shaft.push((index, under_floor.is_none_or(|f| !f.holds(&corners))));
-                if caustics && depth.meets(&tiles, lo, hi) {
-                    kept.push((index, near, tiles.clone()));
+                if let Some(lit) = caustics.then(|| depth.meeting_box(&tiles, lo, hi)).flatten() {
+                    kept.push((index, near, tiles.clone(), lit));
                 }
             }
         }
@@ -229,8 +243,8 @@ pub fn cull(
         for &(index, on) in shaft {
             shafts[index] = on;
         }
-        for (index, near, tiles) in kept {
-            batcher.push(*index, tiles, *near);
+        for (index, near, tiles, lit) in kept {
+            batcher.push(*index, tiles, *near, *lit);
         }
     }
     let batches = batcher.finish();
@@ -271,5 +285,33 @@ mod tests {
         assert!(f.holds(&slab(-6.0, 0.0)), "top on the floor's plane");
         assert!(!f.holds(&slab(-5.999, 0.0)), "top above the floor");
         assert!(!f.holds(&slab(-6.0, 39.9)), "past the floor's extent");
+    }
+
+    /// The box of the tiles whose depth range meets [lo, hi]; a batch's box is the union of
+    /// its sub-volumes' boxes and its scissor their pixels, clipped to the image (a 10 × 7
+    /// image: tiles of 4 pixels, the last row and column partial).
+    #[test]
+    fn lit_tiles_bound_the_batches_scissor() {
+        // 3 × 2 tiles; tile (1, 0) at depth 2–3, tile (2, 1) at 5–6, the others empty.
+        let mut d = DepthTiles {
+            tiles_x: 3,
+            near: vec![f32::INFINITY; 6],
+            far: vec![f32::NEG_INFINITY; 6],
+        };
+        (d.near[1], d.far[1]) = (2.0, 3.0);
+        (d.near[5], d.far[5]) = (5.0, 6.0);
+        let all: Vec<usize> = (0..6).collect();
+        assert_eq!(d.meeting_box(&all, 2.5, 2.6), Some([1, 0, 1, 0]));
+        assert_eq!(d.meeting_box(&all, 0.0, 10.0), Some([1, 0, 2, 1]));
+        assert_eq!(d.meeting_box(&all, 3.5, 4.5), None, "between the two depths");
+        assert_eq!(d.meeting_box(&[0, 2, 3, 4], 0.0, 10.0), None, "only empty tiles");
+        let mut b = Batcher::new(10, 7);
+        b.push(0, &[1], false, [1, 0, 1, 0]);
+        b.push(1, &[5], false, [2, 1, 2, 1]);
+        let batches = b.finish();
+        assert_eq!(batches.len(), 1, "disjoint footprints share a batch");
+        assert_eq!(batches[0].lit_tiles, Some([1, 0, 2, 1]));
+        assert_eq!(batches[0].scissor((10, 7)), Some([4, 0, 6, 7]), "clipped to the image");
+        assert_eq!(Batch::default().scissor((10, 7)), None, "no bound: the whole image");
     }
 }

@@ -16,6 +16,31 @@ pub struct Batch {
     /// Whether a sub-volume of the batch reaches nearer than the near plane (its front faces
     /// may be clipped, leaving stencil bits set: clear after it).
     pub near: bool,
+    /// The tiles where its sub-volumes can light an object point, as their bounding box
+    /// `[x0, y0, x1, y1]` (tiles, inclusive; None: no bound known, the whole screen): figure
+    /// 7's passes of the batch are scissored to it ([`Batch::scissor`]).
+    pub lit_tiles: Option<[usize; 4]>,
+}
+
+impl Batch {
+    /// The pixel rectangle `[x, y, width, height]` (from the lower left) of [`Batch::lit_tiles`]
+    /// on a `width` × `height` image; None: the whole image.
+    ///
+    /// Exact: outside it no sub-volume of the batch can light a pixel (`underwater::cull`: the
+    /// object depth of each such tile misses every one of its sub-volumes covering it), and
+    /// there step 3's front faces reset every stencil bit step 2's back faces set (a closed
+    /// surface; a near-clipped one is cleared after the batch, unscissored), so the scissored
+    /// passes leave the same image and the same stencil.
+    pub fn scissor(&self, (width, height): (usize, usize)) -> Option<[usize; 4]> {
+        let [x0, y0, x1, y1] = self.lit_tiles?;
+        let (x, y) = (x0 * TILE, y0 * TILE);
+        Some([
+            x,
+            y,
+            ((x1 + 1) * TILE).min(width) - x,
+            ((y1 + 1) * TILE).min(height) - y,
+        ])
+    }
 }
 
 /// First-fit assignment of sub-volumes to batches by the tiles of their footprints (module
@@ -38,9 +63,10 @@ impl Batcher {
         }
     }
 
-    /// Puts sub-volume `index` (footprint `tiles`, [`Batch::near`] flag `near`) into the lowest
-    /// batch that uses none of its tiles.
-    pub(in crate::underwater) fn push(&mut self, index: usize, tiles: &[usize], near: bool) {
+    /// Puts sub-volume `index` (footprint `tiles`, [`Batch::near`] flag `near`, the box of the
+    /// tiles it can light `lit`, as [`Batch::lit_tiles`]) into the lowest batch that uses none
+    /// of its tiles.
+    pub(in crate::underwater) fn push(&mut self, index: usize, tiles: &[usize], near: bool, lit: [usize; 4]) {
         let (used, free) = (&mut self.used, &mut self.free);
         free.clear();
         for &i in tiles {
@@ -66,8 +92,13 @@ impl Batcher {
         if self.out.len() <= k {
             self.out.resize_with(k + 1, Batch::default);
         }
-        self.out[k].slabs.push(index);
-        self.out[k].near |= near;
+        let b = &mut self.out[k];
+        b.slabs.push(index);
+        b.near |= near;
+        b.lit_tiles = Some(match b.lit_tiles {
+            None => lit,
+            Some(r) => [r[0].min(lit[0]), r[1].min(lit[1]), r[2].max(lit[2]), r[3].max(lit[3])],
+        });
     }
 
     pub(in crate::underwater) fn finish(self) -> Vec<Batch> {

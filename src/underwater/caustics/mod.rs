@@ -111,6 +111,8 @@ pub struct Batched {
     pub ranges: Vec<[(usize, usize); 2]>,
     /// Per batch: [`Batch::near`].
     pub near: Vec<bool>,
+    /// Per batch: [`Batch::scissor`].
+    pub scissors: Vec<Option<[usize; 4]>>,
 }
 
 /// What `glsl/underwater/caustic.frag` needs to evaluate the volume model at an object point
@@ -240,6 +242,7 @@ pub struct BatchedArrays {
     idx: Vec<u32>,
     ranges: Vec<[(usize, usize); 2]>,
     near: Vec<bool>,
+    scissors: Vec<Option<[usize; 4]>>,
 }
 
 /// The closed outward surfaces of the batches' sub-volumes for band group `group`: per
@@ -348,6 +351,7 @@ pub fn batched_arrays(
         idx,
         ranges,
         near: batches.iter().map(|b| b.near).collect(),
+        scissors: batches.iter().map(|b| b.scissor(facing.size)).collect(),
     })
 }
 
@@ -369,6 +373,7 @@ impl BatchedArrays {
             geometry,
             ranges: self.ranges,
             near: self.near,
+            scissors: self.scissors,
         })
     }
 }
@@ -390,7 +395,8 @@ pub fn stencil_program(ctx: &Context) -> Result<Program, GlError> {
 /// the objects, step 1, and whose stencil is 0): per batch the back faces with `back`'s
 /// program and uniforms set stencil 1 behind the objects, then the front faces with `front`'s
 /// add their light where stencil = 1 and reset it. The stencil is cleared after a batch with
-/// a near-clipped sub-volume (module docs).
+/// a near-clipped sub-volume (module docs). Each batch's two draws are scissored to the tiles
+/// its sub-volumes can light ([`Batch::scissor`]: the same image, fewer fragments).
 pub fn stencil_passes(
     ctx: &Context,
     (name, thesis): (&str, &str),
@@ -411,11 +417,12 @@ pub fn stencil_passes(
     )?;
     let g = &batched.geometry;
     let mut dirty = false;
-    for (&[(b0, bn), (f0, fn_)], &near) in batched.ranges.iter().zip(&batched.near) {
+    for ((&[(b0, bn), (f0, fn_)], &near), &scissor) in batched.ranges.iter().zip(&batched.near).zip(&batched.scissors) {
         if dirty {
             pass.clear_stencil(0);
         }
         dirty = near;
+        pass.set_scissor(scissor);
         pass.set_state(BACK_FACES);
         pass.draw_range(back.0, g, back.1, b0, bn)?;
         pass.set_state(FRONT_FACES);
