@@ -30,8 +30,9 @@
 //!    each slab k the objects projected onto tile k of the image atlas, clipped to the slab by
 //!    the near and far planes (the slab's offsets are the depth range), each texel the object's
 //!    radiance lit by the caustic of the slab's two planes interpolated in depth
-//!    (`glsl/surface_caustics/object_under.frag`) and its depth. Then `floor: cross-sections` and `floor image` (the floor plane is exact,
-//!    not sliced).
+//!    (`glsl/surface_caustics/object_under.frag`) and its depth. Then `floor: cross-sections`:
+//!    the volumes cut at the floor's depth into the floor's caustic target (the floor plane is
+//!    exact, not sliced; its radiance is evaluated in step 6 where a refracted ray meets it).
 //! 4. `reflection slabs` — the parts above the water between vertical planes along the
 //!    camera's horizontal forward direction, lit by the sun and sky, clipped to their slab.
 //! 5. Reflective caustics (§5.2 with §4.2's figure 7): `reflective caustics: objects' depth`
@@ -48,7 +49,10 @@
 //!    (`resolve.frag`): the surface's reflected ray from its normal, the lookups in the stacks
 //!    (first covered slab along the ray, `stacks.glsl`, skipping the slabs the ray crosses
 //!    outside the images' rectangle), composited with Fresnel, the water's attenuation and
-//!    colour, and the sky; where nothing was drawn, the sky and the flat sea z = 0 beyond the
+//!    colour, and the sky (a refracted ray that meets no slab's object meets the floor: its
+//!    radiance from the floor's caustic texel there, with the water shadow map and the
+//!    ambient light, `floor_radiance` in `water_shade.glsl`); where nothing was drawn, the sky
+//!    and the flat sea z = 0 beyond the
 //!    mesh with the same mapping (the floor beyond its image is lit by the ambient light only,
 //!    as in the reference: no sun ray is traced there).
 //!
@@ -111,7 +115,6 @@ struct Programs {
     /// The same writing E_h only, for the floor's caustics.
     floor_cross_section: Program,
     object_under: Program,
-    floor: Program,
     object_above: Program,
     gbuffer: Program,
     stencil: Program,
@@ -134,8 +137,9 @@ struct Targets {
     refl_shadow: FloatTarget,
     caustic: FloatTarget,
     under: FloatTarget,
+    /// The volumes cut at the floor's depth (E_h), over the surface's extent; the view
+    /// evaluates the floor's radiance from it where a refracted ray meets the floor.
     floor_caustic: FloatTarget,
-    floor: FloatTarget,
     above: FloatTarget,
     gbuffer: FloatTarget,
     reflective: FloatTarget,
@@ -252,7 +256,6 @@ impl SurfaceCaustics {
                 s * p.planes,
             )?,
             floor_caustic: FloatTarget::new(ctx, "floor caustics (E_h)", f, f)?,
-            floor: FloatTarget::new(ctx, "floor image (radiance)", f, f)?,
             above: mrt(
                 "sliced object images above the water (radiance, offset)",
                 s,

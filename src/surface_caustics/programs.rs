@@ -74,6 +74,7 @@ pub(super) fn surface_shading_uses(name: &str) -> bool {
 pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
     use UniformKind::*;
     let light = crate::glsl!("surface_caustics/light.glsl");
+    let shadow = crate::glsl!("surface_caustics/shadow.glsl");
     let tile = crate::glsl!("surface_caustics/tile.glsl");
     let cam = crate::glsl!("common/camera.glsl");
     let view = || crate::glsl!("surface_caustics/view.vert");
@@ -94,7 +95,7 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
         ("water_colour", Vec4),
         ("under_img", Sampler2d),
         ("under_aux", Sampler2d),
-        ("floor_img", Sampler2d),
+        ("floor_caustic", Sampler2d),
         ("floor_rect_min", Vec2),
         ("floor_rect_size", Vec2),
         ("floor_depth", Float),
@@ -105,6 +106,7 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
     ];
     let stack = [Vec3, Vec3, Vec3, Vec2, Vec2, Vec2, Int, Int];
     shade_u.extend(UNDER.into_iter().zip(stack));
+    shade_u.extend(water.iter().copied());
     shade_u.extend(crate::render::SURFACE_LIGHT_UNIFORMS);
     // The same with the stack above the water (ABOVE_STACK 1).
     let mut shade_above_u = shade_u.clone();
@@ -120,6 +122,7 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
         crate::glsl!("surface_caustics/resolve.frag").with_libraries(&[
             cam,
             crate::glsl!("common/surface_light.glsl"),
+            shadow,
             crate::glsl!("surface_caustics/stacks.glsl"),
             crate::glsl!("surface_caustics/water_shade.glsl"),
         ])
@@ -177,7 +180,7 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
         object_under: Program::new(
             ctx,
             slice(),
-            crate::glsl!("surface_caustics/object_under.frag").with_libraries(&[light, tile]),
+            crate::glsl!("surface_caustics/object_under.frag").with_libraries(&[light, shadow, tile]),
             &with(
                 &[
                     ("tile_px", Int),
@@ -193,28 +196,10 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
                 &[&SLICE_UNIFORMS, &water],
             ),
         )?,
-        floor: Program::new(
-            ctx,
-            crate::glsl!("common/fullscreen.vert"),
-            crate::glsl!("surface_caustics/floor.frag").with_libraries(&[light]),
-            &with(
-                &[
-                    ("rect_min", Vec2),
-                    ("rect_size", Vec2),
-                    ("floor_depth", Float),
-                    ("floor_albedo", Vec4),
-                    ("floor_pattern", Int),
-                    ("caustic_e", Sampler2d),
-                    ("ambient0", Vec4),
-                    ("k_d", Vec4),
-                ],
-                &[&water],
-            ),
-        )?,
         object_above: Program::new(
             ctx,
             slice(),
-            crate::glsl!("surface_caustics/object_above.frag").with_libraries(&[light, tile]),
+            crate::glsl!("surface_caustics/object_above.frag").with_libraries(&[light, shadow, tile]),
             &with(
                 &[
                     ("tile_px", Int),
@@ -255,7 +240,7 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
         object_view: Program::new(
             ctx,
             view(),
-            crate::glsl!("surface_caustics/object_view.frag").with_libraries(&[light]),
+            crate::glsl!("surface_caustics/object_view.frag").with_libraries(&[light, shadow]),
             &with(
                 &[
                     ("view_projection", Mat4),

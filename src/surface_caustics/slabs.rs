@@ -196,12 +196,14 @@ impl SurfaceCaustics {
             Some(f) => group_geometry(ctx, "floor cross-sections S′", f, &f.e_h, gi, None),
             None => Ok(None),
         })?;
-        timer.time(ctx, "floor image", || {
-            let (rect_min, rect_size) = Frame::floor_rect(&self.scene);
+        timer.time(ctx, "floor caustics", || {
             let frame = super::slices::Stack::floor(&self.scene, fr.floor_depth);
             let mut cu: Vec<(&str, Uniform)> = frame.slice_uniforms(0, 1).to_vec();
             cu.push(("tile_px", Uniform::Int(p.floor_size as i32)));
             let draws: Vec<Draw> = geo.iter().map(|o| (&pr.floor_cross_section, o, &cu[..])).collect();
+            // The view evaluates the floor's radiance from this target where a refracted ray
+            // meets the floor (`floor_radiance` in water_shade.glsl): on fig12b a floor image of
+            // all its 1024² texels took ~20 ms, for the ~200 000 pixels that read one.
             run(
                 ctx,
                 (
@@ -212,31 +214,6 @@ impl SurfaceCaustics {
                 Clear::ALL,
                 ADD,
                 &draws,
-            )?;
-            let pattern = self.floor_pattern();
-            let mut fu = vec![
-                ("rect_min", Uniform::Vec2(rect_min.to_array())),
-                ("rect_size", Uniform::Vec2(rect_size.to_array())),
-                ("floor_depth", Uniform::Float(fr.floor_depth.unwrap_or(0.0))),
-                ("floor_albedo", Uniform::Vec4(g.floor_albedo)),
-                ("floor_pattern", Uniform::Int(pattern)),
-                ("caustic_e", Uniform::Texture(t.floor_caustic.color_at(0))),
-                ("ambient0", Uniform::Vec4(g.ambient0)),
-                ("k_d", Uniform::Vec4(g.k_d)),
-            ];
-            fu.extend(shadow_values("water", &fr.water_frame, &t.water_shadow));
-            run(
-                ctx,
-                (
-                    "floor image",
-                    "§5.1: the floor plane's radiance, lit by its caustics, as the last image under the slices",
-                ),
-                &t.floor,
-                // The full-screen quad writes every texel: no clear needed (llvmpipe clears
-                // RGBA32F texel by texel).
-                Clear::NONE,
-                RenderState::plain(None, None, false, true),
-                &[(&pr.floor, &self.quad, &fu[..])],
             )
         })?;
         Ok(())

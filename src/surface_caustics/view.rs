@@ -80,7 +80,7 @@ impl SurfaceCaustics {
             ("water_colour", Uniform::Vec4(g.water_colour)),
             ("under_img", Uniform::Texture(t.under.color_at(0))),
             ("under_aux", Uniform::Texture(t.under.color_at(1))),
-            ("floor_img", Uniform::Texture(t.floor.color_at(0))),
+            ("floor_caustic", Uniform::Texture(t.floor_caustic.color_at(0))),
             ("floor_rect_min", Uniform::Vec2(floor_min.to_array())),
             ("floor_rect_size", Uniform::Vec2(floor_size.to_array())),
             ("floor_depth", Uniform::Float(fr.floor_depth.unwrap_or(0.0))),
@@ -90,6 +90,7 @@ impl SurfaceCaustics {
             ("k_d", Uniform::Vec4(g.k_d)),
         ];
         su.extend(fr.under.lookup_uniforms(&UNDER));
+        su.extend(shadow_values("water", &fr.water_frame, &t.water_shadow));
         // Nothing above the water: the programs without that stack, and without its uniforms.
         let above = fr.above.count > 0;
         if above {
