@@ -554,7 +554,8 @@ fn waves_and_the_sea_beyond_the_mesh_match_the_reference() {
 
 /// fig12b's statue under the water (its legs and base, 0.6 m down, seen through the waves in
 /// front of it): the caustic irradiance under the matched comparison at 160 × 120 (8 × 8
-/// sub-pixels), measured 5.1% (bias +0.8%, 86 pixels; 320 × 240: 8.7%, 421 pixels); the lookup
+/// sub-pixels), measured 5.1% (bias +0.9%, 85 pixels; the same with the 160 × 160-cell mesh the
+/// preset had before, bias +0.8%; 320 × 240 with that mesh: 8.7%, 421 pixels); the lookup
 /// alone 0.6%. Nearly every one of those pixels also reflects the statue's upper part: the
 /// second render dims only the part under the water (`dimmed_below_water`), so the reflection
 /// does not change between the two (with every albedo dimmed the reflection's change read as
@@ -583,8 +584,8 @@ fn fig12b_submerged_statue_caustics_match_the_reference() {
 /// tracing: direct sun (shadow map), sky, and the reflective caustics (§5.2: the reflected
 /// volumes with §4.2's stencil passes, the volume model evaluated at the object point as in §4;
 /// the reference traces the reflected sun rays and estimates their density on the statue).
-/// Measured (llvmpipe, 160×120, 1e6 rays/m²): per-pixel relative RMSE 0.132, mean −1.5% over
-/// 1153 pixels; with E interpolated on the front faces (the thesis's form, before the shading at
+/// Measured (llvmpipe, 160×120, 1e6 rays/m²): per-pixel relative RMSE 0.134, mean −1.4% over
+/// 1154 pixels (0.132, −1.5% with the 160 × 160-cell mesh of before); with E interpolated on the front faces (the thesis's form, before the shading at
 /// P) 0.438 and +2.9% — and the whole image at 320×240 went from 27.8% to 15.1% relative RMSE.
 /// Asserted: RMSE < 0.16, means within 2.5%, > 1000 pixels.
 #[test]
