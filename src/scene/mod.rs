@@ -150,7 +150,7 @@ pub struct SurfaceCausticsParams {
     pub spacing: f32,
     /// Texels per side of a sliced object image (default 256).
     pub slice_size: usize,
-    /// Texels per side of the floor's image (default 1024).
+    /// Texels per side of the floor's caustic target (default 1024), over the surface's extent.
     pub floor_size: usize,
     /// Vertical slabs cutting the parts above the water, for their reflection (default 16).
     pub reflection_planes: usize,

@@ -300,7 +300,7 @@ impl Frame {
         Occupancy::new(&tris, 32)
     }
 
-    /// The floor image's rectangle: the surface grid's extent.
+    /// The floor's caustic target's rectangle: the surface grid's extent.
     pub fn floor_rect(scene: &Scene) -> (Vec2, Vec2) {
         (scene.surface.min, scene.surface.max - scene.surface.min)
     }

@@ -4,7 +4,7 @@
 //! `crate::illumination`'s flux conservation). Rasterised as a triangle it adds E_h to the
 //! texels whose centres it covers, which is Φ only on average: near a focus the cross-sections
 //! shrink below a texel and each one lands whole on a texel or is lost, so the caustic network
-//! the ripples focus is sampled hit-or-miss. On fig12a's floor image (512² texels of 6.25 mm
+//! the ripples focus is sampled hit-or-miss. On fig12a's floor (512² texels of 6.25 mm
 //! over the basin) that noise was a fifth of the radiance error seen through the surface
 //! against the reference: 17.3% → 13.9% (8 × 8 box-filtered, 2 cm pixels, glints masked) with
 //! the splat; a threshold of ½ texel gave 14.8%, 2 texels 14.0%, 6 texels 17.0% (the splat's
