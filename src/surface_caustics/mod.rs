@@ -52,9 +52,8 @@
 //!    colour, and the sky (a refracted ray that meets no slab's object meets the floor: its
 //!    radiance from the floor's caustic texel there, with the water shadow map and the
 //!    ambient light, `floor_radiance` in `water_shade.glsl`); where nothing was drawn, the sky
-//!    and the flat sea z = 0 beyond the
-//!    mesh with the same mapping (the floor beyond its image is lit by the ambient light only,
-//!    as in the reference: no sun ray is traced there).
+//!    and the flat sea z = 0 beyond the mesh with the same mapping (the floor beyond the mesh's
+//!    extent is lit by the ambient light only, as in the reference: no sun ray is traced there).
 //!
 //! The CPU work beside the GL ([`crate::render::Timer::beside`]) runs in line instead while
 //! the context profiles (`bench`'s per-pass times, `render --stats`); the image is the same
