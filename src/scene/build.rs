@@ -2,7 +2,8 @@
 //! expected value for anything out of range.
 use glam::Vec3;
 
-use super::build_parts::{build_bottom, build_surface, build_water};
+use super::build_bottom::build_bottom;
+use super::build_parts::{build_surface, build_water};
 use super::raw::*;
 use super::*;
 
