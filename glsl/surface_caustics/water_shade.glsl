@@ -48,13 +48,15 @@ uniform int above_count;
 uniform int above_size;
 #endif
 
-// §5.1 the floor z = -floor_depth in the cell of texel px of its caustic target, whose
-// rectangle is the surface's extent: radiance rho/pi (E_h V + E_a(D)) at the cell's centre (a
-// horizontal floor receives E_h itself; V the shadow map along the refracted sun). Evaluated
-// where a refracted ray meets the floor, for the cell it meets (what a floor image of the
-// target's texels would hold there, without drawing the texels no ray reads).
-vec4 floor_radiance(ivec2 px) {
-    vec2 xy = floor_rect_min + (vec2(px) + 0.5) / vec2(textureSize(floor_caustic, 0)) * floor_rect_size;
+// §5.1 the floor z = -floor_depth at uv in [0, 1)² of its caustic target, whose rectangle is
+// the surface's extent: radiance rho/pi (E_h V + E_a(D)) at the centre of the target's texel
+// there (a horizontal floor receives E_h itself; V the shadow map along the refracted sun).
+// Evaluated where a refracted ray meets the floor, for the cell it meets (what a floor image of
+// the target's texels would hold there, without drawing the texels no ray reads).
+vec4 floor_radiance(vec2 uv) {
+    ivec2 size = textureSize(floor_caustic, 0);
+    ivec2 px = min(ivec2(uv * vec2(size)), size - 1);
+    vec2 xy = floor_rect_min + (vec2(px) + 0.5) / vec2(size) * floor_rect_size;
     vec3 q = vec3(xy, -floor_depth);
     float v = lit(water_shadow, water_shadow_matrix, water_shadow_dir, water_shadow_bias, q);
     vec4 albedo = floor_albedo * (floor_pattern == 1 ? ripple(xy) : 1.0);
@@ -76,8 +78,7 @@ vec4 shade_water(vec3 world, vec3 d, vec3 n, vec3 t, vec3 r) {
         vec2 uv = (q.xy - floor_rect_min) / floor_rect_size;
         if (s > 0.0) {
             if (all(greaterThanEqual(uv, vec2(0.0))) && all(lessThan(uv, vec2(1.0)))) {
-                ivec2 size = textureSize(floor_caustic, 0);
-                l_end = floor_radiance(min(ivec2(uv * vec2(size)), size - 1));
+                l_end = floor_radiance(uv);
             } else {
                 vec4 albedo = floor_albedo * (floor_pattern == 1 ? ripple(q.xy) : 1.0);
                 l_end = albedo / PI * ambient0 * exp(-k_d * floor_depth);

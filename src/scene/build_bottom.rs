@@ -17,38 +17,40 @@ pub(super) fn build_bottom(
         "infinite",
         &["infinite", "constant", "slope", "heightmap"],
     )?;
-    if kind != "heightmap" {
-        for (k, present) in [
+    // Keys that belong to one kind only: an error naming the first one given with another.
+    let only_with = |own: &str, keys: [(&str, bool); 5]| match keys.iter().find(|(_, present)| *present) {
+        Some((k, _)) if kind != own => {
+            Err(c.err(&format!("bottom.{k}"), format!("only with bottom.kind = \"{own}\""), k))
+        }
+        _ => Ok(()),
+    };
+    only_with(
+        "heightmap",
+        [
             ("file", b.file.is_some()),
             ("min", b.min.is_some()),
             ("max", b.max.is_some()),
             ("depth_black", b.depth_black.is_some()),
             ("depth_white", b.depth_white.is_some()),
-        ] {
-            if present {
-                return Err(c.err(&format!("bottom.{k}"), "only with bottom.kind = \"heightmap\"", k));
-            }
-        }
-    } else if b.depth.is_some() {
+        ],
+    )?;
+    if kind == "heightmap" && b.depth.is_some() {
         return Err(c.err(
             "bottom.depth",
             "no `depth` for a height map (use depth_black, depth_white)",
             "depth",
         ));
     }
-    if kind != "slope" {
-        for (k, present) in [
+    only_with(
+        "slope",
+        [
             ("slope_deg", b.slope_deg.is_some()),
             ("direction_deg", b.direction_deg.is_some()),
             ("origin", b.origin.is_some()),
             ("min_depth", b.min_depth.is_some()),
             ("max_depth", b.max_depth.is_some()),
-        ] {
-            if present {
-                return Err(c.err(&format!("bottom.{k}"), "only with bottom.kind = \"slope\"", k));
-            }
-        }
-    }
+        ],
+    )?;
     match kind {
         "infinite" => {
             if b.depth.is_some() || b.albedo.is_some() || b.albedo_spectrum.is_some() || b.pattern.is_some() {
