@@ -50,6 +50,19 @@ pub enum Error {
     Output(#[from] output::OutputError),
     #[error("{0}")]
     Unsupported(String),
+    /// The last line of defence: a render that produced NaN or infinite pixels is refused,
+    /// never written. Reaching it is a defect (a scene the method cannot represent should
+    /// have been refused when it was loaded).
+    #[error(
+        "{what} of scene `{scene}` has {count} of {total} pixels NaN or infinite; nothing written \
+         (a defect: please report the scene)"
+    )]
+    NonFinite {
+        what: &'static str,
+        scene: String,
+        count: usize,
+        total: usize,
+    },
     #[error("{0}")]
     Usage(String),
 }

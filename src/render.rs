@@ -194,13 +194,19 @@ impl Pipeline {
         })
     }
 
+    /// Renders one image; an image with any NaN or infinite pixel is an error, never returned.
     pub fn render(&self, ctx: &Context, opts: &RenderOptions) -> Result<Rendered, crate::Error> {
-        match self {
-            Pipeline::Surface(p) => p.render(ctx),
-            Pipeline::SeaColour(p) => p.render(ctx, opts.scattering, opts.dump_maps.as_deref()),
-            Pipeline::Underwater(p) => p.render(ctx),
-            Pipeline::SurfaceCaustics(p) => p.render(ctx),
-        }
+        let (r, scene) = match self {
+            Pipeline::Surface(p) => (p.render(ctx)?, &p.scene().name),
+            Pipeline::SeaColour(p) => (
+                p.render(ctx, opts.scattering, opts.dump_maps.as_deref())?,
+                &p.scene().name,
+            ),
+            Pipeline::Underwater(p) => (p.render(ctx)?, &p.scene().name),
+            Pipeline::SurfaceCaustics(p) => (p.render(ctx)?, &p.scene().name),
+        };
+        check_finite("the GPU image", scene, &r.image)?;
+        Ok(r)
     }
 
     /// CPU time spent on precomputed tables at creation, ms (0 when there are none).
@@ -209,6 +215,19 @@ impl Pipeline {
             Pipeline::Surface(_) | Pipeline::Underwater(_) | Pipeline::SurfaceCaustics(_) => 0.0,
             Pipeline::SeaColour(p) => p.precompute_ms,
         }
+    }
+}
+
+/// Refuses an image with any NaN or infinite pixel ([`crate::Error::NonFinite`]).
+pub fn check_finite(what: &'static str, scene: &str, image: &Image) -> Result<(), crate::Error> {
+    match image.non_finite_pixels() {
+        0 => Ok(()),
+        count => Err(crate::Error::NonFinite {
+            what,
+            scene: scene.to_string(),
+            count,
+            total: image.pixels.len(),
+        }),
     }
 }
 

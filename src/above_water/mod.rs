@@ -48,6 +48,11 @@ fn pack(bands: &[BandOptics], g: usize, f: impl Fn(&BandOptics) -> f32) -> [f32;
 }
 
 impl AboveWater {
+    /// The scene this pipeline renders.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
     pub fn new(ctx: &Context, scene: &Scene) -> Result<AboveWater, crate::Error> {
         if scene.camera.position.z <= 0.0 {
             return Err(crate::Error::Unsupported(format!(

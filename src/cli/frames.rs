@@ -122,7 +122,9 @@ pub(super) fn render_frames(
         let image = match &mut section {
             Some(p) => {
                 p.set_scene(&s)?;
-                p.render(&ctx)?.image
+                let image = p.render(&ctx)?.image;
+                crate::render::check_finite("the GPU image", &s.name, &image)?;
+                image
             }
             None => Pipeline::new(&ctx, &s)?.render(&ctx, &RenderOptions::default())?.image,
         };

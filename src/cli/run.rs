@@ -220,7 +220,14 @@ pub fn run(cli: Cli) -> Result<(), Error> {
 }
 
 /// The CPU reference for the scene's pipeline (linear sRGB image, spectral values).
+/// An image with any NaN or infinite pixel is an error, never returned.
 pub fn reference_image(scene: &Scene, scattering: Scattering, progress: bool) -> Result<(Image, Vec<f32>), Error> {
+    let (image, spectral) = reference_image_unchecked(scene, scattering, progress)?;
+    crate::render::check_finite("the reference image", &scene.name, &image)?;
+    Ok((image, spectral))
+}
+
+fn reference_image_unchecked(scene: &Scene, scattering: Scattering, progress: bool) -> Result<(Image, Vec<f32>), Error> {
     match scene.pipeline {
         PipelineKind::Surface => crate::reference::above_water::render(scene, progress),
         PipelineKind::SeaColour => {

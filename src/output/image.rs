@@ -111,6 +111,11 @@ impl Image {
         self.pixels[i] = rgb;
     }
 
+    /// How many pixels have a NaN or infinite channel.
+    pub fn non_finite_pixels(&self) -> usize {
+        self.pixels.iter().filter(|p| !p.iter().all(|v| v.is_finite())).count()
+    }
+
     /// Per-channel mean (accumulated in f64). `[0, 0, 0]` for an empty image.
     pub fn mean(&self) -> [f32; 3] {
         if self.pixels.is_empty() {

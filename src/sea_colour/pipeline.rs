@@ -92,6 +92,11 @@ pub(super) fn rgba(ctx: &Context, w: usize, h: usize, linear: bool, data: &[f32]
 }
 
 impl SeaColour {
+    /// The scene this pipeline renders.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
     pub fn new(ctx: &Context, scene: &Scene) -> Result<SeaColour, crate::Error> {
         let t0 = std::time::Instant::now();
         if scene.camera.position.z <= 0.0 {

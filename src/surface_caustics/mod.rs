@@ -205,6 +205,11 @@ fn check_atlases(ctx: &Context, scene: &Scene) -> Result<(), crate::Error> {
 }
 
 impl SurfaceCaustics {
+    /// The scene this pipeline renders.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
     pub fn new(ctx: &Context, scene: &Scene) -> Result<SurfaceCaustics, crate::Error> {
         check_scene(scene)?;
         check_atlases(ctx, scene)?;

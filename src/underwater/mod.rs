@@ -178,6 +178,11 @@ fn program(
 }
 
 impl Underwater {
+    /// The scene this pipeline renders.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
     pub fn new(ctx: &Context, scene: &Scene) -> Result<Underwater, crate::Error> {
         if scene.camera.position.z >= 0.0 {
             return Err(crate::Error::Unsupported(format!(
