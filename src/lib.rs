@@ -26,6 +26,7 @@ pub mod bench;
 pub mod cli;
 pub mod gl;
 pub mod illumination;
+pub mod memory;
 pub mod optics;
 pub mod output;
 pub mod parallel;

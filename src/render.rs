@@ -182,6 +182,7 @@ pub enum Pipeline {
 impl Pipeline {
     pub fn new(ctx: &Context, scene: &crate::scene::Scene) -> Result<Pipeline, crate::Error> {
         use crate::scene::PipelineKind;
+        Self::check(scene)?;
         Ok(match scene.pipeline {
             PipelineKind::Surface => Pipeline::Surface(Box::new(crate::above_water::AboveWater::new(ctx, scene)?)),
             PipelineKind::SeaColour => Pipeline::SeaColour(Box::new(crate::sea_colour::SeaColour::new(ctx, scene)?)),
@@ -192,6 +193,20 @@ impl Pipeline {
                 Pipeline::SurfaceCaustics(Box::new(crate::surface_caustics::SurfaceCaustics::new(ctx, &scene)?))
             }
         })
+    }
+
+    /// Whether the scene's pipeline can render it (camera side, bottom, grid, sizes) within the
+    /// machine's memory ([`crate::memory`]), checked
+    /// before any GL or CPU work: the GPU pipelines and the references both start with it.
+    pub fn check(scene: &crate::scene::Scene) -> Result<(), crate::Error> {
+        use crate::scene::PipelineKind;
+        match scene.pipeline {
+            PipelineKind::Surface => crate::above_water::check_scene(scene),
+            PipelineKind::SeaColour => crate::sea_colour::check_scene(scene),
+            PipelineKind::Underwater => crate::underwater::check_scene(scene),
+            PipelineKind::SurfaceCaustics => crate::surface_caustics::check_scene(scene),
+        }?;
+        crate::memory::Estimate::of(scene).check(scene, crate::memory::available())
     }
 
     /// Renders one image; an image with any NaN or infinite pixel is an error, never returned.
@@ -329,4 +344,31 @@ pub fn sky_texture(
         sampling,
         Some(&data),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_image_with_a_nan_or_an_infinity_is_refused_with_the_count() {
+        let mut im = Image::new(4, 3);
+        check_finite("the GPU image", "s", &im).unwrap();
+        im.set(1, 1, [0.0, f32::NAN, 0.0]);
+        im.set(2, 0, [f32::INFINITY, 0.0, 0.0]);
+        im.set(3, 2, [0.0, 0.0, f32::NEG_INFINITY]);
+        let e = check_finite("the GPU image", "s", &im).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                crate::Error::NonFinite {
+                    count: 3,
+                    total: 12,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        assert!(e.to_string().contains("3 of 12 pixels"), "{e}");
+    }
 }

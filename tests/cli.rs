@@ -280,3 +280,40 @@ fn frames_need_an_animation() {
     assert!(err.contains("[animation]"), "{err}");
     assert_eq!(std::fs::read_dir(&d).unwrap().count(), 0, "no file written");
 }
+
+/// `reference` makes the same scene checks as `render` (fig3c with the camera under water, a
+/// scene §3 cannot see), and a scene too large for the machine's memory is refused up front by
+/// both, with the estimate and the keys that drive it — never an abort or an empty EXR.
+#[test]
+fn reference_and_render_refuse_what_the_pipeline_cannot_render() {
+    let d = tmp("refuse");
+    let fig3c = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenes/fig3c.toml")).unwrap();
+    let under = fig3c.replace("position = [0.0, -18.0, 12.0]", "position = [0.0, 0.0, -0.3]");
+    assert_ne!(under, fig3c);
+    let huge = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenes/fig8b.toml"))
+        .unwrap()
+        .replace("cells = [64, 72]", "cells = [2048, 2048]");
+    for (name, text, want) in [
+        ("under.toml", under, "camera.position z must be > 0"),
+        ("huge.toml", huge, "surface.cells × underwater.planes"),
+    ] {
+        let scene = d.join(name);
+        std::fs::write(&scene, text).unwrap();
+        for cmd in ["reference", "render"] {
+            let flag = if cmd == "reference" { "--exr" } else { "-o" };
+            let ext = if cmd == "reference" { "exr" } else { "png" };
+            let out_path = d.join(format!("{name}.{cmd}.{ext}"));
+            let out = bin()
+                .arg(cmd)
+                .arg(&scene)
+                .args(["--size", "8x6", flag])
+                .arg(&out_path)
+                .output()
+                .unwrap();
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(1), "{cmd} {name}: {err}");
+            assert!(err.contains(want), "{cmd} {name}: {err}");
+            assert!(!out_path.exists(), "{cmd} {name}: nothing written");
+        }
+    }
+}

@@ -184,3 +184,71 @@ fn unknown_preset_lists_the_presets() {
     let e = Scene::load("no-such-preset").unwrap_err().to_string();
     assert!(e.contains("no-such-preset") && e.contains("surface"), "{e}");
 }
+
+/// Values are checked as they are used, 32-bit floats: a value inside an open range in f64
+/// that rounds onto its end (1e-300 → 0) is refused with the key, not a panic or a NaN later.
+#[test]
+fn values_that_round_out_of_range_as_f32_are_refused() {
+    for (extra, key) in [
+        ("[underwater]\nspacing = 1e-300\n", "underwater.spacing"),
+        ("[surface_caustics]\nspacing = 1e-300\n", "surface_caustics.spacing"),
+        (
+            "[surface_caustics]\nreflected_spacing = 1e-300\n",
+            "surface_caustics.reflected_spacing",
+        ),
+        ("[sea_colour]\nspacing = 1e-300\n", "sea_colour.spacing"),
+        (
+            "[surface]\nkind = \"waves\"\n[[surface.waves]]\namplitude = 0.1\nwavelength = 1e-300\n",
+            "surface.waves[0].wavelength",
+        ),
+        ("[animation]\nfps = 1e-300\n", "animation.fps"),
+        (
+            "[surface]\nmin = [-10.0, -6.0]\nmax = [10.0, -5.9999999]\n",
+            "surface.max",
+        ),
+        // A sliver: a cell 1e-9 m / 72 wide.
+        (
+            "[surface]\nmin = [-10.0, 0.0]\nmax = [1e-9, 1e-9]\ncells = [64, 72]\n",
+            "surface.max",
+        ),
+    ] {
+        let e = err(extra);
+        assert!(e.contains(&format!("key `{key}`")), "{extra}: {e}");
+        assert!(!e.contains("000000000000"), "numbers written short: {e}");
+    }
+    // Just inside: a millimetre cell and a tiny but representable spacing are accepted.
+    let ok = format!(
+        "{BASE}\n[surface]\nmin = [0.0, 0.0]\nmax = [0.065, 0.073]\ncells = [64, 72]\n[underwater]\nspacing = 1e-30\n"
+    );
+    Scene::from_toml(&ok, "t.toml").unwrap();
+}
+
+/// Fixed-length arrays take exactly their length: extra elements of any type are refused with
+/// the key (serde alone keeps the first elements and ignores the rest).
+#[test]
+fn fixed_length_arrays_take_exactly_their_length() {
+    for (extra, key) in [
+        ("[surface]\ncells = [600, 540, \"x\", {a = 1}]\n", "surface.cells"),
+        ("[surface]\nmin = [0.0, 0.0, 1.0]\n", "surface.min"),
+        ("[surface]\ncells = [600]\n", "surface.cells"),
+        ("[spectrum]\nrange_nm = [400.0, 700.0, 800.0]\n", "spectrum.range_nm"),
+        (
+            "[[objects]]\nmodel = \"teapot\"\nposition = [0.0, 0.0, 1.0, 2.0]\n",
+            "objects.position",
+        ),
+        (
+            "[bottom]\nkind = \"constant\"\nalbedo_spectrum = [[500.0, 0.3, 9.0], [600.0, 0.2]]\n",
+            "bottom.albedo_spectrum",
+        ),
+    ] {
+        let e = err(extra);
+        assert!(e.contains(&format!("key `{key}`")), "{extra}: {e}");
+    }
+    let e = Scene::from_toml(
+        "[camera]\nposition = [0, -14, 6, nan]\nlook_at = [0.0, 1.0, 0.0]\n",
+        "t.toml",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("key `camera.position`") && e.contains("exactly 3"), "{e}");
+}

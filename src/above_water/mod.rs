@@ -47,6 +47,25 @@ fn pack(bands: &[BandOptics], g: usize, f: impl Fn(&BandOptics) -> f32) -> [f32;
     out
 }
 
+/// What the foundation view (and its reference) can render: a camera above the water and a
+/// flat bottom.
+pub fn check_scene(scene: &Scene) -> Result<(), crate::Error> {
+    if scene.camera.position.z <= 0.0 {
+        return Err(crate::Error::Unsupported(format!(
+            "scene `{}`: the above-water view needs camera.position z > 0 (got {})",
+            scene.name, scene.camera.position.z
+        )));
+    }
+    if matches!(scene.bottom, Bottom::Slope { .. } | Bottom::HeightMap { .. }) {
+        return Err(crate::Error::Unsupported(format!(
+            "scene `{}`: the foundation view handles a flat bottom only; a sloping bottom \
+             needs the sea-colour pipeline",
+            scene.name
+        )));
+    }
+    Ok(())
+}
+
 impl AboveWater {
     /// The scene this pipeline renders.
     pub fn scene(&self) -> &Scene {
@@ -54,19 +73,7 @@ impl AboveWater {
     }
 
     pub fn new(ctx: &Context, scene: &Scene) -> Result<AboveWater, crate::Error> {
-        if scene.camera.position.z <= 0.0 {
-            return Err(crate::Error::Unsupported(format!(
-                "scene `{}`: the above-water view needs camera.position z > 0 (got {})",
-                scene.name, scene.camera.position.z
-            )));
-        }
-        if matches!(scene.bottom, Bottom::Slope { .. } | Bottom::HeightMap { .. }) {
-            return Err(crate::Error::Unsupported(format!(
-                "scene `{}`: the foundation view handles a flat bottom only; a sloping bottom \
-                 needs the sea-colour pipeline",
-                scene.name
-            )));
-        }
+        check_scene(scene)?;
         let s = &scene.surface;
         let mesh = SurfaceMesh::build(&s.field, s.time, s.min, s.max, s.cells[0], s.cells[1])?;
         let pos: Vec<f32> = mesh.positions.iter().flat_map(|p| p.to_array()).collect();

@@ -101,6 +101,7 @@ pub(super) fn render_frames(
     if let Some(e) = exr {
         frame_path(e, 0)?;
     }
+    Pipeline::check(scene)?;
     let list = shard_frames(range, shard);
     let mut anim = crate::surface_caustics::animate::Animation::new(scene)?;
     let ctx = Context::new(backend)?;

@@ -21,7 +21,9 @@ impl Ctx<'_> {
         }
     }
 
-    /// A finite number in [lo, hi] (open ends when `open`), or the default.
+    /// A finite number in [lo, hi] (open ends when `open`), or the default. The range is
+    /// checked on the value as it is used, a 32-bit float: `1e-300` in (0, 1] rounds to 0 and
+    /// is refused.
     pub(super) fn num(
         &self,
         key: &str,
@@ -32,16 +34,29 @@ impl Ctx<'_> {
         open: bool,
     ) -> Result<f32, SceneError> {
         let x = v.unwrap_or(default);
-        let ok = x.is_finite() && if open { x > lo && x < hi } else { x >= lo && x <= hi };
-        if !ok {
-            let range = if open {
-                format!("a number in ({lo}, {hi})")
-            } else {
-                format!("a number in [{lo}, {hi}]")
-            };
-            return Err(self.err(key, range, x));
+        let range = if open {
+            format!("a number in ({lo}, {hi})")
+        } else {
+            format!("a number in [{lo}, {hi}]")
+        };
+        let inside =
+            |x: f64, lo: f64, hi: f64| x.is_finite() && if open { x > lo && x < hi } else { x >= lo && x <= hi };
+        if !inside(x, lo, hi) {
+            return Err(self.err(key, range, short(x)));
         }
-        Ok(x as f32)
+        let y = x as f32;
+        if !inside(f64::from(y), f64::from(lo as f32), f64::from(hi as f32)) {
+            return Err(self.err(
+                key,
+                format!(
+                    "{range} as a 32-bit float, the precision it is used at ({} rounds to {})",
+                    short(x),
+                    short(f64::from(y))
+                ),
+                short(x),
+            ));
+        }
+        Ok(y)
     }
 
     pub(super) fn int(&self, key: &str, v: Option<i64>, default: i64, lo: i64, hi: i64) -> Result<usize, SceneError> {
@@ -82,6 +97,15 @@ impl Ctx<'_> {
             ));
         }
         Ok(s)
+    }
+}
+
+/// A number as a reader writes it: `1e-300`, not three hundred zeros.
+pub(super) fn short(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-4..1e9).contains(&x.abs()) {
+        x.to_string()
+    } else {
+        format!("{x:e}")
     }
 }
 

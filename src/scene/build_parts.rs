@@ -113,18 +113,34 @@ pub(super) fn build_surface(c: &Ctx, s: Option<RawSurface>) -> Result<SurfaceSpe
             return Err(c.err(k, "two finite numbers (metres)", format!("{v:?}")));
         }
     }
-    if !(max[0] > min[0] && max[1] > min[1]) {
-        return Err(c.err(
-            "surface.max",
-            "a corner greater than surface.min on both axes",
-            format!("{max:?}"),
-        ));
-    }
     let cells = s.cells.unwrap_or([128, 128]);
     let cells = [
         c.int("surface.cells[0]", Some(cells[0]), 128, 1, 4096)?,
         c.int("surface.cells[1]", Some(cells[1]), 128, 1, 4096)?,
     ];
+    // Compared as used (32-bit floats); a cell narrower than a millimetre is a degenerate mesh
+    // (its facets' areas, the illumination volumes' sizes, vanish in f32).
+    let (min32, max32) = (min.map(|v| v as f32), max.map(|v| v as f32));
+    if !(max32[0] > min32[0] && max32[1] > min32[1]) {
+        return Err(c.err(
+            "surface.max",
+            "a corner greater than surface.min on both axes (as 32-bit floats)",
+            format!("{max:?}"),
+        ));
+    }
+    for axis in 0..2 {
+        let cell = (max32[axis] - min32[axis]) / cells[axis] as f32;
+        if cell < MIN_SURFACE_CELL {
+            return Err(c.err(
+                "surface.max",
+                format!(
+                    "an extent of at least {MIN_SURFACE_CELL} m a cell on each axis (surface.cells[{axis}] = {})",
+                    cells[axis]
+                ),
+                format!("{max:?} with surface.min = {min:?}"),
+            ));
+        }
+    }
     let time = c.num("surface.time", s.time, 0.0, -1e6, 1e6, false)?;
     let slope_variance = c.num("surface.slope_variance", s.slope_variance, 0.0, 0.0, 1.0, false)?;
     let kind = c.choice(
@@ -240,8 +256,8 @@ pub(super) fn build_surface(c: &Ctx, s: Option<RawSurface>) -> Result<SurfaceSpe
     }
     Ok(SurfaceSpec {
         field,
-        min: Vec2::new(min[0] as f32, min[1] as f32),
-        max: Vec2::new(max[0] as f32, max[1] as f32),
+        min: Vec2::from(min32),
+        max: Vec2::from(max32),
         cells,
         time,
         slope_variance,

@@ -270,6 +270,10 @@ pub struct SeaColourParams {
 /// Image sides beyond this are refused as absurd.
 pub const MAX_IMAGE_SIDE: usize = 16384;
 
+/// The narrowest surface cell a scene may ask for, metres: below it the mesh is degenerate in
+/// 32-bit floats (its facets' areas and the illumination volumes' sizes vanish).
+pub const MIN_SURFACE_CELL: f32 = 1e-3;
+
 /// TOML text → the raw scene, with errors as `file: line L, column C: message`.
 fn parse(text: &str, file: &str) -> Result<raw::RawScene, SceneError> {
     toml::from_str(text).map_err(|e| {
@@ -277,12 +281,42 @@ fn parse(text: &str, file: &str) -> Result<raw::RawScene, SceneError> {
             let before = &text[..s.start.min(text.len())];
             let line = before.matches('\n').count() + 1;
             let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
-            format!("line {line}, column {col}: ")
+            match key_at(text, line) {
+                Some(key) => format!("line {line}, column {col}: key `{key}`: "),
+                None => format!("line {line}, column {col}: "),
+            }
         });
         SceneError::Parse {
             file: file.to_string(),
             message: format!("{}{}", at.unwrap_or_default(), e.message().trim()),
         }
+    })
+}
+
+/// The dotted key assigned on a line (1-based) of a scene file, under its table header:
+/// `camera.position` for `position = [0, -14, 6, nan]` in `[camera]`. None for a header or
+/// a continuation line.
+fn key_at(text: &str, line: usize) -> Option<String> {
+    let lines: Vec<&str> = text.lines().collect();
+    let (key, _) = lines.get(line - 1)?.split_once('=')?;
+    let key = key.trim();
+    if key.is_empty() || key.starts_with('[') || key.starts_with('#') {
+        return None;
+    }
+    let table = lines[..line - 1].iter().rev().find_map(|l| {
+        let l = l.trim();
+        l.starts_with('[').then(|| {
+            l.trim_start_matches('[')
+                .split(']')
+                .next()
+                .unwrap_or("")
+                .trim()
+                .to_string()
+        })
+    });
+    Some(match table {
+        Some(t) if !t.is_empty() => format!("{t}.{key}"),
+        _ => key.to_string(),
     })
 }
 

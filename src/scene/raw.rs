@@ -2,6 +2,42 @@
 //! Units: metres, m⁻¹, degrees, W m⁻² nm⁻¹ (irradiance), W m⁻² sr⁻¹ nm⁻¹ (radiance).
 use serde::Deserialize;
 
+/// Fixed-length arrays with exactly their length: serde's `[T; N]` takes the first N elements
+/// of a longer TOML array and ignores the rest, whatever their type.
+mod exact {
+    use serde::de::Error;
+    use serde::{Deserialize, Deserializer};
+
+    struct Exact<T, const N: usize>([T; N]);
+
+    impl<'de, T: Deserialize<'de>, const N: usize> Deserialize<'de> for Exact<T, N> {
+        fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            let v = Vec::<T>::deserialize(d)?;
+            let n = v.len();
+            let expected = format!("an array of exactly {N} elements");
+            v.try_into()
+                .map(Exact)
+                .map_err(|_| D::Error::invalid_length(n, &expected.as_str()))
+        }
+    }
+
+    pub fn req<'de, D: Deserializer<'de>, T: Deserialize<'de>, const N: usize>(d: D) -> Result<[T; N], D::Error> {
+        Exact::deserialize(d).map(|e| e.0)
+    }
+
+    pub fn opt<'de, D: Deserializer<'de>, T: Deserialize<'de>, const N: usize>(
+        d: D,
+    ) -> Result<Option<[T; N]>, D::Error> {
+        Option::<Exact<T, N>>::deserialize(d).map(|o| o.map(|e| e.0))
+    }
+
+    pub fn opt_vec<'de, D: Deserializer<'de>, T: Deserialize<'de>, const N: usize>(
+        d: D,
+    ) -> Result<Option<Vec<[T; N]>>, D::Error> {
+        Option::<Vec<Exact<T, N>>>::deserialize(d).map(|o| o.map(|v| v.into_iter().map(|e| e.0).collect()))
+    }
+}
+
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawScene {
@@ -72,8 +108,10 @@ pub struct RawRipples {
 #[serde(deny_unknown_fields)]
 pub struct RawObject {
     pub model: String,
+    #[serde(default, deserialize_with = "exact::opt")]
     pub position: Option<[f64; 3]>,
     pub scale: Option<f64>,
+    #[serde(default, deserialize_with = "exact::opt")]
     pub rotation_deg: Option<[f64; 3]>,
     pub albedo: Option<f64>,
     pub albedo_below_water: Option<f64>,
@@ -107,8 +145,11 @@ pub struct RawImage {
 #[serde(deny_unknown_fields)]
 pub struct RawCamera {
     pub projection: Option<String>,
+    #[serde(deserialize_with = "exact::req")]
     pub position: [f64; 3],
+    #[serde(deserialize_with = "exact::req")]
     pub look_at: [f64; 3],
+    #[serde(default, deserialize_with = "exact::opt")]
     pub up: Option<[f64; 3]>,
     pub fov_deg: Option<f64>,
     pub height: Option<f64>,
@@ -150,8 +191,11 @@ pub struct RawWater {
 #[serde(deny_unknown_fields)]
 pub struct RawSurface {
     pub kind: Option<String>,
+    #[serde(default, deserialize_with = "exact::opt")]
     pub min: Option<[f64; 2]>,
+    #[serde(default, deserialize_with = "exact::opt")]
     pub max: Option<[f64; 2]>,
+    #[serde(default, deserialize_with = "exact::opt")]
     pub cells: Option<[i64; 2]>,
     pub time: Option<f64>,
     pub slope_variance: Option<f64>,
@@ -188,18 +232,22 @@ pub struct RawBottom {
     pub depth: Option<f64>,
     pub albedo: Option<f64>,
     /// Piecewise-linear albedo: [[wavelength_nm, albedo], …]
+    #[serde(default, deserialize_with = "exact::opt_vec")]
     pub albedo_spectrum: Option<Vec<[f64; 2]>>,
     /// "none" or "ripples" (sand ripple marks modulating the albedo by ±15%).
     pub pattern: Option<String>,
     /// kind = "slope": depth increases along direction_deg at slope_deg, clamped.
     pub slope_deg: Option<f64>,
     pub direction_deg: Option<f64>,
+    #[serde(default, deserialize_with = "exact::opt")]
     pub origin: Option<[f64; 2]>,
     pub min_depth: Option<f64>,
     pub max_depth: Option<f64>,
     /// kind = "heightmap": a grey-scale PNG, its extent, and the depths of black and white.
     pub file: Option<String>,
+    #[serde(default, deserialize_with = "exact::opt")]
     pub min: Option<[f64; 2]>,
+    #[serde(default, deserialize_with = "exact::opt")]
     pub max: Option<[f64; 2]>,
     pub depth_black: Option<f64>,
     pub depth_white: Option<f64>,
@@ -209,5 +257,6 @@ pub struct RawBottom {
 #[serde(deny_unknown_fields)]
 pub struct RawSpectrum {
     pub bands: Option<i64>,
+    #[serde(default, deserialize_with = "exact::opt")]
     pub range_nm: Option<[f64; 2]>,
 }

@@ -36,4 +36,4 @@ mod present;
 mod scattering;
 pub mod tables;
 
-pub use pipeline::{Scattering, SeaColour};
+pub use pipeline::{check_scene, Scattering, SeaColour};

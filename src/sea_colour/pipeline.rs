@@ -91,6 +91,33 @@ pub(super) fn rgba(ctx: &Context, w: usize, h: usize, linear: bool, data: &[f32]
     )
 }
 
+/// What §3 (and its reference) can render, before any GL: a camera above the water, at most
+/// 256 sample directions (a uniform array), a surface grid the maps' stride divides.
+pub fn check_scene(scene: &Scene) -> Result<(), crate::Error> {
+    if scene.camera.position.z <= 0.0 {
+        return Err(crate::Error::Unsupported(format!(
+            "scene `{}`: the sea-colour view (§3) is seen from above: camera.position z must be > 0",
+            scene.name
+        )));
+    }
+    let p = &scene.sea_colour;
+    let nd = p.n_theta * p.n_phi;
+    if nd > 256 {
+        return Err(crate::Error::Unsupported(format!(
+            "scene `{}`: sea_colour.n_theta × n_phi = {nd} must be ≤ 256 (the directions are a uniform array)",
+            scene.name
+        )));
+    }
+    let (cells, stride) = (scene.surface.cells, p.map_stride);
+    if cells[0] % stride != 0 || cells[1] % stride != 0 {
+        return Err(crate::Error::Unsupported(format!(
+            "scene `{}`: surface.cells {cells:?} must be multiples of sea_colour.map_stride = {stride}",
+            scene.name
+        )));
+    }
+    Ok(())
+}
+
 impl SeaColour {
     /// The scene this pipeline renders.
     pub fn scene(&self) -> &Scene {
@@ -99,12 +126,7 @@ impl SeaColour {
 
     pub fn new(ctx: &Context, scene: &Scene) -> Result<SeaColour, crate::Error> {
         let t0 = std::time::Instant::now();
-        if scene.camera.position.z <= 0.0 {
-            return Err(crate::Error::Unsupported(format!(
-                "scene `{}`: the sea-colour view (§3) is seen from above: camera.position z must be > 0",
-                scene.name
-            )));
-        }
+        check_scene(scene)?;
         let p = &scene.sea_colour;
         let s = &scene.surface;
         let mesh = SurfaceMesh::build(&s.field, s.time, s.min, s.max, s.cells[0], s.cells[1])?;
@@ -119,12 +141,6 @@ impl SeaColour {
         let nd = dirs.len();
         let depths: Vec<f32> = (0..p.planes).map(|k| (k as f32 + 0.5) * p.spacing).collect();
         let max_tex = ctx.info().max_texture_size as usize;
-        if nd > 256 {
-            return Err(crate::Error::Unsupported(format!(
-                "scene `{}`: sea_colour.n_theta × n_phi = {nd} must be ≤ 256 (the directions are a uniform array)",
-                scene.name
-            )));
-        }
         if p.planes * nd > max_tex || p.table_grid * p.table_grid > max_tex {
             return Err(crate::Error::Unsupported(format!(
                 "scene `{}`: sea_colour.planes × n_theta × n_phi = {} and table_grid² = {} must each be ≤ {max_tex} (GL_MAX_TEXTURE_SIZE)",
@@ -148,12 +164,6 @@ impl SeaColour {
         let l1_scale = 1.0 / c_min;
         // The maps live on every `map_stride`-th vertex of the surface grid.
         let stride = p.map_stride;
-        if s.cells[0] % stride != 0 || s.cells[1] % stride != 0 {
-            return Err(crate::Error::Unsupported(format!(
-                "scene `{}`: surface.cells {:?} must be multiples of sea_colour.map_stride = {stride}",
-                scene.name, s.cells
-            )));
-        }
         let grid = [s.cells[0] / stride + 1, s.cells[1] / stride + 1];
         let tx = (p.planes as f32).sqrt().ceil() as usize;
         let tiles = [tx, p.planes.div_ceil(tx)];

@@ -166,7 +166,8 @@ fn pack(bands: &[Band], g: usize, f: impl Fn(&Band) -> f32) -> [f32; 4] {
     std::array::from_fn(|k| bands.get(g * 4 + k).map_or(0.0, &f))
 }
 
-fn check_scene(scene: &Scene) -> Result<(), crate::Error> {
+/// What §5 (and its reference) can render: a camera above the water and a flat floor or none.
+pub fn check_scene(scene: &Scene) -> Result<(), crate::Error> {
     if scene.camera.position.z <= 0.0 {
         return Err(crate::Error::Unsupported(format!(
             "scene `{}`: §5 looks from above the water: camera.position z must be > 0 (got {})",
@@ -176,7 +177,7 @@ fn check_scene(scene: &Scene) -> Result<(), crate::Error> {
     match scene.bottom {
         Bottom::Infinite | Bottom::Constant { .. } => Ok(()),
         _ => Err(crate::Error::Unsupported(format!(
-            "scene `{}`: pipeline surface_caustics takes bottom.kind = \"constant\" or \"none\"",
+            "scene `{}`: pipeline surface_caustics takes bottom.kind = \"constant\" or \"infinite\"",
             scene.name
         ))),
     }

@@ -177,6 +177,17 @@ fn program(
     Program::new(ctx, vert, frag, &all)
 }
 
+/// What §4 (and its reference) can render: a camera under the water.
+pub fn check_scene(scene: &Scene) -> Result<(), crate::Error> {
+    if scene.camera.position.z >= 0.0 {
+        return Err(crate::Error::Unsupported(format!(
+            "scene `{}`: the under-water view needs camera.position z < 0 (got {})",
+            scene.name, scene.camera.position.z
+        )));
+    }
+    Ok(())
+}
+
 impl Underwater {
     /// The scene this pipeline renders.
     pub fn scene(&self) -> &Scene {
@@ -184,12 +195,7 @@ impl Underwater {
     }
 
     pub fn new(ctx: &Context, scene: &Scene) -> Result<Underwater, crate::Error> {
-        if scene.camera.position.z >= 0.0 {
-            return Err(crate::Error::Unsupported(format!(
-                "scene `{}`: the under-water view needs camera.position z < 0 (got {})",
-                scene.name, scene.camera.position.z
-            )));
-        }
+        check_scene(scene)?;
         let light = Lighting::new(scene);
         let bands = BandOptics::all(scene, &light);
         let n_path = model::path_index(&bands);
