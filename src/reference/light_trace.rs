@@ -73,6 +73,7 @@ fn trace_rows(
     rays: &RayGrid,
     rows: Range<usize>,
     f: &mut impl FnMut(Vec3, Vec3, &[f32]),
+    bar: Option<&indicatif::ProgressBar>,
 ) {
     let s = sun_dir.normalize();
     if s.z <= 0.0 {
@@ -97,6 +98,9 @@ fn trace_rows(
             let dir = enter_water(s, hit.normal, n_geom, n_band, &mut t_band);
             f(hit.position, dir, &t_band);
         }
+        if let Some(b) = bar {
+            b.inc(1);
+        }
     }
 }
 
@@ -104,7 +108,7 @@ fn trace_rows(
 /// surface hit point, the unit refracted direction (z < 0) and the Fresnel transmittance per
 /// band (index `n_band`; `n_geom` bends the ray). The ray's flux in the water just below the
 /// surface is `rays.ray_flux(sun_dir, E_sun) × t_band`. Rays that miss or carry nothing are
-/// skipped.
+/// skipped. `bar` advances a row of strata at a time.
 pub fn trace_refracted(
     mesh: &SurfaceMesh,
     sun_dir: Vec3,
@@ -112,8 +116,9 @@ pub fn trace_refracted(
     n_band: &[f32],
     rays: &RayGrid,
     mut f: impl FnMut(Vec3, Vec3, &[f32]),
+    bar: Option<&indicatif::ProgressBar>,
 ) {
-    trace_rows(mesh, sun_dir, n_geom, n_band, rays, 0..rays.ny, &mut f);
+    trace_rows(mesh, sun_dir, n_geom, n_band, rays, 0..rays.ny, &mut f, bar);
 }
 
 /// Caustic irradiance per band on the horizontal plane z = −`depth`, on the `nx × ny` grid over
@@ -175,7 +180,7 @@ pub fn caustics_on_plane(
                         grid[b * nx * ny + idx] += flux[b] * t[b] * (-c_band[b] * l).exp();
                     }
                 };
-                trace_rows(mesh, sun_dir, n_geom, n_band, &rays, rows, &mut splat);
+                trace_rows(mesh, sun_dir, n_geom, n_band, &rays, rows, &mut splat, None);
                 if let Ok(mut slot) = results[k].lock() {
                     *slot = grid;
                 }

@@ -9,6 +9,19 @@ pub mod underwater;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
+/// A progress bar of `len` `unit`s (hidden where stderr is not a terminal), or none.
+pub fn progress_bar(show: bool, len: usize, what: &str, unit: &str) -> Option<ProgressBar> {
+    show.then(|| {
+        let b = ProgressBar::new(len as u64);
+        b.set_style(
+            ProgressStyle::with_template(&format!("{{msg}} [{{bar:40}}] {{pos}}/{{len}} {unit}, {{eta}} left"))
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        b.set_message(what.to_string());
+        b
+    })
+}
+
 /// Runs `row(y, out_row)` for every image row on all cores, with an optional progress bar.
 pub fn parallel_rows(
     width: usize,
@@ -22,17 +35,7 @@ pub fn parallel_rows(
         .map(|n| n.get())
         .unwrap_or(1)
         .min(height.max(1));
-    let bar = if progress {
-        let b = ProgressBar::new(height as u64);
-        b.set_style(
-            ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} rows, {eta} left")
-                .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        );
-        b.set_message("reference");
-        Some(b)
-    } else {
-        None
-    };
+    let bar = progress_bar(progress, height, "reference", "rows");
     let next = std::sync::atomic::AtomicUsize::new(0);
     let rows: Vec<std::sync::Mutex<&mut [f32]>> =
         out.chunks_mut(width * per_pixel).map(std::sync::Mutex::new).collect();

@@ -170,7 +170,7 @@ pub fn render_with(scene: &Scene, set: Settings, progress: bool) -> Result<Outpu
         .map(|c| Vec2::new(c[0], c[1]))
         .filter(|p| p.is_finite())
         .collect();
-    let est = ctx.estimate(set, &floor_pts, threads());
+    let est = ctx.estimate_in(set, None, &floor_pts, threads(), progress);
     let per = 3 * nb + 1;
     let packed = crate::reference::parallel_rows(w, h, per, progress, |y, row| {
         for x in 0..w {
@@ -302,7 +302,7 @@ impl<'a> Context<'a> {
 
     /// Light tracing with `set`, floor bins over the bounding box of `floor_pts`.
     fn estimate(&self, set: Settings, floor_pts: &[Vec2], threads: usize) -> Estimates {
-        self.estimate_in(set, None, floor_pts, threads)
+        self.estimate_in(set, None, floor_pts, threads, false)
     }
 
     /// [`Context::estimate`] with the launch grid over `region` (min, max on z = 0, clipped to
@@ -313,6 +313,7 @@ impl<'a> Context<'a> {
         region: Option<(Vec2, Vec2)>,
         floor_pts: &[Vec2],
         threads: usize,
+        progress: bool,
     ) -> Estimates {
         let mut grid = RayGrid::over_mesh(&self.mesh, set.rays_per_m2, set.seed);
         if let Some((lo, hi)) = region {
@@ -352,7 +353,12 @@ impl<'a> Context<'a> {
             grid,
             ray_flux,
         };
-        let traced = tracer.run(&bins, threads);
+        // Its cost is the launch region's area × rays_per_m2, whatever the image's size.
+        let bar = crate::reference::progress_bar(progress, tracer.grid.ny, "light tracing", "rows of rays");
+        let traced = tracer.run(&bins, threads, bar.as_ref());
+        if let Some(b) = bar {
+            b.finish_and_clear();
+        }
         Estimates {
             under: PhotonGrid::new(traced.under, r),
             reflected: PhotonGrid::new(traced.reflected, r),

@@ -153,7 +153,7 @@ pub fn render_with(
         albedo: &albedo,
     };
     let (irradiance, caustic_radiance) = if parts.caustics {
-        light_trace(scene, &bands, &mesh, &surfaces, &visible, n_path, set, &light)
+        light_trace(scene, &bands, &mesh, &surfaces, &visible, n_path, set, &light, progress)
     } else {
         (vec![0.0; w * h * nb], vec![0.0; w * h * nb])
     };

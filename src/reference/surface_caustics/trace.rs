@@ -70,7 +70,8 @@ struct Chunk {
 
 impl Tracer<'_> {
     /// Traces every ray on `threads` threads, adding the floor's flux to `bins`.
-    pub fn run(&self, bins: &FloorBins, threads: usize) -> Traced {
+    /// `bar` advances a row of the launch grid at a time.
+    pub fn run(&self, bins: &FloorBins, threads: usize, bar: Option<&indicatif::ProgressBar>) -> Traced {
         let nb = self.ray_flux.len();
         let ny = self.grid.ny;
         let chunks = ny.clamp(1, 64);
@@ -85,7 +86,11 @@ impl Tracer<'_> {
                         break;
                     }
                     let rows = (k * per).min(ny)..((k + 1) * per).min(ny);
+                    let n = rows.len() as u64;
                     let c = self.rows(rows, bins);
+                    if let Some(b) = bar {
+                        b.inc(n);
+                    }
                     if let Ok(mut slot) = slots[k].lock() {
                         *slot = Some(c);
                     }

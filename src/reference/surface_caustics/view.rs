@@ -134,7 +134,7 @@ pub fn caustic_view_with(
     let region = region
         .or_else(|| under_region(&ctx, r))
         .unwrap_or((ctx.mesh.min, ctx.mesh.min));
-    let est = ctx.estimate_in(set, Some(region), &[], threads());
+    let est = ctx.estimate_in(set, Some(region), &[], threads(), false);
     let sun = ctx.light.sun_dir.normalize();
     let cos_glint = (ctx.light.sun_cos_radius().acos() + 0.5f32.to_radians()).cos();
     let sigma2 = scene.surface.slope_variance;

@@ -31,6 +31,7 @@ pub(super) fn light_trace(
     n_path: f32,
     set: super::Settings,
     light: &Lighting,
+    progress: bool,
 ) -> (Vec<f32>, Vec<f32>) {
     let (w, h) = (scene.image.width, scene.image.height);
     let nb = bands.len();
@@ -42,6 +43,8 @@ pub(super) fn light_trace(
     let n_band: Vec<f32> = bands.iter().map(|b| b.n).collect();
     let grid = RayGrid::over_mesh(mesh, set.rays_per_m2, set.seed);
     let flux: Vec<f32> = bands.iter().map(|b| grid.ray_flux(light.sun_dir, b.e_sun)).collect();
+    // Its cost is the mesh's area × rays_per_m2, whatever the image's size.
+    let bar = crate::reference::progress_bar(progress, grid.ny, "light tracing", "rows of rays");
     // The image plane's pixel size (at unit distance for a perspective camera).
     let (dx, dy) = (2.0 * frame.half[0] / w as f32, 2.0 * frame.half[1] / h as f32);
     // Split the strata rows among threads (each its own sub-grid and seed: still stratified).
@@ -61,85 +64,96 @@ pub(super) fn light_trace(
                     ny: j1 - j0,
                     seed: set.seed.wrapping_add(k as u64 * 7919),
                 };
-                let (flux, n_band) = (&flux, &n_band);
+                let (flux, n_band, bar) = (&flux, &n_band, bar.as_ref());
                 sc.spawn(move || {
                     let mut acc = vec![0.0f32; w * h * nb];
                     let mut rad = vec![0.0f32; w * h * nb];
                     if sub.ny == 0 {
                         return (acc, rad);
                     }
-                    trace_refracted(mesh, light.sun_dir, n_path, n_band, &sub, |o, d, t| {
-                        let Some(hit) = bvh.intersect(o, d, 1e-5, f32::INFINITY) else {
-                            return;
-                        };
-                        let q = o + d * hit.t;
-                        let c = vp.project_point3(q);
-                        let (x, y) = ((c.x * 0.5 + 0.5) * w as f32, (0.5 - c.y * 0.5) * h as f32);
-                        if !(0.0..w as f32).contains(&x) || !(0.0..h as f32).contains(&y) || c.z.abs() > 1.0 {
-                            return;
-                        }
-                        let i = y as usize * w + x as usize;
-                        // Seen by the eye: nothing between the eye (orthographic: the image plane)
-                        // and q.
-                        let from = if frame.orthographic {
-                            q - frame.forward * frame.forward.dot(q - cam.position)
-                        } else {
-                            cam.position
-                        };
-                        let dist = (q - from).length();
-                        let to_eye = (from - q) / dist;
-                        let occluded = bvh.intersect(from, -to_eye, 0.0, dist * (1.0 - 1e-4) - 1e-4).is_some();
-                        if occluded {
-                            return;
-                        }
-                        // The hit's own shading normal toward the eye; lit from the eye's side.
-                        let tri = &surfaces.mesh.indices[3 * hit.tri..3 * hit.tri + 3];
-                        let wts = [1.0 - hit.u - hit.v, hit.u, hit.v];
-                        let mut n = (0..3)
-                            .map(|k| surfaces.mesh.normals[tri[k] as usize] * wts[k])
-                            .sum::<Vec3>()
-                            .normalize_or(Vec3::Z);
-                        if n.dot(to_eye) < 0.0 {
-                            n = -n;
-                        }
-                        let cos_view = n.dot(to_eye);
-                        if d.dot(n) >= 0.0 || cos_view <= 0.0 {
-                            return;
-                        }
-                        let a = surfaces.albedo[tri[0] as usize];
-                        // The pixel's average radiance over the image plane, (1 / Δx Δy) ∫ L dx dy:
-                        // a surface element dA at distance l seen at cos θ covers
-                        // dA cos θ |v|³ / l² of the unit-distance image plane (v the unnormalised
-                        // pixel direction, |v|³ = 1 / (d̂·f̂)³), or dA cos θ of an orthographic one.
-                        let cover = if frame.orthographic {
-                            cos_view
-                        } else {
-                            let cos_f = (-to_eye).dot(frame.forward).max(1e-6);
-                            cos_view / (dist * dist * cos_f * cos_f * cos_f)
-                        } / (dx * dy);
-                        // Irradiance also on the surface the pixel's centre sees (module docs).
-                        let centre_lit = visible[i].as_ref().is_some_and(|v| d.dot(v.n) < 0.0);
-                        let pattern = if a >= 0.0 {
-                            1.0
-                        } else {
-                            model::floor_pattern(&scene.bottom, q.truncate())
-                        };
-                        for b in 0..nb {
-                            let e = flux[b] * t[b] * (-bands[b].c * hit.t).exp();
-                            let rho = if a >= 0.0 { a } else { bands[b].floor_albedo * pattern };
-                            // `dist` is also the orthographic view distance (from the image plane).
-                            rad[i * nb + b] += e * rho / std::f32::consts::PI * (-bands[b].c * dist).exp() * cover;
-                            if centre_lit {
-                                acc[i * nb + b] += e;
+                    trace_refracted(
+                        mesh,
+                        light.sun_dir,
+                        n_path,
+                        n_band,
+                        &sub,
+                        |o, d, t| {
+                            let Some(hit) = bvh.intersect(o, d, 1e-5, f32::INFINITY) else {
+                                return;
+                            };
+                            let q = o + d * hit.t;
+                            let c = vp.project_point3(q);
+                            let (x, y) = ((c.x * 0.5 + 0.5) * w as f32, (0.5 - c.y * 0.5) * h as f32);
+                            if !(0.0..w as f32).contains(&x) || !(0.0..h as f32).contains(&y) || c.z.abs() > 1.0 {
+                                return;
                             }
-                        }
-                    });
+                            let i = y as usize * w + x as usize;
+                            // Seen by the eye: nothing between the eye (orthographic: the image plane)
+                            // and q.
+                            let from = if frame.orthographic {
+                                q - frame.forward * frame.forward.dot(q - cam.position)
+                            } else {
+                                cam.position
+                            };
+                            let dist = (q - from).length();
+                            let to_eye = (from - q) / dist;
+                            let occluded = bvh.intersect(from, -to_eye, 0.0, dist * (1.0 - 1e-4) - 1e-4).is_some();
+                            if occluded {
+                                return;
+                            }
+                            // The hit's own shading normal toward the eye; lit from the eye's side.
+                            let tri = &surfaces.mesh.indices[3 * hit.tri..3 * hit.tri + 3];
+                            let wts = [1.0 - hit.u - hit.v, hit.u, hit.v];
+                            let mut n = (0..3)
+                                .map(|k| surfaces.mesh.normals[tri[k] as usize] * wts[k])
+                                .sum::<Vec3>()
+                                .normalize_or(Vec3::Z);
+                            if n.dot(to_eye) < 0.0 {
+                                n = -n;
+                            }
+                            let cos_view = n.dot(to_eye);
+                            if d.dot(n) >= 0.0 || cos_view <= 0.0 {
+                                return;
+                            }
+                            let a = surfaces.albedo[tri[0] as usize];
+                            // The pixel's average radiance over the image plane, (1 / Δx Δy) ∫ L dx dy:
+                            // a surface element dA at distance l seen at cos θ covers
+                            // dA cos θ |v|³ / l² of the unit-distance image plane (v the unnormalised
+                            // pixel direction, |v|³ = 1 / (d̂·f̂)³), or dA cos θ of an orthographic one.
+                            let cover = if frame.orthographic {
+                                cos_view
+                            } else {
+                                let cos_f = (-to_eye).dot(frame.forward).max(1e-6);
+                                cos_view / (dist * dist * cos_f * cos_f * cos_f)
+                            } / (dx * dy);
+                            // Irradiance also on the surface the pixel's centre sees (module docs).
+                            let centre_lit = visible[i].as_ref().is_some_and(|v| d.dot(v.n) < 0.0);
+                            let pattern = if a >= 0.0 {
+                                1.0
+                            } else {
+                                model::floor_pattern(&scene.bottom, q.truncate())
+                            };
+                            for b in 0..nb {
+                                let e = flux[b] * t[b] * (-bands[b].c * hit.t).exp();
+                                let rho = if a >= 0.0 { a } else { bands[b].floor_albedo * pattern };
+                                // `dist` is also the orthographic view distance (from the image plane).
+                                rad[i * nb + b] += e * rho / std::f32::consts::PI * (-bands[b].c * dist).exp() * cover;
+                                if centre_lit {
+                                    acc[i * nb + b] += e;
+                                }
+                            }
+                        },
+                        bar,
+                    );
                     (acc, rad)
                 })
             })
             .collect();
         handles.into_iter().map(|hd| hd.join().unwrap_or_default()).collect()
     });
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
     let mut out = vec![0.0f32; w * h * nb];
     let mut radiance = vec![0.0f32; w * h * nb];
     for (p, r) in &parts {
