@@ -55,11 +55,19 @@ fn traced_rays_carry_the_transmitted_flux() {
     let mesh = SurfaceMesh::build(&HeightField::Flat, 0.0, Vec2::ZERO, Vec2::splat(2.0), 4, 4).unwrap();
     let rays = RayGrid::over_mesh(&mesh, 1e4, 1);
     let (mut flux, mut count) = (0.0f64, 0usize);
-    trace_refracted(&mesh, s, N_GEOM, &N, &rays, |o, d, t| {
-        assert!(d.z < 0.0 && (d.length() - 1.0).abs() < 1e-5 && o.z.abs() < 1e-5);
-        flux += (rays.ray_flux(s, E[0]) * t[0]) as f64;
-        count += 1;
-    });
+    trace_refracted(
+        &mesh,
+        s,
+        N_GEOM,
+        &N,
+        &rays,
+        |o, d, t| {
+            assert!(d.z < 0.0 && (d.length() - 1.0).abs() < 1e-5 && o.z.abs() < 1e-5);
+            flux += (rays.ray_flux(s, E[0]) * t[0]) as f64;
+            count += 1;
+        },
+        None,
+    );
     let want = E[0] * s.z * (1.0 - fresnel_reflectance(s.z, 1.0, N[0])) * 4.0;
     assert_eq!(count, rays.nx * rays.ny);
     assert!((flux as f32 / want - 1.0).abs() < 1e-4, "{flux} vs {want}");
