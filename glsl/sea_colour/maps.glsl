@@ -23,6 +23,11 @@ bool sample_point(int k, ivec2 texel, out vec3 p, out vec3 t, out float s) {
     return true;
 }
 
+// True where the view ray meets the floor before reaching plane k's sample point (at s along
+// it): the plane sees no water there, and its maps are 0 (not "anything times a 0
+// attenuation": the light table's values below the floor are not defined).
+bool below_floor(ivec2 texel, float s) { return s >= texelFetch(sample_origin, texel, 0).w; }
+
 // The volume scattering function at the angle between directions a and b (cos = a.b).
 vec4 vsf(float cos_angle) {
     float u = sqrt(clamp(0.5 - 0.5 * cos_angle, 0.0, 1.0));

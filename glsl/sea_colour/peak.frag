@@ -30,7 +30,7 @@ vec4 path_integral(vec4 c, float z0, float mu, float w, float len) {
 void main() {
     ivec2 texel = ivec2(gl_FragCoord.xy) - ivec2(tile % tiles.x, tile / tiles.x) * grid;
     vec3 p; vec3 t; float s;
-    if (!sample_point(tile, texel, p, t, s)) { result = vec4(0.0); return; }
+    if (!sample_point(tile, texel, p, t, s) || below_floor(texel, s)) { result = vec4(0.0); return; }
     vec3 v = -t;
     float z = plane_depth(tile);
     float len = floor_hit(p, t);     // backward along -v = t, down to the floor

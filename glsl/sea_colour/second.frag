@@ -42,11 +42,12 @@ void main() {
     vec4 td = texelFetch(sample_dir, texel, 0);
     vec3 t = td.xyz;
     if (td.w < 0.5 || t.z >= -1e-6) { result = vec4(0.0); return; }
+    vec3 p; float s;
+    sample_point(plane, texel, p, t, s);
+    if (below_floor(texel, s)) { result = vec4(0.0); return; }
     vec4 lum = flat_luminance;
     if (flat_floor.x < 0.5) {
         // A sloping floor: the path length back along -w depends on where the sample point is.
-        vec3 p; float s;
-        sample_point(plane, texel, p, t, s);
         float len = dir.z < 0.0 ? plane_depth(plane) / -dir.z : floor_distance(p.xy);
         float u = len >= 1e29 ? 1.0 : len / (len + l1_size.z);
         lum = texture(l1_table, vec2((u * (l1_size.x - 1.0) + 0.5) / l1_size.x, (float(row) + 0.5) / l1_size.y));

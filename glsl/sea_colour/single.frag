@@ -12,7 +12,7 @@ out vec4 result;
 void main() {
     ivec2 texel = ivec2(gl_FragCoord.xy) - ivec2(tile % tiles.x, tile / tiles.x) * grid;
     vec3 p; vec3 t; float s;
-    if (!sample_point(tile, texel, p, t, s)) { result = vec4(0.0); return; }
+    if (!sample_point(tile, texel, p, t, s) || below_floor(texel, s)) { result = vec4(0.0); return; }
     float z = plane_depth(tile);
     vec4 j1 = vec4(0.0);
     for (int j = 0; j < beam_count; ++j) {

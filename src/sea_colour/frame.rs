@@ -64,7 +64,6 @@ impl SeaColour {
             if need_single {
                 timer.time(ctx, "single-scattering maps", || {
                     let mut u = base(1);
-                    u.retain(|(n, _)| *n != "sample_origin");
                     u.extend([
                         ("beams", Uniform::Texture(&g.beams)),
                         ("beam_count", Uniform::Int(self.beams.len() as i32)),

@@ -220,17 +220,13 @@ impl SeaColour {
         let with = |extra: &[(&'static str, UniformKind)]| -> Vec<(&'static str, UniformKind)> {
             map_uniforms.iter().chain(extra).copied().collect()
         };
-        // The single-scattering map needs only the refracted direction, not the vertex.
-        let without_origin = |extra: &[(&'static str, UniformKind)]| -> Vec<(&'static str, UniformKind)> {
-            with(extra).into_iter().filter(|(n, _)| *n != "sample_origin").collect()
-        };
         let maps_lib = [crate::glsl!("sea_colour/maps.glsl")];
         let vs = || crate::glsl!("sea_colour/atlas.vert");
         let single_prog = Program::new(
             ctx,
             vs(),
             crate::glsl!("sea_colour/single.frag").with_libraries(&maps_lib),
-            &without_origin(&[
+            &with(&[
                 ("beams", UniformKind::Sampler2d),
                 ("beam_count", UniformKind::Int),
                 ("attenuation", UniformKind::Vec4),

@@ -146,6 +146,9 @@ pub fn length_of(u: f32, scale: f32) -> f32 {
     }
 }
 
+/// Largest value the luminance table holds (a finite cap for columns past the physical path).
+pub const TABLE_MAX: f32 = 1e30;
+
 /// The luminance table for four bands: row k·n_d + m, column i ↔ L = length_of(i/(N−1)):
 ///   Σ_j E_j W_jm ∫_0^L e^{−c (z_k + l ω_m.z)/μ_j} e^{−c l} dl
 /// divided by ΔΩ_m, with W_jm = ∫_cell β(ω_j·ω) dω — exactly, per ring, for the sun (the
@@ -192,9 +195,12 @@ pub fn l1_table(
                     let row = ((k * nd + m) * columns + i) * 4;
                     for b in 0..4 {
                         let e = beam.e[(group * 4 + b).min(beam.e.len() - 1)];
-                        let f = l1_path_integral(iops[b].c(), z, beam.mu, w.z, len);
-                        if f.is_finite() {
-                            out[row + b] += e * weight[b] * f;
+                        // Columns past the physical path (above the surface, where light
+                        // going down would grow back up) can overflow: they are never
+                        // looked up, but a filtered lookup beside one must stay finite.
+                        let v = e * weight[b] * l1_path_integral(iops[b].c(), z, beam.mu, w.z, len);
+                        if v.is_finite() {
+                            out[row + b] = (out[row + b] + v).min(TABLE_MAX);
                         }
                     }
                 }
