@@ -21,8 +21,8 @@
 //!      L1(P, ω) = Σ_j β(ω_j·ω) E_j `model::l1_path_integral`(c, depth, μ_j, ω.z,
 //!      `model::backward_length`(P, −ω)) — the direction integral by the deterministic
 //!      multiple-importance quadrature of [`second_order`], J2 evaluated at nodes along the ray
-//!      (0, `view_step`/16 doubling up to `view_step`, then growing ×1.2), ln J2 interpolated by local quadratics
-//!      (`view::refine`), then log-linearly on 8 sub-steps each integrated exactly against
+//!      (0, `view_step`/16 doubling up to `view_step`, then growing ×1.2; `view_step` at most
+//!      0.5/c_max, [`Setup::view_step`]), ln J2 interpolated by local quadratics (`view::refine`), then log-linearly on 8 sub-steps each integrated exactly against
 //!      e^{−c s};
 //!    * *floor* (hit at Q after s_b): ρ(λ) pattern(Q)/π Σ_j E_j e^{−c depth(Q)/μ_j}
 //!      max(0, −ω_j·n_b(Q)) e^{−c s_b};
@@ -179,6 +179,19 @@ impl<'a> Setup<'a> {
         })
     }
 
+    /// The first spacing of the J2 nodes in use: `view_step`, or 0.5 / c_max where that is
+    /// less, so that the nodes resolve J2 near the surface in optical depth (at c = 100 m⁻¹
+    /// the default 0.25 m put the first node 1.6 optical depths deep, and the second order
+    /// came out 10% low; with 0.005 m it agrees with the GPU's to 1.1%).
+    pub fn view_step(&self) -> f32 {
+        let c_max = self.c.iter().cloned().fold(0.0f32, f32::max);
+        if c_max > 0.0 {
+            self.opts.view_step.min(0.5 / c_max)
+        } else {
+            self.opts.view_step
+        }
+    }
+
     /// The refracted view ray from surface point `p` along `t`, or None when t does not go
     /// down into the water.
     pub fn view_ray(&self, p: Vec3, t: Vec3) -> Option<ViewRay> {
@@ -264,7 +277,7 @@ fn water_terms(setup: &Setup, ray: &ViewRay, out: &mut RayTerms) {
         }
     }
     // Second order at the nodes.
-    let nodes = ray.nodes(setup.opts.view_step);
+    let nodes = ray.nodes(setup.view_step());
     let points: Vec<Vec3> = nodes.iter().map(|&s| ray.point(s)).collect();
     let mut j2 = vec![0f32; nodes.len() * nb];
     second_order::j2_at(

@@ -54,7 +54,7 @@ impl SeaColour {
                     ("per_tile", Uniform::Int(per_tile)),
                     ("sample_origin", Uniform::Texture(&origin_tex)),
                     ("sample_dir", Uniform::Texture(&dir_tex)),
-                    ("plane_spacing", Uniform::Float(p.spacing)),
+                    ("plane_spacing", Uniform::Float(self.spacing)),
                     ("vsf_table", Uniform::Texture(&g.vsf)),
                     ("vsf_size", Uniform::Vec4([VSF_ENTRIES as f32, 0.0, 0.0, 0.0])),
                 ]
@@ -195,7 +195,7 @@ impl SeaColour {
         let f = &self.floor;
         vec![
             ("tile_by_direction", Uniform::Int(by_dir as i32)),
-            ("plane_spacing", Uniform::Float(p.spacing)),
+            ("plane_spacing", Uniform::Float(self.spacing)),
             ("fixed_plane", Uniform::Int(plane as i32)),
             ("mode", Uniform::Int(mode)),
             ("directions", Uniform::Vec4Array(&self.directions_uniform)),

@@ -48,6 +48,8 @@ pub struct SeaColour {
     pub(super) grid: [usize; 2],
     pub(super) tiles: [usize; 2],
     pub(super) l1_scale: f32,
+    /// The sample planes' spacing in use, metres ([`plane_spacing`]).
+    pub(super) spacing: f32,
     // GL objects
     pub(super) single_prog: Program,
     pub(super) second_prog: Program,
@@ -117,7 +119,9 @@ impl SeaColour {
         let mid = scene.bands.centres[scene.bands.len() / 2];
         let dirs = Directions::new(axis, &scene.water.model.iop(mid), p.n_theta, p.n_phi);
         let nd = dirs.len();
-        let depths: Vec<f32> = (0..p.planes).map(|k| (k as f32 + 0.5) * p.spacing).collect();
+        let c_min = optics.iter().map(|o| o.c).fold(f32::INFINITY, f32::min).max(1e-4);
+        let spacing = plane_spacing(p.spacing, c_min);
+        let depths: Vec<f32> = (0..p.planes).map(|k| (k as f32 + 0.5) * spacing).collect();
         let max_tex = ctx.info().max_texture_size as usize;
         if nd > 256 {
             return Err(crate::Error::Unsupported(format!(
@@ -144,7 +148,6 @@ impl SeaColour {
             s.min - Vec2::splat(margin),
             s.max + Vec2::splat(margin),
         );
-        let c_min = optics.iter().map(|o| o.c).fold(f32::INFINITY, f32::min).max(1e-4);
         let l1_scale = 1.0 / c_min;
         // The maps live on every `map_stride`-th vertex of the surface grid.
         let stride = p.map_stride;
@@ -387,6 +390,7 @@ impl SeaColour {
             grid,
             tiles,
             l1_scale,
+            spacing,
             single_prog,
             second_prog,
             atten_prog,
@@ -404,6 +408,34 @@ impl SeaColour {
     pub fn directions(&self) -> &Directions {
         &self.dirs
     }
+
+    /// The sample planes' spacing in use, metres: `sea_colour.spacing`, or less in turbid
+    /// water ([`plane_spacing`]).
+    pub fn spacing(&self) -> f32 {
+        self.spacing
+    }
+}
+
+/// The largest optical thickness c_min Δz of one sample plane's slab of water.
+///
+/// Each plane stands for a slab of the view ray, and the attenuation map integrates the slab
+/// assuming the light scattered inside it falls off with depth as the sun's beam does
+/// (`attenuation.frag`). That holds for single scattering of the sun, not for the sky's beams
+/// nor for the second order (which rises from the surface, z ln z, and falls off more slowly
+/// than the sun's beam), and the error grows with the slab's optical thickness: light
+/// scattered in water with c = 10 m⁻¹ dies within 0.3 m, inside one 2 m slab. Measured on a
+/// flat sea, custom water (c = 2.05 m⁻¹, Petzold, fig3a's sun and sky, 4 × 8 directions),
+/// second order vs the reference: c Δz = 0.05 +1.1%, 0.1 +1.3%, 0.2 +2.0%, 0.4 +4.7% (the
+/// floor of ~1% is the direction grid's).
+pub const MAX_SLAB_OPTICAL_DEPTH: f32 = 0.1;
+
+/// The sample planes' spacing: `sea_colour.spacing`, reduced where the clearest band's slab
+/// would be optically thicker than [`MAX_SLAB_OPTICAL_DEPTH`]. The planes then span
+/// K × 0.1 optical depths of that band or more (24 planes: 2.4, where the light scattered
+/// toward the eye has fallen to e^{−2.4 (1 + μ_v/μ_s)} < 1%); the deepest plane's slab runs on
+/// to the floor or to infinity as before.
+pub fn plane_spacing(spacing: f32, c_min: f32) -> f32 {
+    spacing.min(MAX_SLAB_OPTICAL_DEPTH / c_min)
 }
 
 /// The image program's own uniforms (plus CAMERA_UNIFORMS and SURFACE_LIGHT_UNIFORMS).
