@@ -1,0 +1,155 @@
+//! §3 over the range of the water's a and b, the floor and the plane spacing (issue 24): every
+//! image finite, and the light scattered in the water (single + second order) against the CPU
+//! reference's, by its mean and its per-pixel relative RMSE, within measured limits.
+use waterlight::gl::{BackendChoice, Context};
+use waterlight::reference::sea_colour::{render as reference, ReferenceOptions};
+use waterlight::scene::Scene;
+use waterlight::sea_colour::{Scattering, SeaColour};
+
+/// A preset's text with `edits` applied (a line as it is in the preset, its replacement), and
+/// the `[surface.fft]` table dropped if `flat`.
+fn preset(name: &str, edits: &[(&str, &str)], flat: bool) -> Scene {
+    let mut text = waterlight::scene::presets::find(name).unwrap().toml.to_string();
+    for (from, to) in edits {
+        assert!(text.contains(from), "{name} has no line {from:?}");
+        text = text.replacen(from, to, 1);
+    }
+    if flat {
+        let i = text.find("[surface.fft]").unwrap();
+        let j = text[i + 1..].find("\n[").unwrap() + i + 1;
+        text = format!("{}{}", &text[..i], &text[j..]).replacen("kind = \"fft\"", "kind = \"flat\"", 1);
+    }
+    Scene::from_toml(&text, &format!("{name}-edited.toml")).unwrap()
+}
+
+/// fig3a with custom water (a, b in m⁻¹; the Petzold phase function) and, if `flat`, a flat
+/// sea (the waves' per-vertex sampling then out of the comparison).
+fn custom(a: f32, b: f32, flat: bool) -> Scene {
+    let water = format!("type = \"custom\"\na = {a}\nb = {b}");
+    preset("fig3a", &[("type = \"jerlov\"\njerlov = \"IB\"", water.as_str())], flat)
+}
+
+struct Agreement {
+    /// GPU mean / reference mean − 1 of the scattered light.
+    mean: f64,
+    /// Per-pixel relative RMSE of the scattered light.
+    rmse: f64,
+}
+
+/// GPU and reference at `w`×`h`: the whole image is finite (and refused by neither), and the
+/// light scattered in the water (GPU: double − none) is compared with the reference's
+/// single + double, over every pixel and band.
+fn agreement(mut s: Scene, w: usize, h: usize) -> Agreement {
+    s.set_size(w, h).unwrap();
+    let ctx = Context::new(BackendChoice::Auto).unwrap();
+    let p = SeaColour::new(&ctx, &s).unwrap();
+    let full = p.render(&ctx, Scattering::Double, None).unwrap().spectral;
+    let none = p.render(&ctx, Scattering::None, None).unwrap().spectral;
+    assert!(full.iter().all(|v| v.is_finite()), "{}: a non-finite pixel", s.name);
+    let r = reference(&s, &ReferenceOptions::default()).unwrap();
+    let gpu: Vec<f64> = full.iter().zip(&none).map(|(a, b)| f64::from(a - b)).collect();
+    let rf: Vec<f64> = r.single.iter().zip(&r.double).map(|(a, b)| f64::from(a + b)).collect();
+    let (sg, sr): (f64, f64) = (gpu.iter().sum(), rf.iter().sum());
+    assert!(sr > 0.0, "the reference scatters light");
+    let d2: f64 = gpu.iter().zip(&rf).map(|(a, b)| (a - b).powi(2)).sum();
+    let r2: f64 = rf.iter().map(|b| b * b).sum();
+    let a = Agreement {
+        mean: sg / sr - 1.0,
+        rmse: (d2 / r2).sqrt(),
+    };
+    eprintln!(
+        "{}: spacing {:.4} m; scattered light: mean {:+.2}%, relative RMSE {:.2}%",
+        s.name,
+        p.spacing(),
+        100.0 * a.mean,
+        100.0 * a.rmse
+    );
+    a
+}
+
+/// Up to b = 100 m⁻¹ and a = 100 m⁻¹ on a flat sea: the sample planes' spacing follows 1/c
+/// (pipeline::plane_spacing). Before, b = 10 gave 9× the reference and b ≥ 70 NaN. Measured at
+/// 8×6: mean +0.57…+0.88%, relative RMSE 1.31…1.45% (the 4 × 8 direction grid's).
+#[test]
+fn flat_sea_holds_over_the_range_of_a_and_b() {
+    for (a, b) in [
+        (0.05, 0.5),
+        (0.05, 2.0),
+        (0.05, 10.0),
+        (0.05, 100.0),
+        (50.0, 0.5),
+        (100.0, 100.0),
+    ] {
+        let r = agreement(custom(a, b, true), 8, 6);
+        assert!(
+            r.mean.abs() < 0.02 && r.rmse < 0.025,
+            "a = {a}, b = {b}: mean {:+.4}, RMSE {:.4}",
+            r.mean,
+            r.rmse
+        );
+    }
+}
+
+/// fig3a's waves: the maps live on the surface grid's vertices, and in turbid water the light
+/// scattered under a vertex changes on the scale of 1/c in wave height (0.1 m at b = 10,
+/// against ±0.5 m waves), so bilinear maps between vertices fall short of the per-pixel
+/// reference. Measured at 8×6: b = 0.5 −0.01% (RMSE 2.1%), b = 2 −1.8% (6.1%), b = 10 −7.4%
+/// (18.8%); before, +10%, +74% and 9×.
+#[test]
+fn wavy_sea_stays_near_the_reference_as_scattering_grows() {
+    for (b, mean, rmse) in [(0.5, 0.02, 0.03), (2.0, 0.03, 0.08), (10.0, 0.10, 0.25)] {
+        let r = agreement(custom(0.05, b, false), 8, 6);
+        assert!(
+            r.mean.abs() < mean && r.rmse < rmse,
+            "b = {b}: mean {:+.4}, RMSE {:.4}",
+            r.mean,
+            r.rmse
+        );
+    }
+}
+
+/// A floor under turbid water: planes below it rendered NaN (fig3b with a floor: every pixel;
+/// fig3a in 1C/3C/5C water over 5 m). Measured at 8×6: fig3b +1.5% (RMSE 7.5%, its rough
+/// sea's per-vertex maps), 1C −0.7% (2.5%), 5C −2.1% (5.1%).
+#[test]
+fn a_floor_under_turbid_water_is_finite_and_matches_the_reference() {
+    let floor = "kind = \"constant\"\ndepth = 5.0";
+    let b = preset("fig3b", &[("kind = \"infinite\"", floor)], false);
+    let r = agreement(b, 8, 6);
+    assert!(
+        r.mean.abs() < 0.02 && r.rmse < 0.10,
+        "fig3b over a floor: {:+.4} {:.4}",
+        r.mean,
+        r.rmse
+    );
+    for jerlov in ["1C", "5C"] {
+        let water = format!("jerlov = \"{jerlov}\"");
+        let s = preset(
+            "fig3a",
+            &[("jerlov = \"IB\"", water.as_str()), ("kind = \"infinite\"", floor)],
+            false,
+        );
+        let r = agreement(s, 8, 6);
+        assert!(
+            r.mean.abs() < 0.03 && r.rmse < 0.10,
+            "{jerlov} over a floor: {:+.4} {:.4}",
+            r.mean,
+            r.rmse
+        );
+    }
+}
+
+/// sea_colour.spacing = 500 (in its documented range): NaN everywhere before; the planes now
+/// sit at most 0.1 optical depths apart, so this renders like fig3a. Measured at 8×6: +0.14%
+/// (RMSE 1.1%).
+#[test]
+fn a_coarse_plane_spacing_is_refined_to_the_water() {
+    let s = preset("fig3a", &[("spacing = 2.0", "spacing = 500.0")], false);
+    let r = agreement(s, 8, 6);
+    assert!(
+        r.mean.abs() < 0.02 && r.rmse < 0.03,
+        "spacing 500: {:+.4} {:.4}",
+        r.mean,
+        r.rmse
+    );
+}
