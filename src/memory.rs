@@ -136,17 +136,34 @@ impl Estimate {
     }
 }
 
-/// The memory this process may still take, bytes: Linux's `MemAvailable`; unbounded where it
-/// cannot be read (other systems).
+/// The memory this process may still take, bytes: the least of Linux's `MemAvailable`, what
+/// its cgroup's `memory.max` leaves, and what its address-space limit (`ulimit -v`) leaves;
+/// unbounded where none can be read (other systems).
 pub fn available() -> f64 {
-    std::fs::read_to_string("/proc/meminfo")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find_map(|l| l.strip_prefix("MemAvailable:"))
-                .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<f64>().ok())
-        })
-        .map_or(f64::INFINITY, |kb| kb * 1024.0)
+    let read = |p: &str| std::fs::read_to_string(p).ok();
+    let field = |text: &str, key: &str| -> Option<f64> {
+        text.lines()
+            .find_map(|l| l.strip_prefix(key))
+            .and_then(|v| v.split_whitespace().next()?.parse::<f64>().ok())
+    };
+    let meminfo = read("/proc/meminfo")
+        .and_then(|s| field(&s, "MemAvailable:"))
+        .map(|kb| kb * 1024.0);
+    let cgroup = (|| {
+        let max = read("/sys/fs/cgroup/memory.max")?.trim().parse::<f64>().ok()?;
+        let used = read("/sys/fs/cgroup/memory.current")?.trim().parse::<f64>().ok()?;
+        Some(max - used)
+    })();
+    let address_space = (|| {
+        let limit = field(&read("/proc/self/limits")?, "Max address space")?;
+        let used = field(&read("/proc/self/status")?, "VmSize:")? * 1024.0;
+        Some(limit - used)
+    })();
+    [meminfo, cgroup, address_space]
+        .into_iter()
+        .flatten()
+        .fold(f64::INFINITY, f64::min)
+        .max(0.0)
 }
 
 fn gib(bytes: f64) -> String {

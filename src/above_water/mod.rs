@@ -58,8 +58,8 @@ pub fn check_scene(scene: &Scene) -> Result<(), crate::Error> {
     }
     if matches!(scene.bottom, Bottom::Slope { .. } | Bottom::HeightMap { .. }) {
         return Err(crate::Error::Unsupported(format!(
-            "scene `{}`: the foundation view handles a flat bottom only; a sloping bottom \
-             needs the sea-colour pipeline",
+            "scene `{}`: the foundation view (pipeline = \"surface\") handles a flat bottom only: \
+             bottom.kind = \"constant\" or \"infinite\" (a sloping bottom needs pipeline = \"sea_colour\")",
             scene.name
         )));
     }

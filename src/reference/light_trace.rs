@@ -65,6 +65,7 @@ impl RayGrid {
 }
 
 /// Trace the strata rows `rows` of `rays`; see [`trace_refracted`].
+#[allow(clippy::too_many_arguments)]
 fn trace_rows(
     mesh: &SurfaceMesh,
     sun_dir: Vec3,

@@ -302,6 +302,22 @@ pub(super) fn build(raw: RawScene, file: &str, base_dir: Option<&std::path::Path
             },
         }),
     };
+    // A ripple surface is simulated from rest to `surface.time`: its cost grows with the time,
+    // so the time is held to the animation's length (frames / fps).
+    if surface.ripples.is_some() {
+        let len = animation.as_ref().map_or(0.0, |a| a.frames as f64 / f64::from(a.fps));
+        let t = f64::from(surface.time);
+        if !(0.0..=len).contains(&t) {
+            return Err(c.err(
+                "surface.time",
+                format!(
+                    "a time in [0, {}] s for kind = \"ripples\": the animation's length, animation.frames / animation.fps (without an [animation] the water stays still)",
+                    short(len)
+                ),
+                short(t),
+            ));
+        }
+    }
     let mut objects = Vec::new();
     for (i, o) in raw.objects.unwrap_or_default().iter().enumerate() {
         let k = |f: &str| format!("objects[{i}].{f}");

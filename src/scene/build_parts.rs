@@ -1,6 +1,10 @@
 //! Validation of the water and surface tables (the bottom's: `build_bottom.rs`; the rest:
 //! `build.rs`).
-use super::build::Ctx;
+use super::build::{short, Ctx};
+
+/// The steepest a water wave can stand, height over wavelength (Stokes, 1880; Michell 1893:
+/// 0.142).
+const STOKES_STEEPNESS: f32 = 0.142;
 use super::raw::*;
 use super::*;
 use crate::optics::phase::{PetzoldStation, PhaseFunction};
@@ -194,9 +198,24 @@ pub(super) fn build_surface(c: &Ctx, s: Option<RawSurface>) -> Result<SurfaceSpe
             let mut out = Vec::new();
             for (i, w) in ws.iter().enumerate() {
                 let k = |f: &str| format!("surface.waves[{i}].{f}");
+                let amplitude = c.num(&k("amplitude"), Some(w.amplitude), 0.0, 0.0, 100.0, false)?;
+                let wavelength = c.num(&k("wavelength"), Some(w.wavelength), 1.0, 0.0, 1e5, true)?;
+                // A wave steeper than Stokes's limit, height 2A / λ ≤ 0.142, breaks: the
+                // height field folds over its own facets (flipped normals, NaN in the views).
+                if 2.0 * amplitude > STOKES_STEEPNESS * wavelength {
+                    return Err(c.err(
+                        &k("amplitude"),
+                        format!(
+                            "at most {} m for wavelength {} m (a wave's height 2A / λ ≤ {STOKES_STEEPNESS}, Stokes's limit)",
+                            short(f64::from(0.5 * STOKES_STEEPNESS * wavelength)),
+                            short(f64::from(wavelength))
+                        ),
+                        short(f64::from(amplitude)),
+                    ));
+                }
                 out.push(Wave {
-                    amplitude: c.num(&k("amplitude"), Some(w.amplitude), 0.0, 0.0, 100.0, false)?,
-                    wavelength: c.num(&k("wavelength"), Some(w.wavelength), 1.0, 0.0, 1e5, true)?,
+                    amplitude,
+                    wavelength,
                     direction: c
                         .num(&k("direction_deg"), w.direction_deg, 0.0, -360.0, 360.0, false)?
                         .to_radians(),
