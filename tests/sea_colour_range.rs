@@ -90,14 +90,15 @@ fn flat_sea_holds_over_the_range_of_a_and_b() {
     }
 }
 
-/// fig3a's waves: the maps live on the surface grid's vertices, and in turbid water the light
-/// scattered under a vertex changes on the scale of 1/c in wave height (0.1 m at b = 10,
-/// against ±0.5 m waves), so bilinear maps between vertices fall short of the per-pixel
-/// reference. Measured at 8×6: b = 0.5 −0.01% (RMSE 2.1%), b = 2 −1.8% (6.1%), b = 10 −7.4%
-/// (18.8%); before, +10%, +74% and 9×.
+/// fig3a's waves: the maps live on the surface grid's vertices and the image reads them
+/// bilinearly between vertices (it read the nearest vertex's: squares the size of map cells).
+/// The reference's single scattering started a trough's beams at depth 0 (−18% of the GPU's
+/// single at b = 10 came from that). Measured at 8×6: b = 0.5 +0.83% (RMSE 1.17%), b = 2
+/// +1.16% (1.68%), b = 10 +2.36% (4.37%): the second order runs high on a wavy sea (+4.8% at
+/// b = 10, 16×12; flat: +1.2%); before, −0.01% (2.1%), −1.8% (6.1%), −7.4% (18.8%).
 #[test]
 fn wavy_sea_stays_near_the_reference_as_scattering_grows() {
-    for (b, mean, rmse) in [(0.5, 0.02, 0.03), (2.0, 0.03, 0.08), (10.0, 0.10, 0.25)] {
+    for (b, mean, rmse) in [(0.5, 0.012, 0.015), (2.0, 0.015, 0.021), (10.0, 0.03, 0.05)] {
         let r = agreement(custom(0.05, b, false), 8, 6);
         assert!(
             r.mean.abs() < mean && r.rmse < rmse,
@@ -109,15 +110,17 @@ fn wavy_sea_stays_near_the_reference_as_scattering_grows() {
 }
 
 /// A floor under turbid water: planes below it rendered NaN (fig3b with a floor: every pixel;
-/// fig3a in 1C/3C/5C water over 5 m). Measured at 8×6: fig3b +1.5% (RMSE 7.5%, its rough
-/// sea's per-vertex maps), 1C −0.7% (2.5%), 5C −2.1% (5.1%).
+/// fig3a in 1C/3C/5C water over 5 m). Measured at 8×6: fig3b +6.4% (RMSE 6.4%: its second
+/// order is +13% on its rough sea with or without the floor, single +1.1%; the +1.5% measured
+/// before hid it behind the reference's trough single scattering, 10% too bright), 1C +0.3% (0.9%), 5C +0.3%
+/// (1.2%).
 #[test]
 fn a_floor_under_turbid_water_is_finite_and_matches_the_reference() {
     let floor = "kind = \"constant\"\ndepth = 5.0";
     let b = preset("fig3b", &[("kind = \"infinite\"", floor)], false);
     let r = agreement(b, 8, 6);
     assert!(
-        r.mean.abs() < 0.02 && r.rmse < 0.10,
+        r.mean.abs() < 0.075 && r.rmse < 0.075,
         "fig3b over a floor: {:+.4} {:.4}",
         r.mean,
         r.rmse
@@ -131,7 +134,7 @@ fn a_floor_under_turbid_water_is_finite_and_matches_the_reference() {
         );
         let r = agreement(s, 8, 6);
         assert!(
-            r.mean.abs() < 0.03 && r.rmse < 0.10,
+            r.mean.abs() < 0.01 && r.rmse < 0.02,
             "{jerlov} over a floor: {:+.4} {:.4}",
             r.mean,
             r.rmse

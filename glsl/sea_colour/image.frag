@@ -44,7 +44,11 @@ void main() {
     vec3 t = refract(dir, n, 1.0 / n_path);
     if (t.z < 0.0) {
         vec2 f = clamp(uv, vec2(0.0), vec2(grid - 1));
-        vec4 water = texture(scattering, (f + 0.5) / vec2(grid));
+        ivec2 i0 = ivec2(min(floor(f), vec2(max(grid - 2, ivec2(0)))));
+        ivec2 i1 = min(i0 + 1, grid - 1);
+        vec2 w = f - vec2(i0);
+        vec4 water = mix(mix(texelFetch(scattering, i0, 0), texelFetch(scattering, ivec2(i1.x, i0.y), 0), w.x),
+                         mix(texelFetch(scattering, ivec2(i0.x, i1.y), 0), texelFetch(scattering, i1, 0), w.x), w.y);
         float sf = floor_hit(p, t);
         if (sf < 1e29) {
             vec3 q = p + t * sf;

@@ -227,7 +227,11 @@ pub fn reference_image(scene: &Scene, scattering: Scattering, progress: bool) ->
     Ok((image, spectral))
 }
 
-fn reference_image_unchecked(scene: &Scene, scattering: Scattering, progress: bool) -> Result<(Image, Vec<f32>), Error> {
+fn reference_image_unchecked(
+    scene: &Scene,
+    scattering: Scattering,
+    progress: bool,
+) -> Result<(Image, Vec<f32>), Error> {
     match scene.pipeline {
         PipelineKind::Surface => crate::reference::above_water::render(scene, progress),
         PipelineKind::SeaColour => {
