@@ -78,6 +78,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
                     .expect("mc_paths > 0 gives the multiple-scattering image");
                 let total: Vec<f32> = mc.iter().zip(&r.reflected).map(|(a, b)| a + b).collect();
                 let img = spectral_to_image(r.width, r.height, &scene.bands, &total);
+                crate::render::check_finite("the Monte Carlo reference image", &scene.name, &img)?;
                 output::write_exr(m, &img)?;
                 eprintln!(
                     "multiple scattering (MC, {n} paths a pixel) in {:.1} s → {}",
