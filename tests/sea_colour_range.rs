@@ -36,6 +36,18 @@ struct Agreement {
     rmse: f64,
 }
 
+impl Agreement {
+    /// |mean| under `mean` and the per-pixel RMSE under `rmse`.
+    fn assert_within(&self, mean: f64, rmse: f64, what: &str) {
+        assert!(
+            self.mean.abs() < mean && self.rmse < rmse,
+            "{what}: mean {:+.4}, RMSE {:.4}",
+            self.mean,
+            self.rmse
+        );
+    }
+}
+
 /// GPU and reference at `w`×`h`: the whole image is finite (and refused by neither), and the
 /// light scattered in the water (GPU: double − none) is compared with the reference's
 /// single + double, over every pixel and band.
@@ -81,12 +93,7 @@ fn flat_sea_holds_over_the_range_of_a_and_b() {
         (100.0, 100.0),
     ] {
         let r = agreement(custom(a, b, true), 8, 6);
-        assert!(
-            r.mean.abs() < 0.02 && r.rmse < 0.025,
-            "a = {a}, b = {b}: mean {:+.4}, RMSE {:.4}",
-            r.mean,
-            r.rmse
-        );
+        r.assert_within(0.02, 0.025, &format!("a = {a}, b = {b}"));
     }
 }
 
@@ -100,12 +107,7 @@ fn flat_sea_holds_over_the_range_of_a_and_b() {
 fn wavy_sea_stays_near_the_reference_as_scattering_grows() {
     for (b, mean, rmse) in [(0.5, 0.012, 0.015), (2.0, 0.015, 0.021), (10.0, 0.03, 0.05)] {
         let r = agreement(custom(0.05, b, false), 8, 6);
-        assert!(
-            r.mean.abs() < mean && r.rmse < rmse,
-            "b = {b}: mean {:+.4}, RMSE {:.4}",
-            r.mean,
-            r.rmse
-        );
+        r.assert_within(mean, rmse, &format!("b = {b}"));
     }
 }
 
@@ -119,12 +121,7 @@ fn a_floor_under_turbid_water_is_finite_and_matches_the_reference() {
     let floor = "kind = \"constant\"\ndepth = 5.0";
     let b = preset("fig3b", &[("kind = \"infinite\"", floor)], false);
     let r = agreement(b, 8, 6);
-    assert!(
-        r.mean.abs() < 0.075 && r.rmse < 0.075,
-        "fig3b over a floor: {:+.4} {:.4}",
-        r.mean,
-        r.rmse
-    );
+    r.assert_within(0.075, 0.075, "fig3b over a floor");
     for jerlov in ["1C", "5C"] {
         let water = format!("jerlov = \"{jerlov}\"");
         let s = preset(
@@ -133,12 +130,7 @@ fn a_floor_under_turbid_water_is_finite_and_matches_the_reference() {
             false,
         );
         let r = agreement(s, 8, 6);
-        assert!(
-            r.mean.abs() < 0.01 && r.rmse < 0.02,
-            "{jerlov} over a floor: {:+.4} {:.4}",
-            r.mean,
-            r.rmse
-        );
+        r.assert_within(0.01, 0.02, &format!("{jerlov} over a floor"));
     }
 }
 
@@ -149,10 +141,5 @@ fn a_floor_under_turbid_water_is_finite_and_matches_the_reference() {
 fn a_coarse_plane_spacing_is_refined_to_the_water() {
     let s = preset("fig3a", &[("spacing = 2.0", "spacing = 500.0")], false);
     let r = agreement(s, 8, 6);
-    assert!(
-        r.mean.abs() < 0.02 && r.rmse < 0.03,
-        "spacing 500: {:+.4} {:.4}",
-        r.mean,
-        r.rmse
-    );
+    r.assert_within(0.02, 0.03, "spacing 500");
 }

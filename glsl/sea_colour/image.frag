@@ -43,6 +43,8 @@ void main() {
     vec4 l = surface_reflection(dir, n, R);
     vec3 t = refract(dir, n, 1.0 / n_path);
     if (t.z < 0.0) {
+        // Bilinear between the four grid vertices' values, by hand: an RGBA32F texture is
+        // filterable only with OES_texture_float_linear on OpenGL ES 3.0.
         vec2 f = clamp(uv, vec2(0.0), vec2(grid - 1));
         ivec2 i0 = ivec2(min(floor(f), vec2(max(grid - 2, ivec2(0)))));
         ivec2 i1 = min(i0 + 1, grid - 1);

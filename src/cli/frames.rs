@@ -106,8 +106,12 @@ pub(super) fn render_frames(
     let mut anim = crate::surface_caustics::animate::Animation::new(scene)?;
     let ctx = Context::new(backend)?;
     let first = anim.scene_at(*list.first().unwrap_or(&0))?;
+    // §5's pipeline is built from the first frame's (already animated) scene, not through
+    // `Pipeline::new`, which would animate it again to `surface.time`.
     let mut section = match scene.pipeline {
-        PipelineKind::SurfaceCaustics => Some(crate::surface_caustics::SurfaceCaustics::new(&ctx, &first)?),
+        PipelineKind::SurfaceCaustics => Some(Pipeline::SurfaceCaustics(Box::new(
+            crate::surface_caustics::SurfaceCaustics::new(&ctx, &first)?,
+        ))),
         _ => None,
     };
     let bar = indicatif::ProgressBar::new(list.len() as u64);
@@ -122,10 +126,10 @@ pub(super) fn render_frames(
         let s = anim.scene_at(k)?;
         let image = match &mut section {
             Some(p) => {
-                p.set_scene(&s)?;
-                let image = p.render(&ctx)?.image;
-                crate::render::check_finite("the GPU image", &s.name, &image)?;
-                image
+                if let Pipeline::SurfaceCaustics(sc) = p {
+                    sc.set_scene(&s)?;
+                }
+                p.render(&ctx, &RenderOptions::default())?.image
             }
             None => Pipeline::new(&ctx, &s)?.render(&ctx, &RenderOptions::default())?.image,
         };

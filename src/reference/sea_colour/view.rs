@@ -47,8 +47,7 @@ impl ViewRay {
     pub fn beam_integral(&self, c: f32, mu: f32) -> f32 {
         let s0 = self.s_under();
         // On [s0, end]: depth = d0 + μ_v (s − s0), d0 the depth of P_s under z = 0 (0 over a
-        // crest). (It was μ_v (s − s0): a trough's view ray started its beams at depth 0,
-        // single scattering came out e^{c d0 / μ} too bright there.)
+        // crest): a trough's beams start at the trough's own depth.
         let d0 = (-self.origin.z).max(0.0);
         let k = c * (1.0 + self.mu() / mu);
         int_exp(c, 0.0, s0) + (-c * s0 - c * d0 / mu).exp() * int_exp(k, 0.0, self.end - s0)
