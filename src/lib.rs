@@ -26,17 +26,19 @@ pub mod bench;
 pub mod cli;
 pub mod gl;
 pub mod illumination;
+pub mod kit;
 pub mod memory;
 pub mod optics;
 pub mod output;
 pub mod parallel;
+pub mod pipeline;
 pub mod reference;
-pub mod render;
 pub mod scene;
 pub mod sea_colour;
 pub mod surface;
 pub mod surface_caustics;
 pub mod underwater;
+pub mod water_light;
 
 /// Every error the library returns, by layer.
 #[derive(Debug, thiserror::Error)]

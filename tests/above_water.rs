@@ -8,7 +8,7 @@ use waterlight::optics::spectrum::d65;
 use waterlight::output::compare;
 use waterlight::scene::Scene;
 
-fn gpu(scene: &Scene, backend: BackendChoice) -> waterlight::render::Rendered {
+fn gpu(scene: &Scene, backend: BackendChoice) -> waterlight::kit::Rendered {
     let ctx = Context::new(backend).expect("headless GL");
     AboveWater::new(&ctx, scene).unwrap().render(&ctx).unwrap()
 }

@@ -9,8 +9,8 @@ fn ctx(backend: BackendChoice) -> Context {
     Context::new(backend).expect("headless GL context (Mesa EGL/OSMesa must be installed)")
 }
 
-fn flat_program(c: &Context) -> Program {
-    Program::new(
+fn flat_program(c: &Context) -> RawProgram {
+    RawProgram::new(
         c,
         waterlight::glsl!("common/flat.vert"),
         waterlight::glsl!("common/flat.frag"),
@@ -145,7 +145,7 @@ fn stencil_intersection(backend: BackendChoice) {
         },
     )
     .unwrap();
-    p.draw(&prog, &objects, &u([0.0; 4]), 1).unwrap();
+    p.draw_raw(&prog, &objects, &u([0.0; 4]), 1).unwrap();
     p.end().unwrap();
     let back_state = RenderState {
         blend: None,
@@ -176,7 +176,7 @@ fn stencil_intersection(backend: BackendChoice) {
         },
     )
     .unwrap();
-    p.draw(&prog, &sub_volume, &u([0.0; 4]), 1).unwrap();
+    p.draw_raw(&prog, &sub_volume, &u([0.0; 4]), 1).unwrap();
     p.end().unwrap();
     let st = t.read_stencil(&c).unwrap();
     assert_eq!(
@@ -213,7 +213,7 @@ fn stencil_intersection(backend: BackendChoice) {
         },
     )
     .unwrap();
-    p.draw(&prog, &sub_volume, &u([0.25, 0.5, 1.0, 1.0]), 1).unwrap();
+    p.draw_raw(&prog, &sub_volume, &u([0.25, 0.5, 1.0, 1.0]), 1).unwrap();
     p.end().unwrap();
     let px = t.read_rgba(&c).unwrap();
     let lit: Vec<usize> = (0..64 * 64).filter(|&i| px[i * 4] > 0.0).collect();
@@ -239,7 +239,7 @@ fn stencil_intersection_osmesa() {
 #[test]
 fn uniforms_checked_at_creation_and_draw() {
     let c = ctx(BackendChoice::Auto);
-    let missing = Program::new(
+    let missing = RawProgram::new(
         &c,
         waterlight::glsl!("common/flat.vert"),
         waterlight::glsl!("common/flat.frag"),
@@ -247,14 +247,14 @@ fn uniforms_checked_at_creation_and_draw() {
     );
     let e = missing.err().expect("undeclared uniform must fail").to_string();
     assert!(e.contains("colour") && e.contains("not declared"), "{e}");
-    let wrong = Program::new(
+    let wrong = RawProgram::new(
         &c,
         waterlight::glsl!("common/flat.vert"),
         waterlight::glsl!("common/flat.frag"),
         &[("transform", UniformKind::Mat4), ("colour", UniformKind::Vec3)],
     );
     assert!(wrong.err().unwrap().to_string().contains("colour"));
-    let extra = Program::new(
+    let extra = RawProgram::new(
         &c,
         waterlight::glsl!("common/flat.vert"),
         waterlight::glsl!("common/flat.frag"),
@@ -281,12 +281,12 @@ fn uniforms_checked_at_creation_and_draw() {
     )
     .unwrap();
     let e = p
-        .draw(&prog, &g, &[("transform", Uniform::Mat4(IDENTITY))], 1)
+        .draw_raw(&prog, &g, &[("transform", Uniform::Mat4(IDENTITY))], 1)
         .unwrap_err()
         .to_string();
     assert!(e.contains("colour") && e.contains("not set"), "{e}");
     let e = p
-        .draw(
+        .draw_raw(
             &prog,
             &g,
             &[("transform", Uniform::Mat4(IDENTITY)), ("colour", Uniform::Float(1.0))],
@@ -304,7 +304,7 @@ fn compile_error_names_file_and_numbers_source() {
         name: "glsl/test/broken.frag",
         text: "#version 330 core\nout vec4 o;\nvoid main() { o = undefined_thing; }\n",
     };
-    let e = Program::new(&c, waterlight::glsl!("common/flat.vert"), bad, &[])
+    let e = RawProgram::new(&c, waterlight::glsl!("common/flat.vert"), bad, &[])
         .err()
         .unwrap()
         .to_string();
@@ -348,7 +348,7 @@ fn trace_records_full_state_of_each_pass() {
         },
     )
     .unwrap();
-    p.draw(
+    p.draw_raw(
         &prog,
         &g,
         &[
@@ -586,15 +586,15 @@ fn a_scissor_limits_the_draws_across_states_and_clears() {
     let mut p = Pass::begin(&c, clearing(&t, Clear::ALL)).unwrap();
     p.set_state(mark);
     p.set_scissor(Some([2, 1, 3, 2])); // x 2..5, y 1..3
-    p.draw(&prog, &full, &u, 1).unwrap(); // 1 inside
+    p.draw_raw(&prog, &full, &u, 1).unwrap(); // 1 inside
     p.set_state(add);
-    p.draw(&prog, &full, &u, 1).unwrap(); // 2 inside: the scissor stayed
+    p.draw_raw(&prog, &full, &u, 1).unwrap(); // 2 inside: the scissor stayed
     p.clear_stencil(0);
-    p.draw(&prog, &full, &u, 1).unwrap(); // 3 inside
+    p.draw_raw(&prog, &full, &u, 1).unwrap(); // 3 inside
     p.clear_color_rect([0, 0, 1, 1], [7.0; 4]);
-    p.draw(&prog, &full, &u, 1).unwrap(); // 4 inside
+    p.draw_raw(&prog, &full, &u, 1).unwrap(); // 4 inside
     p.set_scissor(None);
-    p.draw(&prog, &full, &u, 1).unwrap(); // +1 everywhere
+    p.draw_raw(&prog, &full, &u, 1).unwrap(); // +1 everywhere
     p.end().unwrap();
     let got = t.read_rgba(&c).unwrap();
     for y in 0..h {

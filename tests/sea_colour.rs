@@ -209,9 +209,9 @@ fn egl_and_osmesa_agree_on_sea_colour() {
 /// whole image, and the light scattered in the water alone.
 #[test]
 fn presets_match_the_reference() {
+    use waterlight::kit::spectral_to_image;
     use waterlight::output::compare;
     use waterlight::reference::sea_colour::{render as reference, ReferenceOptions};
-    use waterlight::render::spectral_to_image;
     for (name, image_limit, scattered_limit) in [("fig3a", 0.01, 0.03), ("fig3c", 0.01, 0.05)] {
         let mut s = Scene::load(name).unwrap();
         s.set_size(40, 30).unwrap();

@@ -5,7 +5,8 @@ use waterlight::optics::interface::fresnel_reflectance;
 use waterlight::reference::underwater::{render_with, Settings};
 use waterlight::scene::models;
 use waterlight::scene::Scene;
-use waterlight::underwater::{model::BandOptics, Underwater};
+use waterlight::underwater::Underwater;
+use waterlight::water_light::BandOptics;
 
 mod common;
 use common::*;

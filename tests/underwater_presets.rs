@@ -2,7 +2,8 @@
 //! error budget, the volume model against light tracing.
 use waterlight::reference::underwater::{render_with, Settings};
 use waterlight::scene::Scene;
-use waterlight::underwater::{model::BandOptics, Parts, Underwater};
+use waterlight::underwater::{Parts, Underwater};
+use waterlight::water_light::BandOptics;
 
 mod common;
 use common::*;
@@ -268,7 +269,7 @@ fn preset_scene(name: &str, planes_scale: usize) -> Scene {
 /// pixel's primary hit P (E_⊥ at P's own depth, shadow rays), so neither the pixel footprint
 /// (the light-traced reference averages over it), nor its noise, nor the volume model's own
 /// error (against light tracing: [`volume_model_floor_caustics_match_light_tracing`]) enters.
-/// The front-face shader evaluates the same model at P (`underwater::caustics`, "Shading at
+/// The front-face shader evaluates the same model at P (`water_light::caustics`, "Shading at
 /// P"), so most pixels agree to float rounding (median 1.4e-7 relative); what is left is
 /// which pixels a sub-volume lights. Measured (llvmpipe, 64×48, preset planes, the floor on
 /// plane 12): fig8a relative RMSE 0.0214, means 0.9936; fig8b 0.0157, 1.0022 (was 0.53 with E
@@ -419,7 +420,7 @@ fn floor_cells_against_light_tracing(
             &mesh,
             light.sun_dir,
             &bands.iter().map(|b| b.e_sun).collect::<Vec<_>>(),
-            waterlight::underwater::model::path_index(&bands),
+            waterlight::water_light::path_index(&bands),
             &bands.iter().map(|b| b.n).collect::<Vec<_>>(),
             &bands.iter().map(|b| b.c).collect::<Vec<_>>(),
             6.0,
@@ -496,7 +497,7 @@ const LIMIT_8A: (f32, f32, f32, f32) = (0.01, 0.20, 0.07, 0.03);
 /// shafts 0.0082, reference noise 0.0034 (before, as for fig8a: 0.0254, 0.1856, 0.3028, 0.0026).
 const LIMIT_8B: (f32, f32, f32, f32) = (0.01, 0.19, 0.05, 0.02);
 
-/// The shafts' "under the floor" cull (`underwater::cull`): fig8a's last slab (6.0–6.5 m) lies
+/// The shafts' "under the floor" cull (`water_light::cull`): fig8a's last slab (6.0–6.5 m) lies
 /// under its flat floor at 6 m and is left out; the same floor given as a slope of 0° (which
 /// the cull does not know as flat) keeps it. The two images agree to rounding (measured 2e-8
 /// relative RMSE on the full preset), and the flat one draws fewer sub-volumes.

@@ -11,7 +11,7 @@
 pub mod physics;
 
 use crate::gl::*;
-use crate::render::{
+use crate::kit::{
     assemble, band_groups, camera_uniforms, Rendered, SurfaceLight, Timer, CAMERA_UNIFORMS, SURFACE_LIGHT_UNIFORMS,
 };
 use crate::scene::lighting::Lighting;
@@ -29,7 +29,7 @@ struct Group {
 }
 
 pub struct AboveWater {
-    program: Program,
+    program: RawProgram,
     mesh: Geometry,
     quad: Geometry,
     target: FloatTarget,
@@ -85,7 +85,7 @@ impl AboveWater {
             &[(0, 3, &pos), (1, 3, &nrm)],
             Some(&mesh.indices),
         )?;
-        let program = Program::new(
+        let program = RawProgram::new(
             ctx,
             crate::glsl!("above_water/shade.vert"),
             crate::glsl!("above_water/shade.frag").with_libraries(&[
@@ -98,7 +98,7 @@ impl AboveWater {
         let bands = BandOptics::all(scene, &light);
         let mut groups = Vec::new();
         for (g, lambdas) in band_groups(&scene.bands).iter().enumerate() {
-            let sky = crate::render::sky_texture(ctx, &light, lambdas)?;
+            let sky = crate::kit::sky_texture(ctx, &light, lambdas)?;
             groups.push(Group {
                 sky,
                 n: pack(&bands, g, |b| b.n),
@@ -165,7 +165,7 @@ impl AboveWater {
                         state: RenderState::OVERWRITE,
                     },
                 )?;
-                p.draw(&self.program, &self.quad, &uniforms(0), 1)?;
+                p.draw_raw(&self.program, &self.quad, &uniforms(0), 1)?;
                 p.end()
             })?;
             timer.time(ctx, "surface mesh", || {
@@ -179,7 +179,7 @@ impl AboveWater {
                         state: RenderState::OPAQUE_DEPTH,
                     },
                 )?;
-                p.draw(&self.program, &self.mesh, &uniforms(1), 1)?;
+                p.draw_raw(&self.program, &self.mesh, &uniforms(1), 1)?;
                 p.end()
             })?;
             reads.push(timer.time(ctx, "read back", || self.target.read_rgba(ctx))?);
@@ -194,7 +194,7 @@ impl AboveWater {
 }
 
 /// The program's own uniforms; those of its GLSL libraries are added from
-/// `render::{CAMERA_UNIFORMS, SURFACE_LIGHT_UNIFORMS}`.
+/// `kit::{CAMERA_UNIFORMS, SURFACE_LIGHT_UNIFORMS}`.
 const UNIFORMS: [(&str, UniformKind); 7] = [
     ("view_projection", UniformKind::Mat4),
     ("from_mesh", UniformKind::Int),

@@ -32,8 +32,8 @@ pub fn convergence(
     scene: &Scene,
     settings: &[(usize, usize, usize, usize)],
 ) -> Result<(Vec<ConvergenceRow>, f64), crate::Error> {
+    use crate::kit::spectral_to_image;
     use crate::reference::sea_colour::{render, ReferenceOptions};
-    use crate::render::spectral_to_image;
     use crate::sea_colour::{Scattering, SeaColour};
     let t0 = Instant::now();
     let r = render(

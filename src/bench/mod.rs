@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use crate::gl::Context;
 use crate::output::compare;
-use crate::render::{Pipeline, RenderOptions};
+use crate::pipeline::{Pipeline, RenderOptions};
 use crate::scene::{PipelineKind, Scene};
 
 mod convergence;
@@ -156,7 +156,7 @@ pub fn bench(
         let wall = t0.elapsed().as_secs_f64() * 1e3;
         profiled.push(wall);
         let timed: f64 = r.timings.iter().map(|p| p.ms).sum();
-        r.timings.push(crate::render::PassTime {
+        r.timings.push(crate::kit::PassTime {
             name: REST.into(),
             ms: (wall - timed).max(0.0),
             counts: None,

@@ -12,7 +12,7 @@ use std::time::Instant;
 use super::display_of;
 use crate::gl::Context;
 use crate::output;
-use crate::render::{Pipeline, RenderOptions};
+use crate::pipeline::{Pipeline, RenderOptions};
 use crate::scene::{PipelineKind, Scene};
 use crate::Error;
 

@@ -5,8 +5,9 @@ use clap::{Parser, Subcommand};
 use serde::Serialize;
 
 use crate::gl::{BackendChoice, Context};
+use crate::kit::{PassTime, Rendered};
 use crate::output::Display;
-use crate::render::{PassTime, Pipeline, RenderOptions, Rendered};
+use crate::pipeline::{Pipeline, RenderOptions};
 use crate::scene::Scene;
 use crate::sea_colour::Scattering;
 use crate::Error;

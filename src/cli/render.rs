@@ -6,7 +6,7 @@ use super::run::{check_formats, check_outputs};
 use super::{display_of, RenderArgs, Stats};
 use crate::gl::Context;
 use crate::output;
-use crate::render::{Pipeline, RenderOptions};
+use crate::pipeline::{Pipeline, RenderOptions};
 use crate::scene::PipelineKind;
 use crate::Error;
 

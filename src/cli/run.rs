@@ -1,8 +1,8 @@
 //! Running the commands parsed into [`Cli`].
 use crate::gl::Context;
+use crate::kit::spectral_to_image;
 use crate::output::{self, Display, Image};
-use crate::render::spectral_to_image;
-use crate::render::{Pipeline, RenderOptions};
+use crate::pipeline::{Pipeline, RenderOptions};
 use crate::scene::{presets, PipelineKind, Scene};
 use crate::sea_colour::Scattering;
 use crate::Error;
@@ -78,7 +78,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
                     .expect("mc_paths > 0 gives the multiple-scattering image");
                 let total: Vec<f32> = mc.iter().zip(&r.reflected).map(|(a, b)| a + b).collect();
                 let img = spectral_to_image(r.width, r.height, &scene.bands, &total);
-                crate::render::check_finite("the Monte Carlo reference image", &scene.name, &img)?;
+                crate::kit::check_finite("the Monte Carlo reference image", &scene.name, &img)?;
                 output::write_exr(m, &img)?;
                 eprintln!(
                     "multiple scattering (MC, {n} paths a pixel) in {:.1} s → {}",
@@ -224,7 +224,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
 /// An image with any NaN or infinite pixel is an error, never returned.
 pub fn reference_image(scene: &Scene, scattering: Scattering, progress: bool) -> Result<(Image, Vec<f32>), Error> {
     let (image, spectral) = reference_image_unchecked(scene, scattering, progress)?;
-    crate::render::check_finite("the reference image", &scene.name, &image)?;
+    crate::kit::check_finite("the reference image", &scene.name, &image)?;
     Ok((image, spectral))
 }
 

@@ -3,19 +3,19 @@
 //! draws it with (DST_COLOR, ZERO). Both are full-screen passes of `glsl/common/map.frag`.
 use super::objects::{Geometry, Texture2d};
 use super::pass::{Clear, Pass, PassDesc};
-use super::program::{Program, Uniform, UniformKind};
+use super::program::{RawProgram, Uniform, UniformKind};
 use super::state::{Blend, RenderState};
 use super::target::FloatTarget;
 use super::{Context, GlError};
 
 pub struct Accumulator {
-    program: Program,
+    program: RawProgram,
     quad: Geometry,
 }
 
 impl Accumulator {
     pub fn new(ctx: &Context) -> Result<Accumulator, GlError> {
-        let program = Program::new(
+        let program = RawProgram::new(
             ctx,
             crate::glsl!("common/fullscreen.vert"),
             crate::glsl!("common/map.frag"),
@@ -49,7 +49,7 @@ impl Accumulator {
                 },
             },
         )?;
-        pass.draw(
+        pass.draw_raw(
             &self.program,
             &self.quad,
             &[("map", Uniform::Texture(map)), ("scale", Uniform::Vec4(scale))],

@@ -29,7 +29,9 @@ pub use context::{BackendChoice, BackendKind, Context, GlInfo, PipelineCounts};
 pub use error::GlError;
 pub use objects::{Geometry, Primitive, Texture2d, TextureFormat};
 pub use pass::{run, run_range, Clear, Draw, Pass, PassDesc};
-pub use program::{Program, ShaderSource, ShaderText, Uniform, UniformKind};
+pub use program::{
+    Program, RawProgram, ShaderSource, ShaderText, Uniform, UniformField, UniformKind, UniformSet, Uniforms,
+};
 pub use state::{Blend, BlendFactor, CompareFunc, CullFace, DepthState, RenderState, StencilOp, StencilState};
 pub use target::FloatTarget;
 

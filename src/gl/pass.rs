@@ -3,7 +3,7 @@
 use glow::HasContext;
 
 use super::objects::Geometry;
-use super::program::{Program, Uniform};
+use super::program::{Program, RawProgram, Uniform, UniformSet, Uniforms};
 use super::state::RenderState;
 use super::target::FloatTarget;
 use super::{Context, GlError};
@@ -95,10 +95,35 @@ impl<'a> Pass<'a> {
         })
     }
 
-    /// Draws `geometry` with `program`, setting every declared uniform from `uniforms`.
-    pub fn draw(
+    /// Draws `geometry` with `program`, every uniform set from the fields of `uniforms`.
+    pub fn draw<U: UniformSet>(
         &mut self,
-        program: &Program,
+        program: &Program<U>,
+        geometry: &Geometry,
+        uniforms: &U::Of<'_>,
+        instances: usize,
+    ) -> Result<(), GlError> {
+        self.draw_raw(program.raw(), geometry, &uniforms.values(), instances)
+    }
+
+    /// Draws elements `first..first + count` of `geometry` with `program` (see
+    /// [`Pass::draw_range_raw`]), every uniform set from the fields of `uniforms`.
+    pub fn draw_range<U: UniformSet>(
+        &mut self,
+        program: &Program<U>,
+        geometry: &Geometry,
+        uniforms: &U::Of<'_>,
+        first: usize,
+        count: usize,
+    ) -> Result<(), GlError> {
+        self.draw_range_raw(program.raw(), geometry, &uniforms.values(), first, count)
+    }
+
+    /// Draws `geometry` with an untyped `program`, setting every declared uniform from the
+    /// `(name, value)` list `uniforms`.
+    pub fn draw_raw(
+        &mut self,
+        program: &RawProgram,
         geometry: &Geometry,
         uniforms: &[(&str, Uniform)],
         instances: usize,
@@ -120,9 +145,9 @@ impl<'a> Pass<'a> {
     /// Draws elements `first..first + count` of `geometry` (indices when indexed) with
     /// `program`: many draws of one uploaded geometry inside one pass (no framebuffer rebind,
     /// which on llvmpipe flushes and rasterises the scene so far).
-    pub fn draw_range(
+    pub fn draw_range_raw(
         &mut self,
-        program: &Program,
+        program: &RawProgram,
         geometry: &Geometry,
         uniforms: &[(&str, Uniform)],
         first: usize,
@@ -275,7 +300,7 @@ impl<'a> Pass<'a> {
 }
 
 /// One draw of a pass: program, geometry, uniforms.
-pub type Draw<'a> = (&'a Program, &'a Geometry, &'a [(&'a str, Uniform<'a>)]);
+pub type Draw<'a> = (&'a RawProgram, &'a Geometry, &'a [(&'a str, Uniform<'a>)]);
 
 /// A whole pass: begin (bind `target`, `clear`, apply `state`), one instance of each draw in
 /// order, end. `(name, thesis)` name the pass and the thesis step it implements.
@@ -289,7 +314,7 @@ pub fn run(
 ) -> Result<(), GlError> {
     let mut p = begin(ctx, names, target, clear, state)?;
     for (prog, geo, u) in draws {
-        p.draw(prog, geo, u, 1)?;
+        p.draw_raw(prog, geo, u, 1)?;
     }
     p.end()
 }
@@ -302,12 +327,12 @@ pub fn run_range(
     target: &FloatTarget,
     clear: Clear,
     state: RenderState,
-    (program, geometry, uniforms): (&Program, Option<&Geometry>, &[(&str, Uniform)]),
+    (program, geometry, uniforms): (&RawProgram, Option<&Geometry>, &[(&str, Uniform)]),
     (first, count): (usize, usize),
 ) -> Result<(), GlError> {
     let mut p = begin(ctx, names, target, clear, state)?;
     if let Some(g) = geometry {
-        p.draw_range(program, g, uniforms, first, count)?;
+        p.draw_range_raw(program, g, uniforms, first, count)?;
     }
     p.end()
 }

@@ -143,7 +143,7 @@ struct Slot {
 }
 
 /// A linked program with its checked uniform table.
-pub struct Program {
+pub struct RawProgram {
     gl: Rc<glow::Context>,
     id: glow::Program,
     pub name: String,
@@ -158,7 +158,7 @@ fn numbered(text: &str) -> String {
         .collect()
 }
 
-impl Program {
+impl RawProgram {
     /// Compiles and links `vertex` + `fragment`, then checks `uniforms` (name, type) against
     /// the program's active uniforms.
     pub fn new(
@@ -166,7 +166,7 @@ impl Program {
         vertex: impl Into<ShaderText>,
         fragment: impl Into<ShaderText>,
         uniforms: &[(&str, UniformKind)],
-    ) -> Result<Program, GlError> {
+    ) -> Result<RawProgram, GlError> {
         let (vertex, fragment): (ShaderText, ShaderText) = (vertex.into(), fragment.into());
         let gl = ctx.gl().clone();
         let name = format!("{} + {}", vertex.name, fragment.name);
@@ -208,7 +208,7 @@ impl Program {
             }
             p
         };
-        let mut program = Program {
+        let mut program = RawProgram {
             gl,
             id,
             name,
@@ -345,9 +345,172 @@ impl Program {
     }
 }
 
-impl Drop for Program {
+impl Drop for RawProgram {
     fn drop(&mut self) {
         // SAFETY: created by this context, deleted once.
         unsafe { self.gl.delete_program(self.id) }
+    }
+}
+
+/// One GLSL uniform type as a Rust value: what a field of a [`uniforms!`](crate::uniforms)
+/// struct may hold. A field that is itself a uniform struct (the camera of
+/// `glsl/common/camera.glsl`, …) adds its own fields under their own names.
+pub trait UniformField {
+    /// Adds the field's declaration(s) under `name`.
+    fn declare_field(name: &'static str, out: &mut Vec<(&'static str, UniformKind)>);
+    /// Adds the field's value(s) under `name`.
+    fn push_field<'s>(&'s self, name: &'static str, out: &mut Vec<(&'static str, Uniform<'s>)>);
+}
+
+macro_rules! uniform_field {
+    ($ty:ty, $kind:expr, |$v:ident| $value:expr) => {
+        impl UniformField for $ty {
+            fn declare_field(name: &'static str, out: &mut Vec<(&'static str, UniformKind)>) {
+                out.push((name, $kind));
+            }
+            fn push_field<'s>(&'s self, name: &'static str, out: &mut Vec<(&'static str, Uniform<'s>)>) {
+                let $v = self;
+                out.push((name, $value));
+            }
+        }
+    };
+}
+uniform_field!(f32, UniformKind::Float, |v| Uniform::Float(*v));
+uniform_field!([f32; 2], UniformKind::Vec2, |v| Uniform::Vec2(*v));
+uniform_field!([f32; 3], UniformKind::Vec3, |v| Uniform::Vec3(*v));
+uniform_field!([f32; 4], UniformKind::Vec4, |v| Uniform::Vec4(*v));
+uniform_field!(i32, UniformKind::Int, |v| Uniform::Int(*v));
+uniform_field!(bool, UniformKind::Int, |v| Uniform::Int(*v as i32));
+uniform_field!([i32; 2], UniformKind::IVec2, |v| Uniform::IVec2(*v));
+uniform_field!(glam::Vec2, UniformKind::Vec2, |v| Uniform::Vec2(v.to_array()));
+uniform_field!(glam::Vec3, UniformKind::Vec3, |v| Uniform::Vec3(v.to_array()));
+uniform_field!(glam::Vec4, UniformKind::Vec4, |v| Uniform::Vec4(v.to_array()));
+uniform_field!(glam::Mat4, UniformKind::Mat4, |v| Uniform::Mat4(v.to_cols_array()));
+uniform_field!(&Texture2d, UniformKind::Sampler2d, |v| Uniform::Texture(v));
+// Arrays are sized by the program (`#define`d lengths): declared with length 0, which the
+// check against the linked program replaces by the program's own length.
+uniform_field!(&[f32], UniformKind::FloatArray(0), |v| Uniform::FloatArray(v));
+uniform_field!(&[[f32; 4]], UniformKind::Vec4Array(0), |v| Uniform::Vec4Array(v));
+uniform_field!(Vec<f32>, UniformKind::FloatArray(0), |v| Uniform::FloatArray(v));
+uniform_field!(Vec<[f32; 4]>, UniformKind::Vec4Array(0), |v| Uniform::Vec4Array(v));
+
+/// A program's uniforms as one struct (made by [`uniforms!`](crate::uniforms)): the
+/// declaration checked against the linked program when it is built, the values set by field.
+pub trait Uniforms {
+    /// Every uniform of the struct, with its GLSL type.
+    fn declaration() -> Vec<(&'static str, UniformKind)>;
+    /// Every uniform's value for one draw.
+    fn values(&self) -> Vec<(&'static str, Uniform<'_>)>;
+}
+
+/// The family of a uniform struct over the lifetime of the textures and arrays it borrows,
+/// so a [`Program`] names its struct once (`Program<ShaftsUniforms<'static>>`) and each draw
+/// passes it with the borrows of that draw.
+pub trait UniformSet: 'static {
+    /// The struct with the borrows of one draw.
+    type Of<'a>: Uniforms;
+}
+
+/// Declares a program's uniforms once, as a struct whose field names are the GLSL names:
+///
+/// ```ignore
+/// waterlight::uniforms! {
+///     /// The uniforms of `glsl/underwater/shafts.frag`.
+///     pub struct ShaftsUniforms<'a> {
+///         pub camera: Camera,          // a uniform struct: its fields, flattened
+///         pub plane_count: i32,
+///         pub phase_table: &'a Texture2d,
+///     }
+/// }
+/// ```
+///
+/// It implements [`Uniforms`], [`UniformSet`] (for the `'static` form) and [`UniformField`]
+/// (so the struct can be a field of another).
+#[macro_export]
+macro_rules! uniforms {
+    ($(#[$m:meta])* $vis:vis struct $name:ident<$lt:lifetime> { $($(#[$fm:meta])* $fvis:vis $field:ident : $ty:ty),* $(,)? }) => {
+        $(#[$m])* $vis struct $name<$lt> { $($(#[$fm])* $fvis $field: $ty),* }
+        impl<$lt> $crate::gl::Uniforms for $name<$lt> {
+            fn declaration() -> Vec<(&'static str, $crate::gl::UniformKind)> {
+                let mut out = Vec::new();
+                $(<$ty as $crate::gl::UniformField>::declare_field(stringify!($field), &mut out);)*
+                out
+            }
+            fn values(&self) -> Vec<(&'static str, $crate::gl::Uniform<'_>)> {
+                let mut out = Vec::new();
+                $($crate::gl::UniformField::push_field(&self.$field, stringify!($field), &mut out);)*
+                out
+            }
+        }
+        impl $crate::gl::UniformSet for $name<'static> {
+            type Of<'a> = $name<'a>;
+        }
+        impl<$lt> $crate::gl::UniformField for $name<$lt> {
+            fn declare_field(_: &'static str, out: &mut Vec<(&'static str, $crate::gl::UniformKind)>) {
+                out.extend(<Self as $crate::gl::Uniforms>::declaration());
+            }
+            fn push_field<'s>(&'s self, _: &'static str, out: &mut Vec<(&'static str, $crate::gl::Uniform<'s>)>) {
+                out.extend($crate::gl::Uniforms::values(self));
+            }
+        }
+    };
+    ($(#[$m:meta])* $vis:vis struct $name:ident { $($(#[$fm:meta])* $fvis:vis $field:ident : $ty:ty),* $(,)? }) => {
+        $(#[$m])* $vis struct $name { $($(#[$fm])* $fvis $field: $ty),* }
+        impl $crate::gl::Uniforms for $name {
+            fn declaration() -> Vec<(&'static str, $crate::gl::UniformKind)> {
+                let mut out = Vec::new();
+                $(<$ty as $crate::gl::UniformField>::declare_field(stringify!($field), &mut out);)*
+                out
+            }
+            fn values(&self) -> Vec<(&'static str, $crate::gl::Uniform<'_>)> {
+                let mut out = Vec::new();
+                $($crate::gl::UniformField::push_field(&self.$field, stringify!($field), &mut out);)*
+                out
+            }
+        }
+        impl $crate::gl::UniformSet for $name {
+            type Of<'a> = $name;
+        }
+        impl $crate::gl::UniformField for $name {
+            fn declare_field(_: &'static str, out: &mut Vec<(&'static str, $crate::gl::UniformKind)>) {
+                out.extend(<Self as $crate::gl::Uniforms>::declaration());
+            }
+            fn push_field<'s>(&'s self, _: &'static str, out: &mut Vec<(&'static str, $crate::gl::Uniform<'s>)>) {
+                out.extend($crate::gl::Uniforms::values(self));
+            }
+        }
+    };
+}
+
+/// A linked program with its uniform struct `U`: built from `U`'s declaration (checked against
+/// the linked program), drawn with a value of `U` (every field set, by name).
+pub struct Program<U: UniformSet> {
+    raw: RawProgram,
+    _uniforms: std::marker::PhantomData<fn() -> U>,
+}
+
+impl<U: UniformSet> Program<U> {
+    /// Compiles and links `vertex` + `fragment` and checks `U`'s fields against the program's
+    /// active uniforms (missing, optimised away, wrong type or undeclared are all errors).
+    pub fn new(
+        ctx: &Context,
+        vertex: impl Into<ShaderText>,
+        fragment: impl Into<ShaderText>,
+    ) -> Result<Program<U>, GlError> {
+        let decl = <U::Of<'static> as Uniforms>::declaration();
+        Ok(Program {
+            raw: RawProgram::new(ctx, vertex, fragment, &decl)?,
+            _uniforms: std::marker::PhantomData,
+        })
+    }
+
+    /// The program's name (its shader files).
+    pub fn name(&self) -> &str {
+        &self.raw.name
+    }
+
+    /// The untyped program underneath (for [`crate::gl::Pass`]).
+    pub fn raw(&self) -> &RawProgram {
+        &self.raw
     }
 }

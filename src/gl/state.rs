@@ -175,6 +175,10 @@ impl RenderState {
         }
     }
 
+    /// Additive blending (ONE, ONE) into every channel, no depth or stencil: accumulating
+    /// contributions into a float target.
+    pub const ADDITIVE: RenderState = RenderState::plain(Some(Blend::ADD), None, false, true);
+
     /// Opaque drawing with no depth or stencil: a full-screen image pass.
     pub const OVERWRITE: RenderState = RenderState {
         blend: None,

@@ -6,8 +6,8 @@
 use glam::Vec3;
 
 use crate::above_water::physics::{glitter, path_index, BandOptics};
+use crate::kit::spectral_to_image;
 use crate::optics::interface::{fresnel_reflectance, reflect, refract};
-use crate::render::spectral_to_image;
 use crate::scene::lighting::Lighting;
 use crate::scene::{Bottom, BottomPattern, Scene};
 use crate::surface::SurfaceMesh;

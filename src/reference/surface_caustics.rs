@@ -55,10 +55,10 @@ mod view;
 
 use glam::{Vec2, Vec3};
 
+use crate::kit::spectral_to_image;
 use crate::optics::interface::refract;
 use crate::output::Image;
 use crate::reference::light_trace::RayGrid;
-use crate::render::spectral_to_image;
 use crate::scene::lighting::Lighting;
 use crate::scene::Scene;
 use crate::surface::{SurfaceHit, SurfaceMesh};

@@ -1,5 +1,5 @@
 //! The CPU ground truth for §4 (the viewpoint under water), sharing the light model of
-//! `underwater::model` but none of the GPU's discretisations (no sub-volumes, tetrahedra,
+//! `water_light` and `scene::geometry` but none of the GPU's discretisations (no sub-volumes, tetrahedra,
 //! stencil, shadow map or rasterisation):
 //!
 //! - **Caustics** by light tracing: sun rays through the exact surface mesh
@@ -42,11 +42,12 @@ mod volumes;
 
 use glam::Vec3;
 
+use crate::kit::spectral_to_image;
 use crate::output::Image;
-use crate::render::spectral_to_image;
+use crate::scene::geometry::{self, SceneGeometry};
 use crate::scene::lighting::Lighting;
 use crate::scene::Scene;
-use crate::underwater::model::{self, BandOptics, SceneGeometry};
+use crate::water_light::{path_index, BandOptics};
 use bvh::Bvh;
 use caustics::{light_trace, Surfaces};
 use volumes::VolumeFinder;
@@ -102,7 +103,7 @@ pub fn render_with(
     let light = Lighting::new(scene);
     let bands = BandOptics::all(scene, &light);
     let nb = bands.len();
-    let n_path = model::path_index(&bands);
+    let n_path = path_index(&bands);
     let (mesh, vols) = crate::underwater::volumes(scene, &bands, &light)?;
     let geo = SceneGeometry::build(scene)?;
     // Triangles: objects first, then the floor; per corner normal and albedo (−1: floor).
@@ -135,7 +136,7 @@ pub fn render_with(
                     if a >= 0.0 {
                         a
                     } else {
-                        b.floor_albedo * model::floor_pattern(&scene.bottom, p.truncate())
+                        b.floor_albedo * geometry::floor_pattern(&scene.bottom, p.truncate())
                     }
                 })
                 .collect();

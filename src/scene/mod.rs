@@ -9,6 +9,7 @@ mod build;
 mod build_bottom;
 mod build_parts;
 pub mod camera;
+pub mod geometry;
 pub mod lighting;
 pub mod models;
 pub mod presets;

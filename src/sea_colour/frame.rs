@@ -5,8 +5,8 @@ use super::model::Bathymetry;
 use super::pipeline::{rgba, Group, Scattering, SeaColour, CELL_VSF_GRID};
 use super::tables::{VSF_ENTRIES, V_RADIUS};
 use crate::gl::*;
+use crate::kit::{assemble, Rendered, Timer};
 use crate::optics::interface::refract;
-use crate::render::{assemble, Rendered, Timer};
 
 impl SeaColour {
     /// Per-vertex sample data (step 1): vertex + floor distance, refracted direction + valid.
@@ -79,7 +79,7 @@ impl SeaColour {
                             state: RenderState::OVERWRITE,
                         },
                     )?;
-                    pass.draw(&self.single_prog, &self.corner, &u, p.planes)?;
+                    pass.draw_raw(&self.single_prog, &self.corner, &u, p.planes)?;
                     pass.end()
                 })?;
             }
@@ -99,7 +99,7 @@ impl SeaColour {
                     clear: if clear { Clear::ALL } else { Clear::NONE },
                     state: RenderState { blend: Some(Blend::ADD), ..RenderState::OVERWRITE },
                 })?;
-                pass.draw(
+                pass.draw_raw(
                     &self.second_prog,
                     &self.corner,
                     &u,
@@ -127,7 +127,7 @@ impl SeaColour {
                         clear: Clear::NONE,
                         state: RenderState { blend: Some(Blend::ADD), ..RenderState::OVERWRITE },
                     })?;
-                    pass.draw(&self.peak_prog, &self.corner, &u, p.planes)?;
+                    pass.draw_raw(&self.peak_prog, &self.corner, &u, p.planes)?;
                     pass.end()
                 })?;
             }
@@ -146,7 +146,7 @@ impl SeaColour {
                     clear: Clear::ALL,
                     state: RenderState::OVERWRITE,
                 })?;
-                pass.draw(&self.atten_prog, &self.corner, &u, p.planes)?;
+                pass.draw_raw(&self.atten_prog, &self.corner, &u, p.planes)?;
                 pass.end()
             })?;
             if let Some(d) = dump.filter(|_| gi == 0) {

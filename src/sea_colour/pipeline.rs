@@ -9,8 +9,8 @@ use super::tables::{
 use crate::above_water::physics::{path_index, BandOptics};
 use crate::gl::objects::Sampling;
 use crate::gl::*;
+use crate::kit::{band_groups, CAMERA_UNIFORMS, SURFACE_LIGHT_UNIFORMS};
 use crate::optics::water::Iop;
-use crate::render::{band_groups, CAMERA_UNIFORMS, SURFACE_LIGHT_UNIFORMS};
 use crate::scene::lighting::Lighting;
 use crate::scene::Scene;
 use crate::surface::SurfaceMesh;
@@ -51,12 +51,12 @@ pub struct SeaColour {
     /// The sample planes' spacing in use, metres ([`plane_spacing`]).
     pub(super) spacing: f32,
     // GL objects
-    pub(super) single_prog: Program,
-    pub(super) second_prog: Program,
-    pub(super) atten_prog: Program,
-    pub(super) image_prog: Program,
-    pub(super) integrate_prog: Program,
-    pub(super) peak_prog: Program,
+    pub(super) single_prog: RawProgram,
+    pub(super) second_prog: RawProgram,
+    pub(super) atten_prog: RawProgram,
+    pub(super) image_prog: RawProgram,
+    pub(super) integrate_prog: RawProgram,
+    pub(super) peak_prog: RawProgram,
     pub(super) integrated: FloatTarget,
     pub(super) corner: Geometry,
     pub(super) surface: Geometry,
@@ -174,7 +174,7 @@ impl SeaColour {
         let nb = scene.bands.len();
         for (g, lambdas) in band_groups(&scene.bands).iter().enumerate() {
             let iops: [Iop; 4] = lambdas.map(|l| scene.water.model.iop(l));
-            let sky = crate::render::sky_texture(ctx, &light, lambdas)?;
+            let sky = crate::kit::sky_texture(ctx, &light, lambdas)?;
             let l1 = l1_table(&dirs, &beams, &iops, g, &depths, p.table_lengths, l1_scale);
             let albedo = match scene.bottom.material() {
                 Some((a, _)) => lambdas.map(|l| a.at(l)),
@@ -235,7 +235,7 @@ impl SeaColour {
         };
         let maps_lib = [crate::glsl!("sea_colour/maps.glsl")];
         let vs = || crate::glsl!("sea_colour/atlas.vert");
-        let single_prog = Program::new(
+        let single_prog = RawProgram::new(
             ctx,
             vs(),
             crate::glsl!("sea_colour/single.frag").with_libraries(&maps_lib),
@@ -245,7 +245,7 @@ impl SeaColour {
                 ("attenuation", UniformKind::Vec4),
             ]),
         )?;
-        let second_prog = Program::new(
+        let second_prog = RawProgram::new(
             ctx,
             crate::glsl!("sea_colour/second.vert").define("N_DIRECTIONS", nd),
             crate::glsl!("sea_colour/second.frag").with_libraries(&maps_lib),
@@ -270,7 +270,7 @@ impl SeaColour {
                 ("floor_extent", UniformKind::Vec4),
             ],
         )?;
-        let atten_prog = Program::new(
+        let atten_prog = RawProgram::new(
             ctx,
             vs(),
             crate::glsl!("sea_colour/attenuation.frag").with_libraries(&maps_lib),
@@ -283,7 +283,7 @@ impl SeaColour {
             .filter(|(n, _)| !n.starts_with("vsf_"))
             .collect::<Vec<_>>(),
         )?;
-        let peak_prog = Program::new(
+        let peak_prog = RawProgram::new(
             ctx,
             vs(),
             crate::glsl!("sea_colour/peak.frag").with_libraries(&[maps_lib[0], crate::glsl!("sea_colour/floor.glsl")]),
@@ -297,7 +297,7 @@ impl SeaColour {
             .chain(FLOOR_UNIFORMS)
             .collect::<Vec<_>>(),
         )?;
-        let image_prog = Program::new(
+        let image_prog = RawProgram::new(
             ctx,
             crate::glsl!("sea_colour/image.vert"),
             crate::glsl!("sea_colour/image.frag").with_libraries(&[
@@ -313,7 +313,7 @@ impl SeaColour {
             ]
             .concat(),
         )?;
-        let integrate_prog = Program::new(
+        let integrate_prog = RawProgram::new(
             ctx,
             vs(),
             crate::glsl!("sea_colour/integrate.frag"),

@@ -4,8 +4,8 @@ use std::path::Path;
 use super::model::Bathymetry;
 use super::pipeline::{Group, Scattering, SeaColour};
 use crate::gl::*;
+use crate::kit::{camera_uniforms, SurfaceLight};
 use crate::output::{write_exr, Image};
-use crate::render::{camera_uniforms, SurfaceLight};
 
 /// The uniforms of `glsl/sea_colour/floor.glsl`, declared once for every program using it.
 pub(super) const FLOOR_UNIFORMS: [(&str, UniformKind); 5] = [
@@ -69,7 +69,7 @@ impl SeaColour {
             ("double_maps", Uniform::Texture(self.double_atlas.color())),
             ("order_weights", Uniform::Vec2(scattering.weights())),
         ];
-        pass.draw(&self.integrate_prog, &self.corner, &u, k)?;
+        pass.draw_raw(&self.integrate_prog, &self.corner, &u, k)?;
         pass.end()
     }
 
@@ -125,7 +125,7 @@ impl SeaColour {
                 state: RenderState::OVERWRITE,
             },
         )?;
-        pass.draw(&self.image_prog, &self.quad, &with_floor(0), 1)?;
+        pass.draw_raw(&self.image_prog, &self.quad, &with_floor(0), 1)?;
         pass.end()?;
         let mut pass = Pass::begin(
             ctx,
@@ -137,7 +137,7 @@ impl SeaColour {
                 state: RenderState::OPAQUE_DEPTH,
             },
         )?;
-        pass.draw(&self.image_prog, &self.surface, &with_floor(1), 1)?;
+        pass.draw_raw(&self.image_prog, &self.surface, &with_floor(1), 1)?;
         pass.end()
     }
 

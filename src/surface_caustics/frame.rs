@@ -8,10 +8,11 @@ use super::model::{self, refracted_sun, Band};
 use super::slices::Stack;
 use crate::illumination::{IlluminationVolumes, SlabSubset, SlabVertices};
 use crate::scene::camera::CameraFrame;
+use crate::scene::geometry::SceneGeometry;
 use crate::scene::models::{ModelCache, TriangleMesh};
 use crate::scene::Scene;
 use crate::surface::SurfaceMesh;
-use crate::underwater::model::{SceneGeometry, ShadowFrame};
+use crate::water_light::ShadowFrame;
 
 /// Counts for the benchmark and the trace.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -64,7 +65,7 @@ pub(super) struct Volumes {
     pub reflected: SlabSubset,
     /// The reflected volumes the subset was cut from, and per sub-volume of the subset its
     /// (volume, slab): the terms of the shading at the object point
-    /// (`underwater::caustics::slab_terms`).
+    /// (`water_light::caustics::slab_terms`).
     pub reflected_volumes: IlluminationVolumes,
     pub reflected_keys: Vec<(usize, usize)>,
     pub blocked: usize,

@@ -14,7 +14,7 @@
 //! 2. CPU: the refracted volumes cut at the sample planes (the slabs' boundaries) and the
 //!    floor (`illumination`, shared with §4), the reflected volumes cut at heights above the
 //!    water; which cross-sections and sub-volumes lie near the objects; the reflected
-//!    sub-volumes culled against the G-buffer's depth and batched (`underwater::cull`).
+//!    sub-volumes culled against the G-buffer's depth and batched (`water_light::cull`).
 //!    Meanwhile the GL renders `water shadow map` (the objects' parts under z = 0 along the
 //!    mean refracted sun) and `reflection shadow map` (parts above z = 0 along the mean
 //!    reflected sun), and the first band group's steps 4 and 5's first pass (they read no
@@ -38,9 +38,9 @@
 //! 5. Reflective caustics (§5.2 with §4.2's figure 7): `reflective caustics: objects' depth`
 //!    (the parts above the water in the Z-buffer), then in one pass, per batch of screen-disjoint reflected sub-volumes,
 //!    back faces (stencil := 1 behind the object) and front faces (where stencil = 1 in front
-//!    of it: add E_⊥ max(0, −r·n) V, reset the stencil) — `underwater::caustics::stencil_passes`.
+//!    of it: add E_⊥ max(0, −r·n) V, reset the stencil) — `water_light::caustics::stencil_passes`.
 //!    The value added is the reflected volume's model evaluated at the object point, as in
-//!    §4 (`underwater::caustics`, "Shading at P"; `glsl/underwater/caustic.frag` with no
+//!    §4 (`water_light::caustics`, "Shading at P"; `glsl/water_light/caustic.frag` with no
 //!    attenuation in air and the reflection shadow map), not E_⊥ interpolated on the face.
 //! 6. `view` — two passes. The objects (their parts above the water, with the reflective
 //!    caustics: radiance) and the water surface (per grid vertex the refracted viewing ray:
@@ -55,7 +55,7 @@
 //!    and the flat sea z = 0 beyond the mesh with the same mapping (the floor beyond the mesh's
 //!    extent is lit by the ambient light only, as in the reference: no sun ray is traced there).
 //!
-//! The CPU work beside the GL ([`crate::render::Timer::beside`]) runs in line instead while
+//! The CPU work beside the GL ([`crate::kit::Timer::beside`]) runs in line instead while
 //! the context profiles (`bench`'s per-pass times, `render --stats`); the image is the same
 //! (`tests/surface_caustics.rs`: `overlapped_frame_equals_the_profiled_frame`).
 //!
@@ -86,7 +86,7 @@ mod splat;
 mod view;
 
 use crate::gl::*;
-use crate::render::{band_groups, Rendered};
+use crate::kit::{band_groups, Rendered};
 use crate::scene::lighting::Lighting;
 use crate::scene::{Bottom, Scene};
 use model::Band;
@@ -108,26 +108,26 @@ struct Group {
 struct Programs {
     /// Objects' depth along a light (or the camera): everything, and (`depth_clipped`) only
     /// the parts under or above z = 0.
-    depth: Program,
-    depth_clipped: Program,
-    cross_section: Program,
+    depth: RawProgram,
+    depth_clipped: RawProgram,
+    cross_section: RawProgram,
     /// The same writing E_h only, for the floor's caustics.
-    floor_cross_section: Program,
-    object_under: Program,
-    object_above: Program,
-    gbuffer: Program,
-    stencil: Program,
-    reflective: Program,
-    object_view: Program,
+    floor_cross_section: RawProgram,
+    object_under: RawProgram,
+    object_above: RawProgram,
+    gbuffer: RawProgram,
+    stencil: RawProgram,
+    reflective: RawProgram,
+    object_view: RawProgram,
     /// The view's surface mesh into its G-buffer (`view`, step 6).
-    surface: Program,
+    surface: RawProgram,
     /// The view's shading of its G-buffer (`resolve.frag`), `[kind][above]`: kind 0 where
     /// nothing was drawn, 1 the surface (the stencil tells them apart); above 0 without the
     /// stack above the water, for frames with nothing above it (its lookup cost ~5–8 ms of
     /// fig12a's view even when empty).
-    resolve: [[Program; 2]; 2],
+    resolve: [[RawProgram; 2]; 2],
     /// The objects' pixels of the view, copied (kind 2).
-    resolve_objects: Program,
+    resolve_objects: RawProgram,
 }
 
 struct Targets {
@@ -222,7 +222,7 @@ impl SurfaceCaustics {
         let mut groups = Vec::new();
         for (g, lambdas) in band_groups(&scene.bands).iter().enumerate() {
             groups.push(Group {
-                sky: crate::render::sky_texture(ctx, &light, lambdas)?,
+                sky: crate::kit::sky_texture(ctx, &light, lambdas)?,
                 n: pack(&bands, g, |b| b.under.n),
                 c: pack(&bands, g, |b| b.under.c),
                 k_d: pack(&bands, g, |b| b.under.k_d),

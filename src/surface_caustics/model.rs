@@ -2,7 +2,7 @@
 //! the CPU reference (`reference::surface_caustics`, directly). Everything here is the
 //! *physics* both implement; the sliced approximations of the thesis are only on the GPU.
 //!
-//! **Under the water** the light model is §4's (`underwater::model`): the sun's refracted,
+//! **Under the water** the light model is §4's (`water_light` and `scene::geometry`): the sun's refracted,
 //! attenuated, focused irradiance E_⊥ from the illumination volumes (Fresnel T, e^{−c l}), an
 //! ambient field E_a0 e^{−K |z|} from the sky, and along a path of length l in water
 //! L = L_end e^{−c l} + L_w (1 − e^{−c l}) with L_w = `BandOptics::water_colour(0)`, the
@@ -34,7 +34,8 @@ use crate::optics::interface::fresnel_reflectance;
 use crate::scene::lighting::Lighting;
 use crate::scene::{Scene, SurfaceCausticsParams};
 
-pub use crate::underwater::model::{floor_depth, floor_pattern, path_index, BandOptics};
+pub use crate::scene::geometry::{floor_depth, floor_pattern};
+pub use crate::water_light::{path_index, BandOptics};
 
 /// What §5 adds to §4's per-band optics.
 #[derive(Clone, Debug)]

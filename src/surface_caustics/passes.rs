@@ -7,9 +7,9 @@ use super::frame::{Frame, FrameStats};
 use super::slabs::SlicedObjects;
 use super::SurfaceCaustics;
 use crate::gl::*;
-use crate::render::{assemble, camera_uniforms, Rendered, Timer};
-use crate::underwater::mesh_arrays_geometry;
-use crate::underwater::model::ShadowFrame;
+use crate::kit::mesh_arrays_geometry;
+use crate::kit::{assemble, camera_uniforms, Rendered, Timer};
+use crate::water_light::ShadowFrame;
 
 pub(super) const DEPTH_DRAW: RenderState = RenderState::plain(None, Some(CompareFunc::Less), true, true);
 pub(super) const ADD: RenderState = RenderState::plain(Some(Blend::ADD), None, false, true);
@@ -91,11 +91,11 @@ impl SurfaceCaustics {
                     .map(|c| std::array::from_fn(|i| Vec3::new(c[3 * i], c[3 * i + 1], c[3 * i + 2])))
                     .collect();
                 // Conservative culling against the objects' depth, as §4's caustics
-                // (`underwater::cull`): only sub-volumes that can hold a visible object point.
+                // (`water_light::cull`): only sub-volumes that can hold a visible object point.
                 let batches = match (&gbuffer, corners.is_empty()) {
                     (Some(g), false) => {
-                        let depth = crate::underwater::cull::DepthTiles::from_gbuffer(g, w, h, &cf);
-                        crate::underwater::cull::caustic_batches(
+                        let depth = crate::water_light::cull::DepthTiles::from_gbuffer(g, w, h, &cf);
+                        crate::water_light::cull::caustic_batches(
                             corners.iter().copied().enumerate(),
                             vp,
                             &cf,
@@ -158,16 +158,16 @@ impl SurfaceCaustics {
             }
             // CPU: the reflected sub-volumes' arrays for this band group; the GL meanwhile
             // renders the slabs and the floor (which do not read them).
-            let facing = crate::underwater::caustics::ScreenFacing {
+            let facing = crate::water_light::caustics::ScreenFacing {
                 view_projection: vp,
                 size: (w, h),
             };
             let (rv, keys) = (&vols.reflected_volumes, &vols.reflected_keys);
-            let terms = |i: usize| crate::underwater::caustics::slab_terms(rv, keys[i].0, keys[i].1, gi);
+            let terms = |i: usize| crate::water_light::caustics::slab_terms(rv, keys[i].0, keys[i].1, gi);
             let (arrays, slices) = timer.beside(
                 "reflected sub-volume arrays (CPU)",
                 || {
-                    crate::underwater::caustics::batched_arrays(
+                    crate::water_light::caustics::batched_arrays(
                         &vols.reflected.vertices,
                         &vols.reflected.faces,
                         &batches,
@@ -270,7 +270,7 @@ impl SurfaceCaustics {
         ctx: &Context,
         timer: &mut Timer,
         fr: &Frame,
-        arrays: Option<crate::underwater::caustics::BatchedArrays>,
+        arrays: Option<crate::water_light::caustics::BatchedArrays>,
     ) -> Result<(), crate::Error> {
         let t = &self.targets;
         let pr = &self.programs;
@@ -296,7 +296,7 @@ impl SurfaceCaustics {
             ]);
             let su = [("view_projection", Uniform::Mat4(vpa))];
             let batched = arrays.upload(ctx, "reflected sub-volume faces")?;
-            crate::underwater::caustics::stencil_passes(
+            crate::water_light::caustics::stencil_passes(
                 ctx,
                 (
                     "reflective caustics: back faces, front faces per batch",

@@ -2,8 +2,8 @@
 use super::slices::{ABOVE, UNDER};
 use super::Programs;
 use crate::gl::*;
-use crate::render::CAMERA_UNIFORMS;
-use crate::underwater::model::ShadowFrame;
+use crate::kit::CAMERA_UNIFORMS;
+use crate::water_light::ShadowFrame;
 
 pub(super) const SLICE_UNIFORMS: [(&str, UniformKind); 9] = [
     ("frame_u", UniformKind::Vec3),
@@ -107,7 +107,7 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
     let stack = [Vec3, Vec3, Vec3, Vec2, Vec2, Vec2, Int, Int];
     shade_u.extend(UNDER.into_iter().zip(stack));
     shade_u.extend(water.iter().copied());
-    shade_u.extend(crate::render::SURFACE_LIGHT_UNIFORMS);
+    shade_u.extend(crate::kit::SURFACE_LIGHT_UNIFORMS);
     // The same with the stack above the water (ABOVE_STACK 1).
     let mut shade_above_u = shade_u.clone();
     shade_above_u.extend([("above_img", Sampler2d), ("above_aux", Sampler2d)]);
@@ -141,7 +141,7 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
             .into_iter()
             .filter(|(n, _)| kind == 0 || surface_shading_uses(n))
             .collect();
-        Program::new(
+        RawProgram::new(
             ctx,
             crate::glsl!("common/fullscreen.vert"),
             resolve_frag().define("KIND", kind).define("ABOVE_STACK", above),
@@ -151,7 +151,7 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
     // The objects' depth along a light: everything (CLIP 0), or the parts a `clip` uniform keeps.
     let depth = |clip: i32| {
         let u = [("view_projection", Mat4), ("light_dir", Vec3), ("clip", Int)];
-        Program::new(
+        RawProgram::new(
             ctx,
             view(),
             crate::glsl!("surface_caustics/depth.frag")
@@ -163,13 +163,13 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
     Ok(Programs {
         depth: depth(0)?,
         depth_clipped: depth(1)?,
-        cross_section: Program::new(
+        cross_section: RawProgram::new(
             ctx,
             slice(),
             crate::glsl!("surface_caustics/cross_section.frag").with_libraries(&[tile]),
             &with(&[("tile_px", Int)], &[&SLICE_UNIFORMS]),
         )?,
-        floor_cross_section: Program::new(
+        floor_cross_section: RawProgram::new(
             ctx,
             slice(),
             crate::glsl!("surface_caustics/cross_section.frag")
@@ -177,7 +177,7 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
                 .define("DIRECTION", 0),
             &with(&[("tile_px", Int)], &[&SLICE_UNIFORMS]),
         )?,
-        object_under: Program::new(
+        object_under: RawProgram::new(
             ctx,
             slice(),
             crate::glsl!("surface_caustics/object_under.frag").with_libraries(&[light, shadow, tile]),
@@ -196,7 +196,7 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
                 &[&SLICE_UNIFORMS, &water],
             ),
         )?,
-        object_above: Program::new(
+        object_above: RawProgram::new(
             ctx,
             slice(),
             crate::glsl!("surface_caustics/object_above.frag").with_libraries(&[light, shadow, tile]),
@@ -211,19 +211,19 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
                 &[&SLICE_UNIFORMS, &sun],
             ),
         )?,
-        gbuffer: Program::new(
+        gbuffer: RawProgram::new(
             ctx,
             view(),
             crate::glsl!("surface_caustics/gbuffer.frag").with_libraries(&[cam]),
             &with(&[("view_projection", Mat4)], &[&CAMERA_UNIFORMS]),
         )?,
-        stencil: crate::underwater::caustics::stencil_program(ctx)?,
+        stencil: crate::water_light::caustics::stencil_program(ctx)?,
         // §4's front-face shader: the volume model at the object point P (for the reflected
         // volumes with no attenuation in air and the reflection shadow map).
-        reflective: Program::new(
+        reflective: RawProgram::new(
             ctx,
-            crate::glsl!("underwater/caustic.vert"),
-            crate::glsl!("underwater/caustic.frag").with_libraries(&[cam]),
+            crate::glsl!("water_light/caustic.vert"),
+            crate::glsl!("water_light/caustic.frag").with_libraries(&[cam]),
             &with(
                 &[
                     ("view_projection", Mat4),
@@ -237,7 +237,7 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
                 &[&CAMERA_UNIFORMS],
             ),
         )?,
-        object_view: Program::new(
+        object_view: RawProgram::new(
             ctx,
             view(),
             crate::glsl!("surface_caustics/object_view.frag").with_libraries(&[light, shadow]),
@@ -253,14 +253,14 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
                 &[&sun],
             ),
         )?,
-        surface: Program::new(
+        surface: RawProgram::new(
             ctx,
             crate::glsl!("surface_caustics/surface.vert"),
             crate::glsl!("surface_caustics/surface.frag").with_libraries(&[]),
             &with(&surface_cam, &[&[("n_path", Float)]]),
         )?,
         resolve: [[resolve(0, 0)?, resolve(0, 1)?], [resolve(1, 0)?, resolve(1, 1)?]],
-        resolve_objects: Program::new(
+        resolve_objects: RawProgram::new(
             ctx,
             crate::glsl!("common/fullscreen.vert"),
             resolve_frag().define("KIND", 2).define("ABOVE_STACK", 0),

@@ -7,9 +7,9 @@ use super::programs::shadow_values;
 use super::{Group, SurfaceCaustics};
 use crate::gl::*;
 use crate::illumination::SlabVertices;
-use crate::render::Timer;
+use crate::kit::mesh_arrays_geometry;
+use crate::kit::Timer;
 use crate::scene::BottomPattern;
-use crate::underwater::mesh_arrays_geometry;
 
 /// The vertices of band group `g`: position, direction, E (E_h or E_⊥) as a vec4.
 fn group_geometry(
@@ -152,7 +152,7 @@ impl SurfaceCaustics {
                 if let (Some(geo), true) = (&geo, count > 0) {
                     let mut cu: Vec<(&str, Uniform)> = st.slice_uniforms(k, p.planes + 1).to_vec();
                     cu.push(("tile_px", Uniform::Int(st.size as i32)));
-                    pass.draw_range(&pr.cross_section, geo, &cu, first, count)?;
+                    pass.draw_range_raw(&pr.cross_section, geo, &cu, first, count)?;
                 }
             }
             pass.end()?;
@@ -186,7 +186,7 @@ impl SurfaceCaustics {
                 ]);
                 ou.extend(shadow_values("water", &fr.water_frame, &t.water_shadow));
                 if let (Some(o), Some(&(first, count))) = (&objects.geometry, objects.under.get(k)) {
-                    pass.draw_range(&pr.object_under, o, &ou, first, count)?;
+                    pass.draw_range_raw(&pr.object_under, o, &ou, first, count)?;
                 }
             }
             pass.end()?;
@@ -267,7 +267,7 @@ impl SurfaceCaustics {
                 ]);
                 ou.extend(shadow_values("sun", &fr.sun_frame, &t.sun_shadow));
                 if let (Some(o), Some(&(first, count))) = (&objects.geometry, objects.above.get(j)) {
-                    pass.draw_range(&pr.object_above, o, &ou, first, count)?;
+                    pass.draw_range_raw(&pr.object_above, o, &ou, first, count)?;
                 }
             }
             pass.end()?;

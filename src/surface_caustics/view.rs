@@ -8,7 +8,7 @@ use super::slabs::SlicedObjects;
 use super::slices::{ABOVE, UNDER};
 use super::{Group, SurfaceCaustics};
 use crate::gl::*;
-use crate::render::{camera_uniforms, Timer};
+use crate::kit::{camera_uniforms, Timer};
 
 /// What a pixel of the view shows, as the view's pass leaves it in the stencil.
 const KIND_NOTHING: i32 = 0;
@@ -100,7 +100,7 @@ impl SurfaceCaustics {
             ]);
             su.extend(fr.above.lookup_uniforms(&ABOVE));
         }
-        let light = crate::render::SurfaceLight {
+        let light = crate::kit::SurfaceLight {
             n: g.n,
             sun_radiance: g.sun_radiance,
             sun_irradiance: g.e_sun,
@@ -138,10 +138,10 @@ impl SurfaceCaustics {
                 },
             )?;
             if let Some(o) = &sliced.geometry {
-                pass.draw_range(&pr.object_view, o, &ou, sliced.seen.0, sliced.seen.1)?;
+                pass.draw_range_raw(&pr.object_view, o, &ou, sliced.seen.0, sliced.seen.1)?;
             }
             pass.set_state(kind_written(KIND_SURFACE));
-            pass.draw(&pr.surface, surface, &gu, 1)?;
+            pass.draw_raw(&pr.surface, surface, &gu, 1)?;
             pass.end()
         })?;
         timer.time(ctx, "view: shading", || {

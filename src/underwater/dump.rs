@@ -159,7 +159,7 @@ impl Underwater {
                         },
                     },
                 )?;
-                p.draw(
+                p.draw_raw(
                     &self.programs.plane,
                     &geo,
                     &[("projection", Uniform::Mat4(m.to_cols_array()))],

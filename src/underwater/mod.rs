@@ -32,10 +32,7 @@
 //!    sub-volumes of neighbouring volumes: `glsl/underwater/shafts_pair.frag`).
 //! 6. `surface from below` (Snell's window, total internal reflection), `objects and floor`
 //!    (ρ/π (E_caustic + E_ambient) e^{−ct} + L_w (1 − e^{−ct})), then the shafts added.
-pub mod caustics;
-pub mod cull;
 mod dump;
-pub mod model;
 mod passes;
 pub mod phase_table;
 pub mod shafts;
@@ -44,12 +41,14 @@ use glam::Vec3;
 
 use crate::gl::*;
 use crate::illumination::{IlluminationVolumes, SlabVertices};
-use crate::render::{band_groups, Rendered};
+use crate::kit::mesh_geometry;
+use crate::kit::{band_groups, Rendered};
+use crate::scene::geometry::SceneGeometry;
 use crate::scene::lighting::Lighting;
 use crate::scene::models::TriangleMesh;
 use crate::scene::Scene;
 use crate::surface::SurfaceMesh;
-use model::{BandOptics, SceneGeometry, ShadowFrame};
+use crate::water_light::{caustics, path_index, BandOptics, ShadowFrame};
 
 /// The sample-plane depths of a scene: (k + 1) · spacing, k < planes.
 pub fn sample_planes(scene: &Scene) -> Vec<f32> {
@@ -72,7 +71,7 @@ pub fn volumes(
         &mesh,
         light.sun_dir,
         &e,
-        model::path_index(bands),
+        path_index(bands),
         &n,
         &c,
         &sample_planes(scene),
@@ -95,17 +94,17 @@ struct Group {
 }
 
 struct Programs {
-    scene: Program,
-    surface: Program,
-    caustic: Program,
+    scene: RawProgram,
+    surface: RawProgram,
+    caustic: RawProgram,
     /// Figure 7 step 2 (`caustics::stencil_program`).
-    stencil: Program,
-    shafts: Program,
+    stencil: RawProgram,
+    shafts: RawProgram,
     /// Faces between two neighbouring sub-volumes, drawn once (`shafts::tetra_geometry`).
-    shafts_pair: Program,
-    composite: Program,
+    shafts_pair: RawProgram,
+    composite: RawProgram,
     /// `--dump-caustics`: cross-sections on a sample plane.
-    plane: Program,
+    plane: RawProgram,
 }
 
 struct Targets {
@@ -136,32 +135,6 @@ pub struct Underwater {
     targets: Targets,
 }
 
-/// A triangle mesh as GL geometry: position (location 0), normal (1), albedo (2) per vertex.
-pub(crate) fn mesh_geometry(ctx: &Context, name: &str, m: &TriangleMesh, albedo: &[f32]) -> Result<Geometry, GlError> {
-    mesh_arrays_geometry(ctx, name, &m.positions, &m.normals, &m.indices, albedo)
-}
-
-/// [`mesh_geometry`] from the arrays themselves (a surface mesh, without copying it into a
-/// [`TriangleMesh`]).
-pub(crate) fn mesh_arrays_geometry(
-    ctx: &Context,
-    name: &str,
-    positions: &[glam::Vec3],
-    normals: &[glam::Vec3],
-    indices: &[u32],
-    albedo: &[f32],
-) -> Result<Geometry, GlError> {
-    let pos: Vec<f32> = positions.iter().flat_map(|p| p.to_array()).collect();
-    let nrm: Vec<f32> = normals.iter().flat_map(|p| p.to_array()).collect();
-    Geometry::new(
-        ctx,
-        name,
-        Primitive::Triangles,
-        &[(0, 3, &pos), (1, 3, &nrm), (2, 1, albedo)],
-        Some(indices),
-    )
-}
-
 fn pack(bands: &[BandOptics], g: usize, f: impl Fn(&BandOptics) -> f32) -> [f32; 4] {
     std::array::from_fn(|k| bands.get(g * 4 + k).map_or(0.0, &f))
 }
@@ -171,10 +144,10 @@ fn program(
     vert: ShaderSource,
     frag: ShaderText,
     own: &[(&'static str, UniformKind)],
-) -> Result<Program, GlError> {
+) -> Result<RawProgram, GlError> {
     let mut all = own.to_vec();
     all.extend(passes::CAMERA_UNIFORMS);
-    Program::new(ctx, vert, frag, &all)
+    RawProgram::new(ctx, vert, frag, &all)
 }
 
 /// What §4 (and its reference) can render: a camera under the water.
@@ -198,7 +171,7 @@ impl Underwater {
         check_scene(scene)?;
         let light = Lighting::new(scene);
         let bands = BandOptics::all(scene, &light);
-        let n_path = model::path_index(&bands);
+        let n_path = path_index(&bands);
         let (mesh, vols) = volumes(scene, &bands, &light)?;
         let geo = SceneGeometry::build(scene)?;
         let cam = crate::glsl!("common/camera.glsl");
@@ -242,8 +215,8 @@ impl Underwater {
             )?,
             caustic: program(
                 ctx,
-                crate::glsl!("underwater/caustic.vert"),
-                crate::glsl!("underwater/caustic.frag").with_libraries(&[cam]),
+                crate::glsl!("water_light/caustic.vert"),
+                crate::glsl!("water_light/caustic.frag").with_libraries(&[cam]),
                 &[
                     ("view_projection", uk),
                     ("gbuffer", UniformKind::Sampler2d),
@@ -281,7 +254,7 @@ impl Underwater {
                     ("k_d", UniformKind::Vec4),
                 ],
             )?,
-            plane: Program::new(
+            plane: RawProgram::new(
                 ctx,
                 crate::glsl!("underwater/plane.vert"),
                 crate::glsl!("underwater/plane.frag"),
@@ -292,7 +265,7 @@ impl Underwater {
         let mut groups = Vec::new();
         for (g, lambdas) in band_groups(&scene.bands).iter().enumerate() {
             groups.push(Group {
-                sky: crate::render::sky_texture(ctx, &light, lambdas)?,
+                sky: crate::kit::sky_texture(ctx, &light, lambdas)?,
                 phase: Texture2d::new(
                     ctx,
                     phase_table::TEXELS,

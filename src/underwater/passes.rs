@@ -1,8 +1,9 @@
 //! The passes of the under-water view (see the module docs of [`super`] for the order).
-use super::{caustics, cull, shafts, Group, Underwater};
+use super::{caustics, shafts, Group, Underwater};
 use crate::gl::*;
-use crate::render::{assemble, Rendered, Timer};
+use crate::kit::{assemble, Rendered, Timer};
 use crate::scene::BottomPattern;
+use crate::water_light::cull;
 
 /// The uniforms of `glsl/common/camera.glsl`.
 pub(super) const CAMERA_UNIFORMS: [(&str, UniformKind); 7] = [
@@ -35,7 +36,7 @@ impl Parts {
 }
 
 /// A draw whose uniforms it owns.
-type OwnedDraw<'a> = (&'a Program, &'a Geometry, Vec<(&'a str, Uniform<'a>)>);
+type OwnedDraw<'a> = (&'a RawProgram, &'a Geometry, Vec<(&'a str, Uniform<'a>)>);
 
 const DEPTH_DRAW: RenderState = RenderState::plain(None, Some(CompareFunc::Less), true, true);
 
@@ -115,7 +116,7 @@ impl Underwater {
         let culled = if parts.caustics || parts.shafts {
             let depth = cull::DepthTiles::from_gbuffer(&gbuffer, w, h, &f);
             // A flat floor a perspective camera is above (cull's module docs, "Under the floor").
-            let (lo, hi) = super::model::floor_extent(sc);
+            let (lo, hi) = crate::scene::geometry::floor_extent(sc);
             let eye = sc.camera.position;
             let over = !f.orthographic && eye.truncate().cmpgt(lo).all() && eye.truncate().cmplt(hi).all();
             let under_floor = match sc.bottom {

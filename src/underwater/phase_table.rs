@@ -16,7 +16,7 @@
 //! and the reference use.
 use glam::Vec3;
 
-use super::model::BandOptics;
+use crate::water_light::BandOptics;
 
 /// Texels of the table.
 pub const TEXELS: usize = 4096;

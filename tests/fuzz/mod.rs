@@ -26,7 +26,7 @@ use std::time::{Duration, Instant};
 
 use toml::Value;
 use waterlight::gl::{BackendChoice, Context};
-use waterlight::render::{Pipeline, RenderOptions};
+use waterlight::pipeline::{Pipeline, RenderOptions};
 use waterlight::scene::{presets, Scene, SceneError};
 
 /// A case over `SLOW` is listed as slow.
@@ -199,7 +199,7 @@ pub fn error_got(e: &waterlight::Error) -> Got {
     }
 }
 
-pub fn image_got(r: &waterlight::render::Rendered) -> Got {
+pub fn image_got(r: &waterlight::kit::Rendered) -> Got {
     Got::Image {
         width: r.image.width,
         height: r.image.height,

@@ -4,9 +4,9 @@
 use glam::{Vec2, Vec3};
 
 use crate::reference::underwater::bvh::Bvh;
+use crate::scene::geometry::SceneGeometry;
 use crate::scene::models::TriangleMesh;
 use crate::scene::{Bottom, Scene, SceneError};
-use crate::underwater::model::SceneGeometry;
 
 /// A ray's hit with an object.
 #[derive(Clone, Copy, Debug)]
@@ -124,5 +124,5 @@ pub fn floor_hit(depth: Option<f32>, o: Vec3, d: Vec3) -> Option<f32> {
 
 /// The floor's albedo at (x, y) in one band: the band's albedo times the pattern.
 pub fn floor_albedo(scene: &Scene, band_albedo: f32, p: Vec2) -> f32 {
-    band_albedo * crate::underwater::model::floor_pattern(&scene.bottom, p)
+    band_albedo * crate::scene::geometry::floor_pattern(&scene.bottom, p)
 }

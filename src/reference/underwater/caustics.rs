@@ -6,10 +6,11 @@ use glam::{Vec2, Vec3};
 use super::bvh::Bvh;
 use super::Visible;
 use crate::reference::light_trace::{trace_refracted, RayGrid};
+use crate::scene::geometry;
 use crate::scene::lighting::Lighting;
 use crate::scene::Scene;
 use crate::surface::SurfaceMesh;
-use crate::underwater::model::{self, BandOptics};
+use crate::water_light::BandOptics;
 
 /// The objects' and the floor's triangles (objects first; albedo −1 marks the floor's corners,
 /// whose albedo is the floor's per band and pattern) and their BVH.
@@ -131,7 +132,7 @@ pub(super) fn light_trace(
                             let pattern = if a >= 0.0 {
                                 1.0
                             } else {
-                                model::floor_pattern(&scene.bottom, q.truncate())
+                                geometry::floor_pattern(&scene.bottom, q.truncate())
                             };
                             for b in 0..nb {
                                 let e = flux[b] * t[b] * (-bands[b].c * hit.t).exp();

@@ -5,7 +5,7 @@ use glam::{Vec2, Vec3};
 use super::bvh::Bvh;
 use crate::illumination::{clamp_area, signed_area_xy, IlluminationVolumes};
 use crate::surface::SurfaceMesh;
-use crate::underwater::model::BandOptics;
+use crate::water_light::BandOptics;
 
 /// The containment test: which illumination volumes hold a point, and their E_⊥ there.
 pub(super) struct VolumeFinder<'a> {

@@ -17,7 +17,7 @@ pub struct TetraGeometry {
 
 /// The tetrahedra as vertices (position, Q, its slope ∇Q · (x − eye), the volume's mean beam
 /// direction r̄ with the sub-volume's t₀; twice for a face between two sub-volumes) and outward
-/// faces. Only tetrahedra that can add to a pixel are drawn ([`crate::underwater::cull`]): of
+/// faces. Only tetrahedra that can add to a pixel are drawn ([`crate::water_light::cull`]): of
 /// the sub-volumes with `keep[volume * planes + slab]`, those not wholly outside one clip plane
 /// of `view_projection`, not unlit and not degenerate.
 ///

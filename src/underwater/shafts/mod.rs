@@ -73,10 +73,10 @@
 //! The vertices' Q is only evaluated where a drawn tetrahedron uses them.
 use glam::Vec3;
 
-use super::model::BandOptics;
 use crate::illumination::{IlluminationVolumes, SlabVertices};
 use crate::scene::camera::CameraFrame;
 use crate::scene::PhaseAt;
+use crate::water_light::BandOptics;
 
 /// The interpolated quantity Q at every sub-volume vertex (module docs): E_⊥ e^{−c l} V for
 /// [`PhaseAt::Fragment`], β(α) E_⊥ e^{−c l} V for [`PhaseAt::Vertex`]; 4 bands of `group`

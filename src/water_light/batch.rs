@@ -26,7 +26,7 @@ impl Batch {
     /// The pixel rectangle `[x, y, width, height]` (from the lower left) of [`Batch::lit_tiles`]
     /// on a `width` × `height` image; None: the whole image.
     ///
-    /// Exact: outside it no sub-volume of the batch can light a pixel (`underwater::cull`: the
+    /// Exact: outside it no sub-volume of the batch can light a pixel (`water_light::cull`: the
     /// object depth of each such tile misses every one of its sub-volumes covering it), and
     /// there step 3's front faces reset every stencil bit step 2's back faces set (a closed
     /// surface; a near-clipped one is cleared after the batch, unscissored), so the scissored
@@ -44,9 +44,9 @@ impl Batch {
 }
 
 /// First-fit assignment of sub-volumes to batches by the tiles of their footprints (module
-/// docs), for the depth-culled batching of [`crate::underwater::cull`] (§4's caustics and §5's
+/// docs), for the depth-culled batching of [`crate::water_light::cull`] (§4's caustics and §5's
 /// reflective caustics).
-pub(in crate::underwater) struct Batcher {
+pub(in crate::water_light) struct Batcher {
     /// Per tile, the batches using it: 64 per word.
     used: Vec<Vec<u64>>,
     out: Vec<Batch>,
@@ -54,7 +54,7 @@ pub(in crate::underwater) struct Batcher {
 }
 
 impl Batcher {
-    pub(in crate::underwater) fn new(width: usize, height: usize) -> Batcher {
+    pub(in crate::water_light) fn new(width: usize, height: usize) -> Batcher {
         let (tx, ty) = (width.div_ceil(TILE), height.div_ceil(TILE));
         Batcher {
             used: vec![Vec::new(); tx * ty],
@@ -66,7 +66,7 @@ impl Batcher {
     /// Puts sub-volume `index` (footprint `tiles`, [`Batch::near`] flag `near`, the box of the
     /// tiles it can light `lit`, as [`Batch::lit_tiles`]) into the lowest batch that uses none
     /// of its tiles.
-    pub(in crate::underwater) fn push(&mut self, index: usize, tiles: &[usize], near: bool, lit: [usize; 4]) {
+    pub(in crate::water_light) fn push(&mut self, index: usize, tiles: &[usize], near: bool, lit: [usize; 4]) {
         let (used, free) = (&mut self.used, &mut self.free);
         free.clear();
         for &i in tiles {
@@ -101,14 +101,14 @@ impl Batcher {
         });
     }
 
-    pub(in crate::underwater) fn finish(self) -> Vec<Batch> {
+    pub(in crate::water_light) fn finish(self) -> Vec<Batch> {
         self.out
     }
 }
 
 /// The tiles (`y * tiles_x + x`, into `tiles`) that the projected sub-volume may cover, and
 /// whether it reaches nearer than the near plane; None when off screen.
-pub(in crate::underwater) fn footprint(
+pub(in crate::water_light) fn footprint(
     corners: &[Vec3],
     vp: Mat4,
     size: [usize; 2],

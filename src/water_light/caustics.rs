@@ -33,7 +33,7 @@
 //! fig8a). Every corner of a sub-volume carries its [`SlabTerms`] as flat attributes: per
 //! corner v of the volume's triangle the surface point o_v of its ray, the ray r_v and
 //! K_v = Φ T_v / |r_v.z|, the focusing clamp's floor A_min and the slab's plane heights.
-//! `glsl/underwater/caustic.frag` reads P from the G-buffer and, at P's height z, forms the
+//! `glsl/water_light/caustic.frag` reads P from the G-buffer and, at P's height z, forms the
 //! cross-section x_v = o_v + r_v (z − o_v.z) / r_v.z, P's barycentric weights λ_v in it (P
 //! outside: no light) and E_⊥(P) = Σ λ_v K_v e^{−c l_v} / max(|A(z)|, A_min), l_v the path
 //! length along ray v, × max(0, −r·n) (r = Σ λ_v r_v) × the shadow-map visibility.
@@ -63,13 +63,11 @@ use glam::{Mat4, Vec2, Vec3};
 use crate::gl::{Context, Geometry, GlError, Primitive};
 use crate::illumination::{clamp_area, IlluminationVolumes, SlabVertices, BAND_GROUP};
 
-mod batch;
-mod stencil;
-pub(super) use batch::{footprint, Batcher};
-pub use batch::{Batch, TILE};
-pub use stencil::{stencil_passes, stencil_program, Batched, BACK_FACES, FRONT_FACES};
+pub(super) use super::batch::{footprint, Batcher};
+pub use super::batch::{Batch, TILE};
+pub use super::stencil::{stencil_passes, stencil_program, Batched, BACK_FACES, FRONT_FACES};
 
-/// What `glsl/underwater/caustic.frag` needs to evaluate the volume model at an object point
+/// What `glsl/water_light/caustic.frag` needs to evaluate the volume model at an object point
 /// P inside one sub-volume (module docs, "Shading at P"), for one band group: per corner v of
 /// its volume its ray's surface point o_v and unit direction r_v, and the flux term
 /// K_v = Φ T_v / |r_v.z| (4 bands); the focusing clamp's floor

@@ -1,8 +1,8 @@
 //! Figure 7's steps 2 and 3 (the parent module's docs, "Batching", "Stencil"): the render
 //! states, the back faces' program, and the batches' passes in one GL pass.
 use crate::gl::{
-    Blend, Clear, CompareFunc, Context, CullFace, FloatTarget, Geometry, GlError, Pass, PassDesc, Program, RenderState,
-    StencilOp, StencilState, Uniform, UniformKind,
+    Blend, Clear, CompareFunc, Context, CullFace, FloatTarget, Geometry, GlError, Pass, PassDesc, RawProgram,
+    RenderState, StencilOp, StencilState, Uniform, UniformKind,
 };
 
 /// Figure 7 step 2: back faces, no colour or depth writes, stencil := 1 where they fail LESS
@@ -54,11 +54,11 @@ pub struct Batched {
 /// the work, colour writes are off), its one uniform `view_projection`. The back faces cover
 /// as much of the screen as the front faces, and with the front faces' program they ran its
 /// vertex outputs and shading for nothing.
-pub fn stencil_program(ctx: &Context) -> Result<Program, GlError> {
-    Program::new(
+pub fn stencil_program(ctx: &Context) -> Result<RawProgram, GlError> {
+    RawProgram::new(
         ctx,
-        crate::glsl!("underwater/stencil.vert"),
-        crate::glsl!("underwater/stencil.frag"),
+        crate::glsl!("water_light/stencil.vert"),
+        crate::glsl!("water_light/stencil.frag"),
         &[("view_projection", UniformKind::Mat4)],
     )
 }
@@ -74,8 +74,8 @@ pub fn stencil_passes(
     (name, thesis): (&str, &str),
     target: &FloatTarget,
     batched: &Batched,
-    back: (&Program, &[(&str, Uniform)]),
-    front: (&Program, &[(&str, Uniform)]),
+    back: (&RawProgram, &[(&str, Uniform)]),
+    front: (&RawProgram, &[(&str, Uniform)]),
 ) -> Result<(), GlError> {
     let mut pass = Pass::begin(
         ctx,
@@ -96,9 +96,9 @@ pub fn stencil_passes(
         dirty = near;
         pass.set_scissor(scissor);
         pass.set_state(BACK_FACES);
-        pass.draw_range(back.0, g, back.1, b0, bn)?;
+        pass.draw_range_raw(back.0, g, back.1, b0, bn)?;
         pass.set_state(FRONT_FACES);
-        pass.draw_range(front.0, g, front.1, f0, fn_)?;
+        pass.draw_range_raw(front.0, g, front.1, f0, fn_)?;
     }
     pass.end()
 }

@@ -28,7 +28,7 @@
 //!   [`super::caustics`]).
 //! - **Shafts.** Only sub-volumes wholly off screen (the footprint's clip-plane test) or wholly
 //!   under a flat floor ("Under the floor", below) are left out here, and tetrahedra wholly outside one clip plane in
-//!   [`super::shafts::tetra_geometry`]: they draw no fragment, so the image is bit for bit the
+//!   [`crate::underwater::shafts::tetra_geometry`]: they draw no fragment, so the image is bit for bit the
 //!   same. Depth culling is *not* applied to the shafts: a sub-volume behind the scene over its
 //!   whole footprint adds F(t_s) on its back faces and −F(t_s) on its front faces (faces are
 //!   clamped to the scene distance), 0 in real arithmetic, but these terms are ~Q t_s and the

@@ -1,34 +1,8 @@
-//! The scene model of §4, shared by the GPU passes (as uniforms and vertex data) and the CPU
-//! reference (`reference::underwater`, directly).
-//!
-//! **Direct sunlight** under the waves is the illumination volumes' flux-conserving irradiance
-//! (`illumination`): E_⊥ at the volume vertices, so a surface with unit normal n facing the
-//! light receives E = E_⊥ max(0, −r·n) (r the refracted ray direction), and a Lambertian
-//! surface of albedo ρ returns ρ/π E (the caustic). Only the surface mesh's extent is lit.
-//!
-//! **Ambient light (choice; the thesis's scenes are lit by the sun only).** The sky enters
-//! through the mean surface with irradiance E_a0 = ∫ L_sky T(θ) cos θ dω on a horizontal plane
-//! just below it, and is treated as an isotropic radiance field L_a(z) = E_a0 e^{−K z}/π at
-//! depth z, with the diffuse attenuation K = a + b_b (Kirk 1994's first-order estimate; no
-//! multiple scattering beyond that). A surface point gets ρ/π E_a0 e^{−K z}.
-//!
-//! **Along a viewing ray** of length d from the eye: L_eye = L_end e^{−c d} + L_w (1 − e^{−c d})
-//! where L_w = (2 b_b / c) L_a(z_eye) is the in-scattered ambient — distant things fade to the
-//! water colour L_w. (An isotropic field would give b L_a per metre, but the phase functions of
-//! sea water are strongly forward-peaked, so a downwelling field scatters little toward a
-//! horizontal or upward-looking ray: the scattering past 90°, b_b, doubled for the side lobes,
-//! is the share used — a deliberately crude closure, the same in the GPU and the reference.) The sun's in-scattering is the
-//! light shafts (§4.1), added separately.
-//!
-//! **The surface from below.** A viewing ray meeting the surface (normal n, up) at cos θ_w =
-//! d·n refracts into air when sin θ_w < 1/n (Snell's window, a cone of half-angle
-//! asin(1/n) ≈ 48.6° about the normal) and carries L_air T n² (radiance gains n² entering the
-//! denser medium, Nicodemus 1963) plus R L_w; outside it is totally reflected: L_w.
-use glam::{Mat4, Vec2, Vec3};
+//! The scene's geometry as §4, §5 and their references see it: the objects cut at the
+//! waterline (an albedo per vertex), the floor as a grid over the surface's extent, and the
+//! floor's depth and pattern at a point. Metres, z up, the mean surface at z = 0.
+use glam::{Vec2, Vec3};
 
-use crate::optics::interface::{fresnel_reflectance, refract};
-use crate::optics::water::Iop;
-use crate::scene::lighting::Lighting;
 use crate::scene::models::{self, TriangleMesh};
 use crate::scene::{Bottom, BottomPattern, Scene};
 
@@ -36,86 +10,6 @@ use crate::scene::{Bottom, BottomPattern, Scene};
 pub const FLOOR_CELLS: usize = 160;
 /// The floor grid spans the surface mesh's extent grown by this factor about its centre.
 pub const FLOOR_EXTENT: f32 = 4.0;
-
-/// Everything the under-water view needs at one wavelength.
-#[derive(Clone, Debug)]
-pub struct BandOptics {
-    pub lambda: f32,
-    pub n: f32,
-    pub iop: Iop,
-    /// Beam attenuation c = a + b, m⁻¹.
-    pub c: f32,
-    /// Diffuse attenuation of the ambient light K = a + b_b, m⁻¹.
-    pub k_d: f32,
-    /// Sun irradiance perpendicular to its rays, above the water.
-    pub e_sun: f32,
-    /// Ambient (sky) irradiance just below the mean surface, E_a0.
-    pub e_amb0: f32,
-    /// Floor albedo (0 without a floor).
-    pub floor_albedo: f32,
-}
-
-impl BandOptics {
-    pub fn all(scene: &Scene, light: &Lighting) -> Vec<BandOptics> {
-        scene
-            .bands
-            .centres
-            .iter()
-            .map(|&lambda| {
-                let n = scene.water.index(lambda);
-                let iop = scene.water.model.iop(lambda);
-                let e_amb0 = light.sky_integral(lambda, |t| 1.0 - fresnel_reflectance(t.cos(), 1.0, n));
-                BandOptics {
-                    lambda,
-                    n,
-                    c: iop.c(),
-                    k_d: iop.a + iop.backscattering(),
-                    e_sun: light.sun_irradiance(lambda),
-                    e_amb0,
-                    floor_albedo: scene.bottom.material().map_or(0.0, |(a, _)| a.at(lambda)),
-                    iop,
-                }
-            })
-            .collect()
-    }
-
-    /// Ambient irradiance on a surface at height z (< 0): E_a0 e^{−K |z|}.
-    pub fn ambient(&self, z: f32) -> f32 {
-        self.e_amb0 * (-self.k_d * z.min(0.0).abs()).exp()
-    }
-
-    /// The water colour seen from the eye at height z: L_w = (2 b_b / c) E_a(z)/π.
-    pub fn water_colour(&self, z_eye: f32) -> f32 {
-        if self.c > 0.0 {
-            2.0 * self.iop.backscattering() / self.c * self.ambient(z_eye) / std::f32::consts::PI
-        } else {
-            0.0
-        }
-    }
-
-    /// Radiance just below the surface toward the eye, for a viewing ray `dir` (going up) at a
-    /// surface point with unit normal `n` (z > 0); `sky(ω)` is the radiance above the water.
-    /// The refracted direction uses `n_path` (see [`path_index`]), Fresnel this band's index.
-    /// Mirrored in `glsl/underwater/surface.frag`.
-    pub fn from_below(&self, dir: Vec3, n: Vec3, n_path: f32, water_colour: f32, sky: impl Fn(Vec3) -> f32) -> f32 {
-        let cos_w = dir.dot(n).abs();
-        let r = fresnel_reflectance(cos_w, self.n, 1.0);
-        if r >= 1.0 {
-            return water_colour; // total internal reflection
-        }
-        let n_facing = if dir.dot(n) > 0.0 { -n } else { n };
-        match refract(dir, n_facing, n_path) {
-            Some(t) if t.z > 0.0 => (1.0 - r) * self.n * self.n * sky(t) + r * water_colour,
-            _ => water_colour,
-        }
-    }
-}
-
-/// The band-mean index, for ray directions (dispersion bends rays by < 0.3° over 400–700 nm).
-pub fn path_index(bands: &[BandOptics]) -> f32 {
-    bands.iter().map(|b| b.n).sum::<f32>() / bands.len().max(1) as f32
-}
-
 /// Depth of the floor at (x, y) (positive metres), None without one.
 pub fn floor_depth(bottom: &Bottom, p: Vec2) -> Option<f32> {
     match *bottom {
@@ -281,46 +175,6 @@ pub fn floor_mesh(scene: &Scene) -> Option<TriangleMesh> {
     }
     m.normals = models::smooth_normals(&m.positions, &m.indices);
     Some(m)
-}
-
-/// The shadow map's frame: an orthographic view along the mean refracted sun direction `r`
-/// covering the objects' bounds. Light-space depth is s = r·x (metres along the light).
-#[derive(Clone, Copy, Debug)]
-pub struct ShadowFrame {
-    /// World → clip (x, y in −1..1 over the map; z from s).
-    pub matrix: Mat4,
-    pub dir: Vec3,
-    /// Depth bias, metres.
-    pub bias: f32,
-}
-
-impl ShadowFrame {
-    pub fn new(r: Vec3, bounds: Option<(Vec3, Vec3)>, size: usize) -> ShadowFrame {
-        let dir = r.normalize();
-        let (lo, hi) = bounds.unwrap_or((Vec3::splat(-1.0), Vec3::splat(1.0)));
-        let centre = (lo + hi) * 0.5;
-        let radius = ((hi - lo).length() * 0.5).max(1e-3) * 1.02;
-        let up = if dir.x.abs() < 0.9 { Vec3::X } else { Vec3::Y };
-        let view = Mat4::look_to_rh(centre - dir * 2.0 * radius, dir, up);
-        let proj = Mat4::orthographic_rh_gl(-radius, radius, -radius, radius, 0.0, 4.0 * radius);
-        ShadowFrame {
-            matrix: proj * view,
-            dir,
-            // Two texels of slope-scaled slack (texel = 2 radius / size).
-            bias: 4.0 * radius / size as f32 + 1e-3,
-        }
-    }
-
-    /// Map coordinates (0..1, 0..1) of a world point.
-    pub fn uv(&self, x: Vec3) -> Vec2 {
-        let c = self.matrix.project_point3(x);
-        Vec2::new(c.x * 0.5 + 0.5, c.y * 0.5 + 0.5)
-    }
-
-    /// Whether `x` lies behind the occluder depth `map_depth` stored at its texel.
-    pub fn shadowed(&self, x: Vec3, map_depth: f32) -> bool {
-        self.dir.dot(x) > map_depth + self.bias
-    }
 }
 
 #[cfg(test)]

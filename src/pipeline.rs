@@ -1,0 +1,67 @@
+//! The dispatcher over the sections: the pipeline a scene asks for, built once and rendered
+//! any number of times. It sits above the sections; none of them imports it.
+use crate::gl::Context;
+pub use crate::kit::RenderOptions;
+use crate::kit::{check_finite, Rendered};
+
+/// The pipeline a scene asks for, built once and rendered any number of times.
+pub enum Pipeline {
+    Surface(Box<crate::above_water::AboveWater>),
+    SeaColour(Box<crate::sea_colour::SeaColour>),
+    Underwater(Box<crate::underwater::Underwater>),
+    SurfaceCaustics(Box<crate::surface_caustics::SurfaceCaustics>),
+}
+
+impl Pipeline {
+    pub fn new(ctx: &Context, scene: &crate::scene::Scene) -> Result<Pipeline, crate::Error> {
+        use crate::scene::PipelineKind;
+        Self::check(scene)?;
+        Ok(match scene.pipeline {
+            PipelineKind::Surface => Pipeline::Surface(Box::new(crate::above_water::AboveWater::new(ctx, scene)?)),
+            PipelineKind::SeaColour => Pipeline::SeaColour(Box::new(crate::sea_colour::SeaColour::new(ctx, scene)?)),
+            PipelineKind::Underwater => Pipeline::Underwater(Box::new(crate::underwater::Underwater::new(ctx, scene)?)),
+            PipelineKind::SurfaceCaustics => {
+                let mut scene = scene.clone();
+                crate::surface_caustics::animate::at_time(&mut scene)?;
+                Pipeline::SurfaceCaustics(Box::new(crate::surface_caustics::SurfaceCaustics::new(ctx, &scene)?))
+            }
+        })
+    }
+
+    /// Whether the scene's pipeline can render it (camera side, bottom, grid, sizes) within the
+    /// machine's memory ([`crate::memory`]), checked
+    /// before any GL or CPU work: the GPU pipelines and the references both start with it.
+    pub fn check(scene: &crate::scene::Scene) -> Result<(), crate::Error> {
+        use crate::scene::PipelineKind;
+        match scene.pipeline {
+            PipelineKind::Surface => crate::above_water::check_scene(scene),
+            PipelineKind::SeaColour => crate::sea_colour::check_scene(scene),
+            PipelineKind::Underwater => crate::underwater::check_scene(scene),
+            PipelineKind::SurfaceCaustics => crate::surface_caustics::check_scene(scene),
+        }?;
+        crate::memory::Estimate::of(scene).check(scene, crate::memory::available())
+    }
+
+    /// Renders one image; an image with any NaN or infinite pixel is an error, never returned.
+    pub fn render(&self, ctx: &Context, opts: &RenderOptions) -> Result<Rendered, crate::Error> {
+        let (r, scene) = match self {
+            Pipeline::Surface(p) => (p.render(ctx)?, &p.scene().name),
+            Pipeline::SeaColour(p) => (
+                p.render(ctx, opts.scattering, opts.dump_maps.as_deref())?,
+                &p.scene().name,
+            ),
+            Pipeline::Underwater(p) => (p.render(ctx)?, &p.scene().name),
+            Pipeline::SurfaceCaustics(p) => (p.render(ctx)?, &p.scene().name),
+        };
+        check_finite("the GPU image", scene, &r.image)?;
+        Ok(r)
+    }
+
+    /// CPU time spent on precomputed tables at creation, ms (0 when there are none).
+    pub fn precompute_ms(&self) -> f64 {
+        match self {
+            Pipeline::Surface(_) | Pipeline::Underwater(_) | Pipeline::SurfaceCaustics(_) => 0.0,
+            Pipeline::SeaColour(p) => p.precompute_ms,
+        }
+    }
+}
