@@ -116,8 +116,8 @@ struct Programs {
     object_under: RawProgram,
     object_above: RawProgram,
     gbuffer: RawProgram,
-    stencil: RawProgram,
-    reflective: RawProgram,
+    /// Figure 7 steps 2 and 3 on the reflected volumes (`water_light::stencil`).
+    stencil_caustics: crate::water_light::caustics::StencilCaustics,
     object_view: RawProgram,
     /// The view's surface mesh into its G-buffer (`view`, step 6).
     surface: RawProgram,

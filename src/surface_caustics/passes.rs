@@ -276,27 +276,23 @@ impl SurfaceCaustics {
         let pr = &self.programs;
         let (w, h) = (self.scene.image.width, self.scene.image.height);
         let vpa = fr.view_projection.to_cols_array();
-        let cam = camera_uniforms(&fr.camera, w, h);
         timer.time(ctx, "reflective caustics", || {
             let Some(arrays) = arrays else {
                 return Ok(()); // nothing above the water to light: the target stays clear
             };
-            let mut ru: Vec<(&str, Uniform)> = vec![
-                ("view_projection", Uniform::Mat4(vpa)),
-                ("gbuffer", Uniform::Texture(t.gbuffer.color())),
-            ];
-            ru.extend(cam);
             let rf = &fr.refl_frame;
-            ru.extend([
-                ("shadow_map", Uniform::Texture(t.refl_shadow.color())),
-                ("shadow_matrix", Uniform::Mat4(rf.matrix.to_cols_array())),
-                ("light_dir", Uniform::Vec3(rf.dir.to_array())),
-                ("shadow_bias", Uniform::Float(rf.bias)),
-                ("attenuation", Uniform::Vec4([0.0; 4])), // no attenuation in air
-            ]);
-            let su = [("view_projection", Uniform::Mat4(vpa))];
+            let ru = crate::water_light::caustics::CausticUniforms {
+                camera: crate::kit::Camera::new(&fr.camera, w, h),
+                view_projection: glam::Mat4::from_cols_array(&vpa),
+                gbuffer: t.gbuffer.color(),
+                shadow_map: t.refl_shadow.color(),
+                shadow_matrix: rf.matrix,
+                light_dir: rf.dir,
+                shadow_bias: rf.bias,
+                attenuation: [0.0; 4], // no attenuation in air
+            };
             let batched = arrays.upload(ctx, "reflected sub-volume faces")?;
-            crate::water_light::caustics::stencil_passes(
+            pr.stencil_caustics.run(
                 ctx,
                 (
                     "reflective caustics: back faces, front faces per batch",
@@ -304,8 +300,7 @@ impl SurfaceCaustics {
                 ),
                 &t.reflective,
                 &batched,
-                (&pr.stencil, &su),
-                (&pr.reflective, &ru),
+                &ru,
             )
         })
         .map_err(Into::into)

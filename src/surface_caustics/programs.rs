@@ -217,26 +217,7 @@ pub(super) fn programs(ctx: &Context) -> Result<Programs, GlError> {
             crate::glsl!("surface_caustics/gbuffer.frag").with_libraries(&[cam]),
             &with(&[("view_projection", Mat4)], &[&CAMERA_UNIFORMS]),
         )?,
-        stencil: crate::water_light::caustics::stencil_program(ctx)?,
-        // §4's front-face shader: the volume model at the object point P (for the reflected
-        // volumes with no attenuation in air and the reflection shadow map).
-        reflective: RawProgram::new(
-            ctx,
-            crate::glsl!("water_light/caustic.vert"),
-            crate::glsl!("water_light/caustic.frag").with_libraries(&[cam]),
-            &with(
-                &[
-                    ("view_projection", Mat4),
-                    ("gbuffer", Sampler2d),
-                    ("shadow_map", Sampler2d),
-                    ("shadow_matrix", Mat4),
-                    ("light_dir", Vec3),
-                    ("shadow_bias", Float),
-                    ("attenuation", Vec4),
-                ],
-                &[&CAMERA_UNIFORMS],
-            ),
-        )?,
+        stencil_caustics: crate::water_light::caustics::StencilCaustics::new(ctx)?,
         object_view: RawProgram::new(
             ctx,
             view(),

@@ -96,9 +96,8 @@ struct Group {
 struct Programs {
     scene: RawProgram,
     surface: RawProgram,
-    caustic: RawProgram,
-    /// Figure 7 step 2 (`caustics::stencil_program`).
-    stencil: RawProgram,
+    /// Figure 7 steps 2 and 3 (`water_light::stencil`).
+    stencil_caustics: caustics::StencilCaustics,
     shafts: RawProgram,
     /// Faces between two neighbouring sub-volumes, drawn once (`shafts::tetra_geometry`).
     shafts_pair: RawProgram,
@@ -213,21 +212,7 @@ impl Underwater {
                     ("sky", UniformKind::Sampler2d),
                 ],
             )?,
-            caustic: program(
-                ctx,
-                crate::glsl!("water_light/caustic.vert"),
-                crate::glsl!("water_light/caustic.frag").with_libraries(&[cam]),
-                &[
-                    ("view_projection", uk),
-                    ("gbuffer", UniformKind::Sampler2d),
-                    ("shadow_map", UniformKind::Sampler2d),
-                    ("shadow_matrix", uk),
-                    ("light_dir", UniformKind::Vec3),
-                    ("shadow_bias", UniformKind::Float),
-                    ("attenuation", UniformKind::Vec4),
-                ],
-            )?,
-            stencil: caustics::stencil_program(ctx)?,
+            stencil_caustics: caustics::StencilCaustics::new(ctx)?,
             shafts: program(
                 ctx,
                 crate::glsl!("underwater/shafts.vert"),

@@ -194,18 +194,18 @@ impl Underwater {
                 .map(|a| a.upload(ctx, "sub-volume faces"))
                 .transpose()
             })?;
-            let cu = with_cam(&[
-                ("view_projection", Uniform::Mat4(vpa)),
-                ("shadow_matrix", Uniform::Mat4(sf.matrix.to_cols_array())),
-                ("light_dir", Uniform::Vec3(sf.dir.to_array())),
-                ("shadow_bias", Uniform::Float(sf.bias)),
-                ("attenuation", Uniform::Vec4(g.c)),
-            ]);
-            let mut cu2: Vec<(&str, Uniform)> = cu.clone();
-            cu2.push(("gbuffer", Uniform::Texture(t.gbuffer.color())));
-            cu2.push(("shadow_map", Uniform::Texture(t.shadow.color())));
+            let cu = caustics::CausticUniforms {
+                camera: crate::kit::Camera::new(&f, w, h),
+                view_projection: glam::Mat4::from_cols_array(&vpa),
+                gbuffer: t.gbuffer.color(),
+                shadow_map: t.shadow.color(),
+                shadow_matrix: sf.matrix,
+                light_dir: sf.dir,
+                shadow_bias: sf.bias,
+                attenuation: g.c,
+            };
             timer.time(ctx, "caustics", || match &batched {
-                Some(b) => caustics::stencil_passes(
+                Some(b) => self.programs.stencil_caustics.run(
                     ctx,
                     (
                         "caustics: back faces, front faces per batch",
@@ -213,8 +213,7 @@ impl Underwater {
                     ),
                     &t.irradiance,
                     b,
-                    (&self.programs.stencil, &[("view_projection", Uniform::Mat4(vpa))]),
-                    (&self.programs.caustic, &cu2),
+                    &cu,
                 ),
                 None => Ok(()),
             })?;

@@ -65,7 +65,7 @@ use crate::illumination::{clamp_area, IlluminationVolumes, SlabVertices, BAND_GR
 
 pub(super) use super::batch::{footprint, Batcher};
 pub use super::batch::{Batch, TILE};
-pub use super::stencil::{stencil_passes, stencil_program, Batched, BACK_FACES, FRONT_FACES};
+pub use super::stencil::{Batched, CausticUniforms, StencilCaustics, StencilUniforms, BACK_FACES, FRONT_FACES};
 
 /// What `glsl/water_light/caustic.frag` needs to evaluate the volume model at an object point
 /// P inside one sub-volume (module docs, "Shading at P"), for one band group: per corner v of
