@@ -2,7 +2,7 @@
 //! any number of times. It sits above the sections; none of them imports it.
 use crate::gl::Context;
 pub use crate::kit::RenderOptions;
-use crate::kit::{check_finite, Rendered};
+use crate::kit::{check_finite, Rendered, Section};
 
 /// The pipeline a scene asks for, built once and rendered any number of times.
 pub enum Pipeline {
@@ -55,6 +55,40 @@ impl Pipeline {
         };
         check_finite("the GPU image", scene, &r.image)?;
         Ok(r)
+    }
+
+    /// Takes a new scene of the same kind (another time, sun, camera or water), keeping the
+    /// compiled programs where the section can ([`Section::set_scene`]).
+    pub fn set_scene(&mut self, ctx: &Context, scene: &crate::scene::Scene) -> Result<(), crate::Error> {
+        Self::check(scene)?;
+        match self {
+            Pipeline::Surface(p) => Section::set_scene(p.as_mut(), ctx, scene),
+            Pipeline::SeaColour(p) => Section::set_scene(p.as_mut(), ctx, scene),
+            Pipeline::Underwater(p) => Section::set_scene(p.as_mut(), ctx, scene),
+            Pipeline::SurfaceCaustics(p) => {
+                let mut scene = scene.clone();
+                crate::surface_caustics::animate::at_time(&mut scene)?;
+                Section::set_scene(p.as_mut(), ctx, &scene)
+            }
+        }
+    }
+
+    /// Draws one frame, handing each band group's radiance (four wavelengths per RGBA32F
+    /// target, [`crate::kit::band_groups`]) to `sink`: [`crate::kit::ReadBack`] for memory,
+    /// a sink of the caller's for its own texture or framebuffer.
+    pub fn draw(
+        &self,
+        ctx: &Context,
+        opts: &RenderOptions,
+        timer: &mut crate::kit::Timer,
+        sink: &mut dyn crate::kit::GroupSink,
+    ) -> Result<(), crate::Error> {
+        match self {
+            Pipeline::Surface(p) => Section::draw(p.as_ref(), ctx, opts, timer, sink),
+            Pipeline::SeaColour(p) => Section::draw(p.as_ref(), ctx, opts, timer, sink),
+            Pipeline::Underwater(p) => Section::draw(p.as_ref(), ctx, opts, timer, sink),
+            Pipeline::SurfaceCaustics(p) => Section::draw(p.as_ref(), ctx, opts, timer, sink),
+        }
     }
 
     /// CPU time spent on precomputed tables at creation, ms (0 when there are none).

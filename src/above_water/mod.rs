@@ -12,7 +12,8 @@ pub mod physics;
 
 use crate::gl::*;
 use crate::kit::{
-    assemble, band_groups, camera_uniforms, Rendered, SurfaceLight, Timer, CAMERA_UNIFORMS, SURFACE_LIGHT_UNIFORMS,
+    band_groups, camera_uniforms, GroupSink, RenderOptions, Rendered, Section, SurfaceLight, Timer, CAMERA_UNIFORMS,
+    SURFACE_LIGHT_UNIFORMS,
 };
 use crate::scene::lighting::Lighting;
 use crate::scene::{Bottom, BottomPattern, Scene};
@@ -121,7 +122,8 @@ impl AboveWater {
         })
     }
 
-    pub fn render(&self, ctx: &Context) -> Result<Rendered, crate::Error> {
+    /// Draws the frame, handing each band group's radiance to `sink` ([`Section::draw`]).
+    pub fn draw(&self, ctx: &Context, timer: &mut Timer, sink: &mut dyn GroupSink) -> Result<(), crate::Error> {
         let sc = &self.scene;
         let (w, h) = (sc.image.width, sc.image.height);
         let aspect = w as f32 / h as f32;
@@ -131,9 +133,7 @@ impl AboveWater {
             Bottom::Infinite | Bottom::Slope { .. } | Bottom::HeightMap { .. } => (0.0, 0),
             Bottom::Constant { depth, pattern, .. } => (*depth, (*pattern == BottomPattern::Ripples) as i32),
         };
-        let mut timer = Timer::new(ctx);
-        let mut reads = Vec::new();
-        for g in &self.groups {
+        for (gi, g) in self.groups.iter().enumerate() {
             let surface = SurfaceLight {
                 n: g.n,
                 sun_radiance: g.sun,
@@ -182,14 +182,14 @@ impl AboveWater {
                 p.draw_raw(&self.program, &self.mesh, &uniforms(1), 1)?;
                 p.end()
             })?;
-            reads.push(timer.time(ctx, "read back", || self.target.read_rgba(ctx))?);
+            sink.take(ctx, timer, gi, &self.target)?;
         }
-        let (image, spectral) = assemble(w, h, &sc.bands, &reads);
-        Ok(Rendered {
-            image,
-            spectral,
-            timings: timer.passes,
-        })
+        Ok(())
+    }
+
+    /// Renders the image ([`Section::render`]).
+    pub fn render(&self, ctx: &Context) -> Result<Rendered, crate::Error> {
+        Section::render(self, ctx, &RenderOptions::default())
     }
 }
 
@@ -204,3 +204,28 @@ const UNIFORMS: [(&str, UniformKind); 7] = [
     ("bottom_depth", UniformKind::Float),
     ("bottom_pattern", UniformKind::Int),
 ];
+
+impl Section for AboveWater {
+    fn check_scene(scene: &Scene) -> Result<(), crate::Error> {
+        check_scene(scene)
+    }
+    fn new(ctx: &Context, scene: &Scene) -> Result<AboveWater, crate::Error> {
+        AboveWater::new(ctx, scene)
+    }
+    fn scene(&self) -> &Scene {
+        &self.scene
+    }
+    fn set_scene(&mut self, ctx: &Context, scene: &Scene) -> Result<(), crate::Error> {
+        *self = AboveWater::new(ctx, scene)?;
+        Ok(())
+    }
+    fn draw(
+        &self,
+        ctx: &Context,
+        _opts: &RenderOptions,
+        timer: &mut Timer,
+        sink: &mut dyn GroupSink,
+    ) -> Result<(), crate::Error> {
+        AboveWater::draw(self, ctx, timer, sink)
+    }
+}

@@ -20,7 +20,7 @@ pub use light::{
     SURFACE_LIGHT_UNIFORMS,
 };
 pub use mesh::{mesh_arrays_geometry, mesh_geometry};
-pub use section::{GroupSink, ReadBack, RenderOptions, Section};
+pub use section::{Discard, GroupSink, ReadBack, RenderOptions, Section};
 
 /// Wall time of one pass (GL work included: the timer waits with glFinish), and what the GL
 /// pipeline did in it (none for CPU work, or where the driver has no pipeline statistics).

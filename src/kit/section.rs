@@ -41,6 +41,15 @@ impl GroupSink for ReadBack {
     }
 }
 
+/// A sink that drops what it is given (a by-product nobody asked for).
+pub struct Discard;
+
+impl GroupSink for Discard {
+    fn take(&mut self, _: &Context, _: &mut Timer, _: usize, _: &FloatTarget) -> Result<(), GlError> {
+        Ok(())
+    }
+}
+
 /// A section's pipeline (§3 sea colour, §4 under water, §5 caustics from above, the
 /// foundation's surface view).
 pub trait Section: Sized {
@@ -55,14 +64,14 @@ pub trait Section: Sized {
     fn set_scene(&mut self, ctx: &Context, scene: &Scene) -> Result<(), crate::Error>;
     /// Draws the frame, handing each band group's radiance to `sink`.
     fn draw(
-        &mut self,
+        &self,
         ctx: &Context,
         opts: &RenderOptions,
         timer: &mut Timer,
         sink: &mut dyn GroupSink,
     ) -> Result<(), crate::Error>;
     /// Draws the frame, reads it back and assembles the image (spectral and linear sRGB).
-    fn render(&mut self, ctx: &Context, opts: &RenderOptions) -> Result<Rendered, crate::Error> {
+    fn render(&self, ctx: &Context, opts: &RenderOptions) -> Result<Rendered, crate::Error> {
         let mut timer = Timer::new(ctx);
         let mut reads = ReadBack::default();
         self.draw(ctx, opts, &mut timer, &mut reads)?;

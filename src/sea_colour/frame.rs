@@ -5,7 +5,7 @@ use super::model::Bathymetry;
 use super::pipeline::{rgba, Group, Scattering, SeaColour, CELL_VSF_GRID};
 use super::tables::{VSF_ENTRIES, V_RADIUS};
 use crate::gl::*;
-use crate::kit::{assemble, Rendered, Timer};
+use crate::kit::{GroupSink, RenderOptions, Rendered, Section, Timer};
 use crate::optics::interface::refract;
 
 impl SeaColour {
@@ -37,15 +37,29 @@ impl SeaColour {
 
     /// Renders the image; `dump` writes every map of the first band group as EXR into a folder.
     pub fn render(&self, ctx: &Context, scattering: Scattering, dump: Option<&Path>) -> Result<Rendered, crate::Error> {
+        let opts = RenderOptions {
+            scattering,
+            dump_maps: dump.map(Path::to_path_buf),
+        };
+        Section::render(self, ctx, &opts)
+    }
+
+    /// Draws the frame, handing each band group's radiance to `sink` ([`Section::draw`]);
+    /// `dump` writes every map of the first band group as EXR into a folder.
+    pub fn draw(
+        &self,
+        ctx: &Context,
+        (scattering, dump): (Scattering, Option<&Path>),
+        timer: &mut Timer,
+        sink: &mut dyn GroupSink,
+    ) -> Result<(), crate::Error> {
         let sc = &self.scene;
         let p = &sc.sea_colour;
-        let mut timer = Timer::new(ctx);
         let (origin_tex, dir_tex) =
             timer.time(ctx, "sample points (CPU, surface grid)", || self.sample_textures(ctx))?;
         let nd = self.dirs.len();
         let tiles = [self.tiles[0] as i32, self.tiles[1] as i32];
         let grid = [self.grid[0] as i32, self.grid[1] as i32];
-        let mut reads = Vec::new();
         for (gi, g) in self.groups.iter().enumerate() {
             let base = |per_tile: i32| {
                 vec![
@@ -174,14 +188,9 @@ impl SeaColour {
             timer.time(ctx, "image: surface, reflection, scattering, floor", || {
                 self.image_passes(ctx, g)
             })?;
-            reads.push(timer.time(ctx, "read back", || self.image.read_rgba(ctx))?);
+            sink.take(ctx, timer, gi, &self.image)?;
         }
-        let (image, spectral) = assemble(sc.image.width, sc.image.height, &sc.bands, &reads);
-        Ok(Rendered {
-            image,
-            spectral,
-            timings: timer.passes,
-        })
+        Ok(())
     }
 
     pub(super) fn second_uniforms<'a>(
@@ -223,5 +232,30 @@ impl SeaColour {
             ("floor_grid", Uniform::Vec4([f.g as f32, f.min.x, f.min.y, 0.0])),
             ("floor_extent", Uniform::Vec4([f.max.x, f.max.y, 0.0, 0.0])),
         ]
+    }
+}
+
+impl Section for SeaColour {
+    fn check_scene(scene: &crate::scene::Scene) -> Result<(), crate::Error> {
+        super::check_scene(scene)
+    }
+    fn new(ctx: &Context, scene: &crate::scene::Scene) -> Result<SeaColour, crate::Error> {
+        SeaColour::new(ctx, scene)
+    }
+    fn scene(&self) -> &crate::scene::Scene {
+        SeaColour::scene(self)
+    }
+    fn set_scene(&mut self, ctx: &Context, scene: &crate::scene::Scene) -> Result<(), crate::Error> {
+        *self = SeaColour::new(ctx, scene)?;
+        Ok(())
+    }
+    fn draw(
+        &self,
+        ctx: &Context,
+        opts: &RenderOptions,
+        timer: &mut Timer,
+        sink: &mut dyn GroupSink,
+    ) -> Result<(), crate::Error> {
+        SeaColour::draw(self, ctx, (opts.scattering, opts.dump_maps.as_deref()), timer, sink)
     }
 }

@@ -312,3 +312,27 @@ impl SurfaceCaustics {
 }
 
 pub use frame::FrameStats;
+
+impl crate::kit::Section for SurfaceCaustics {
+    fn check_scene(scene: &Scene) -> Result<(), crate::Error> {
+        check_scene(scene)
+    }
+    fn new(ctx: &Context, scene: &Scene) -> Result<SurfaceCaustics, crate::Error> {
+        SurfaceCaustics::new(ctx, scene)
+    }
+    fn scene(&self) -> &Scene {
+        &self.scene
+    }
+    fn set_scene(&mut self, _ctx: &Context, scene: &Scene) -> Result<(), crate::Error> {
+        SurfaceCaustics::set_scene(self, scene)
+    }
+    fn draw(
+        &self,
+        ctx: &Context,
+        _opts: &crate::kit::RenderOptions,
+        timer: &mut crate::kit::Timer,
+        sink: &mut dyn crate::kit::GroupSink,
+    ) -> Result<(), crate::Error> {
+        self.draw_detail(ctx, timer, sink).map(|_| ())
+    }
+}

@@ -8,7 +8,7 @@ use super::slabs::SlicedObjects;
 use super::SurfaceCaustics;
 use crate::gl::*;
 use crate::kit::mesh_arrays_geometry;
-use crate::kit::{assemble, camera_uniforms, Rendered, Timer};
+use crate::kit::{assemble, camera_uniforms, GroupSink, ReadBack, Rendered, Timer};
 use crate::water_light::ShadowFrame;
 
 pub(super) const DEPTH_DRAW: RenderState = RenderState::plain(None, Some(CompareFunc::Less), true, true);
@@ -17,11 +17,33 @@ pub(super) const ADD: RenderState = RenderState::plain(Some(Blend::ADD), None, f
 impl SurfaceCaustics {
     /// Renders the current scene: the image, and the frame's counts.
     pub fn render_detail(&self, ctx: &Context) -> Result<(Rendered, FrameStats), crate::Error> {
+        let mut timer = Timer::new(ctx);
+        let mut reads = ReadBack::default();
+        let stats = self.draw_detail(ctx, &mut timer, &mut reads)?;
+        let sc = &self.scene;
+        let (image, spectral) = assemble(sc.image.width, sc.image.height, &sc.bands, &reads.groups);
+        Ok((
+            Rendered {
+                image,
+                spectral,
+                timings: timer.passes,
+            },
+            stats,
+        ))
+    }
+
+    /// Draws the current scene, handing each band group's radiance to `sink`; returns the
+    /// frame's counts.
+    pub fn draw_detail(
+        &self,
+        ctx: &Context,
+        timer: &mut Timer,
+        sink: &mut dyn GroupSink,
+    ) -> Result<FrameStats, crate::Error> {
         let sc = &self.scene;
         let t = &self.targets;
         let p = &sc.surface_caustics;
         let (w, h) = (sc.image.width, sc.image.height);
-        let mut timer = Timer::new(ctx);
         let t0 = std::time::Instant::now();
         let fr = Frame::new(sc, self.n_path, &self.models)?;
         let sliced = SlicedObjects::new(ctx, &fr)?;
@@ -150,10 +172,9 @@ impl SurfaceCaustics {
             under_slabs: fr.under.count,
             above_slabs: fr.above.count,
         };
-        let mut reads = Vec::new();
         for (gi, g) in self.groups.iter().enumerate() {
             if gi > 0 {
-                self.reflection_slices(ctx, &mut timer, &fr, &sliced, g)?;
+                self.reflection_slices(ctx, timer, &fr, &sliced, g)?;
                 timer.time(ctx, "reflective caustics", || self.reflective_depth(ctx, &fr, &sliced))?;
             }
             // CPU: the reflected sub-volumes' arrays for this band group; the GL meanwhile
@@ -180,20 +201,12 @@ impl SurfaceCaustics {
                 |timer| self.refraction_slices(ctx, timer, &fr, &vols, &sliced, g, gi),
             );
             slices?;
-            self.reflective_caustics(ctx, &mut timer, &fr, arrays)?;
-            self.view(ctx, &mut timer, &fr, &sliced, &surface, g)?;
-            reads.push(timer.time(ctx, "read back", || t.radiance.read_rgba(ctx))?);
+            self.reflective_caustics(ctx, timer, &fr, arrays)?;
+            self.view(ctx, timer, &fr, &sliced, &surface, g)?;
+            sink.take(ctx, timer, gi, &t.radiance)?;
         }
-        let (image, spectral) = assemble(w, h, &sc.bands, &reads);
         log::info!("§5 frame: {stats:?}");
-        Ok((
-            Rendered {
-                image,
-                spectral,
-                timings: timer.passes,
-            },
-            stats,
-        ))
+        Ok(stats)
     }
 
     /// The objects above the water (the parts that take reflective caustics; a camera above

@@ -320,7 +320,7 @@ impl Underwater {
     }
 
     pub fn render(&self, ctx: &Context) -> Result<Rendered, crate::Error> {
-        self.render_parts(ctx, passes::Parts::ALL).map(|(r, _)| r)
+        crate::kit::Section::render(self, ctx, &crate::kit::RenderOptions::default())
     }
 
     /// The illumination volumes the pipeline uses.
@@ -338,3 +338,28 @@ pub use dump::PLANE_TEXELS_PER_CELL;
 /// 7.1% at 16×16, 5.7% at 32×32).
 pub const CAUSTIC_SUPERSAMPLING: usize = 32;
 pub use passes::Parts;
+
+impl crate::kit::Section for Underwater {
+    fn check_scene(scene: &Scene) -> Result<(), crate::Error> {
+        check_scene(scene)
+    }
+    fn new(ctx: &Context, scene: &Scene) -> Result<Underwater, crate::Error> {
+        Underwater::new(ctx, scene)
+    }
+    fn scene(&self) -> &Scene {
+        &self.scene
+    }
+    fn set_scene(&mut self, ctx: &Context, scene: &Scene) -> Result<(), crate::Error> {
+        *self = Underwater::new(ctx, scene)?;
+        Ok(())
+    }
+    fn draw(
+        &self,
+        ctx: &Context,
+        _opts: &crate::kit::RenderOptions,
+        timer: &mut crate::kit::Timer,
+        sink: &mut dyn crate::kit::GroupSink,
+    ) -> Result<(), crate::Error> {
+        self.draw_parts(ctx, passes::Parts::ALL, timer, sink, &mut crate::kit::Discard)
+    }
+}

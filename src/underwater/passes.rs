@@ -1,7 +1,7 @@
 //! The passes of the under-water view (see the module docs of [`super`] for the order).
 use super::{caustics, shafts, Group, Underwater};
 use crate::gl::*;
-use crate::kit::{assemble, Rendered, Timer};
+use crate::kit::{assemble, GroupSink, ReadBack, Rendered, Timer};
 use crate::scene::BottomPattern;
 use crate::water_light::cull;
 
@@ -44,6 +44,33 @@ impl Underwater {
     /// Renders the parts `parts`; also returns the caustic irradiance on the visible objects
     /// and floor (E on the surface, spectral per pixel, row 0 at the top).
     pub fn render_parts(&self, ctx: &Context, parts: Parts) -> Result<(Rendered, Vec<f32>), crate::Error> {
+        let mut timer = Timer::new(ctx);
+        let (mut reads, mut irr_reads) = (ReadBack::default(), ReadBack::default());
+        self.draw_parts(ctx, parts, &mut timer, &mut reads, &mut irr_reads)?;
+        let sc = &self.scene;
+        let (w, h) = (sc.image.width, sc.image.height);
+        let (image, spectral) = assemble(w, h, &sc.bands, &reads.groups);
+        let (_, irradiance) = assemble(w, h, &sc.bands, &irr_reads.groups);
+        Ok((
+            Rendered {
+                image,
+                spectral,
+                timings: timer.passes,
+            },
+            irradiance,
+        ))
+    }
+
+    /// Draws the parts `parts`, handing each band group's radiance to `sink` and the caustic
+    /// irradiance on the visible objects and floor to `irradiance`.
+    pub fn draw_parts(
+        &self,
+        ctx: &Context,
+        parts: Parts,
+        timer: &mut Timer,
+        sink: &mut dyn GroupSink,
+        irradiance: &mut dyn GroupSink,
+    ) -> Result<(), crate::Error> {
         let sc = &self.scene;
         let t = &self.targets;
         let (w, h) = (sc.image.width, sc.image.height);
@@ -84,7 +111,6 @@ impl Underwater {
             }
             d
         };
-        let mut timer = Timer::new(ctx);
         let g0 = &self.groups[0];
         let far = Clear {
             color: Some([1e30; 4]),
@@ -150,8 +176,6 @@ impl Underwater {
                 1.0
             }
         };
-        let mut reads = Vec::new();
-        let mut irr_reads = Vec::new();
         for (gi, g) in self.groups.iter().enumerate() {
             let d = scene_draws(&scene_u(1, vpa, g), true);
             let dr: Vec<_> = d.iter().map(|(p, g, u)| (*p, *g, u.as_slice())).collect();
@@ -217,7 +241,7 @@ impl Underwater {
                 ),
                 None => Ok(()),
             })?;
-            irr_reads.push(timer.time(ctx, "read back", || t.irradiance.read_rgba(ctx))?);
+            irradiance.take(ctx, timer, gi, &t.irradiance)?;
             // Shafts, §4.1.
             let zero = Clear {
                 color: Some([0.0; 4]),
@@ -320,17 +344,8 @@ impl Underwater {
                     "§4.1: the light shafts added to the image",
                 )
             })?;
-            reads.push(timer.time(ctx, "read back", || t.radiance.read_rgba(ctx))?);
+            sink.take(ctx, timer, gi, &t.radiance)?;
         }
-        let (image, spectral) = assemble(w, h, &sc.bands, &reads);
-        let (_, irradiance) = assemble(w, h, &sc.bands, &irr_reads);
-        Ok((
-            Rendered {
-                image,
-                spectral,
-                timings: timer.passes,
-            },
-            irradiance,
-        ))
+        Ok(())
     }
 }
