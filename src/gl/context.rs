@@ -61,6 +61,7 @@ pub struct Context {
     info: GlInfo,
     trace: RefCell<Option<Vec<String>>>,
     pass_count: RefCell<usize>,
+    programs_linked: std::cell::Cell<usize>,
     counting: std::cell::Cell<bool>,
     profiling: std::cell::Cell<bool>,
     debug_messages: Option<Arc<Mutex<Vec<String>>>>,
@@ -172,6 +173,7 @@ impl Context {
             info,
             trace: RefCell::new(None),
             pass_count: RefCell::new(0),
+            programs_linked: std::cell::Cell::new(0),
             counting: std::cell::Cell::new(false),
             profiling: std::cell::Cell::new(false),
             debug_messages,
@@ -184,6 +186,16 @@ impl Context {
     /// Whether KHR_debug messages are collected and checked after every pass.
     pub fn debug_output(&self) -> bool {
         self.debug_messages.is_some()
+    }
+
+    /// How many programs this context has linked so far (a pipeline that takes a new scene
+    /// without recompiling leaves it unchanged).
+    pub fn programs_linked(&self) -> usize {
+        self.programs_linked.get()
+    }
+
+    pub(crate) fn count_program(&self) {
+        self.programs_linked.set(self.programs_linked.get() + 1);
     }
 
     pub fn info(&self) -> &GlInfo {

@@ -216,6 +216,7 @@ impl RawProgram {
             order: Vec::new(),
         };
         program.check_uniforms(uniforms)?;
+        ctx.count_program();
         ctx.check_errors(&format!("building program {}", program.name))?;
         Ok(program)
     }
