@@ -264,9 +264,9 @@ fn animation_frames_are_deterministic() {
     let ctx = ctx();
     let mut p = SurfaceCaustics::new(&ctx, &direct).expect("pipeline");
     let one = p.render(&ctx).expect("render").spectral;
-    p.set_scene(&start).expect("frame 0");
+    p.set_scene(&ctx, &start).expect("frame 0");
     p.render(&ctx).expect("render");
-    p.set_scene(&again).expect("frame 40");
+    p.set_scene(&ctx, &again).expect("frame 40");
     assert_eq!(
         p.render(&ctx).expect("render").spectral,
         one,

@@ -127,7 +127,7 @@ pub(super) fn render_frames(
         let image = match &mut section {
             Some(p) => {
                 if let Pipeline::SurfaceCaustics(sc) = p {
-                    sc.set_scene(&s)?;
+                    sc.set_scene(&ctx, &s)?;
                 }
                 p.render(&ctx, &RenderOptions::default())?.image
             }

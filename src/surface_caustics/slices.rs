@@ -26,25 +26,29 @@
 //!   away from the camera meets.
 use glam::{Vec2, Vec3};
 
-use crate::gl::Uniform;
+use crate::gl::Texture2d;
 use crate::scene::models::TriangleMesh;
 use crate::scene::SurfaceCausticsParams;
 
 /// Margin around the objects' rectangle, in texels.
 const MARGIN_TEXELS: f32 = 2.0;
 
+/// One stack of slabs and its images (module docs).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Stack {
-    /// Image-plane axes: a point's (u, v) is (x·u, x·v).
+pub(super) struct Stack {
+    /// Image-plane axes: a point's (u, v) is (x·u, x·v), metres.
     pub u: Vec3,
     pub v: Vec3,
+    /// The slabs' unit axis: a point's offset is x·n, metres.
     pub n: Vec3,
     /// The direction the images are projected along (unit; the side of a surface seen in an
     /// image is the one facing −proj): the refracted view under the water, n above it.
     pub proj: Vec3,
+    /// The images' square rectangle in (u, v), metres: lower corner and size (both
+    /// components of the size equal).
     pub rect_min: Vec2,
-    /// Side of the square rectangle (both components equal).
     pub rect_size: Vec2,
+    /// Slab j spans offsets off0 + j·step … off0 + (j+1)·step, metres.
     pub off0: f32,
     pub step: f32,
     /// Slabs holding object surface (0: an empty stack, nothing to look up).
@@ -80,7 +84,7 @@ impl Stack {
     /// The direction the refraction stack's images are projected along: the camera's
     /// `forward` refracted into the water (index ratio 1/`n_path`), −z where it would not go
     /// down by more than 0.05 (the same rule as `reference::surface_caustics::Lookup::Oblique`).
-    pub fn refraction_direction(forward: Vec3, n_path: f32) -> Vec3 {
+    pub(super) fn refraction_direction(forward: Vec3, n_path: f32) -> Vec3 {
         crate::optics::interface::refract(forward.normalize(), Vec3::Z, 1.0 / n_path)
             .filter(|t| t.z < -0.05)
             .unwrap_or(Vec3::NEG_Z)
@@ -90,7 +94,7 @@ impl Stack {
     /// parts deeper than planes × spacing are not represented, see [`Stack::uncovered_depth`]),
     /// its images projected along `proj` (unit, going down: [`Stack::refraction_direction`]),
     /// with room for caustic lookups along the refracted sun `sun` (unit, going down).
-    pub fn refraction(p: &SurfaceCausticsParams, objects: &TriangleMesh, proj: Vec3, sun: Vec3) -> Stack {
+    pub(super) fn refraction(p: &SurfaceCausticsParams, objects: &TriangleMesh, proj: Vec3, sun: Vec3) -> Stack {
         let n = Vec3::NEG_Z;
         let u = Vec3::new(1.0, 0.0, -proj.x / proj.z);
         let v = Vec3::new(0.0, 1.0, -proj.y / proj.z);
@@ -134,14 +138,14 @@ impl Stack {
     }
 
     /// How far below the stack's last slab the objects reach (0 when they are all covered).
-    pub fn uncovered_depth(&self, objects: &TriangleMesh) -> f32 {
+    pub(super) fn uncovered_depth(&self, objects: &TriangleMesh) -> f32 {
         let deepest = objects.positions.iter().map(|q| -q.z).fold(0.0, f32::max);
         (deepest - (self.off0 + self.count as f32 * self.step)).max(0.0)
     }
 
     /// The reflection stack of the objects' parts above z = 0, split along the horizontal
     /// `forward` direction of the camera.
-    pub fn reflection(p: &SurfaceCausticsParams, objects: &TriangleMesh, forward: Vec3) -> Stack {
+    pub(super) fn reflection(p: &SurfaceCausticsParams, objects: &TriangleMesh, forward: Vec3) -> Stack {
         let n = Vec3::new(forward.x, forward.y, 0.0).try_normalize().unwrap_or(Vec3::X);
         let v = Vec3::Z;
         let u = v.cross(n);
@@ -178,8 +182,8 @@ impl Stack {
 
     /// The floor's image: one slab down to the floor at `depth` (1 m without one), seen
     /// straight down over the surface mesh's rectangle, `floor_size`² texels.
-    pub fn floor(scene: &crate::scene::Scene, depth: Option<f32>) -> Stack {
-        let (rect_min, rect_size) = super::frame::Frame::floor_rect(scene);
+    pub(super) fn floor(scene: &crate::scene::Scene, depth: Option<f32>) -> Stack {
+        let (rect_min, rect_size) = floor_rect(scene);
         Stack {
             u: Vec3::X,
             v: Vec3::Y,
@@ -199,7 +203,7 @@ impl Stack {
     /// z = 0 for `under`, above it otherwise), appended to `out`; returns per slab (first index,
     /// index count) in `out`. A slab's pass then draws its range instead of the whole mesh
     /// (the near and far planes and the fragment tests still clip to the slab exactly).
-    pub fn slab_triangles(&self, mesh: &TriangleMesh, under: bool, out: &mut Vec<u32>) -> Vec<(usize, usize)> {
+    pub(super) fn slab_triangles(&self, mesh: &TriangleMesh, under: bool, out: &mut Vec<u32>) -> Vec<(usize, usize)> {
         // Per slab the triangles meeting it: each triangle's offset range (grown by 10 µm, for
         // fragments interpolated a rounding past a corner) gives its first and last slab.
         let mut per_slab: Vec<Vec<u32>> = vec![Vec::new(); self.count];
@@ -237,23 +241,24 @@ impl Stack {
     }
 
     /// Offsets [lo, hi) of slab j.
-    pub fn slab(&self, j: usize) -> (f32, f32) {
+    pub(super) fn slab(&self, j: usize) -> (f32, f32) {
         (self.off0 + j as f32 * self.step, self.off0 + (j + 1) as f32 * self.step)
     }
 
     /// Whether `p`'s (u, v) lies in the rectangle (grown by `grow` metres).
-    pub fn covers(&self, lo: Vec2, hi: Vec2, grow: f32) -> bool {
+    pub(super) fn covers(&self, lo: Vec2, hi: Vec2, grow: f32) -> bool {
         let (a, b) = (self.rect_min - grow, self.rect_min + self.rect_size + grow);
         lo.x < b.x && lo.y < b.y && hi.x > a.x && hi.y > a.y
     }
 
     /// (u, v) of a world point.
-    pub fn uv(&self, p: Vec3) -> Vec2 {
+    pub(super) fn uv(&self, p: Vec3) -> Vec2 {
         Vec2::new(p.dot(self.u), p.dot(self.v))
     }
 
-    /// Uniforms of `slice.vert` for drawing into tile `tile` of `tiles`.
-    pub fn slice_uniforms(&self, tile: usize, tiles: usize) -> [(&'static str, Uniform<'static>); 9] {
+    /// The uniforms of `slice.vert` for drawing into tile `tile` of `tiles`, the whole stack's
+    /// offsets (a slab beyond each end) mapped to the depth range.
+    pub(super) fn slice_uniforms(&self, tile: usize, tiles: usize) -> SliceUniforms {
         let depth = (
             self.off0 - self.step,
             self.off0 + (self.count.max(1) + 1) as f32 * self.step,
@@ -264,66 +269,130 @@ impl Stack {
     /// As [`Stack::slice_uniforms`] for drawing the objects of slab `tile` only: the slab's
     /// offsets map to the depth range and geometry outside it is clipped by the near and far
     /// planes (no fragment shaded outside the slab).
-    pub fn slab_uniforms(&self, tile: usize, tiles: usize) -> [(&'static str, Uniform<'static>); 9] {
+    pub(super) fn slab_uniforms(&self, tile: usize, tiles: usize) -> SliceUniforms {
         self.uniforms(tile, tiles, self.slab(tile), true)
     }
 
-    fn uniforms(
-        &self,
-        tile: usize,
-        tiles: usize,
-        depth: (f32, f32),
-        clip: bool,
-    ) -> [(&'static str, Uniform<'static>); 9] {
-        [
-            ("frame_u", Uniform::Vec3(self.u.to_array())),
-            ("frame_v", Uniform::Vec3(self.v.to_array())),
-            ("frame_n", Uniform::Vec3(self.n.to_array())),
-            ("rect_min", Uniform::Vec2(self.rect_min.to_array())),
-            ("rect_size", Uniform::Vec2(self.rect_size.to_array())),
-            ("offset_range", Uniform::Vec2([depth.0, depth.1])),
-            ("tiles", Uniform::Int(tiles as i32)),
-            ("tile", Uniform::Int(tile as i32)),
-            ("clip_slab", Uniform::Int(clip as i32)),
-        ]
+    fn uniforms(&self, tile: usize, tiles: usize, (near, far): (f32, f32), clip: bool) -> SliceUniforms {
+        SliceUniforms {
+            frame_u: self.u,
+            frame_v: self.v,
+            frame_n: self.n,
+            rect_min: self.rect_min,
+            rect_size: self.rect_size,
+            offset_range: [near, far],
+            tiles: tiles as i32,
+            tile: tile as i32,
+            clip_slab: clip as i32,
+        }
     }
 
-    /// Uniforms of `stacks.glsl`'s lookup, named with `names` (the `under_` or `above_` set).
-    pub fn lookup_uniforms(&self, names: &[&'static str; 8]) -> [(&'static str, Uniform<'static>); 8] {
-        [
-            (names[0], Uniform::Vec3(self.u.to_array())),
-            (names[1], Uniform::Vec3(self.v.to_array())),
-            (names[2], Uniform::Vec3(self.n.to_array())),
-            (names[3], Uniform::Vec2(self.rect_min.to_array())),
-            (names[4], Uniform::Vec2(self.rect_size.to_array())),
-            (names[5], Uniform::Vec2([self.off0, self.step])),
-            (names[6], Uniform::Int(self.count as i32)),
-            (names[7], Uniform::Int(self.size as i32)),
-        ]
+    /// The uniforms of `stacks.glsl`'s lookup in the refraction stack, whose images are the
+    /// atlases `img` (radiance) and `aux` (offset, coverage).
+    pub(super) fn under_lookup<'a>(&self, img: &'a Texture2d, aux: &'a Texture2d) -> UnderStackUniforms<'a> {
+        UnderStackUniforms {
+            under_img: img,
+            under_aux: aux,
+            under_u: self.u,
+            under_v: self.v,
+            under_n: self.n,
+            under_rect_min: self.rect_min,
+            under_rect_size: self.rect_size,
+            under_off: [self.off0, self.step],
+            under_count: self.count as i32,
+            under_size: self.size as i32,
+        }
+    }
+
+    /// The same for the reflection stack.
+    pub(super) fn above_lookup<'a>(&self, img: &'a Texture2d, aux: &'a Texture2d) -> AboveStackUniforms<'a> {
+        AboveStackUniforms {
+            above_img: img,
+            above_aux: aux,
+            above_u: self.u,
+            above_v: self.v,
+            above_n: self.n,
+            above_rect_min: self.rect_min,
+            above_rect_size: self.rect_size,
+            above_off: [self.off0, self.step],
+            above_count: self.count as i32,
+            above_size: self.size as i32,
+        }
     }
 }
 
-/// Uniform names of the two stacks in `water_shade.glsl` (the view's `resolve.frag`).
-pub const UNDER: [&str; 8] = [
-    "under_u",
-    "under_v",
-    "under_n",
-    "under_rect_min",
-    "under_rect_size",
-    "under_off",
-    "under_count",
-    "under_size",
-];
-pub const ABOVE: [&str; 8] = [
-    "above_u",
-    "above_v",
-    "above_n",
-    "above_rect_min",
-    "above_rect_size",
-    "above_off",
-    "above_count",
-    "above_size",
-];
+/// The floor's caustic target's rectangle (metres, min and size): the surface grid's extent.
+pub(super) fn floor_rect(scene: &crate::scene::Scene) -> (Vec2, Vec2) {
+    (scene.surface.min, scene.surface.max - scene.surface.min)
+}
+
+crate::uniforms! {
+    /// The uniforms of `glsl/surface_caustics/slice.vert`: the orthographic projection of a
+    /// stack onto one tile of its atlas.
+    #[derive(Clone, Copy)]
+    pub(super) struct SliceUniforms {
+        /// Image-plane axes (a point's (u, v) is (x·u, x·v), metres) and the slabs' unit axis.
+        pub frame_u: Vec3,
+        pub frame_v: Vec3,
+        pub frame_n: Vec3,
+        /// The images' rectangle in (u, v), metres: its lower corner and size.
+        pub rect_min: Vec2,
+        pub rect_size: Vec2,
+        /// The offsets along `frame_n` mapped to depth 0 and 1, metres.
+        pub offset_range: [f32; 2],
+        /// Tiles in the atlas, and the one drawn into.
+        pub tiles: i32,
+        pub tile: i32,
+        /// 1: `offset_range` is one slab's, the near and far planes clip to it; 0: clamped.
+        pub clip_slab: i32,
+    }
+}
+
+crate::uniforms! {
+    /// The refraction stack as `glsl/surface_caustics/stacks.glsl` looks it up
+    /// (`water_shade.glsl`'s `under_*`).
+    #[derive(Clone, Copy)]
+    pub(super) struct UnderStackUniforms<'a> {
+        /// The atlases: radiance, and (offset of the object point, metres; 1 where covered).
+        pub under_img: &'a Texture2d,
+        pub under_aux: &'a Texture2d,
+        /// [`Stack::u`], [`Stack::v`], [`Stack::n`].
+        pub under_u: Vec3,
+        pub under_v: Vec3,
+        pub under_n: Vec3,
+        /// The images' rectangle in (u, v), metres.
+        pub under_rect_min: Vec2,
+        pub under_rect_size: Vec2,
+        /// (off0, step), metres.
+        pub under_off: [f32; 2],
+        /// Slabs, and texels per side of a tile.
+        pub under_count: i32,
+        pub under_size: i32,
+    }
+}
+
+crate::uniforms! {
+    /// The reflection stack as `stacks.glsl` looks it up (`water_shade.glsl`'s `above_*`, with
+    /// `ABOVE_STACK` 1).
+    #[derive(Clone, Copy)]
+    pub(super) struct AboveStackUniforms<'a> {
+        /// The atlases: radiance, and (offset of the object point, metres; 1 where covered).
+        pub above_img: &'a Texture2d,
+        pub above_aux: &'a Texture2d,
+        /// [`Stack::u`], [`Stack::v`], [`Stack::n`].
+        pub above_u: Vec3,
+        pub above_v: Vec3,
+        pub above_n: Vec3,
+        /// The images' rectangle in (u, v), metres.
+        pub above_rect_min: Vec2,
+        pub above_rect_size: Vec2,
+        /// (off0, step), metres.
+        pub above_off: [f32; 2],
+        /// Slabs, and texels per side of a tile.
+        pub above_count: i32,
+        pub above_size: i32,
+    }
+}
 
 #[cfg(test)]
 mod tests {
