@@ -274,6 +274,42 @@ fn animation_frames_are_deterministic() {
     );
 }
 
+/// `set_scene` keeps the compiled programs and leaves nothing of the frame before: fig12a at
+/// 64 × 48, rendered while the teapot falls (frame 10, above the water), then given a later
+/// frame (40, under it) and then that frame with the sun moved, renders each byte for byte as
+/// a pipeline built for it does, and links no program.
+#[test]
+fn set_scene_keeps_the_programs_and_renders_as_a_fresh_pipeline() {
+    use waterlight::surface_caustics::animate::Animation;
+    let mut scene = Scene::load("fig12a").expect("preset");
+    scene.set_size(64, 48).expect("size");
+    let mut a = Animation::new(&scene).expect("animation");
+    let falling = a.scene_at(10).expect("frame");
+    let later = a.scene_at(40).expect("frame");
+    let mut sun_moved = later.clone();
+    sun_moved.sun.zenith = 50f32.to_radians();
+    let ctx = ctx();
+    let bits = |s: &[f32]| s.iter().map(|v| v.to_bits()).collect::<Vec<u32>>();
+    let mut p = SurfaceCaustics::new(&ctx, &falling).expect("pipeline");
+    let mut before = bits(&p.render(&ctx).expect("render").spectral);
+    for next in [&later, &sun_moved] {
+        let linked = ctx.programs_linked();
+        p.set_scene(&ctx, next).expect("set_scene");
+        let moved = bits(&p.render(&ctx).expect("render").spectral);
+        assert_eq!(ctx.programs_linked(), linked, "set_scene linked programs");
+        let fresh = SurfaceCaustics::new(&ctx, next)
+            .expect("pipeline")
+            .render(&ctx)
+            .expect("render");
+        assert!(moved != before, "the frames differ");
+        assert!(
+            moved == bits(&fresh.spectral),
+            "set_scene's frame differs from a fresh pipeline's"
+        );
+        before = moved;
+    }
+}
+
 /// The close-up of the submerged teapot for the matched comparison of the caustic irradiance
 /// ([`waterlight::reference::surface_caustics::matched_error`]'s method): [`wavy`]'s teapot
 /// 0.4 m deep, seen with a 14° field of view at 48 × 36 pixels (each ~8 mm on the teapot), rendered
