@@ -10,8 +10,7 @@
 // planes, second order in the spacing between them, where one plane's value for the whole slab
 // is first order: a focus near a plane otherwise lights a steep face over the slab's whole
 // depth). Times the shadow map along the refracted sun, read at the point moved 2 shadow texels
-// along its normal (without it, faces lit at grazing angles shadow themselves: fig12a's caustic
-// bias -11% -> -5%). Aux (location 1): (depth of the object point, 1 = covered, 0, 0).
+// along its normal (without it, faces lit at grazing angles shadow themselves). Aux (location 1): (depth of the object point, 1 = covered, 0, 0).
 in vec3 world;
 in vec3 attr_n;
 in vec4 attr_v;

@@ -5,9 +5,9 @@
 // surface shaded from its point, normal and refracted ray (the reflected ray formed from the
 // normal) by water_shade.glsl; 0, where nothing was drawn, the sky with the sun's disc above
 // the horizon, and beyond the mesh's border the sea as the flat plane z = 0 (as the CPU
-// reference treats it), shaded the same way with the rays of a flat surface. (One pass
-// branching on the kind ran every branch for every pixel on llvmpipe, which shades all
-// lanes through both sides of a branch; the stencil test skips whole blocks before shading.)
+// reference treats it), shaded the same way with the rays of a flat surface. (Not one pass
+// branching on the kind: llvmpipe shades all lanes through both sides of a branch, while the
+// stencil test skips whole blocks before shading.)
 out vec4 radiance;
 
 #if KIND == 2

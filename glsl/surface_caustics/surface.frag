@@ -3,10 +3,9 @@
 // above, first half: the vertex shader refracts the viewing ray at every surface grid point
 // P_S (the interpolated ray is the refraction mapping's); here the point, the normal facing
 // the eye and the refracted ray are written to the view's G-buffer (attachments 1-3,
-// kind 1 = surface), and resolve.frag shades them once a pixel (water_shade.glsl). Shading
-// here instead ran the lookups for every fragment of the surface's small triangles, which
-// llvmpipe shades in whole 4 x 4 blocks (~3.5 lanes a pixel of surface on fig12a): the view
-// 49-54 -> 44-48 ms in A/B runs, the image bit for bit the same.
+// kind 1 = surface), and resolve.frag shades them once a pixel (water_shade.glsl): shading
+// here would run the lookups for every fragment of the surface's small triangles, which
+// llvmpipe shades in whole 4 x 4 blocks.
 in vec3 world;
 in vec3 nrm;
 in vec3 refr;

@@ -31,7 +31,7 @@ uniform mat4 water_shadow_matrix;
 uniform vec3 water_shadow_dir;
 uniform float water_shadow_bias;
 // ABOVE_STACK 0: nothing is above the water (no sliced images there): the reflected ray sees
-// the sky (src/surface_caustics/programs.rs builds both variants).
+// the sky (src/surface_caustics/shading.rs builds both variants).
 #ifndef ABOVE_STACK
 #define ABOVE_STACK 1
 #endif

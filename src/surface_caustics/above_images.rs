@@ -8,9 +8,9 @@ use glam::Vec3;
 
 use super::light::BandGroup;
 use super::objects::SlicedObjects;
-use super::shadow_maps::{SunShadowUniforms, DEPTH_DRAW};
+use super::shadow_maps::SunShadowUniforms;
 use super::slices::{SliceUniforms, Stack};
-use crate::gl::{Clear, Context, FloatTarget, GlError, Pass, PassDesc, Program};
+use crate::gl::{Clear, Context, FloatTarget, GlError, Pass, PassDesc, Program, RenderState};
 use crate::scene::SurfaceCausticsParams;
 
 crate::uniforms! {
@@ -82,7 +82,7 @@ impl AboveImages {
                 thesis: "§5.2: the objects above the water between two vertical planes, seen along the camera's horizontal direction, for the reflection mapping, slab j into tile j",
                 target: &self.atlas,
                 clear: Clear::DEPTH_STENCIL,
-                state: DEPTH_DRAW,
+                state: RenderState::OPAQUE_DEPTH,
             },
         )?;
         pass.clear_attachment(1, [0.0; 4]); // only aux is read where nothing was written

@@ -31,6 +31,8 @@ fn invalid(scene: &Scene, key: &str, expected: &str, found: impl ToString) -> cr
 }
 
 impl Animation {
+    /// The frames of `scene` (`[animation]`; without one, 30 frames a second and one frame):
+    /// its ripples simulated and its dropped object moved from t = 0.
     pub fn new(scene: &Scene) -> Result<Animation, crate::Error> {
         let (fps, frames, drop_spec) = match scene.animation {
             Some(a) => (a.fps, a.frames, a.drop),
@@ -97,6 +99,7 @@ impl Animation {
         self.frames
     }
 
+    /// Frames a second.
     pub fn fps(&self) -> f32 {
         self.fps
     }

@@ -21,9 +21,6 @@ crate::uniforms! {
     }
 }
 
-/// Accumulating: every cross-section adds its light.
-const ADD: RenderState = RenderState::ADDITIVE;
-
 /// The caustic atlas of the sample planes and the floor's caustic target, and their program.
 pub(super) struct CrossSections {
     /// Into the atlas: E_h and the flux-weighted direction (DIRECTION 1).
@@ -85,7 +82,7 @@ impl CrossSections {
                 thesis: "§5.1: triangles where the illumination volumes meet each sample plane (the slabs' boundaries), intensity E_h (flux conservation, attenuation), additive, plane j into tile j",
                 target: &self.atlas,
                 clear: Clear::NONE,
-                state: ADD,
+                state: RenderState::ADDITIVE,
             },
         )?;
         for (k, &(first, count)) in ranges.iter().enumerate() {
@@ -126,7 +123,7 @@ impl CrossSections {
                 thesis: "§5.1: the illumination volumes cut at the floor's depth, additive",
                 target: &self.floor_caustic,
                 clear: Clear::ALL,
-                state: ADD,
+                state: RenderState::ADDITIVE,
             },
         )?;
         if let Some(g) = geometry {

@@ -33,8 +33,9 @@ pub struct FrameStats {
     pub reflected_sub_volumes: usize,
     /// Their figure-7 batches (screen-disjoint sub-volumes a batch).
     pub reflected_batches: usize,
-    /// Slabs of the refraction stack and of the reflection stack holding object surface.
+    /// Slabs of the refraction stack (under the water) holding object surface.
     pub under_slabs: usize,
+    /// Slabs of the reflection stack (above the water) holding object surface.
     pub above_slabs: usize,
 }
 

@@ -2,8 +2,8 @@
 //! the cross-sections S′ lighting no read texel are not drawn. Conservative (a texel that can
 //! be read is always marked; cells of 4 × 4 texels, grown by a cell); the texels that are read
 //! get the same triangles in the same order as without it, so the images are the same bit for
-//! bit. (The floor's image is read nearly everywhere the view sees through the waves —
-//! fig12b 85%, fig12a 96% of its cells by the same kind of bound — so it is drawn whole.)
+//! bit. (The floor's image is read nearly everywhere the view sees through the waves, so it
+//! is drawn whole.)
 use glam::{Vec2, Vec3};
 
 use super::slices::Stack;
@@ -57,8 +57,7 @@ fn mark_box(marked: &mut [bool], n: usize, lo: Vec2, hi: Vec2) {
 
 /// Per sample plane of the refraction stack, the cells of its image that the sliced object
 /// images can read: `object_under.frag` looks plane j up (slabs j − 1 and j read it) where the
-/// flat-water refracted sun `dir` through an object point of those slabs meets the plane
-/// (fig12b's legs cover a small part of their rectangle: 73 700 → 17 568 cross-sections).
+/// flat-water refracted sun `dir` through an object point of those slabs meets the plane.
 /// Conservative: a triangle's part in a slab projects inside the projection of its corners
 /// (the projection along `dir` onto a plane is affine).
 pub(super) struct PlaneMasks {
@@ -69,7 +68,7 @@ pub(super) struct PlaneMasks {
 }
 
 impl PlaneMasks {
-    pub fn new(stack: &Stack, objects: &TriangleMesh, dir: Vec3) -> PlaneMasks {
+    pub(super) fn new(stack: &Stack, objects: &TriangleMesh, dir: Vec3) -> PlaneMasks {
         let n = (stack.size / 4).max(1);
         let planes = if stack.count == 0 { 0 } else { stack.count + 1 };
         let cell = stack.rect_size.x / n as f32;
@@ -107,7 +106,7 @@ impl PlaneMasks {
     /// images can read there (the stack's rectangle is square; cell c covers the texels
     /// ⌊c size / n⌋ … ⌈(c + 1) size / n⌉ − 1, and the marks are grown by a cell), so all that
     /// needs clearing.
-    pub fn marked_texels(&self, j: usize, size: usize) -> Option<[usize; 4]> {
+    pub(super) fn marked_texels(&self, j: usize, size: usize) -> Option<[usize; 4]> {
         let m = self.planes.get(j)?;
         let n = m.n as i64;
         let span = |hit: &dyn Fn(i64) -> bool| {
@@ -122,7 +121,7 @@ impl PlaneMasks {
     }
 
     /// Whether the (u, v) box lo..hi of plane `j` meets a marked cell.
-    pub fn touches(&self, j: usize, lo: Vec2, hi: Vec2) -> bool {
+    pub(super) fn touches(&self, j: usize, lo: Vec2, hi: Vec2) -> bool {
         let Some(m) = self.planes.get(j) else {
             return false;
         };

@@ -34,12 +34,12 @@ use crate::optics::interface::fresnel_reflectance;
 use crate::scene::lighting::Lighting;
 use crate::scene::{Scene, SurfaceCausticsParams};
 
-pub use crate::scene::geometry::{floor_depth, floor_pattern};
 pub use crate::water_light::{path_index, BandOptics};
 
 /// What §5 adds to §4's per-band optics.
 #[derive(Clone, Debug)]
 pub struct Band {
+    /// §4's optics of the band: the water, the sun and the ambient light under the surface.
     pub under: BandOptics,
     /// E_air = ½ ∫ L_sky cos θ dω: ambient irradiance on objects above the water.
     pub e_air: f32,
@@ -48,6 +48,7 @@ pub struct Band {
 }
 
 impl Band {
+    /// Every band of `scene` under the light `light`.
     pub fn all(scene: &Scene, light: &Lighting) -> Vec<Band> {
         BandOptics::all(scene, light)
             .into_iter()
@@ -92,7 +93,7 @@ impl Band {
 
 /// Depths closer than this are one plane (metres): a floor this near a sample plane is cut
 /// there (at most 0.1 mm off; `planes × spacing` rounded, e.g. 12 × 0.033333 for 0.4 m).
-pub const SAME_PLANE: f32 = 1e-4;
+const SAME_PLANE: f32 = 1e-4;
 
 /// The depths at which the illumination volumes are cut, increasing: the sample planes kΔ,
 /// k = 1 … planes (the slabs' lower boundaries; the upper boundary of the first slab, depth 0,
@@ -100,7 +101,8 @@ pub const SAME_PLANE: f32 = 1e-4;
 /// lies within [`SAME_PLANE`] of it — below the last plane, or between two when the planes reach
 /// below the floor. Level i ≥ 1 of the volumes is `depths[i − 1]`.
 #[derive(Clone, Debug, PartialEq)]
-pub struct IlluminationPlanes {
+pub(super) struct IlluminationPlanes {
+    /// The depths, metres, increasing.
     pub depths: Vec<f32>,
     /// The level of each slab boundary j = 0 … planes (0: the surface).
     pub stack: Vec<usize>,
@@ -109,7 +111,7 @@ pub struct IlluminationPlanes {
 }
 
 /// The planes of the sample-plane parameters `p` and a floor `floor` metres deep (None: none).
-pub fn illumination_planes(p: &SurfaceCausticsParams, floor: Option<f32>) -> IlluminationPlanes {
+pub(super) fn illumination_planes(p: &SurfaceCausticsParams, floor: Option<f32>) -> IlluminationPlanes {
     let stack: Vec<f32> = (1..=p.planes).map(|k| k as f32 * p.spacing).collect();
     let mut depths = stack.clone();
     let floor = floor.filter(|&d| d > 0.0);
@@ -136,15 +138,16 @@ pub fn illumination_planes(p: &SurfaceCausticsParams, floor: Option<f32>) -> Ill
     }
 }
 
-/// Heights of the reflected illumination volumes' planes above the mean surface: (k + 1) δ.
-pub fn reflected_heights(p: &SurfaceCausticsParams) -> Vec<f32> {
+/// Heights of the reflected illumination volumes' planes above the mean surface, metres:
+/// (k + 1) δ.
+pub(super) fn reflected_heights(p: &SurfaceCausticsParams) -> Vec<f32> {
     (0..p.reflected_planes)
         .map(|k| (k + 1) as f32 * p.reflected_spacing)
         .collect()
 }
 
 /// The flat-water refracted sun direction (unit, z < 0), for index `n`.
-pub fn refracted_sun(sun_dir: Vec3, n: f32) -> Vec3 {
+pub(crate) fn refracted_sun(sun_dir: Vec3, n: f32) -> Vec3 {
     crate::optics::interface::refract(-sun_dir, Vec3::Z, 1.0 / n).unwrap_or(Vec3::NEG_Z)
 }
 
@@ -166,7 +169,7 @@ mod tests {
     }
 
     /// The floor gets its own level below the planes, shares a plane within 0.1 mm (the planes'
-    /// depth rounded: 12 × 0.033333 for a 0.4 m floor once lost the floor's light), and is cut
+    /// depth rounded: 12 × 0.033333 for a 0.4 m floor), and is cut
     /// between two planes when they reach below it; the slabs' boundaries keep their depths.
     #[test]
     fn the_floor_always_has_a_level() {

@@ -9,7 +9,7 @@
 use glam::{Mat4, Vec3};
 
 use super::objects::SlicedObjects;
-use super::shadow_maps::{DepthUniforms, DEPTH_DRAW};
+use super::shadow_maps::DepthUniforms;
 use crate::gl::{Clear, CompareFunc, Context, FloatTarget, GlError, Pass, PassDesc, Program, RenderState, Texture2d};
 use crate::kit::Camera;
 use crate::water_light::caustics::{BatchedArrays, CausticUniforms, StencilCaustics};
@@ -78,7 +78,7 @@ impl ReflectiveCaustics {
                 thesis: "§5.2: object normals and eye distances for the reflective caustics",
                 target: &self.gbuffer,
                 clear: Clear::ALL,
-                state: DEPTH_DRAW,
+                state: RenderState::OPAQUE_DEPTH,
             },
         )?;
         let u = GBufferUniforms {
@@ -101,7 +101,7 @@ impl ReflectiveCaustics {
     ) -> Result<(), GlError> {
         let Some(geometry) = objects.geometry.as_ref() else {
             let names = ("reflective caustics: none", "§5.2: nothing above the water to light");
-            return Pass::begin(ctx, desc(names, &self.irradiance, DEPTH_DRAW))?.end();
+            return Pass::begin(ctx, desc(names, &self.irradiance, RenderState::OPAQUE_DEPTH))?.end();
         };
         let mut pass = Pass::begin(
             ctx,

@@ -330,7 +330,7 @@ impl SurfaceCaustics {
             self.cross_sections.planes(ctx, &fr.under, p.planes + 1, planes, gi)?;
             let caustics = &self.cross_sections.atlas;
             self.under
-                .run(ctx, (&fr.under, p.planes), objects, caustics, fr.flat_dir, g, water)
+                .run(ctx, (&fr.under, p.planes), objects, caustics, fr.flat_dir, (g, water))
         })?;
         let geo = timer.time(ctx, "floor cross-sections upload", || {
             CrossSections::upload_floor(ctx, vols.floor.as_ref(), gi)

@@ -56,9 +56,6 @@ crate::uniforms! {
     }
 }
 
-/// Depth-tested opaque drawing: the nearest object's depth in every texel.
-pub(super) const DEPTH_DRAW: RenderState = RenderState::OPAQUE_DEPTH;
-
 /// What a shadow map holds where no object is: far beyond every depth.
 const FAR: Clear = Clear {
     color: Some([1e30; 4]),
@@ -201,7 +198,7 @@ fn begin<'a>(ctx: &'a Context, name: &'a str, thesis: &'a str, target: &'a Float
             thesis,
             target,
             clear: FAR,
-            state: DEPTH_DRAW,
+            state: RenderState::OPAQUE_DEPTH, // the nearest object's depth in every texel
         },
     )
 }

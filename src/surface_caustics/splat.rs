@@ -4,25 +4,20 @@
 //! `crate::illumination`'s flux conservation). Rasterised as a triangle it adds E_h to the
 //! texels whose centres it covers, which is Φ only on average: near a focus the cross-sections
 //! shrink below a texel and each one lands whole on a texel or is lost, so the caustic network
-//! the ripples focus is sampled hit-or-miss. On fig12a's floor (512² texels of 6.25 mm
-//! over the basin) that noise was a fifth of the radiance error seen through the surface
-//! against the reference: 17.3% → 13.9% (8 × 8 box-filtered, 2 cm pixels, glints masked) with
-//! the splat; a threshold of ½ texel gave 14.8%, 2 texels 14.0%, 6 texels 17.0% (the splat's
-//! own displacement). The slabs' cross-sections near the teapot are mostly far larger (under 1%
-//! are splatted). Here every cross-section smaller than [`SPLAT_TEXELS`] texel is
-//! replaced by a small triangle about the centre of the texel under its centroid, which covers
-//! that one texel centre and no other, carrying E = Φ / (texel area): its whole flux lands in
-//! one texel, at most ~0.7 texel from where it was. Larger ones keep their shape (their
-//! coverage error is a band along the edges, small against their area). Plain GL still: the
-//! same triangles, the same additive pass; the replacement is made on the CPU where the
-//! cross-sections are built.
+//! the ripples focus is sampled hit-or-miss. Here every cross-section smaller than
+//! [`SPLAT_TEXELS`] texel is replaced by a small triangle about the centre of the texel under
+//! its centroid, which covers that one texel centre and no other, carrying
+//! E = Φ / (texel area): its whole flux lands in one texel, at most ~0.7 texel from where it
+//! was. Larger ones keep their shape (their coverage error is a band along the edges, small
+//! against their area). Plain GL still: the same triangles, the same additive pass; the
+//! replacement is made on the CPU where the cross-sections are built.
 use glam::{Vec2, Vec3};
 
 use super::slices::Stack;
 use crate::illumination::SlabVertices;
 
 /// Cross-sections below this area, in texels, are splatted into one texel.
-pub const SPLAT_TEXELS: f32 = 1.0;
+const SPLAT_TEXELS: f32 = 1.0;
 
 /// The splat triangle's corners about a texel centre, in texels: inside the texel's square of
 /// side 1 (so it covers that centre and no other) and wound counter-clockwise.
@@ -43,7 +38,7 @@ fn at_depth(st: &Stack, uv: Vec2, z: f32) -> Vec3 {
 /// Replaces `v`'s cross-sections (consecutive vertex triples, each on one horizontal plane)
 /// smaller than [`SPLAT_TEXELS`] texels of `st`'s images by one-texel splats of the same flux
 /// (see the module's docs). Returns how many were replaced.
-pub fn splat_small(v: &mut SlabVertices, st: &Stack) -> usize {
+pub(super) fn splat_small(v: &mut SlabVertices, st: &Stack) -> usize {
     debug_assert!(st.u.y == 0.0 && st.v.x == 0.0, "image axes (1, 0, u_z), (0, 1, v_z)");
     let width = v.band_groups * 4;
     let mut replaced = 0;

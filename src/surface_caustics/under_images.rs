@@ -10,9 +10,9 @@ use glam::Vec3;
 
 use super::light::BandGroup;
 use super::objects::SlicedObjects;
-use super::shadow_maps::{WaterShadowUniforms, DEPTH_DRAW};
+use super::shadow_maps::WaterShadowUniforms;
 use super::slices::{SliceUniforms, Stack};
-use crate::gl::{Clear, Context, FloatTarget, GlError, Pass, PassDesc, Program, Texture2d};
+use crate::gl::{Clear, Context, FloatTarget, GlError, Pass, PassDesc, Program, RenderState, Texture2d};
 use crate::scene::SurfaceCausticsParams;
 
 crate::uniforms! {
@@ -75,7 +75,6 @@ impl UnderImages {
     /// Every slab k of `stack` (its objects' triangles `objects.under[k]`) into tile k of the
     /// atlas's `tiles`, lit by the caustic atlas `caustics` ([`super::cross_sections`]) and the
     /// light of band group `g`, shadowed by `shadow`; `flat_dir` the flat-water refracted sun.
-    #[allow(clippy::too_many_arguments)]
     pub(super) fn run(
         &self,
         ctx: &Context,
@@ -83,8 +82,7 @@ impl UnderImages {
         objects: &SlicedObjects,
         caustics: &FloatTarget,
         flat_dir: Vec3,
-        g: &BandGroup,
-        shadow: WaterShadowUniforms,
+        (g, shadow): (&BandGroup, WaterShadowUniforms),
     ) -> Result<(), GlError> {
         let mut pass = Pass::begin(
             ctx,
@@ -93,7 +91,7 @@ impl UnderImages {
                 thesis: "§5.1: the object surface between two sample planes projected onto the plane, lit by the caustic stored there, slab k into tile k",
                 target: &self.atlas,
                 clear: Clear::DEPTH_STENCIL,
-                state: DEPTH_DRAW,
+                state: RenderState::OPAQUE_DEPTH,
             },
         )?;
         // The radiance (attachment 0) is read only where the aux image says a slab holds

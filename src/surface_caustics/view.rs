@@ -8,7 +8,7 @@
 use glam::{Mat4, Vec3};
 
 use super::objects::SlicedObjects;
-use super::shadow_maps::{SunShadowUniforms, DEPTH_DRAW};
+use super::shadow_maps::SunShadowUniforms;
 use crate::gl::{
     Clear, CompareFunc, Context, FloatTarget, Geometry, GlError, Pass, PassDesc, Program, RenderState, StencilOp,
     StencilState, Texture2d,
@@ -67,7 +67,7 @@ const fn kind_written(kind: i32) -> RenderState {
             pass: StencilOp::Replace,
             write_mask: 0xff,
         }),
-        ..DEPTH_DRAW
+        ..RenderState::OPAQUE_DEPTH
     }
 }
 
