@@ -25,9 +25,9 @@
 //! `reflected_spacing` metres, `shadow_map` texels per side of each shadow map.
 //!
 //! A frame (`--trace-passes` lists its passes; each pass unit is a file):
-//! 1. The surface mesh and the objects ([`frame`], [`objects`]); the `sun shadow map`
-//!    ([`shadow_maps`]), read back: a surface vertex an object hides from the sun lets no
-//!    light in or out; the reflective caustics' `G-buffer` ([`reflective`]), read back.
+//! 1. The surface mesh and the objects (`frame`, `objects`); the `sun shadow map`
+//!    (`shadow_maps`), read back: a surface vertex an object hides from the sun lets no
+//!    light in or out; the reflective caustics' `G-buffer` (`reflective`), read back.
 //! 2. On the CPU: the refracted volumes cut at the sample planes and the floor, the reflected
 //!    volumes cut at heights above the water, both culled to what lies near the objects, the
 //!    reflected sub-volumes culled against the G-buffer and batched (`water_light::cull`).
@@ -35,15 +35,15 @@
 //!    steps 4 and 5's first pass (which read no volume).
 //!
 //! Then per group of four bands:
-//! 3. The refractive caustics ([`cross_sections`], [`under_images`]): the cross-sections S′
+//! 3. The refractive caustics (`cross_sections`, `under_images`): the cross-sections S′
 //!    of plane j into tile j of the caustic atlas, the objects of slab k lit by them into tile
 //!    k of the sliced images, the cross-sections at the floor's depth into its target (the
 //!    floor is exact, not sliced). Meanwhile the CPU builds the group's reflected sub-volume
 //!    arrays.
-//! 4. The reflection slabs ([`above_images`]).
-//! 5. The reflective caustics ([`reflective`]): the objects' depth, then per batch figure 7's
+//! 4. The reflection slabs (`above_images`).
+//! 5. The reflective caustics (`reflective`): the objects' depth, then per batch figure 7's
 //!    back faces and front faces, adding the reflected volume's model at the object point.
-//! 6. The view ([`view`], [`shading`]): the objects and the surface mesh into the view's
+//! 6. The view (`view`, `shading`): the objects and the surface mesh into the view's
 //!    G-buffer, then each pixel shaded: the refracted and reflected rays looked up in the
 //!    stacks, composited with Fresnel, the water's attenuation and colour, and the sky; the
 //!    flat sea z = 0 beyond the mesh.
@@ -55,7 +55,7 @@
 //! first slab whose image is covered where the ray crosses its mid-plane holds what the ray
 //! meets; one secant step then moves the lookup to where the ray reaches the depth stored in
 //! that texel. The images are projected along the camera's mean refracted viewing direction
-//! ([`slices`]; depth still the offset), not straight down as the thesis's: straight down a
+//! (`slices`; depth still the offset), not straight down as the thesis's: straight down a
 //! steep face turned toward the eye is a thin ring in its slab's image, and a ray crossing
 //! the mid-plane beside the ring, or crossing a face just under a plane ("cracks" between
 //! slabs), falls through to what lies behind; along the view a ray meets in its slab's image

@@ -161,7 +161,7 @@ impl SurfaceCaustics {
 
     /// Draws the current scene, handing each band group's radiance to `sink`; returns the
     /// frame's counts.
-    pub fn draw_detail(
+    fn draw_detail(
         &self,
         ctx: &Context,
         timer: &mut Timer,
