@@ -10,6 +10,9 @@ echo "== cargo fmt --check"
 cargo fmt --all -- --check
 echo "== cargo clippy (warnings denied)"
 cargo clippy --all-targets --release -- -D warnings
+echo "== examples"
+cargo run --release --example library -- target/examples/library.exr
+cargo run --release --example embed -- target/examples/embed.png
 echo "== cargo test"
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT

@@ -13,9 +13,16 @@ pub enum Pipeline {
 }
 
 impl Pipeline {
+    /// Builds the pipeline for `scene` (checked first, [`Pipeline::check`]). This and every
+    /// method below run as a guest in the context ([`Context::as_guest`]): they leave the GL
+    /// state that [`crate::gl::guest`] describes.
     pub fn new(ctx: &Context, scene: &crate::scene::Scene) -> Result<Pipeline, crate::Error> {
-        use crate::scene::PipelineKind;
         Self::check(scene)?;
+        ctx.as_guest(|| Self::build(ctx, scene))
+    }
+
+    fn build(ctx: &Context, scene: &crate::scene::Scene) -> Result<Pipeline, crate::Error> {
+        use crate::scene::PipelineKind;
         Ok(match scene.pipeline {
             PipelineKind::Surface => Pipeline::Surface(Box::new(crate::above_water::AboveWater::new(ctx, scene)?)),
             PipelineKind::SeaColour => Pipeline::SeaColour(Box::new(crate::sea_colour::SeaColour::new(ctx, scene)?)),
@@ -44,15 +51,17 @@ impl Pipeline {
 
     /// Renders one image; an image with any NaN or infinite pixel is an error, never returned.
     pub fn render(&self, ctx: &Context, opts: &RenderOptions) -> Result<Rendered, crate::Error> {
-        let (r, scene) = match self {
-            Pipeline::Surface(p) => (p.render(ctx)?, &p.scene().name),
-            Pipeline::SeaColour(p) => (
-                p.render(ctx, opts.scattering, opts.dump_maps.as_deref())?,
-                &p.scene().name,
-            ),
-            Pipeline::Underwater(p) => (p.render(ctx)?, &p.scene().name),
-            Pipeline::SurfaceCaustics(p) => (p.render(ctx)?, &p.scene().name),
-        };
+        let (r, scene) = ctx.as_guest(|| -> Result<_, crate::Error> {
+            Ok(match self {
+                Pipeline::Surface(p) => (p.render(ctx)?, &p.scene().name),
+                Pipeline::SeaColour(p) => (
+                    p.render(ctx, opts.scattering, opts.dump_maps.as_deref())?,
+                    &p.scene().name,
+                ),
+                Pipeline::Underwater(p) => (p.render(ctx)?, &p.scene().name),
+                Pipeline::SurfaceCaustics(p) => (p.render(ctx)?, &p.scene().name),
+            })
+        })?;
         check_finite("the GPU image", scene, &r.image)?;
         Ok(r)
     }
@@ -61,7 +70,7 @@ impl Pipeline {
     /// compiled programs where the section can ([`Section::set_scene`]).
     pub fn set_scene(&mut self, ctx: &Context, scene: &crate::scene::Scene) -> Result<(), crate::Error> {
         Self::check(scene)?;
-        match self {
+        ctx.as_guest(|| match self {
             Pipeline::Surface(p) => Section::set_scene(p.as_mut(), ctx, scene),
             Pipeline::SeaColour(p) => Section::set_scene(p.as_mut(), ctx, scene),
             Pipeline::Underwater(p) => Section::set_scene(p.as_mut(), ctx, scene),
@@ -70,7 +79,7 @@ impl Pipeline {
                 crate::surface_caustics::animate::at_time(&mut scene)?;
                 Section::set_scene(p.as_mut(), ctx, &scene)
             }
-        }
+        })
     }
 
     /// Draws one frame, handing each band group's radiance (four wavelengths per RGBA32F
@@ -83,12 +92,12 @@ impl Pipeline {
         timer: &mut crate::kit::Timer,
         sink: &mut dyn crate::kit::GroupSink,
     ) -> Result<(), crate::Error> {
-        match self {
+        ctx.as_guest(|| match self {
             Pipeline::Surface(p) => Section::draw(p.as_ref(), ctx, opts, timer, sink),
             Pipeline::SeaColour(p) => Section::draw(p.as_ref(), ctx, opts, timer, sink),
             Pipeline::Underwater(p) => Section::draw(p.as_ref(), ctx, opts, timer, sink),
             Pipeline::SurfaceCaustics(p) => Section::draw(p.as_ref(), ctx, opts, timer, sink),
-        }
+        })
     }
 
     /// CPU time spent on precomputed tables at creation, ms (0 when there are none).

@@ -1,5 +1,7 @@
-//! The owning GL context: backend selection, GL info, the pass trace and error checks.
+//! The GL context: backend selection or adoption of the host's, GL info, the pass trace and
+//! error checks.
 use std::cell::RefCell;
+use std::ffi::c_void;
 use std::rc::Rc;
 use std::sync::{Arc, Mutex};
 
@@ -27,11 +29,54 @@ pub enum BackendChoice {
 pub enum BackendKind {
     Egl,
     Osmesa,
+    /// A context the host made, adopted with [`Context::from_loader`].
+    Host,
 }
 
 enum Platform {
     Egl(Box<EglContext>),
     OsMesa(OsMesaContext),
+    /// The host's context ([`Context::from_loader`]): nothing of it is destroyed here.
+    Host(HostContext),
+}
+
+/// What waterlight keeps of an adopted context.
+struct HostContext {
+    /// `glClipControl` (GL 4.5), to put the clip control at its initial values on entry.
+    clip_control: Option<super::guest::ClipControl>,
+    /// With KHR_debug: whether `DEBUG_OUTPUT` and `DEBUG_OUTPUT_SYNCHRONOUS` were enabled
+    /// before waterlight, restored when the `Context` drops.
+    debug_before: Option<[(u32, bool); 2]>,
+}
+
+/// Debug builds, and any build with WATERLIGHT_GL_DEBUG set (ci/test.sh sets it for the
+/// release-mode tests), ask for a debug context and check KHR_debug after every pass.
+fn wants_debug() -> bool {
+    cfg!(debug_assertions) || std::env::var_os("WATERLIGHT_GL_DEBUG").is_some()
+}
+
+/// Turns on synchronous KHR_debug output into a vector that [`Context::check_errors`] drains.
+fn debug_output(gl: &mut glow::Context) -> Arc<Mutex<Vec<String>>> {
+    let sink = Arc::new(Mutex::new(Vec::new()));
+    let s2 = Arc::clone(&sink);
+    // SAFETY: synchronous debug output calls back on this thread during GL calls; the closure
+    // only pushes to a mutex-guarded vector.
+    unsafe {
+        gl.enable(glow::DEBUG_OUTPUT);
+        gl.enable(glow::DEBUG_OUTPUT_SYNCHRONOUS);
+        gl.debug_message_control(glow::DONT_CARE, glow::DONT_CARE, glow::DONT_CARE, &[], true);
+        gl.debug_message_callback(move |source, kind, id, severity, msg| {
+            // Keep errors and performance/portability warnings; drop notifications.
+            if severity != glow::DEBUG_SEVERITY_NOTIFICATION {
+                if let Ok(mut v) = s2.lock() {
+                    v.push(format!(
+                        "[source 0x{source:x} type 0x{kind:x} id {id} severity 0x{severity:x}] {msg}"
+                    ));
+                }
+            }
+        });
+    }
+    sink
 }
 
 /// What the context is: backend, renderer, version and limits (`waterlight info`).
@@ -54,8 +99,9 @@ pub struct GlInfo {
     pub pipeline_statistics: bool,
 }
 
-/// One headless OpenGL context, current on the thread that made it. Owns the display/library
-/// (dropped last, after every GL object holding the `Rc<glow::Context>` is gone).
+/// One OpenGL context, current on the thread that made it: a headless one of waterlight's
+/// ([`Context::new`]), which owns the display/library (dropped last, after every GL object
+/// holding the `Rc<glow::Context>` is gone), or the host's ([`Context::from_loader`]).
 pub struct Context {
     gl: Rc<glow::Context>,
     info: GlInfo,
@@ -64,6 +110,8 @@ pub struct Context {
     programs_linked: std::cell::Cell<usize>,
     counting: std::cell::Cell<bool>,
     profiling: std::cell::Cell<bool>,
+    /// Inside [`Context::as_guest`].
+    guest: std::cell::Cell<bool>,
     debug_messages: Option<Arc<Mutex<Vec<String>>>>,
     // Declared last: dropped after `gl`.
     _platform: Platform,
@@ -74,9 +122,7 @@ impl Context {
     /// the Debian packages to install. Debug builds (or WATERLIGHT_GL_DEBUG=1) ask for a
     /// KHR_debug context.
     pub fn new(choice: BackendChoice) -> Result<Context, GlError> {
-        // Debug builds, and any build with WATERLIGHT_GL_DEBUG set (ci/test.sh sets it for the
-        // release-mode tests), ask for a debug context and check KHR_debug after every pass.
-        let debug = cfg!(debug_assertions) || std::env::var_os("WATERLIGHT_GL_DEBUG").is_some();
+        let debug = wants_debug();
         let platform = match choice {
             BackendChoice::Egl => Platform::Egl(Box::new(EglContext::new(debug)?)),
             BackendChoice::Osmesa => Platform::OsMesa(OsMesaContext::new()?),
@@ -98,16 +144,75 @@ impl Context {
         };
         // SAFETY: the platform context was just made current on this thread; the loader
         // returns entry points of that context.
-        let mut gl = unsafe {
+        let (gl, backend, display) = unsafe {
             match &platform {
-                Platform::Egl(e) => glow::Context::from_loader_function_cstr(|n| e.get_proc_address(n)),
-                Platform::OsMesa(o) => glow::Context::from_loader_function_cstr(|n| o.get_proc_address(n)),
+                Platform::Egl(e) => (
+                    glow::Context::from_loader_function_cstr(|n| e.get_proc_address(n)),
+                    BackendKind::Egl,
+                    e.description.clone(),
+                ),
+                Platform::OsMesa(o) => (
+                    glow::Context::from_loader_function_cstr(|n| o.get_proc_address(n)),
+                    BackendKind::Osmesa,
+                    o.description.clone(),
+                ),
+                Platform::Host(_) => unreachable!("Context::new makes a context of its own"),
             }
         };
-        let (backend, display) = match &platform {
-            Platform::Egl(e) => (BackendKind::Egl, e.description.clone()),
-            Platform::OsMesa(o) => (BackendKind::Osmesa, o.description.clone()),
+        Context::over(gl, platform, (backend, display), debug)
+    }
+
+    /// Adopts the OpenGL context the host made and made current on this thread, through the
+    /// host's loader (`eglGetProcAddress`, `glfwGetProcAddress`, `SDL_GL_GetProcAddress`, …:
+    /// GL entry point name → address, null when missing). The host keeps its context, surface
+    /// and objects; dropping the `Context` (and waterlight's pipelines, sinks and objects,
+    /// which each delete only their own GL objects) leaves them alone.
+    ///
+    /// Requires desktop OpenGL 3.3 or newer, core or compatibility profile (refused otherwise,
+    /// with the `GL_VERSION` found). Debug builds (or WATERLIGHT_GL_DEBUG=1), on a context with
+    /// KHR_debug, check the debug messages after every pass as [`Context::new`] does: that
+    /// enables `DEBUG_OUTPUT(_SYNCHRONOUS)` and installs waterlight's message callback in place
+    /// of the host's (dropping the `Context` disables what it enabled; the host reinstalls its
+    /// own callback). Every pipeline call leaves the state described in [`super::guest`]
+    /// ([`Context::as_guest`]).
+    ///
+    /// # Safety
+    /// `loader` returns entry points of the context current on this thread; that context stays
+    /// current on this thread whenever waterlight is used with this `Context` (building,
+    /// drawing, and dropping any of its objects).
+    pub unsafe fn from_loader(mut loader: impl FnMut(&str) -> *const c_void) -> Result<Context, GlError> {
+        // SAFETY: the caller's promise: the loader's entry points are the current context's.
+        let version = unsafe { super::guest::check_version(&mut loader)? };
+        let clip_control = if version >= (4, 5) {
+            let f = loader("glClipControl");
+            // SAFETY: glClipControl of the current context (GL 4.5), whose signature GL fixes.
+            (!f.is_null()).then(|| unsafe { std::mem::transmute::<*const c_void, super::guest::ClipControl>(f) })
+        } else {
+            None
         };
+        // SAFETY: as above; GL_VERSION was checked to be readable.
+        let gl = unsafe { glow::Context::from_loader_function(loader) };
+        // SAFETY: plain queries on the current context (KHR_debug's enables exist with it).
+        let debug_before = unsafe {
+            let khr = gl.supported_extensions().contains("GL_KHR_debug") || version >= (4, 3);
+            khr.then(|| [glow::DEBUG_OUTPUT, glow::DEBUG_OUTPUT_SYNCHRONOUS].map(|cap| (cap, gl.is_enabled(cap))))
+        };
+        let platform = Platform::Host(HostContext {
+            clip_control,
+            debug_before,
+        });
+        let display = "the host's context (adopted through its loader)".to_string();
+        Context::over(gl, platform, (BackendKind::Host, display), wants_debug())
+    }
+
+    /// The context over `gl`: its info, and KHR_debug checking when `debug` and the context has it.
+    fn over(
+        gl: glow::Context,
+        platform: Platform,
+        (backend, display): (BackendKind, String),
+        debug: bool,
+    ) -> Result<Context, GlError> {
+        let mut gl = gl;
         let khr_debug = gl.supported_extensions().contains("GL_KHR_debug")
             || gl.version().major > 4
             || (gl.version().major == 4 && gl.version().minor >= 3);
@@ -134,30 +239,7 @@ impl Context {
                 pipeline_statistics,
             }
         };
-        let debug_messages = if debug && khr_debug {
-            let sink = Arc::new(Mutex::new(Vec::new()));
-            let s2 = Arc::clone(&sink);
-            // SAFETY: synchronous debug output calls back on this thread during GL calls; the
-            // closure only pushes to a mutex-guarded vector.
-            unsafe {
-                gl.enable(glow::DEBUG_OUTPUT);
-                gl.enable(glow::DEBUG_OUTPUT_SYNCHRONOUS);
-                gl.debug_message_control(glow::DONT_CARE, glow::DONT_CARE, glow::DONT_CARE, &[], true);
-                gl.debug_message_callback(move |source, kind, id, severity, msg| {
-                    // Keep errors and performance/portability warnings; drop notifications.
-                    if severity != glow::DEBUG_SEVERITY_NOTIFICATION {
-                        if let Ok(mut v) = s2.lock() {
-                            v.push(format!(
-                                "[source 0x{source:x} type 0x{kind:x} id {id} severity 0x{severity:x}] {msg}"
-                            ));
-                        }
-                    }
-                });
-            }
-            Some(sink)
-        } else {
-            None
-        };
+        let debug_messages = (debug && khr_debug).then(|| debug_output(&mut gl));
         log::info!(
             "GL: {} | {} | {} ({})",
             info.renderer,
@@ -166,6 +248,7 @@ impl Context {
             match backend {
                 BackendKind::Egl => "egl",
                 BackendKind::Osmesa => "osmesa",
+                BackendKind::Host => "host",
             }
         );
         let ctx = Context {
@@ -176,11 +259,46 @@ impl Context {
             programs_linked: std::cell::Cell::new(0),
             counting: std::cell::Cell::new(false),
             profiling: std::cell::Cell::new(false),
+            guest: std::cell::Cell::new(false),
             debug_messages,
             _platform: platform,
         };
         ctx.check_errors("context creation")?;
         Ok(ctx)
+    }
+
+    /// Runs `f` (waterlight's GL work: building, drawing, reading back) as a guest in the
+    /// context, and leaves the state [`super::guest`] describes: on entry the host's draw and
+    /// read framebuffers, viewport and scissor box are saved and the state waterlight relies
+    /// on is set; on return (also when `f` failed or panicked) those are restored and the rest
+    /// of what waterlight touches is at GL's initial values. [`crate::pipeline::Pipeline`]'s
+    /// methods run in it; a host calling lower layers (a section, a pass) wraps them itself.
+    /// Nested calls run `f` alone. GL errors the host left pending on entry are an error
+    /// (they would otherwise be blamed on waterlight's first pass).
+    pub fn as_guest<T, E: From<GlError>>(&self, f: impl FnOnce() -> Result<T, E>) -> Result<T, E> {
+        if self.guest.get() {
+            return f();
+        }
+        self.check_errors("entering waterlight (GL errors the host left pending)")?;
+        struct Leave<'a>(&'a Context, super::guest::Saved);
+        impl Drop for Leave<'_> {
+            fn drop(&mut self) {
+                super::guest::leave(&self.0.gl, &self.1);
+                self.0.guest.set(false);
+            }
+        }
+        let clip_control = match &self._platform {
+            Platform::Host(h) => h.clip_control,
+            _ => None,
+        };
+        let leave = Leave(self, super::guest::enter(&self.gl, clip_control));
+        self.guest.set(true);
+        let r = f();
+        drop(leave);
+        let left = self.check_errors("leaving the host's state");
+        let v = r?;
+        left?;
+        Ok(v)
     }
 
     /// Whether KHR_debug messages are collected and checked after every pass.
@@ -270,6 +388,26 @@ impl Context {
     pub fn finish(&self) {
         // SAFETY: glFinish has no preconditions.
         unsafe { self.gl.finish() }
+    }
+}
+
+impl Drop for Context {
+    /// An adopted context gets back its `DEBUG_OUTPUT` enables (waterlight's callback goes
+    /// with the last of its objects).
+    fn drop(&mut self) {
+        if let (Platform::Host(h), Some(_)) = (&self._platform, &self.debug_messages) {
+            for (cap, on) in h.debug_before.into_iter().flatten() {
+                // SAFETY: KHR_debug's enables, present (checked at adoption), on the host's
+                // context, current by the caller's promise.
+                unsafe {
+                    if on {
+                        self.gl.enable(cap);
+                    } else {
+                        self.gl.disable(cap);
+                    }
+                }
+            }
+        }
     }
 }
 

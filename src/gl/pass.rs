@@ -2,11 +2,39 @@
 //! record it for `--trace-passes`.
 use glow::HasContext;
 
+use super::host::HostTarget;
 use super::objects::Geometry;
 use super::program::{Program, RawProgram, Uniform, UniformSet, Uniforms};
 use super::state::RenderState;
 use super::target::FloatTarget;
 use super::{Context, GlError};
+
+/// What a pass draws into: waterlight's own [`FloatTarget`] or a [`HostTarget`] (a texture or
+/// framebuffer the host owns).
+pub trait RenderTarget {
+    /// Binds the framebuffer for drawing, with its draw buffers and viewport.
+    fn bind_for_pass(&self, ctx: &Context);
+    /// A one-line description for the pass trace.
+    fn describe(&self) -> String;
+}
+
+impl RenderTarget for FloatTarget {
+    fn bind_for_pass(&self, ctx: &Context) {
+        self.bind(ctx);
+    }
+    fn describe(&self) -> String {
+        FloatTarget::describe(self)
+    }
+}
+
+impl RenderTarget for HostTarget {
+    fn bind_for_pass(&self, ctx: &Context) {
+        self.bind(ctx);
+    }
+    fn describe(&self) -> String {
+        HostTarget::describe(self)
+    }
+}
 
 /// What a pass clears before drawing (with all write masks on, whatever the pass's state).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,7 +68,7 @@ impl Clear {
 pub struct PassDesc<'a> {
     pub name: &'a str,
     pub thesis: &'a str,
-    pub target: &'a FloatTarget,
+    pub target: &'a dyn RenderTarget,
     pub clear: Clear,
     pub state: RenderState,
 }
@@ -59,7 +87,7 @@ pub struct Pass<'a> {
 impl<'a> Pass<'a> {
     pub fn begin(ctx: &'a Context, desc: PassDesc<'a>) -> Result<Pass<'a>, GlError> {
         ctx.check_errors(&format!("before pass `{}`", desc.name))?;
-        desc.target.bind(ctx);
+        desc.target.bind_for_pass(ctx);
         let gl = ctx.gl();
         let c = desc.clear;
         let mut bits = 0;

@@ -1,7 +1,8 @@
 //! What every section's pipeline uses, below them all: per-pass timing, the rendered image,
 //! the band groups (four wavelengths per RGBA32F target) and their assembly into an image,
-//! the uniforms shared by many programs (camera, light at the surface, the sky texture) and
-//! triangle meshes as GL geometry. Nothing here imports a section.
+//! the uniforms shared by many programs (camera, light at the surface, the sky texture),
+//! triangle meshes as GL geometry, and the sinks a frame goes to (the library's read-back, or
+//! the host's texture or framebuffer: [`present`]). Nothing here imports a section.
 use std::time::Instant;
 
 use serde::Serialize;
@@ -12,6 +13,7 @@ use crate::output::Image;
 mod bands;
 mod light;
 mod mesh;
+pub mod present;
 mod section;
 
 pub use bands::{assemble, band_groups, pack, spectral_to_image};
@@ -20,6 +22,7 @@ pub use light::{
     SURFACE_LIGHT_UNIFORMS,
 };
 pub use mesh::{mesh_arrays_geometry, mesh_geometry};
+pub use present::IntoHost;
 pub use section::{Discard, GroupSink, ReadBack, RenderOptions, Section};
 
 /// Wall time of one pass (GL work included: the timer waits with glFinish), and what the GL
