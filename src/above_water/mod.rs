@@ -1,51 +1,89 @@
 //! The foundation scene (preset `surface`): the sea seen from above — sun and sky reflected at
 //! the wavy surface with unpolarised Fresnel reflectance, and the refracted view of a flat
-//! Lambertian bottom with Beer–Lambert attenuation along the refracted path
-//! ([`physics`] has the equations). The thesis sections add to this: §3 the light scattered in
-//! the water, §4/§5 the shafts and caustics.
+//! Lambertian bottom with Beer–Lambert attenuation along the refracted path ([`physics`] has
+//! the equations). The thesis sections add to this: §3 the light scattered in the water, §4/§5
+//! the shafts and caustics.
 //!
-//! Passes, per group of four wavelength bands (`glsl/above_water/shade.{vert,frag}`):
-//! 1. `sea beyond the mesh + sky`: a full-screen pass shading the plane z = 0 (or the sky);
-//! 2. `surface mesh`: the grid mesh of the height field, depth-tested, overwriting pass 1
-//!    where it covers the image, with the vertex normals interpolated.
+//! Per group of four wavelength bands, two passes of one program (`shade`): `sea beyond the
+//! mesh + sky`, then `surface mesh`. The program has no compile-time sizes:
+//! [`Section::set_scene`] keeps it, uploads the surface mesh again only where its vertices
+//! changed (the height field is sampled again and compared bit for bit), the sky textures
+//! only where the sun, the sky or the bands changed, and the target only for a new size.
 pub mod physics;
+mod shade;
 
-use crate::gl::*;
-use crate::kit::{
-    band_groups, camera_uniforms, GroupSink, RenderOptions, Rendered, Section, SurfaceLight, Timer, CAMERA_UNIFORMS,
-    SURFACE_LIGHT_UNIFORMS,
-};
+use crate::gl::{Context, FloatTarget, Geometry, GlError, Primitive, Texture2d};
+use crate::kit::{band_groups, pack, GroupSink, RenderOptions, Rendered, Section, SurfaceLight, Timer};
 use crate::scene::lighting::Lighting;
 use crate::scene::{Bottom, BottomPattern, Scene};
 use crate::surface::SurfaceMesh;
 use physics::{path_index, BandOptics};
+use shade::{Shade, ShadeUniforms};
 
+/// Per band group: the sky texture and the 4-band values of the uniforms.
 struct Group {
     sky: Texture2d,
+    /// Refractive index.
     n: [f32; 4],
+    /// Beam attenuation c, m⁻¹.
     c: [f32; 4],
+    /// Radiance inside the sun's disc, W m⁻² sr⁻¹ nm⁻¹.
     sun: [f32; 4],
+    /// Solar irradiance, W m⁻² nm⁻¹.
     sun_e: [f32; 4],
+    /// Lambertian bottom radiance, W m⁻² sr⁻¹ nm⁻¹.
     bottom: [f32; 4],
 }
 
+impl Group {
+    /// The 4-band values of group `g` of `bands`; the last group is padded by repeating the last
+    /// band (as `band_groups` pads the wavelengths), so the padded channels stay finite.
+    fn set_values(&mut self, bands: &[BandOptics], g: usize) {
+        let padded: Vec<BandOptics> = (0..bands.len().div_ceil(4) * 4)
+            .map(|i| bands[i.min(bands.len() - 1)])
+            .collect();
+        self.n = pack(&padded, g, |b| b.n);
+        self.c = pack(&padded, g, |b| b.c);
+        self.sun = pack(&padded, g, |b| b.sun_radiance);
+        self.sun_e = pack(&padded, g, |b| b.sun_irradiance);
+        self.bottom = pack(&padded, g, |b| b.bottom_radiance);
+    }
+}
+
+/// The surface mesh as GL geometry: position (location 0), normal (1).
+fn mesh_geometry(ctx: &Context, mesh: &SurfaceMesh) -> Result<Geometry, GlError> {
+    let pos: Vec<f32> = mesh.positions.iter().flat_map(|p| p.to_array()).collect();
+    let nrm: Vec<f32> = mesh.normals.iter().flat_map(|p| p.to_array()).collect();
+    Geometry::new(
+        ctx,
+        "water surface mesh",
+        Primitive::Triangles,
+        &[(0, 3, &pos), (1, 3, &nrm)],
+        Some(&mesh.indices),
+    )
+}
+
+/// Whether two meshes have the same vertices and triangles, bit for bit.
+fn same_mesh(a: &SurfaceMesh, b: &SurfaceMesh) -> bool {
+    let bits = |v: &[glam::Vec3]| {
+        v.iter()
+            .flat_map(|p| p.to_array().map(f32::to_bits))
+            .collect::<Vec<_>>()
+    };
+    a.indices == b.indices && bits(&a.positions) == bits(&b.positions) && bits(&a.normals) == bits(&b.normals)
+}
+
+/// The foundation pipeline: its program and the data of the scene it renders.
 pub struct AboveWater {
-    program: RawProgram,
+    shade: Shade,
+    /// The surface mesh at the scene's time, and as GL geometry.
+    surface: SurfaceMesh,
     mesh: Geometry,
-    quad: Geometry,
     target: FloatTarget,
     groups: Vec<Group>,
     scene: Scene,
     n_path: f32,
     light: Lighting,
-}
-
-fn pack(bands: &[BandOptics], g: usize, f: impl Fn(&BandOptics) -> f32) -> [f32; 4] {
-    let mut out = [0.0; 4];
-    for (k, o) in out.iter_mut().enumerate() {
-        *o = f(&bands[(g * 4 + k).min(bands.len() - 1)]);
-    }
-    out
 }
 
 /// What the foundation view (and its reference) can render: a camera above the water and a
@@ -67,59 +105,80 @@ pub fn check_scene(scene: &Scene) -> Result<(), crate::Error> {
     Ok(())
 }
 
+/// The surface mesh of a scene at its time.
+fn surface_mesh(scene: &Scene) -> Result<SurfaceMesh, crate::Error> {
+    let s = &scene.surface;
+    Ok(SurfaceMesh::build(
+        &s.field, s.time, s.min, s.max, s.cells[0], s.cells[1],
+    )?)
+}
+
+fn new_groups(ctx: &Context, scene: &Scene, light: &Lighting, bands: &[BandOptics]) -> Result<Vec<Group>, GlError> {
+    let mut groups = Vec::new();
+    for (g, lambdas) in band_groups(&scene.bands).iter().enumerate() {
+        let mut group = Group {
+            sky: crate::kit::sky_texture(ctx, light, lambdas)?,
+            n: [0.0; 4],
+            c: [0.0; 4],
+            sun: [0.0; 4],
+            sun_e: [0.0; 4],
+            bottom: [0.0; 4],
+        };
+        group.set_values(bands, g);
+        groups.push(group);
+    }
+    Ok(groups)
+}
+
 impl AboveWater {
     /// The scene this pipeline renders.
     pub fn scene(&self) -> &Scene {
         &self.scene
     }
 
+    /// Compiles the program and builds the scene's data (`check_scene` first).
     pub fn new(ctx: &Context, scene: &Scene) -> Result<AboveWater, crate::Error> {
         check_scene(scene)?;
-        let s = &scene.surface;
-        let mesh = SurfaceMesh::build(&s.field, s.time, s.min, s.max, s.cells[0], s.cells[1])?;
-        let pos: Vec<f32> = mesh.positions.iter().flat_map(|p| p.to_array()).collect();
-        let nrm: Vec<f32> = mesh.normals.iter().flat_map(|p| p.to_array()).collect();
-        let mesh = Geometry::new(
-            ctx,
-            "water surface mesh",
-            Primitive::Triangles,
-            &[(0, 3, &pos), (1, 3, &nrm)],
-            Some(&mesh.indices),
-        )?;
-        let program = RawProgram::new(
-            ctx,
-            crate::glsl!("above_water/shade.vert"),
-            crate::glsl!("above_water/shade.frag").with_libraries(&[
-                crate::glsl!("common/camera.glsl"),
-                crate::glsl!("common/surface_light.glsl"),
-            ]),
-            &[&UNIFORMS[..], &CAMERA_UNIFORMS, &SURFACE_LIGHT_UNIFORMS].concat(),
-        )?;
+        let surface = surface_mesh(scene)?;
         let light = Lighting::new(scene);
         let bands = BandOptics::all(scene, &light);
-        let mut groups = Vec::new();
-        for (g, lambdas) in band_groups(&scene.bands).iter().enumerate() {
-            let sky = crate::kit::sky_texture(ctx, &light, lambdas)?;
-            groups.push(Group {
-                sky,
-                n: pack(&bands, g, |b| b.n),
-                c: pack(&bands, g, |b| b.c),
-                sun: pack(&bands, g, |b| b.sun_radiance),
-                sun_e: pack(&bands, g, |b| b.sun_irradiance),
-                bottom: pack(&bands, g, |b| b.bottom_radiance),
-            });
-        }
-        let target = FloatTarget::new(ctx, "radiance", scene.image.width, scene.image.height)?;
         Ok(AboveWater {
-            program,
-            mesh,
-            quad: Geometry::fullscreen_quad(ctx)?,
-            target,
-            groups,
+            shade: Shade::new(ctx)?,
+            mesh: mesh_geometry(ctx, &surface)?,
+            surface,
+            target: FloatTarget::new(ctx, "radiance", scene.image.width, scene.image.height)?,
+            groups: new_groups(ctx, scene, &light, &bands)?,
             scene: scene.clone(),
             n_path: path_index(&bands),
             light,
         })
+    }
+
+    /// Takes `scene`, keeping the program and what does not depend on what changed (module
+    /// docs). On an error the pipeline is left partly updated: build a new one.
+    fn update(&mut self, ctx: &Context, scene: &Scene) -> Result<(), crate::Error> {
+        check_scene(scene)?;
+        let surface = surface_mesh(scene)?;
+        if !same_mesh(&surface, &self.surface) {
+            self.mesh = mesh_geometry(ctx, &surface)?;
+            self.surface = surface;
+        }
+        let old = &self.scene;
+        self.light = Lighting::new(scene);
+        let bands = BandOptics::all(scene, &self.light);
+        if (&old.sun, &old.sky, &old.bands) != (&scene.sun, &scene.sky, &scene.bands) {
+            self.groups = new_groups(ctx, scene, &self.light, &bands)?;
+        } else {
+            for (g, group) in self.groups.iter_mut().enumerate() {
+                group.set_values(&bands, g);
+            }
+        }
+        if (old.image.width, old.image.height) != (scene.image.width, scene.image.height) {
+            self.target = FloatTarget::new(ctx, "radiance", scene.image.width, scene.image.height)?;
+        }
+        self.n_path = path_index(&bands);
+        self.scene = scene.clone();
+        Ok(())
     }
 
     /// Draws the frame, handing each band group's radiance to `sink` ([`Section::draw`]).
@@ -128,7 +187,6 @@ impl AboveWater {
         let (w, h) = (sc.image.width, sc.image.height);
         let aspect = w as f32 / h as f32;
         let f = sc.camera.frame(aspect);
-        let vp = sc.camera.view_projection(aspect).to_cols_array();
         let (depth, pattern) = match &sc.bottom {
             Bottom::Infinite | Bottom::Slope { .. } | Bottom::HeightMap { .. } => (0.0, 0),
             Bottom::Constant { depth, pattern, .. } => (*depth, (*pattern == BottomPattern::Ripples) as i32),
@@ -140,47 +198,22 @@ impl AboveWater {
                 sun_irradiance: g.sun_e,
                 sky: &g.sky,
             };
-            let uniforms = |from_mesh: i32| {
-                let mut u = vec![
-                    ("view_projection", Uniform::Mat4(vp)),
-                    ("from_mesh", Uniform::Int(from_mesh)),
-                    ("n_path", Uniform::Float(self.n_path)),
-                    ("attenuation", Uniform::Vec4(g.c)),
-                    ("bottom_radiance", Uniform::Vec4(g.bottom)),
-                    ("bottom_depth", Uniform::Float(depth)),
-                    ("bottom_pattern", Uniform::Int(pattern)),
-                ];
-                u.extend(camera_uniforms(&f, w, h));
-                u.extend(surface.uniforms(&self.light, sc.surface.slope_variance));
-                u
+            let mut u = ShadeUniforms {
+                camera: crate::kit::Camera::new(&f, w, h),
+                light: surface.typed(&self.light, sc.surface.slope_variance),
+                view_projection: sc.camera.view_projection(aspect),
+                from_mesh: 0,
+                n_path: self.n_path,
+                attenuation: g.c,
+                bottom_radiance: g.bottom,
+                bottom_depth: depth,
+                bottom_pattern: pattern,
             };
             timer.time(ctx, "sea beyond the mesh + sky", || {
-                let mut p = Pass::begin(
-                    ctx,
-                    PassDesc {
-                        name: "sea beyond the mesh + sky",
-                        thesis: "foundation: Fresnel reflection of sun and sky, refracted bottom view (plane z = 0 beyond the surface grid)",
-                        target: &self.target,
-                        clear: Clear::ALL,
-                        state: RenderState::OVERWRITE,
-                    },
-                )?;
-                p.draw_raw(&self.program, &self.quad, &uniforms(0), 1)?;
-                p.end()
+                self.shade.beyond_mesh(ctx, &self.target, &mut u)
             })?;
             timer.time(ctx, "surface mesh", || {
-                let mut p = Pass::begin(
-                    ctx,
-                    PassDesc {
-                        name: "surface mesh",
-                        thesis: "foundation: the water surface as a grid triangle mesh (thesis §4.1), Fresnel reflection and refraction per fragment",
-                        target: &self.target,
-                        clear: Clear::NONE,
-                        state: RenderState::OPAQUE_DEPTH,
-                    },
-                )?;
-                p.draw_raw(&self.program, &self.mesh, &uniforms(1), 1)?;
-                p.end()
+                self.shade.mesh(ctx, &self.target, &self.mesh, &mut u)
             })?;
             sink.take(ctx, timer, gi, &self.target)?;
         }
@@ -193,18 +226,6 @@ impl AboveWater {
     }
 }
 
-/// The program's own uniforms; those of its GLSL libraries are added from
-/// `kit::{CAMERA_UNIFORMS, SURFACE_LIGHT_UNIFORMS}`.
-const UNIFORMS: [(&str, UniformKind); 7] = [
-    ("view_projection", UniformKind::Mat4),
-    ("from_mesh", UniformKind::Int),
-    ("n_path", UniformKind::Float),
-    ("attenuation", UniformKind::Vec4),
-    ("bottom_radiance", UniformKind::Vec4),
-    ("bottom_depth", UniformKind::Float),
-    ("bottom_pattern", UniformKind::Int),
-];
-
 impl Section for AboveWater {
     fn check_scene(scene: &Scene) -> Result<(), crate::Error> {
         check_scene(scene)
@@ -216,8 +237,7 @@ impl Section for AboveWater {
         &self.scene
     }
     fn set_scene(&mut self, ctx: &Context, scene: &Scene) -> Result<(), crate::Error> {
-        *self = AboveWater::new(ctx, scene)?;
-        Ok(())
+        self.update(ctx, scene)
     }
     fn draw(
         &self,

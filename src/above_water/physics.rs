@@ -15,16 +15,18 @@ use crate::scene::{Bottom, Scene};
 /// Everything the shading needs at one wavelength.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BandOptics {
+    /// Wavelength, nm.
     pub lambda: f32,
     /// Refractive index of the water.
     pub n: f32,
     /// Attenuation c = a + b, m⁻¹.
     pub c: f32,
-    /// Radiance inside the sun's disc.
+    /// Radiance inside the sun's disc, W m⁻² sr⁻¹ nm⁻¹.
     pub sun_radiance: f32,
-    /// Solar irradiance perpendicular to the rays (for glitter from sub-grid facets).
+    /// Solar irradiance perpendicular to the rays (for glitter from sub-grid facets), W m⁻² nm⁻¹.
     pub sun_irradiance: f32,
-    /// Lambertian bottom radiance (before the albedo pattern), 0 for infinite depth.
+    /// Lambertian bottom radiance (before the albedo pattern), 0 for infinite depth,
+    /// W m⁻² sr⁻¹ nm⁻¹.
     pub bottom_radiance: f32,
 }
 
@@ -40,6 +42,7 @@ fn cos_refracted(theta: f32, n: f32) -> f32 {
 }
 
 impl BandOptics {
+    /// The optics at wavelength `lambda` (nm) of `scene` under `light`.
     pub fn new(scene: &Scene, light: &Lighting, lambda: f32) -> BandOptics {
         let n = scene.water.index(lambda);
         let c = scene.water.model.iop(lambda).c();

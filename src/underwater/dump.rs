@@ -3,10 +3,8 @@
 //! each file written whole or not at all (`output::write_atomic`).
 //!
 //! - `plane_{k:02}.exr`, k = 1 … planes: the horizontal irradiance E_h (W m⁻² nm⁻¹) on sample
-//!   plane k (depth k · spacing), as the GPU forms it for §4.2 and §5.1: every volume's
-//!   cross-section triangle at that level rasterised orthographically from above with its
-//!   corners' E_h = Φ T_v e^{−c l_v} / A_h interpolated, added up (overlapping volumes after a
-//!   focus sum). The map spans the surface grid's xy extent grown to hold every cross-section
+//!   plane k (depth k · spacing), as the GPU forms it for §4.2 and §5.1 (the pass of
+//!   `planes`). The map spans the surface grid's xy extent grown to hold every cross-section
 //!   down to the deepest plane (the rays drift sideways), [`PLANE_TEXELS_PER_CELL`] texels per
 //!   surface cell; row 0 is the largest y (seen from above, +x right, +y up); texel centres at
 //!   `min + (i + ½) texel`. Extents, depths and bands are in `planes.json`.
@@ -21,7 +19,7 @@ use glam::{Mat4, Vec2, Vec3, Vec4};
 use serde::Serialize;
 
 use super::{Parts, Underwater};
-use crate::gl::*;
+use crate::gl::{Context, FloatTarget, Geometry, Primitive};
 use crate::output::{write_atomic, write_json, OutputError};
 
 /// Plane-map texels per surface grid cell along each axis.
@@ -47,10 +45,10 @@ struct PlanesInfo {
 }
 
 /// The plane maps' extent: the surface grid's, grown to every cross-section's corners.
-pub fn plane_extent(u: &Underwater) -> (Vec2, Vec2) {
+fn plane_extent(u: &Underwater) -> (Vec2, Vec2) {
     let s = &u.scene.surface;
     let (mut lo, mut hi) = (s.min, s.max);
-    for p in u.verts.positions.chunks_exact(3) {
+    for p in u.data.illumination.verts.positions.chunks_exact(3) {
         lo = lo.min(Vec2::new(p[0], p[1]));
         hi = hi.max(Vec2::new(p[0], p[1]));
     }
@@ -97,9 +95,7 @@ impl Underwater {
 
     /// [`Self::plane_irradiance`] at `texels_per_cell` texels along a surface cell. The texels
     /// point-sample the cross-sections: caustic lines finer than a texel (near a focus a
-    /// cross-section is a sliver) are hit or missed, so cell averages of a coarse map alias
-    /// (fig8a's floor against light tracing per cell: 0.50 relative RMSE from 4 × 4 texels,
-    /// 0.17 from 8 × 8, 0.094 from 16 × 16).
+    /// cross-section is a sliver) are hit or missed, so cell averages of a coarse map alias.
     pub fn plane_irradiance_at(&self, ctx: &Context, texels_per_cell: usize) -> Result<PlaneMaps, crate::Error> {
         let (lo, hi) = plane_extent(self);
         let cell = (self.scene.surface.max - self.scene.surface.min)
@@ -117,15 +113,15 @@ impl Underwater {
             Vec4::new(-c.x / half.x, -c.y / half.y, 0.0, 1.0),
         );
         let target = FloatTarget::new(ctx, "dump: sample-plane irradiance", w, h)?;
-        let levels = self.vols.level_count();
-        let nb = self.bands.len();
-        let vc = &self.verts;
+        let (vols, vc) = (&self.data.illumination.vols, &self.data.illumination.verts);
+        let levels = vols.level_count();
+        let nb = self.data.optics.bands.len();
         let mut maps = Vec::new();
         for k in 1..levels {
             let mut groups = Vec::new();
             for g in 0..vc.band_groups {
                 let (mut pos, mut e) = (Vec::new(), Vec::new());
-                for t in 0..self.vols.volume_count() {
+                for t in 0..vols.volume_count() {
                     for corner in 0..3 {
                         let v = (t * levels + k) * 3 + corner;
                         pos.extend_from_slice(&vc.positions[3 * v..3 * v + 3]);
@@ -140,32 +136,7 @@ impl Underwater {
                     &[(0, 3, &pos), (1, 4, &e)],
                     None,
                 )?;
-                let mut p = Pass::begin(
-                    ctx,
-                    PassDesc {
-                        name: "dump: sample-plane irradiance",
-                        thesis: "§4.2: the volumes' cross-sections on sample plane k, E_h interpolated, added (orthographic from above)",
-                        target: &target,
-                        clear: Clear {
-                            color: Some([0.0; 4]),
-                            ..Clear::NONE
-                        },
-                        state: RenderState {
-                            blend: Some(Blend::ADD),
-                            depth: DepthState { test: None, write: false },
-                            stencil: None,
-                            color_mask: [true; 4],
-                            cull: None,
-                        },
-                    },
-                )?;
-                p.draw_raw(
-                    &self.programs.plane,
-                    &geo,
-                    &[("projection", Uniform::Mat4(m.to_cols_array()))],
-                    1,
-                )?;
-                p.end()?;
+                self.passes.planes.run(ctx, &target, &geo, m)?;
                 groups.push(target.read_rgba(ctx)?);
             }
             // GL rows bottom-up (row 0 at lo.y) → row 0 at the top (hi.y).
@@ -184,7 +155,7 @@ impl Underwater {
 
     /// `--dump-caustics DIR` (module docs).
     pub fn dump_caustics(&self, ctx: &Context, dir: &Path) -> Result<(), crate::Error> {
-        let nb = self.bands.len();
+        let nb = self.data.optics.bands.len();
         let split = |data: &[f32], n: usize| -> Vec<(String, Vec<f32>)> {
             (0..nb)
                 .map(|b| {
@@ -203,7 +174,7 @@ impl Underwater {
             width: w,
             height: h,
             texel: ((hi - lo) / Vec2::new(w as f32, h as f32)).to_array(),
-            depths: self.vols.planes().to_vec(),
+            depths: self.data.illumination.vols.planes().to_vec(),
             bands_nm: self.scene.bands.centres.clone(),
             units: "E_h: horizontal irradiance, W m^-2 nm^-1; positions metres; row 0 at max y",
         };
@@ -216,7 +187,7 @@ impl Underwater {
         };
         let (_, irradiance) = self.render_parts(ctx, caustics)?;
         let (sw, sh) = (self.scene.image.width, self.scene.image.height);
-        let g = self.targets.gbuffer.read_rgba(ctx)?;
+        let g = self.data.targets.gbuffer.read_rgba(ctx)?;
         let cam = &self.scene.camera;
         let mut ch = split(&irradiance, sw * sh);
         let mut xyz = [vec![0.0f32; sw * sh], vec![0.0f32; sw * sh], vec![0.0f32; sw * sh]];

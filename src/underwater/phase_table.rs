@@ -2,24 +2,23 @@
 //! texture, for the light shafts' per-fragment evaluation (`underwater.phase_at = "fragment"`).
 //!
 //! Texel i holds β at the scattering angle α_i with sin(α_i / 2) = u², u = i / (N − 1): the map
-//! puts the texels densest at the forward peak (α ≈ 2u² there: Δα = 1.2 × 10⁻⁷ rad at 0, 0.0015°
-//! at Petzold's first tabulated angle 0.1°; 3.6° at 180°, where β is flat). The shader
-//! (`glsl/underwater/shafts_common.glsl`) finds u from the unit beam direction r and the unit direction
-//! to the eye ω as u = √(|r − ω| / 2), since |r − ω| = 2 sin(α/2): one length and one square
-//! root a fragment, where α = atan(|r × ω|, r · ω) cost the shafts ~20% of their time (fig8a
-//! 640×480: 1.93 s with the atan, measured 2026-12-13). |r − ω| keeps its absolute precision
-//! at the forward peak (unlike acos(r · ω)). One linearly filtered fetch interpolates between
-//! the two texels (4% of the shafts' time less than two texelFetch and a mix; llvmpipe filters
-//! float textures in float: the image moved by 1e-8; hardware with 8-bit filter weights is off
-//! by at most 1/512 of one texel's step, < 10⁻⁴ of β). [`PhaseTable::lookup`] is the same
-//! lookup on the CPU; the table's values are `Iop::vsf`, the function the vertex path
-//! and the reference use.
+//! puts the texels densest at the forward peak (α ≈ 2u² there: Δα = 1.2 × 10⁻⁷ rad at 0,
+//! 0.0015° at Petzold's first tabulated angle 0.1°; 3.6° at 180°, where β is flat). The shader
+//! (`glsl/underwater/shafts_common.glsl`) finds u from the unit beam direction r and the unit
+//! direction to the eye ω as u = √(|r − ω| / 2), since |r − ω| = 2 sin(α/2): one length and
+//! one square root a fragment, no inverse trigonometric function, and |r − ω| keeps its
+//! absolute precision at the forward peak (unlike acos(r · ω)). One linearly filtered fetch
+//! interpolates between the two texels (llvmpipe filters float textures in float; hardware
+//! with 8-bit filter weights is off by at most 1/512 of one texel's step, < 10⁻⁴ of β).
+//! [`PhaseTable::lookup`] is the same lookup on the CPU; the table's values are `Iop::vsf`,
+//! the function the vertex path and the reference use.
+#[cfg(test)]
 use glam::Vec3;
 
 use crate::water_light::BandOptics;
 
 /// Texels of the table.
-pub const TEXELS: usize = 4096;
+pub(super) const TEXELS: usize = 4096;
 
 /// cos α at texel position `u` ∈ [0, 1], sin(α/2) = u²: cos α = 1 − 2 sin²(α/2) = 1 − 2u⁴.
 fn cos_alpha_of(u: f64) -> f32 {
@@ -27,12 +26,14 @@ fn cos_alpha_of(u: f64) -> f32 {
 }
 
 /// β(α_i) for the four bands of one group, texel-major RGBA (zero past the last band).
-pub struct PhaseTable {
-    pub rgba: Vec<f32>,
+pub(super) struct PhaseTable {
+    /// β(α_i) of channel k at `4 i + k`, m⁻¹ sr⁻¹.
+    pub(super) rgba: Vec<f32>,
 }
 
 impl PhaseTable {
-    pub fn new(bands: &[BandOptics], group: usize) -> PhaseTable {
+    /// The table of band group `group` of `bands`.
+    pub(super) fn new(bands: &[BandOptics], group: usize) -> PhaseTable {
         let mut rgba = vec![0.0; 4 * TEXELS];
         for i in 0..TEXELS {
             let cos_a = cos_alpha_of(i as f64 / (TEXELS - 1) as f64);
@@ -46,8 +47,9 @@ impl PhaseTable {
     }
 
     /// β between the unit beam direction `r` and the unit direction to the eye `to_eye`, for
-    /// channel `k`: the shader's lookup.
-    pub fn lookup(&self, r: Vec3, to_eye: Vec3, k: usize) -> f32 {
+    /// channel `k`: the shader's lookup (for the tests).
+    #[cfg(test)]
+    fn lookup(&self, r: Vec3, to_eye: Vec3, k: usize) -> f32 {
         let x = (0.5 * (r - to_eye).length()).sqrt() * (TEXELS - 1) as f32;
         let i = (x as usize).min(TEXELS - 2);
         let f = x - i as f32;

@@ -1,5 +1,5 @@
-//! Batching for figure 7 (the parent module's docs, "Batching"): sub-volumes whose screen
-//! footprints share no tile go into one batch, first fit.
+//! Batching for figure 7 (`caustics`' docs, "Batching"): sub-volumes whose screen footprints
+//! share no tile go into one batch, first fit.
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
 /// Screen tile size for the batching, pixels.
@@ -44,8 +44,8 @@ impl Batch {
 }
 
 /// First-fit assignment of sub-volumes to batches by the tiles of their footprints (module
-/// docs), for the depth-culled batching of [`crate::water_light::cull`] (§4's caustics and §5's
-/// reflective caustics).
+/// docs), for the depth-culled batching of `cull` (§4's caustics and §5's reflective
+/// caustics).
 pub(in crate::water_light) struct Batcher {
     /// Per tile, the batches using it: 64 per word.
     used: Vec<Vec<u64>>,
@@ -116,7 +116,7 @@ pub(in crate::water_light) fn footprint(
 ) -> Option<bool> {
     let (tx, ty) = (size[0].div_ceil(TILE), size[1].div_ceil(TILE));
     tiles.clear();
-    // Fixed-size scratch (no allocation a call: ~10⁵ calls a frame): up to 8 corners.
+    // Fixed-size scratch (no allocation a call: it runs for every sub-volume): up to 8 corners.
     assert!(
         corners.len() <= MAX_CORNERS,
         "footprint of more than {MAX_CORNERS} corners"

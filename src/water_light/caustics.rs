@@ -1,69 +1,49 @@
 //! §4.2 caustics on objects: the sub-volumes' closed surfaces in batches for the figure-7
-//! stencil passes (Iwasaki et al., CGF 21(4) 2002).
+//! stencil passes (Iwasaki et al., CGF 21(4) 2002), shared by §4's caustics and §5's
+//! reflective caustics (on the reflected volumes: no attenuation in air, the reflection's
+//! shadow map).
 //!
-//! **Batching (correctness first).** Figure 7 works for one sub-volume at a time: a front
-//! face in step 3 may use the stencil bit that *another* sub-volume's back face set in step 2
-//! (a sub-volume lying wholly in front of the object would then add light there). So a batch
-//! may only hold sub-volumes whose screen footprints never share a pixel. Each sub-volume's
-//! footprint is bounded conservatively by the convex hull of its six projected corners, grown by
-//! one pixel, and the `TILE`-pixel tiles it touches (separating axes: the hull's edges and the
-//! tile's; a sub-volume with a corner behind the eye gets the whole screen). Batches are
-//! assigned first fit: a sub-volume goes into the lowest batch that uses none of its tiles
-//! (a bit set of batches per tile). Two sub-volumes sharing a tile therefore never share a
-//! batch, and a batch of screen-disjoint sub-volumes gives per pixel exactly what one
-//! sub-volume per pass would. Sub-volumes wholly off screen or carrying no light are skipped.
-//! The batches are as many as the deepest pile of footprints on one tile (fig8a at 640×480:
-//! 1597 with bounding rectangles stacked, see the README's §4 timings), and each costs two
-//! passes, so tight footprints are most of the caustics' speed. The §4 pipeline batches only
-//! the sub-volumes that [`super::cull`] finds able to light an object point (its surface
-//! depth range over the footprint overlaps the sub-volume's): fig8a, 8 364 sub-volumes of
-//! 119 808 in 227 batches.
+//! **Batching.** Figure 7 works for one sub-volume at a time: a front face in step 3 may use
+//! the stencil bit that *another* sub-volume's back face set in step 2. So a batch holds only
+//! sub-volumes whose screen footprints never share a pixel: each footprint is bounded by the
+//! convex hull of the six projected corners grown by one pixel, as the [`TILE`]-pixel tiles it
+//! touches (separating axes; a corner behind the eye: the whole screen), and sub-volumes go
+//! first fit into the lowest batch that uses none of their tiles. A batch of screen-disjoint
+//! sub-volumes gives per pixel exactly what one sub-volume per pass would. The batches are as
+//! many as the deepest pile of footprints on one tile, two draws each, so tight footprints
+//! and the depth culling (`cull`: only sub-volumes that can light an object point) are most
+//! of the caustics' speed.
 //!
 //! **Stencil.** Step 3 resets the stencil wherever a front face is drawn, and a closed surface
-//! seen from outside covers every pixel of its back faces with front faces, so after a batch
-//! the stencil is 0 again — unless a front face was clipped by the near plane. The stencil is
-//! therefore cleared before step 2 only after a batch holding a sub-volume with a corner
-//! nearer than the near plane (flagged by [`Batch::near`]).
+//! seen from outside covers its back faces with front faces, so after a batch the stencil is 0
+//! again — unless the near plane clipped a front face: the stencil is cleared after a batch
+//! with a corner nearer than the near plane ([`Batch::near`]).
 //!
-//! **Shading at P.** The stencil only decides *which* pixels a sub-volume lights; the value
-//! added there is the volume model (`illumination`, flux conservation) evaluated at the
-//! pixel's object point P, as `reference::underwater::volume_caustics` does, not at the front
-//! face F where the viewing ray enters the sub-volume (F and P lie on different beams, and the
-//! cross-section's area changes between them: 53% relative RMSE against the model at P on
-//! fig8a). Every corner of a sub-volume carries its [`SlabTerms`] as flat attributes: per
-//! corner v of the volume's triangle the surface point o_v of its ray, the ray r_v and
-//! K_v = Φ T_v / |r_v.z|, the focusing clamp's floor A_min and the slab's plane heights.
-//! `glsl/water_light/caustic.frag` reads P from the G-buffer and, at P's height z, forms the
-//! cross-section x_v = o_v + r_v (z − o_v.z) / r_v.z, P's barycentric weights λ_v in it (P
-//! outside: no light) and E_⊥(P) = Σ λ_v K_v e^{−c l_v} / max(|A(z)|, A_min), l_v the path
-//! length along ray v, × max(0, −r·n) (r = Σ λ_v r_v) × the shadow-map visibility.
-//! Each P belongs to exactly one slab of a volume: the one whose (top, bottom] height range
-//! holds z. So that a surface lying *on* a sample plane (fig8a's floor on plane 12) is found
-//! although it z-fights with the faces there, the faces on a sample plane are moved out of
-//! their slab by [`OVERLAP`] along the rays (both slabs' stencils then cover it, the height
-//! test gives it to one; before, 22 floor pixels of fig8a at 64×48 stayed black and others got
-//! both slabs' light). Where one of the two slabs at a plane holds a focus (an hourglass,
-//! wound as its larger part, so its faces do not find points in its other part) and is wound
-//! wrongly at the plane, the boundary is moved [`OVERLAP`] / 2 into it, so that points on the
-//! plane go to the slab whose faces find them. Against the model at P (fig8a, fig8b at 64×48):
-//! 2.1% and 1.6% relative RMSE, the shadow map against shadow rays and single pixels in the
-//! slivers between the triangulated side faces and the exact (ruled) volume boundary, or in an
-//! hourglass's wrongly wound part. §5's reflective caustics (`surface_caustics::passes`) use
-//! the same terms and shader on the reflected volumes (no attenuation in air, the reflection
-//! shadow map): fig12b's statue above the water against the reference went from 0.44 to 0.13
-//! per-pixel relative RMSE.
+//! **Shading at P.** The stencil decides *which* pixels a sub-volume lights; the value added
+//! is the volume model (`illumination`, flux conservation) at the pixel's object point P, as
+//! `reference::underwater::volume_caustics` evaluates it, not at the front face where the ray
+//! enters (another beam, another cross-section). Every corner carries its slab's
+//! [`SlabTerms`] as flat attributes; `glsl/water_light/caustic.frag` reads P from the
+//! G-buffer and at P's height z forms the cross-section x_v = o_v + r_v (z − o_v.z) / r_v.z,
+//! P's barycentric weights λ_v in it (P outside: no light) and
+//!     E_⊥(P) = Σ λ_v K_v e^{−c l_v} / max(|A(z)|, A_min),   K_v = Φ T_v / |r_v.z|,
+//! times max(0, −r·n) (r = Σ λ_v r_v) and the shadow-map visibility V. Each P belongs to the
+//! one slab whose (top, bottom] height range holds z; so that a surface lying *on* a sample
+//! plane is found although it z-fights with the faces there, the faces on a sample plane are
+//! moved out of their slab by [`OVERLAP`] along the rays (both slabs' stencils cover it, the
+//! height test gives it to one). Where one of the two slabs at a plane holds a focus (an
+//! hourglass, wound as its larger part) and is wound wrongly at the plane, the boundary moves
+//! [`OVERLAP`] / 2 into it, so that points on the plane go to the slab whose faces find them.
 //!
-//! **One pass.** All batches go into one uploaded geometry (their faces batch after batch) and
-//! one GL pass ([`stencil_passes`]): per batch, step 2 and step 3 are two ranged draws with
-//! the render state switched between them. Rebinding the framebuffer per step would make
-//! llvmpipe flush and rasterise each step on its own (~0.6 ms each, whatever its size).
-//! §5's reflective caustics use the same code on the reflected volumes.
+//! **One pass.** All batches go into one uploaded geometry and one GL pass
+//! ([`StencilCaustics::run`]): per batch, steps 2 and 3 are two ranged draws with the render
+//! state switched between them (rebinding the framebuffer per step would make llvmpipe flush
+//! and rasterise each step on its own).
 use glam::{Mat4, Vec2, Vec3};
 
 use crate::gl::{Context, Geometry, GlError, Primitive};
 use crate::illumination::{clamp_area, IlluminationVolumes, SlabVertices, BAND_GROUP};
 
-pub(super) use super::batch::{footprint, Batcher};
 pub use super::batch::{Batch, TILE};
 pub use super::stencil::{Batched, CausticUniforms, StencilCaustics, StencilUniforms, BACK_FACES, FRONT_FACES};
 
@@ -77,17 +57,21 @@ pub use super::stencil::{Batched, CausticUniforms, StencilCaustics, StencilUnifo
 /// reflected volumes, going up, has its top below its bottom).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SlabTerms {
+    /// o_v: where corner v's ray leaves the surface, metres.
     pub origin: [Vec3; 3],
+    /// r_v: corner v's unit ray direction.
     pub ray: [Vec3; 3],
+    /// K_v = Φ T_v / |r_v.z| per band of the group, W nm⁻¹ (flux over horizontal area: E_h × m²).
     pub flux: [[f32; 4]; 3],
+    /// A_min, the focusing clamp's floor of the cross-section's horizontal area, m².
     pub area_min: f32,
+    /// Heights z of the slab's top and bottom boundaries, metres ([`NO_PLANE`] for the surface).
     pub levels: [f32; 2],
 }
 
 /// How far the faces of a sub-volume on a sample plane are moved out along the rays (metres)
 /// for the stencil passes, so that a surface lying on the plane is inside both slabs there
-/// (module docs, "Shading at P"); well inside the culling's depth margins
-/// ([`super::cull::MARGIN_ABS`]).
+/// (module docs, "Shading at P"); well inside the culling's depth margins (`cull::MARGIN_ABS`).
 pub const OVERLAP: f32 = 2e-4;
 
 /// |z| of [`SlabTerms::levels`]' top when the slab's top is the surface, not a plane.
@@ -148,6 +132,7 @@ pub fn slab_terms(vols: &IlluminationVolumes, t: usize, s: usize, group: usize) 
 /// by the sign of the projected triangle's area in window coordinates (counter-clockwise:
 /// facing the camera).
 pub struct ScreenFacing {
+    /// World → clip of the camera, column-major.
     pub view_projection: Mat4,
     /// The viewport, pixels.
     pub size: (usize, usize),
@@ -202,7 +187,7 @@ pub struct BatchedArrays {
 /// batch's triangles split by how they face the camera on screen (`facing`): those facing away
 /// for step 2 and those facing it for step 3 (the undecided ones in both), so each draw sends
 /// the rasteriser only the triangles its face culling keeps — the same fragments as all 8 in
-/// both draws, half the primitives (fig12b's reflective caustics: 240 000 → 120 000 a frame). `first`
+/// both draws, half the primitives. `first`
 /// gives a sub-volume's first vertex in `verts` and `faces` its 24 indices (into `verts`);
 /// None when no batch holds a sub-volume. With `terms` (sub-volume index → its
 /// [`SlabTerms`]) every corner also carries its slab's terms, the same on all six (flat

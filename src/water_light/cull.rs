@@ -1,54 +1,43 @@
-//! Conservative culling of the sub-volumes for §4's caustics (figure 7) and shafts (§4.1): only
-//! geometry that cannot change a pixel is left out, so the images are those of drawing every
-//! sub-volume up to the order of the float sums (fig8a, fig8b: 3·10⁻⁹ relative RMSE, 10⁻⁵
-//! at most on a pixel).
+//! Conservative culling of the sub-volumes for §4's caustics (figure 7) and shafts (§4.1),
+//! and of §5's reflected sub-volumes: only geometry that cannot change a pixel is left out, so
+//! the images are those of drawing every sub-volume up to the order of the float sums.
 //!
-//! **Scene depth per tile.** The G-buffer (normals, distance t along the viewing ray) is drawn
-//! before the caustics and the shafts; it is read back once and, per [`TILE`]-pixel tile of
-//! the batching ([`super::caustics`]), the nearest and farthest *view depth* z = (x − eye)·f̂
-//! of the objects and floor over the tile's pixels is kept (z = t (d·f̂) for the pixel's ray
-//! d; f̂ the camera's forward axis; pixels with t = 0 see no object or floor and are left
-//! out). Along one viewing ray z grows with t, so a
-//! point lies in front of the pixel's surface exactly when its z is smaller. A sub-volume's
-//! points have z between the smallest and largest z of its six corners (z is linear, the
-//! sub-volume lies in the convex hull of its corners), and it covers no pixel outside its
-//! footprint ([`super::caustics`]: the convex hull of its projected corners grown by a pixel,
-//! as tiles; the whole screen when a corner lies behind the eye). Both bounds are widened by
-//! [`MARGIN_REL`] |z| + [`MARGIN_ABS`] against the rounding of the G-buffer's t and of the
-//! Z-buffer; they also cover the caustics' faces moved out of their slab by
-//! [`super::caustics::OVERLAP`] (0.2 mm along the rays, well under a pixel laterally).
+//! **Scene depth per tile.** The G-buffer (normals, distance t along the viewing ray) is read
+//! back once and, per [`TILE`]-pixel tile of the batching (`caustics`), the nearest and
+//! farthest *view depth* z = (x − eye)·f̂ = t (d·f̂) of the objects and floor over the tile's
+//! pixels is kept (f̂ the camera's forward axis; pixels with t = 0 see neither). Along one
+//! viewing ray z grows with t, so a point lies in front of the pixel's surface exactly when
+//! its z is smaller. A sub-volume's points have z between the smallest and largest z of its
+//! six corners (it lies in their convex hull), and it covers no pixel outside its footprint
+//! (`caustics`' docs, "Batching"). Both bounds are widened by [`MARGIN_REL`] |z| +
+//! [`MARGIN_ABS`] against the rounding of the G-buffer's t and of the Z-buffer; they also
+//! cover the caustics' faces moved out of their slab by `caustics::OVERLAP`.
 //!
 //! - **Caustics.** A sub-volume lights a pixel only where the pixel's object point lies inside
-//!   it: figure 7's step 2 sets the stencil only where a back face lies behind the object, and
-//!   step 3 adds light only where a front face lies in front of it. If the object points of
-//!   every footprint tile are all nearer than the sub-volume's nearest corner, or all farther
-//!   than its farthest, or the tile has none, no pixel gets light from it (a front face nearer
-//!   than the object would need a back face behind it, and conversely) and it is not drawn.
-//!   Fewer sub-volumes also pile up less on a tile, so there are fewer batches (module docs of
-//!   [`super::caustics`]).
+//!   it (step 2 sets the stencil only where a back face lies behind the object, step 3 adds
+//!   light only where a front face lies in front of it). If the object points of every
+//!   footprint tile are all nearer than the sub-volume's nearest corner, or all farther than
+//!   its farthest, or the tile has none, it lights no pixel and is not drawn; fewer
+//!   sub-volumes also pile up less on a tile, so there are fewer batches.
 //! - **Shafts.** Only sub-volumes wholly off screen (the footprint's clip-plane test) or wholly
-//!   under a flat floor ("Under the floor", below) are left out here, and tetrahedra wholly outside one clip plane in
-//!   [`crate::underwater::shafts::tetra_geometry`]: they draw no fragment, so the image is bit for bit the
-//!   same. Depth culling is *not* applied to the shafts: a sub-volume behind the scene over its
-//!   whole footprint adds F(t_s) on its back faces and −F(t_s) on its front faces (faces are
-//!   clamped to the scene distance), 0 in real arithmetic, but these terms are ~Q t_s and the
-//!   per-pixel sum cancels them only to its rounding, so leaving them out moved fig8a by
-//!   1.9·10⁻⁶ relative RMSE (1.2·10⁻⁵ and 1.8% on some pixels with 25 sample planes, where thin
-//!   tetrahedra have large ∇Q) while saving 1% of the tetrahedra (655 of 65 218 sub-volumes).
+//!   under a flat floor ("Under the floor") are left out here, and tetrahedra wholly outside
+//!   one clip plane in the shafts' geometry (§4): they draw no fragment, so the image is bit
+//!   for bit the same. Depth culling is *not* applied to the shafts: a sub-volume behind the
+//!   scene over its whole footprint adds F(t_s) on its back faces and −F(t_s) on its front
+//!   faces (clamped to the scene distance), 0 in real arithmetic, but these terms are ~Q t_s
+//!   and the per-pixel sum cancels them only to its rounding.
 //!
-//! **Under the floor.** With a flat floor (`bottom.kind = "constant"`, at z = −D over the
-//! surface's extent grown 4×, `model::FLOOR_EXTENT`) and the camera above it, a sub-volume whose
-//! six corners all lie under z = −D (the sample planes reach below the floor: fig8a's last slab,
-//! 6.0–6.5 m) lies wholly under it; every viewing ray meets the floor before it, so its shaft
-//! faces are all clamped to the floor's distance and add 0 up to rounding: they are left out
-//! (fig8a: 3 879 of 65 218 sub-volumes, near the camera and large on screen: the GPU time −9%;
-//! the image moved by 2·10⁻⁸ relative RMSE; `shafts_under_the_floor_are_left_out_exactly`).
+//! **Under the floor.** With a flat floor (`bottom.kind = "constant"`, at z = −D over
+//! `scene::geometry::floor_extent`) and a perspective camera above it, a sub-volume whose six
+//! corners all lie under z = −D (the sample planes may reach below the floor) lies wholly
+//! under it: every viewing ray meets the floor first, its shaft faces are all clamped to the
+//! floor's distance and add 0 up to rounding, and it is left out.
 //!
-//! Sub-volumes carrying no light (flux 0 in every band) are skipped as before: their caustics
-//! add 0 and their shaft radiance is 0 at every vertex.
+//! Sub-volumes carrying no light (flux 0 in every band) are skipped: their caustics add 0 and
+//! their shaft radiance is 0 at every vertex.
 use glam::{Mat4, Vec2, Vec3};
 
-use super::caustics::{footprint, Batch, Batcher, TILE};
+use super::batch::{footprint, Batch, Batcher, TILE};
 use crate::illumination::IlluminationVolumes;
 use crate::scene::camera::CameraFrame;
 
@@ -180,8 +169,11 @@ pub fn caustic_batches(
 /// A flat floor at height `z` over the xy rectangle [min, max] (module docs, "Under the floor").
 #[derive(Clone, Copy, Debug)]
 pub struct Floor {
+    /// Height of the floor, metres (−D).
     pub z: f32,
+    /// Lower xy corner of its extent, metres.
     pub min: Vec2,
+    /// Upper xy corner of its extent, metres.
     pub max: Vec2,
 }
 

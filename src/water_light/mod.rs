@@ -1,5 +1,8 @@
-//! The scene model of §4, shared by the GPU passes (as uniforms and vertex data) and the CPU
-//! reference (`reference::underwater`, directly).
+//! What §4 (under water) and §5 (caustics from above) share: the scene model of §4 per band
+//! ([`BandOptics`], used by the GPU passes as uniforms and vertex data and by the CPU
+//! reference `reference::underwater` directly), the shadow map's frame ([`ShadowFrame`]),
+//! figure 7's stencil caustics ([`caustics`], with its pass unit [`caustics::StencilCaustics`])
+//! and the culling and batching of the sub-volumes ([`cull`]). Shaders in `glsl/water_light/`.
 //!
 //! **Direct sunlight** under the waves is the illumination volumes' flux-conserving irradiance
 //! (`illumination`): E_⊥ at the volume vertices, so a surface with unit normal n facing the
@@ -17,8 +20,8 @@
 //! water colour L_w. (An isotropic field would give b L_a per metre, but the phase functions of
 //! sea water are strongly forward-peaked, so a downwelling field scatters little toward a
 //! horizontal or upward-looking ray: the scattering past 90°, b_b, doubled for the side lobes,
-//! is the share used — a deliberately crude closure, the same in the GPU and the reference.) The sun's in-scattering is the
-//! light shafts (§4.1), added separately.
+//! is the share used — a deliberately crude closure, the same in the GPU and the reference.)
+//! The sun's in-scattering is the light shafts (§4.1), added separately.
 //!
 //! **The surface from below.** A viewing ray meeting the surface (normal n, up) at cos θ_w =
 //! d·n refracts into air when sin θ_w < 1/n (Snell's window, a cone of half-angle
@@ -34,30 +37,34 @@ use crate::scene::Scene;
 mod batch;
 pub mod caustics;
 pub mod cull;
-pub mod shadow;
-pub mod stencil;
+mod shadow;
+mod stencil;
 
 pub use shadow::ShadowFrame;
 
 /// Everything the under-water view needs at one wavelength.
 #[derive(Clone, Debug)]
 pub struct BandOptics {
+    /// Wavelength, nm.
     pub lambda: f32,
+    /// Refractive index of the water.
     pub n: f32,
+    /// The water's inherent optical properties (absorption, scattering, phase function).
     pub iop: Iop,
     /// Beam attenuation c = a + b, m⁻¹.
     pub c: f32,
     /// Diffuse attenuation of the ambient light K = a + b_b, m⁻¹.
     pub k_d: f32,
-    /// Sun irradiance perpendicular to its rays, above the water.
+    /// Sun irradiance perpendicular to its rays, above the water, W m⁻² nm⁻¹.
     pub e_sun: f32,
-    /// Ambient (sky) irradiance just below the mean surface, E_a0.
+    /// Ambient (sky) irradiance just below the mean surface, E_a0, W m⁻² nm⁻¹.
     pub e_amb0: f32,
     /// Floor albedo (0 without a floor).
     pub floor_albedo: f32,
 }
 
 impl BandOptics {
+    /// The optics of every band of `scene` under `light`.
     pub fn all(scene: &Scene, light: &Lighting) -> Vec<BandOptics> {
         scene
             .bands
@@ -81,12 +88,13 @@ impl BandOptics {
             .collect()
     }
 
-    /// Ambient irradiance on a surface at height z (< 0): E_a0 e^{−K |z|}.
+    /// Ambient irradiance on a surface at height z (< 0, metres): E_a0 e^{−K |z|}, W m⁻² nm⁻¹.
     pub fn ambient(&self, z: f32) -> f32 {
         self.e_amb0 * (-self.k_d * z.min(0.0).abs()).exp()
     }
 
-    /// The water colour seen from the eye at height z: L_w = (2 b_b / c) E_a(z)/π.
+    /// The water colour seen from the eye at height z (metres): L_w = (2 b_b / c) E_a(z)/π,
+    /// W m⁻² sr⁻¹ nm⁻¹.
     pub fn water_colour(&self, z_eye: f32) -> f32 {
         if self.c > 0.0 {
             2.0 * self.iop.backscattering() / self.c * self.ambient(z_eye) / std::f32::consts::PI

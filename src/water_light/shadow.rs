@@ -8,12 +8,15 @@ use glam::{Mat4, Vec2, Vec3};
 pub struct ShadowFrame {
     /// World → clip (x, y in −1..1 over the map; z from s).
     pub matrix: Mat4,
+    /// Unit direction of the light (the view direction of the map).
     pub dir: Vec3,
     /// Depth bias, metres.
     pub bias: f32,
 }
 
 impl ShadowFrame {
+    /// The frame along `r` (any length) around the objects' bounds `bounds` (metres; None: a
+    /// 2 m cube at the origin) for a `size` × `size` texel map.
     pub fn new(r: Vec3, bounds: Option<(Vec3, Vec3)>, size: usize) -> ShadowFrame {
         let dir = r.normalize();
         let (lo, hi) = bounds.unwrap_or((Vec3::splat(-1.0), Vec3::splat(1.0)));

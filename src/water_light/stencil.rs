@@ -82,15 +82,16 @@ pub const FRONT_FACES: RenderState = RenderState {
 };
 
 /// Every batch's sub-volume faces in one uploaded geometry, batch after batch, and each
-/// batch's index range and near flag (for [`stencil_passes`]).
+/// batch's index ranges, near flag and scissor (for [`StencilCaustics::run`]).
 pub struct Batched {
+    /// The faces (`caustics::batched_arrays`' attributes, indexed).
     pub geometry: Geometry,
     /// Per batch: first index and index count of the faces facing away from the camera
-    /// (step 2), then of those facing it (step 3) (`facing`).
+    /// (step 2), then of those facing it (step 3) (`caustics::ScreenFacing`).
     pub ranges: Vec<[(usize, usize); 2]>,
-    /// Per batch: [`Batch::near`].
+    /// Per batch: [`super::Batch::near`].
     pub near: Vec<bool>,
-    /// Per batch: [`Batch::scissor`].
+    /// Per batch: [`super::Batch::scissor`], pixels.
     pub scissors: Vec<Option<[usize; 4]>>,
 }
 

@@ -10,14 +10,16 @@ use crate::scene::camera::CameraFrame;
 
 /// The shafts' geometry: faces of one tetrahedron (`glsl/underwater/shafts.vert`) and faces
 /// between two sub-volumes drawn once (`shafts_pair.vert`), one geometry a part each.
-pub struct TetraGeometry {
-    pub single: Vec<Geometry>,
-    pub pairs: Vec<Geometry>,
+pub(in crate::underwater) struct TetraGeometry {
+    /// Faces of one tetrahedron (`shafts.vert`).
+    pub(in crate::underwater) single: Vec<Geometry>,
+    /// Faces between two sub-volumes (`shafts_pair.vert`).
+    pub(in crate::underwater) pairs: Vec<Geometry>,
 }
 
 /// The tetrahedra as vertices (position, Q, its slope ∇Q · (x − eye), the volume's mean beam
 /// direction r̄ with the sub-volume's t₀; twice for a face between two sub-volumes) and outward
-/// faces. Only tetrahedra that can add to a pixel are drawn ([`crate::water_light::cull`]): of
+/// faces. Only tetrahedra that can add to a pixel are drawn (`water_light::cull`): of
 /// the sub-volumes with `keep[volume * planes + slab]`, those not wholly outside one clip plane
 /// of `view_projection`, not unlit and not degenerate.
 ///
@@ -27,20 +29,18 @@ pub struct TetraGeometry {
 /// - *Within a sub-volume* (the prism's two diagonal cuts): F is linear in (Q, ∇Q) for the
 ///   common t₀ and Q_A = Q_B on the face (the same vertex values), so the face carries
 ///   F(Q_A − Q_B, ∇Q_A − ∇Q_B) = F(0, ∇Q_A − ∇Q_B) in the single-tetrahedron layout: 10 faces
-///   are drawn a sub-volume instead of 12 (fig8a 640×480: shafts −20%).
+///   are drawn a sub-volume instead of 12.
 /// - *Between the sub-volumes of two neighbouring volumes in one slab* (their shared side
 ///   quads: the diagonal rule splits them the same way, `illumination::topology`): Q differs
 ///   (each volume has its own flux and cross-section, and its own flux-conserving factor), as
 ///   do t₀ and r̄, so the face carries both tetrahedra's attributes (`pairs`) and the fragment
 ///   evaluates β_A F_A − β_B F_B. A ray nearly horizontal crosses side quads far more often
-///   than anything else (fig8a: 71% of the fragments were on side faces), so this halves the
-///   bulk of the work.
+///   than anything else, so this halves the bulk of the work.
 ///
 /// Where a slab holds a focus the prism twists and its tetrahedra overlap, and past a focus
 /// neighbouring volumes overlap: there both tetrahedra lie on one side of the "shared" face and
-/// it stays two faces (merging them there was the 11%-on-a-few-pixels error of an earlier
-/// attempt; `face_sums_equal_the_chord_integrals` has such slabs).
-pub fn tetra_geometry(
+/// it stays two faces (`face_sums_equal_the_chord_integrals` has such slabs).
+pub(in crate::underwater) fn tetra_geometry(
     ctx: &Context,
     vols: &IlluminationVolumes,
     verts: &SlabVertices,

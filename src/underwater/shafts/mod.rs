@@ -1,76 +1,61 @@
 //! §4.1 light shafts: the tetrahedra of every sub-volume with the radiance scattered toward the
-//! eye at their vertices (Iwasaki et al., Pacific Graphics 2001; CGF 21(4) 2002).
+//! eye at their vertices (Iwasaki et al., Pacific Graphics 2001; CGF 21(4) 2002), and their
+//! pass ([`ShaftPasses`]).
 //!
 //! At a sub-volume vertex x with refracted ray direction r and beam irradiance E_⊥ (flux
 //! conserving, `illumination`), the radiance scattered toward the eye and reaching it is
 //!     L_x = β(α) E_⊥ e^{−c l} V(x),   cos α = r · ω_eye,
-//! (β the volume scattering function, m⁻¹ sr⁻¹; l = |x − eye|; ω_eye the unit direction from x
-//! to the eye; V the shadow-map visibility of the vertex, 0 or 1), the thesis's
+//! (β the volume scattering function, m⁻¹ sr⁻¹; l = |x − eye|, metres; ω_eye the unit direction
+//! from x to the eye; V the shadow-map visibility of the vertex, 0 or 1), the thesis's
 //! L_{P_i} exp(−c l_i). Inside a tetrahedron the interpolated quantity Q is linear,
-//! Q(x) = Q₀ + g·(x − x₀), with the gradient g solved from the four vertex values here (per
-//! band, a flat attribute). Which Q (`underwater.phase_at`, [`PhaseAt`]):
+//! Q(x) = Q₀ + g·(x − x₀), with the gradient g solved from the four vertex values (per band).
+//! Which Q (`underwater.phase_at`, [`PhaseAt`]):
 //!
 //! - **`"fragment"` (default).** Q = E_⊥ e^{−c l} V at the vertices, and β per fragment: along
 //!   one viewing ray ω_eye = −d is fixed and in the tetrahedron the beam direction is taken as
 //!   its volume's mean direction r̄ (a flat attribute), so β(α) with cos α = −r̄·d is constant
 //!   along the chord and ∫ β Q dt = β ∫ Q dt exactly. β comes from a table over α
-//!   ([`super::phase_table`]). Measured against the reference with Petzold water (fig8a, fig8b)
-//!   this is within a few per cent where the vertex form is ~20% too bright.
+//!   (`phase_table`).
 //! - **`"vertex"` (the thesis, §4.1 as published).** Q = L_x, β included at the vertices. A
-//!   strongly forward-peaked β (Petzold: β(1°)/β(10°) ≈ 40) is then interpolated linearly
-//!   between vertices that see the sun at different angles, and a tetrahedron holding a vertex
-//!   near the eye's own refracted sun direction spreads that vertex's peak over its whole
-//!   projection: the shafts come out too bright unless the cells and sample planes are refined.
+//!   strongly forward-peaked β is then interpolated linearly between vertices that see the sun
+//!   at different angles, and a tetrahedron holding a vertex near the eye's own refracted sun
+//!   direction spreads that vertex's peak over its whole projection: the shafts come out too
+//!   bright unless the cells and sample planes are refined.
 //!
 //! **Thickness d_i (GL 3.3 only).** The sum Σ L_i exp(−c l_i) d_i over the tetrahedra along a
 //! pixel's ray is computed exactly for the linear interpolant: along the ray x = o + t d the
-//! interpolant is Q(t) = Q_f + (g·d)(t − t_f), whose antiderivative F(t) = Q(t)(t − t₀) −
-//! (g·d)(t − t₀)²/2 (any t₀ common to the tetrahedron's faces on the ray) the fragment shader
-//! evaluates on each face fragment from the interpolated Q (the rasteriser's
-//! perspective-correct interpolation is exactly the 3D-linear one on a face), times β for
-//! `"fragment"`. Back faces add +F(t_back), front faces −F(t_front) (additive blending, no depth
-//! test, no culling), so each tetrahedron contributes ∫ L dt over its chord — the thickness is
-//! t_back − t_front implicitly, with no per-pixel sorting. Faces beyond the scene's distance t_s
-//! (G-buffer) are clamped to it, F(t_s) with Q(t_s) = Q + (g·d)(t_s − t): objects and the floor
-//! end the shafts. A tetrahedron containing the eye has its front faces clipped; F(0) = 0, so its
-//! back faces alone give ∫₀^{t_back}, exactly. Errors: (1) the linear interpolation of Q between
-//! vertices (the discretisation the thesis makes: e^{−c l} and the shadow's edge are nonlinear,
-//! and with `"vertex"` β(α) too; E_⊥ ∝ 1/A(d) interpolated linearly between two planes
+//! interpolant is Q(t) = Q_f + (g·d)(t − t_f), whose antiderivative
+//!     F(t) = Q(t)(t − t₀) − (g·d)(t − t₀)²/2
+//! (any t₀ common to the tetrahedron's faces on the ray) the fragment shader evaluates on each
+//! face fragment from the interpolated Q (perspective-correct interpolation is exactly the
+//! 3D-linear one on a face), times β for `"fragment"`. Back faces add +F(t_back), front faces
+//! −F(t_front) (additive blending, no depth test, no culling), so each tetrahedron contributes
+//! ∫ L dt over its chord with no per-pixel sorting. Faces beyond the scene's distance t_s
+//! (G-buffer) are clamped to it, F(t_s) with Q(t_s) = Q + (g·d)(t_s − t): objects and the
+//! floor end the shafts. A tetrahedron containing the eye has its front faces clipped; F(0) =
+//! 0, so its back faces alone give ∫₀^{t_back}. Errors: (1) the linear interpolation of Q
+//! between vertices (the thesis's discretisation: e^{−c l} and the shadow's edge are
+//! nonlinear, with `"vertex"` β(α) too; E_⊥ ∝ 1/A(d) interpolated linearly between two planes
 //! overshoots the volume's flux wherever the cross-section's area changes, which
-//! [`flux_conserving_factor`] corrects per sub-volume: a view along the beams went from 16% to
-//! 3.1% relative RMSE with the presets' planes, fig8a and fig8b's Petzold shafts from 0.86% to
-//! 0.82%), (2) shadows resolved per vertex only (a shadow edge is
-//! blurred over one sub-volume), (3) float cancellation in F(t_b) − F(t_f), kept small by
-//! the reference distance t₀ (terms ~ε Q × the sub-volume's size, not its distance; faces
-//! beyond the scene add exactly 0 where t₀ = t_s; `reference_distance`); the order in which
-//! faces are blended changes the result at the 10⁻⁶ level, (4) for a tetrahedron crossing
-//! the near plane with the eye outside it, the piece between the eye and the near plane
-//! (≤ `near`) is counted from 0, (5) with `"fragment"`, β at the volume's mean beam direction
-//! rather than the local interpolated one.
+//! [`flux_conserving_factor`] corrects per sub-volume), (2) shadows resolved per vertex only
+//! (a shadow edge is blurred over one sub-volume), (3) float cancellation in F(t_b) − F(t_f),
+//! kept small by the reference distance t₀ (`arrays::reference_distance`), (4) for a
+//! tetrahedron crossing the near plane with the eye outside it, the piece between the eye and
+//! the near plane (≤ `near`) is counted from 0, (5) with `"fragment"`, β at the volume's mean
+//! beam direction rather than the local interpolated one.
 //!
-//! **Work (exact savings only).** The pass is bound by its fragments (llvmpipe: ~75% of the
-//! render's CPU time is the rasteriser threads' shader code), several per tetrahedron a ray
-//! crosses. [`tetra_geometry`] leaves out the tetrahedra of sub-volumes that [`super::cull`]
-//! finds wholly off screen and tetrahedra wholly outside one clip plane (no fragment either
-//! way, so the image is unchanged bit for bit; see there why there is no depth culling here):
-//! fig8a draws 193 421 of 359 424. A face two drawn tetrahedra share is drawn once
-//! ([`tetra_geometry`]): within a sub-volume (its two diagonal cuts, fig8a 128 138 faces) and
-//! between the sub-volumes of neighbouring volumes in one slab (their side quads, fig8a
-//! 190 453 faces, which carry both tetrahedra's attributes: `shafts_pair.frag`). Where a slab
-//! holds a focus the prism twists and its tetrahedra overlap, and past a focus neighbouring
-//! volumes overlap: a "shared" face then has both tetrahedra on one side and stays two faces
-//! (merging them there was the 11%-on-a-few-pixels error of an earlier attempt;
-//! `face_sums_equal_the_chord_integrals` has such slabs and fails at 0.76 without the test).
-//! ∇Q · d comes from the interpolated ∇Q · (x − eye) (`arrays::Slope`): 4 floats a vertex instead of
-//! a flat 12. Measured (fig8a, 640×480, llvmpipe, bench medians): shafts 1.93 s → 1.72 s with
-//! β indexed by √(|r − ω|/2) (no atan), → 1.65 s with one filtered fetch, → ~1.35 s with the
-//! diagonal cuts drawn once, → ~1.1–1.2 s with the side quads drawn once (fragments 71.7 M →
-//! 46.2 M: a nearly horizontal ray crosses side quads far more often than anything else, 71%
-//! of the fragments were on them; a face between two sub-volumes costs ~1.5 faces of one,
-//! two β fetches, and the arrays' CPU side grew ~170 → ~250 ms); the image moved by
-//! 5·10⁻⁶, then 4·10⁻⁷ relative RMSE. Of the ~1.1 s, ~0.28 s is per triangle (the time at
-//! 160×120) and the rest per fragment (~17 ns a fragment at 1280×960).
-//! The vertices' Q is only evaluated where a drawn tetrahedron uses them.
+//! **Work (exact savings only).** The pass is bound by its fragments, several per tetrahedron
+//! a ray crosses. [`tetra_geometry`] leaves out the tetrahedra of sub-volumes that
+//! `water_light::cull` finds wholly off screen and tetrahedra wholly outside one clip plane
+//! (no fragment either way: the image is unchanged bit for bit). A face two drawn tetrahedra
+//! share is drawn once: within a sub-volume (its two diagonal cuts) and between the
+//! sub-volumes of neighbouring volumes in one slab (their side quads, which carry both
+//! tetrahedra's attributes: `shafts_pair.frag`). Where a slab holds a focus the prism twists
+//! and its tetrahedra overlap, and past a focus neighbouring volumes overlap: a "shared" face
+//! then has both tetrahedra on one side and stays two faces
+//! (`face_sums_equal_the_chord_integrals` has such slabs). ∇Q · d comes from the interpolated
+//! ∇Q · (x − eye) (`arrays::Slope`): 4 floats a vertex instead of a flat 12. The vertices' Q is
+//! only evaluated where a drawn tetrahedron uses them.
 use glam::Vec3;
 
 use crate::illumination::{IlluminationVolumes, SlabVertices};
@@ -81,8 +66,8 @@ use crate::water_light::BandOptics;
 /// The interpolated quantity Q at every sub-volume vertex (module docs): E_⊥ e^{−c l} V for
 /// [`PhaseAt::Fragment`], β(α) E_⊥ e^{−c l} V for [`PhaseAt::Vertex`]; 4 bands of `group`
 /// per vertex (vertex-major, zero past the last band). Vertices with `needed(v)` false (no
-/// drawn tetrahedron uses them, [`super::cull`]) get 0 without being evaluated.
-pub fn vertex_radiance(
+/// drawn tetrahedron uses them, `water_light::cull`) get 0 without being evaluated.
+pub(super) fn vertex_radiance(
     verts: &SlabVertices,
     bands: &[BandOptics],
     group: usize,
@@ -130,7 +115,9 @@ pub fn vertex_radiance(
 
 mod arrays;
 mod geometry;
-pub use geometry::{tetra_geometry, TetraGeometry};
+mod pass;
+pub(super) use geometry::{tetra_geometry, TetraGeometry};
+pub(super) use pass::{ShaftPasses, ShaftsUniforms};
 
 /// The flux-conserving factor of slab `s` of volume `t` for the shafts' linear interpolant.
 ///
@@ -144,7 +131,7 @@ pub use geometry::{tetra_geometry, TetraGeometry};
 /// A₁/A₀ = 0.1). The factor is the ratio of the two, so that every slab carries its volume's
 /// flux exactly (1 under a flat surface); the light's distribution inside the slab stays the
 /// linear interpolant's.
-pub fn flux_conserving_factor(vols: &IlluminationVolumes, t: usize, s: usize) -> f32 {
+fn flux_conserving_factor(vols: &IlluminationVolumes, t: usize, s: usize) -> f32 {
     use crate::illumination::{clamp_area, signed_area_xy};
     let tri = vols.volume_triangle(t).map(|v| v as usize);
     let top = vols.signed_area(t, 0);

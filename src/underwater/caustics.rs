@@ -1,0 +1,95 @@
+//! §4.2 caustics on the objects and the floor, figure 7 steps 2 and 3 on §4's sub-volumes
+//! (`water_light::caustics` has the method): the culled batches' closed surfaces, each corner
+//! with its slab's terms, drawn by [`StencilCaustics`] into the irradiance target, whose
+//! Z-buffer holds the objects (step 1, `objects`). Per pixel it adds
+//!     E = E_⊥(P) max(0, −r·n) V(P)   (W m⁻² nm⁻¹)
+//! for the sub-volume holding the pixel's object point P, V the shadow-map visibility.
+use super::data::Illumination;
+use super::view::View;
+use crate::gl::{Context, FloatTarget, GlError, Texture2d};
+use crate::water_light::caustics::{
+    batched_arrays, slab_terms, Batch, Batched, CausticUniforms, ScreenFacing, StencilCaustics,
+};
+use crate::water_light::ShadowFrame;
+
+/// The pass's name and thesis step.
+const NAMES: (&str, &str) = (
+    "caustics: back faces, front faces per batch",
+    "§4.2 fig. 7 steps 2 and 3 per batch of screen-disjoint sub-volumes: back faces set stencil 1 where they lie behind the object; front faces where stencil = 1 and in front add E_perp max(0, -r.n) V and reset it",
+);
+
+/// What the front faces' shader reads besides the camera.
+pub(super) struct CausticInputs<'a> {
+    /// The G-buffer of normals and distances.
+    pub(super) gbuffer: &'a Texture2d,
+    /// The shadow map and its frame.
+    pub(super) shadow_map: &'a Texture2d,
+    pub(super) shadow: &'a ShadowFrame,
+    /// Beam attenuation c per band of the group, m⁻¹.
+    pub(super) attenuation: [f32; 4],
+}
+
+/// Figure 7 steps 2 and 3 (`water_light::caustics::StencilCaustics`'s two programs).
+pub(super) struct Caustics {
+    stencil: StencilCaustics,
+}
+
+impl Caustics {
+    pub(super) fn new(ctx: &Context) -> Result<Caustics, GlError> {
+        Ok(Caustics {
+            stencil: StencilCaustics::new(ctx)?,
+        })
+    }
+
+    /// The batches' faces for band group `group`, uploaded (None when no batch holds a
+    /// sub-volume): the corners of sub-volume `volume * planes + slab` are vertices
+    /// `(volume * levels + slab) * 3 ..` of the slab vertices, with their [`slab_terms`].
+    pub(super) fn upload(
+        ctx: &Context,
+        ill: &Illumination,
+        batches: &[Batch],
+        group: usize,
+        view: &View,
+    ) -> Result<Option<Batched>, GlError> {
+        let vols = &ill.vols;
+        let (planes, levels) = (vols.planes().len(), vols.level_count());
+        let facing = ScreenFacing {
+            view_projection: view.view_projection,
+            size: view.size,
+        };
+        batched_arrays(
+            &ill.verts,
+            &ill.faces,
+            batches,
+            |slab| (slab / planes * levels + slab % planes) * 3,
+            group,
+            Some(&|slab| slab_terms(vols, slab / planes, slab % planes, group)),
+            &facing,
+        )
+        .map(|a| a.upload(ctx, "sub-volume faces"))
+        .transpose()
+    }
+
+    /// `caustics: back faces, front faces per batch` into `target` (irradiance; its depth
+    /// holds the objects, its stencil is 0).
+    pub(super) fn run(
+        &self,
+        ctx: &Context,
+        target: &FloatTarget,
+        batched: &Batched,
+        view: &View,
+        inputs: &CausticInputs,
+    ) -> Result<(), GlError> {
+        let u = CausticUniforms {
+            camera: view.camera(),
+            view_projection: view.view_projection,
+            gbuffer: inputs.gbuffer,
+            shadow_map: inputs.shadow_map,
+            shadow_matrix: inputs.shadow.matrix,
+            light_dir: inputs.shadow.dir,
+            shadow_bias: inputs.shadow.bias,
+            attenuation: inputs.attenuation,
+        };
+        self.stencil.run(ctx, NAMES, target, batched, &u)
+    }
+}
