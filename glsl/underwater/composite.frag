@@ -1,6 +1,6 @@
 #version 330 core
 // Objects and floor: rho/pi (E_caustic + E_ambient(z)) attenuated toward the eye plus the
-// in-scattered ambient light fading to the water colour (src/underwater/model.rs).
+// in-scattered ambient light fading to the water colour (src/underwater/composite.rs, src/water_light/mod.rs).
 in vec2 uv;
 uniform sampler2D gbuffer;
 uniform sampler2D albedo_map;

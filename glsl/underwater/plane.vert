@@ -1,5 +1,5 @@
 #version 330 core
-// --dump-caustics (src/underwater/dump.rs): one volume cross-section on a sample plane, seen
+// --dump-caustics (src/underwater/planes.rs, dump.rs): one volume cross-section on a sample plane, seen
 // orthographically from above; E_h at its corners (4 bands), interpolated by the rasteriser.
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec4 e_h;

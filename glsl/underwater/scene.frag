@@ -1,5 +1,5 @@
 #version 330 core
-// The G-buffer of the under-water view (src/underwater/mod.rs):
+// The G-buffer of the under-water view (src/underwater/objects.rs):
 //   mode 0: unit normal facing the eye (xyz) and the distance t along the viewing ray (w);
 //   mode 1: albedo per band;
 //   mode 2: shadow map: light-space depth s = light_dir . x (metres along the refracted sun).

@@ -1,7 +1,7 @@
 #version 330 core
 // The surface seen from below: Snell's window (sky radiance x T x n^2 plus R x water colour)
 // and total internal reflection outside it (the water colour), attenuated toward the eye with
-// in-scattered ambient light. Mirrors BandOptics::from_below (src/underwater/model.rs).
+// in-scattered ambient light. Mirrors BandOptics::from_below (src/water_light/mod.rs).
 in vec3 world;
 in vec3 nrm;
 uniform float n_path;          // band-mean index: the refracted direction

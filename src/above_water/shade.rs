@@ -56,6 +56,7 @@ pub(super) struct Shade {
 }
 
 impl Shade {
+    /// Compiles the pass's program(s).
     pub(super) fn new(ctx: &Context) -> Result<Shade, GlError> {
         Ok(Shade {
             program: Program::new(

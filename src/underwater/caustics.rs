@@ -22,8 +22,9 @@ const NAMES: (&str, &str) = (
 pub(super) struct CausticInputs<'a> {
     /// The G-buffer of normals and distances.
     pub(super) gbuffer: &'a Texture2d,
-    /// The shadow map and its frame.
+    /// The shadow map (light-space depth, metres).
     pub(super) shadow_map: &'a Texture2d,
+    /// The shadow map's frame.
     pub(super) shadow: &'a ShadowFrame,
     /// Beam attenuation c per band of the group, m⁻¹.
     pub(super) attenuation: [f32; 4],
@@ -35,6 +36,7 @@ pub(super) struct Caustics {
 }
 
 impl Caustics {
+    /// Compiles the pass's program(s).
     pub(super) fn new(ctx: &Context) -> Result<Caustics, GlError> {
         Ok(Caustics {
             stencil: StencilCaustics::new(ctx)?,

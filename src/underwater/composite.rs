@@ -45,6 +45,7 @@ pub(super) struct Composite {
 }
 
 impl Composite {
+    /// Compiles the pass's program(s).
     pub(super) fn new(ctx: &Context) -> Result<Composite, GlError> {
         Ok(Composite {
             program: Program::new(

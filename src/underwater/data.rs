@@ -26,7 +26,9 @@ use crate::water_light::{path_index, BandOptics, ShadowFrame};
 
 /// The light and the optics of every band.
 pub(super) struct Optics {
+    /// The sun and the sky.
     pub(super) light: Lighting,
+    /// Per band of the scene.
     pub(super) bands: Vec<BandOptics>,
     /// The band-mean refractive index, for the refracted rays' directions.
     pub(super) n_path: f32,
@@ -118,6 +120,7 @@ fn same_mesh(a: &SurfaceMesh, b: &SurfaceMesh) -> bool {
 pub(super) struct Illumination {
     mesh: SurfaceMesh,
     inputs: VolumeInputs,
+    /// The illumination volumes under the mesh, cut by the sample planes.
     pub(super) vols: IlluminationVolumes,
     /// Every sub-volume vertex ([`IlluminationVolumes::slab_vertices`]).
     pub(super) verts: SlabVertices,
@@ -159,7 +162,9 @@ impl Illumination {
 /// The objects and the floor as GL geometry (position, normal, albedo; the floor's albedo −1:
 /// the band's from the uniforms).
 pub(super) struct Objects {
+    /// Every object, merged (None without objects).
     pub(super) objects: Option<Geometry>,
+    /// The floor grid (None without a floor).
     pub(super) floor: Option<Geometry>,
     /// The objects' bounds, metres (None without objects).
     bounds: Option<(Vec3, Vec3)>,

@@ -60,7 +60,9 @@ const FAR: Clear = Clear {
 
 /// What the passes draw and how the floor looks in the band group.
 pub(super) struct Scenery<'a> {
+    /// Every object (not the floor), merged.
     pub(super) objects: Option<&'a Geometry>,
+    /// The floor grid.
     pub(super) floor: Option<&'a Geometry>,
     /// The floor's albedo per band of the group.
     pub(super) floor_albedo: [f32; 4],
@@ -76,6 +78,7 @@ pub(super) struct ObjectPasses {
 }
 
 impl ObjectPasses {
+    /// Compiles the pass's program(s).
     pub(super) fn new(ctx: &Context) -> Result<ObjectPasses, GlError> {
         Ok(ObjectPasses {
             program: Program::new(

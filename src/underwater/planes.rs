@@ -26,6 +26,7 @@ pub(super) struct PlanePass {
 }
 
 impl PlanePass {
+    /// Compiles the pass's program(s).
     pub(super) fn new(ctx: &Context) -> Result<PlanePass, GlError> {
         Ok(PlanePass {
             program: Program::new(

@@ -51,6 +51,7 @@ pub(super) struct SurfaceFromBelow {
 }
 
 impl SurfaceFromBelow {
+    /// Compiles the pass's program(s).
     pub(super) fn new(ctx: &Context) -> Result<SurfaceFromBelow, GlError> {
         Ok(SurfaceFromBelow {
             program: Program::new(

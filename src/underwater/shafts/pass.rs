@@ -43,6 +43,7 @@ pub(in crate::underwater) struct ShaftPasses {
 }
 
 impl ShaftPasses {
+    /// Compiles the pass's program(s).
     pub(in crate::underwater) fn new(ctx: &Context) -> Result<ShaftPasses, GlError> {
         let cam = crate::glsl!("common/camera.glsl");
         let common = crate::glsl!("underwater/shafts_common.glsl");
