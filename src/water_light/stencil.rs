@@ -89,9 +89,9 @@ pub struct Batched {
     /// Per batch: first index and index count of the faces facing away from the camera
     /// (step 2), then of those facing it (step 3) (`caustics::ScreenFacing`).
     pub ranges: Vec<[(usize, usize); 2]>,
-    /// Per batch: [`super::Batch::near`].
+    /// Per batch: [`super::caustics::Batch::near`].
     pub near: Vec<bool>,
-    /// Per batch: [`super::Batch::scissor`], pixels.
+    /// Per batch: [`super::caustics::Batch::scissor`], pixels.
     pub scissors: Vec<Option<[usize; 4]>>,
 }
 
@@ -117,7 +117,7 @@ impl StencilCaustics {
     /// stencil 1 behind the objects, then the front faces add their light where stencil = 1
     /// and reset it. The stencil is cleared after a batch with a near-clipped sub-volume
     /// (`caustics`' docs). Each batch's two draws are scissored to the tiles its sub-volumes
-    /// can light ([`super::Batch::scissor`]: the same image, fewer fragments).
+    /// can light ([`super::caustics::Batch::scissor`]: the same image, fewer fragments).
     pub fn run(
         &self,
         ctx: &Context,
