@@ -248,6 +248,13 @@ impl RawProgram {
                     "declared but not active in the linked program (unused or misspelt)".into(),
                 ));
             };
+            // An array declared with length 0 (a typed struct's slice field) takes the
+            // program's own (`#define`d) length.
+            let kind = match kind {
+                UniformKind::FloatArray(0) => UniformKind::FloatArray(a.size as usize),
+                UniformKind::Vec4Array(0) => UniformKind::Vec4Array(a.size as usize),
+                k => k,
+            };
             if a.utype != kind.gl_type() || a.size != kind.array_len() {
                 return Err(err(
                     n,
