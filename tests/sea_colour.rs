@@ -1,6 +1,10 @@
 //! §3 on the GPU: closed forms for single and second-order scattering under a flat sea, the
-//! orders' effect on colour, `--dump-maps`, and backend agreement.
+//! orders' effect on colour, `--dump-maps`, backend agreement, and a new scene without
+//! recompiling.
+mod common;
+
 use waterlight::gl::{BackendChoice, Context};
+use waterlight::kit::Section;
 use waterlight::optics::interface::fresnel_reflectance;
 use waterlight::optics::sky::sun_irradiance;
 use waterlight::scene::Scene;
@@ -286,4 +290,37 @@ fn height_map_floor_matches_the_equivalent_slope() {
     let bad = hmap_text.replace(&png.display().to_string(), "/no/such/shore.png");
     let e = Scene::from_toml(&bad, "hmap.toml").unwrap_err().to_string();
     assert!(e.contains("bottom.file") && e.contains("/no/such/shore.png"), "{e}");
+}
+
+/// `set_scene` to a later surface time, then to a moved sun, keeps every compiled program and
+/// renders the same bytes as a pipeline built afresh for the new scene.
+#[test]
+fn set_scene_keeps_the_programs_and_matches_a_fresh_pipeline() {
+    let ctx = common::ctx();
+    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let render = |p: &SeaColour| p.render(&ctx, Scattering::Double, None).unwrap();
+    let mut s = Scene::load("fig3a").unwrap();
+    s.set_size(64, 48).unwrap();
+    let mut p = SeaColour::new(&ctx, &s).unwrap();
+    let mut before = bits(&render(&p).spectral);
+    let mut later = s.clone();
+    later.surface.time += 1.5;
+    let mut moved = later.clone();
+    moved.sun.zenith += 0.2;
+    moved.sun.azimuth += 0.5;
+    for (what, next) in [("surface time", later), ("sun direction", moved)] {
+        let linked = ctx.programs_linked();
+        p.set_scene(&ctx, &next).unwrap();
+        let got = render(&p);
+        assert_eq!(ctx.programs_linked(), linked, "{what}: set_scene linked programs");
+        let fresh = render(&SeaColour::new(&ctx, &next).unwrap());
+        let spectral = bits(&got.spectral);
+        assert!(spectral == bits(&fresh.spectral), "{what}: spectral radiance differs");
+        assert!(
+            bits(&got.image.pixels.concat()) == bits(&fresh.image.pixels.concat()),
+            "{what}: image differs"
+        );
+        assert!(spectral != before, "{what}: the image did not change");
+        before = spectral;
+    }
 }

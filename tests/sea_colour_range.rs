@@ -80,8 +80,8 @@ fn agreement(mut s: Scene, w: usize, h: usize) -> Agreement {
 }
 
 /// Up to b = 100 m⁻¹ and a = 100 m⁻¹ on a flat sea: the sample planes' spacing follows 1/c
-/// (pipeline::plane_spacing). Before, b = 10 gave 9× the reference and b ≥ 70 NaN. Measured at
-/// 8×6: mean +0.57…+0.88%, relative RMSE 1.31…1.45% (the 4 × 8 direction grid's).
+/// (`sea_colour::maps::plane_spacing`). Before, b = 10 gave 9× the reference and b ≥ 70 NaN.
+/// Measured at 8×6: mean +0.57…+0.88%, relative RMSE 1.31…1.45% (the 4 × 8 direction grid's).
 #[test]
 fn flat_sea_holds_over_the_range_of_a_and_b() {
     for (a, b) in [

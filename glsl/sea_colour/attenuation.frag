@@ -8,7 +8,7 @@
 //   G'_k = integral_{s_top}^{s_bot} exp(-c s - c_j (max(s, s_0) - s_k)) ds     (0 below the floor)
 // With a thin slab this is exp(-c z_k sec theta_ji) ds, Eq. (1)'s G(z_k). Each piece is
 // evaluated as one exponential of its combined exponent, so that no factor grows on its own:
-// the planes are at most c_min dz = 0.1 thick (pipeline.rs), which bounds c_j (s_k - s_top).
+// the planes are at most c_min dz = 0.1 thick (maps.rs), which bounds c_j (s_k - s_top).
 flat in int tile;
 flat in int sub;
 uniform ivec2 tiles;

@@ -19,16 +19,19 @@ use glam::Vec3;
 
 use crate::optics::water::Iop;
 
-#[derive(Clone, Debug)]
-pub struct Directions {
-    pub n_theta: usize,
-    pub n_phi: usize,
+/// The n_d = n_θ × n_φ cells of directions and their centres.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct Directions {
+    /// Rings n_θ about the axis.
+    pub(super) n_theta: usize,
+    /// Cells n_φ per ring.
+    pub(super) n_phi: usize,
     /// Ring edges θ_0 = 0 < … < θ_{n_θ} = π, radians.
-    pub edges: Vec<f32>,
+    pub(super) edges: Vec<f32>,
     /// Unit directions (of travel of the light L1 carries), ring-major: m = i·n_φ + j.
-    pub dirs: Vec<Vec3>,
+    pub(super) dirs: Vec<Vec3>,
     /// Exact solid angle of each cell, sr.
-    pub solid_angle: Vec<f32>,
+    pub(super) solid_angle: Vec<f32>,
     axis: Vec3,
 }
 
@@ -71,7 +74,8 @@ impl Cdf {
     }
 
     /// θ with C_β(θ) = u: the scattering angle at cumulative fraction u of the phase function.
-    pub(super) fn invert_phase(&self, u: f64) -> f64 {
+    #[cfg(test)]
+    fn invert_phase(&self, u: f64) -> f64 {
         let i = self.frac.partition_point(|&f| f < u).clamp(1, self.frac.len() - 1);
         let (a, b) = (self.frac[i - 1], self.frac[i]);
         let w = if b > a {
@@ -107,7 +111,7 @@ impl Directions {
     /// The grid about `axis` (the sun's refracted beam), ring edges from `iop`'s phase function
     /// (the band in the middle of the spectrum stands for all: the Petzold shape is the same
     /// at every wavelength, only the molecular share changes).
-    pub fn new(axis: Vec3, iop: &Iop, n_theta: usize, n_phi: usize) -> Directions {
+    pub(super) fn new(axis: Vec3, iop: &Iop, n_theta: usize, n_phi: usize) -> Directions {
         let cdf = Cdf::new(iop);
         let mut edges: Vec<f32> = (0..=n_theta)
             .map(|i| cdf.invert(i as f64 / n_theta as f64) as f32)
@@ -137,17 +141,14 @@ impl Directions {
         }
     }
 
-    pub fn len(&self) -> usize {
+    /// n_d.
+    pub(super) fn len(&self) -> usize {
         self.dirs.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.dirs.is_empty()
     }
 
     /// ∫ over cell m of β(axis·ω) dω for a VSF symmetric about the axis: the ring's share of
     /// the first scattering of a beam along the axis, split evenly over its n_φ cells.
-    pub fn sun_weight(&self, m: usize, iop: &Iop) -> f32 {
+    pub(super) fn sun_weight(&self, m: usize, iop: &Iop) -> f32 {
         let i = m / self.n_phi;
         let (a, b) = (self.edges[i] as f64, self.edges[i + 1] as f64);
         let steps = 256;
@@ -176,16 +177,12 @@ impl Directions {
         (sum / self.n_phi as f64) as f32
     }
 
-    pub fn axis(&self) -> Vec3 {
-        self.axis
-    }
-
     /// ∫ over every cell m of β(ω·v) dω for a direction v to the eye, leaving out the cone of
     /// half-angle `cone` about v (the peak pass integrates it analytically): `sub` × `sub`
     /// midpoint sub-cells per cell in (θ, φ) about the grid's axis. Outside the cone β(ω·v)
     /// is smooth on the sub-cells' scale, and the sub-cells resolve the smallest cells near the
     /// axis, whose luminance (the sun's forward-scattered light) is the largest.
-    pub fn cell_quadrature(&self, iop: &Iop, v: Vec3, sub: usize, cone: f32) -> Vec<f32> {
+    pub(super) fn cell_quadrature(&self, iop: &Iop, v: Vec3, sub: usize, cone: f32) -> Vec<f32> {
         let (u, w) = frame(self.axis);
         let dphi = std::f32::consts::TAU / self.n_phi as f32;
         let cos_cone = cone.cos();
@@ -216,12 +213,13 @@ impl Directions {
     }
 
     /// ∫ of β over the cone of half-angle `cone` about the forward direction (m⁻¹).
-    pub fn peak_scattering(iop: &Iop, cone: f32) -> f32 {
+    pub(super) fn peak_scattering(iop: &Iop, cone: f32) -> f32 {
         iop.b * Cdf::new(iop).fraction(cone as f64) as f32
     }
 
     /// The cell m containing direction ω.
-    pub fn cell_of(&self, w: Vec3) -> usize {
+    #[cfg(test)]
+    fn cell_of(&self, w: Vec3) -> usize {
         let th = w.dot(self.axis).clamp(-1.0, 1.0).acos();
         let i = self.edges.partition_point(|&e| e <= th).clamp(1, self.n_theta) - 1;
         let (u, v) = frame(self.axis);
@@ -234,8 +232,10 @@ impl Directions {
     /// v sampled by its own cumulative distribution (`rings` × `azimuths` stratified directions,
     /// each carrying b / count), each direction credited to its cell. The sum over the cells is
     /// b exactly, however sharp the forward peak.
-    /// Scattering within `cone` of v is left out: [`peak_term`](super) integrates it analytically.
-    pub fn cell_integrals(&self, iop: &Iop, v: Vec3, rings: usize, azimuths: usize, cone: f32) -> Vec<f32> {
+    /// Scattering within `cone` of v is left out (`peak.rs` integrates it analytically). A check
+    /// of [`Directions::cell_quadrature`], which the VSF map's table uses.
+    #[cfg(test)]
+    fn cell_integrals(&self, iop: &Iop, v: Vec3, rings: usize, azimuths: usize, cone: f32) -> Vec<f32> {
         let cdf = Cdf::new(iop);
         let mut out = vec![0f32; self.len()];
         let (a, b) = frame(v);

@@ -1,39 +1,60 @@
-//! §3 — the colour of the sea with second-order scattering by scattering maps (Iwasaki,
-//! Dobashi & Nishita, "A Volume Rendering Approach for Sea Surfaces Taking into Account Second
-//! Order Scattering Using Scattering Maps", Volume Graphics 2003; thesis §3.1, Eq. (1)).
+//! §3 — the colour of the sea with single and second-order scattering by scattering maps
+//! (Iwasaki, Dobashi & Nishita, "A Volume Rendering Approach for Sea Surfaces Taking into
+//! Account Second Order Scattering Using Scattering Maps", Volume Graphics 2003; thesis §3.1).
 //!
-//! The light reaching the eye from the sea, per band: the sun and sky reflected at the wavy
-//! surface (Fresnel; as the foundation scene), plus, refracted out of the water with its
-//! Fresnel transmittance T and the n² radiance change (L_air = T L_water / n²; L/n² is invariant
-//! along a refracted ray), the light scattered once and twice in the water along the refracted
-//! viewing ray, and the light reflected by the floor. The scene model (beams in the water,
-//! bathymetry, closed forms) is [`model`]; the direction grid and the sin θ weight of Eq. (1)
-//! are derived in [`directions`]; the precomputed tables are [`tables`].
+//! Per band, the radiance reaching the eye from the sea is the sun and the sky reflected at the
+//! wavy surface (Fresnel R), plus, refracted out with T = 1 − R and the n² radiance change
+//! (L/n² is invariant along a refracted ray), the light scattered once and twice in the water
+//! along the refracted viewing ray and the light reflected by the floor:
 //!
-//! **The method, as passes** (per group of four bands; `glsl/sea_colour/`):
-//! 1. *Sample points* (CPU, per frame): at every surface grid vertex the viewing ray is refracted
-//!    with the vertex normal; the vertex, its refracted direction and its distance to the floor
-//!    are uploaded as textures (the sample point on plane k is V + t (V.z + z_k)/(−t.z)). Every
-//!    map below is a texture on this grid, one tile per sample plane in an atlas.
-//! 2. *Single scattering maps* (`single.frag`, one instance per plane):
-//!    J1 = Σ_j β(ω_j·(−t)) E_j e^{−c z_k/μ_j}.
-//! 3. *Scattering maps, Eq. (1)* (`second.frag`, K × n_d instances, additive blending into an
-//!    RGBA32F accumulation target): for each direction m the luminance map L1(z_k, ω_m) ΔΩ_m —
-//!    looked up in the precomputed luminance table by the path length back to the surface or,
-//!    for light coming up, to the floor, |P_k Q_P|, from the precomputed distance table — times
-//!    the VSF map β(α′(ω_m)).
-//! 4. *Attenuation maps* (`attenuation.frag`): G(z_k) = e^{−c s_k} integrated over the slab of the
-//!    view ray plane k stands for (so the maps' sum is the view-ray integral), 0 below the floor;
-//!    both scattering atlases are then multiplied by it with blending (DST_COLOR, ZERO).
-//! 5. *Image* (`image.frag`): the surface mesh, reflection per pixel, and the scattering maps
-//!    of all planes summed at the pixel's grid position, plus the floor hit by the pixel's own
-//!    refracted ray, attenuated.
-pub mod directions;
-mod frame;
+//!   L = R (L_sky + L_sun) + T/n² [ ∫ G(z) (J1 + J2)(z) ds + L_floor ]
+//!
+//! The view-ray integral is sampled on K sample planes at depths z_k = (k + ½) Δz, and at the
+//! sample point P_k the second order is Eq. (1):
+//!
+//!   L2(z_k) ≈ G(z_k) Σ_{m=1}^{n_d} β(α′(ω_m)) L1(z_k, ω_m) ΔΩ_m,   G(z_k) = e^{−c z_k sec θ_ji}
+//!
+//! β the volume scattering function (m⁻¹ sr⁻¹), α′ the angle between ω_m and the way to the
+//! eye, L1 the single-scattered radiance arriving from direction cell m (W m⁻² sr⁻¹ nm⁻¹), ΔΩ_m
+//! the cell's solid angle (sr: the sin θ Δθ Δφ weight, derived in `directions.rs`), c the beam
+//! attenuation (m⁻¹), θ_ji the refracted ray's angle from the vertical. The scene model (beams
+//! in the water, bathymetry, closed forms, shared with the CPU reference) is [`model`]; the
+//! precomputed tables are `tables.rs`.
+//!
+//! **Parameters** (`[sea_colour]`, [`crate::scene::SeaColourParams`]): `planes` K; `spacing` Δz
+//! (metres; at most 0.1/c_min); `n_theta` × `n_phi` = n_d directions; `sky_theta` × `sky_phi` sky
+//! beams; `table_grid` (the distance table's points per side); `table_lengths` (the luminance
+//! table's path lengths); `map_stride` (map texels every that many surface grid vertices).
+//!
+//! **The passes** (per group of four bands; one file each, shaders in `glsl/sea_colour/`):
+//! 1. `samples.rs` — the sample points (CPU): every map texel's refracted viewing ray.
+//! 2. `single.rs` — the single-scattering maps J1 of every plane.
+//! 3. `second.rs` — Eq. (1): luminance map × VSF map per direction, accumulated (ONE, ONE);
+//!    `peak.rs` adds the forward peak of β around the way to the eye.
+//! 4. `attenuation.rs` — the attenuation maps G(z_k) over each plane's slab, and both
+//!    scattering atlases multiplied by them by blending (DST_COLOR, ZERO).
+//! 5. `integrate.rs` — the planes' maps summed into one map on the surface grid; `image.rs` —
+//!    the surface mesh: reflection, the integrated scattering, the floor.
+//!
+//! `pipeline.rs` runs them ([`SeaColour`]); `data.rs` builds the scene's tables, `kept.rs`
+//! keeps what a new scene leaves unchanged; `dump.rs` writes the maps (`--dump-maps`).
+mod attenuation;
+mod data;
+mod directions;
+mod dump;
+mod floor;
+mod image;
+mod integrate;
+mod kept;
+mod maps;
 pub mod model;
+mod peak;
 mod pipeline;
-mod present;
+mod samples;
 mod scattering;
-pub mod tables;
+mod second;
+mod single;
+mod tables;
 
-pub use pipeline::{check_scene, Scattering, SeaColour};
+pub use pipeline::{check_scene, SeaColour};
+pub use scattering::Scattering;

@@ -33,7 +33,7 @@ pub struct WaterLight {
 
 /// The refracted direction of travel of light from zenith angle θ, azimuth φ (toward the
 /// light), and cos θ′.
-pub fn refracted_beam(theta: f32, phi: f32, n: f32) -> (Vec3, f32) {
+fn refracted_beam(theta: f32, phi: f32, n: f32) -> (Vec3, f32) {
     let s = theta.sin() / n;
     let mu = (1.0 - s * s).max(0.0).sqrt();
     (Vec3::new(-s * phi.cos(), -s * phi.sin(), -mu), mu)
@@ -88,6 +88,7 @@ pub fn water_lights(scene: &Scene, light: &Lighting, n_path: f32, sky_theta: usi
 /// The sea floor.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Bathymetry {
+    /// No floor: deep water.
     Infinite,
     /// Depth D (metres) everywhere.
     Constant(f32),
@@ -96,15 +97,21 @@ pub enum Bathymetry {
     /// depth(x) = clamp(d0 + tan(slope) (x − origin)·u, d_min, d_max), u the unit direction of
     /// increasing depth.
     Slope {
+        /// Where the depth is d0, metres.
         origin: Vec2,
+        /// Depth at the origin, metres.
         d0: f32,
+        /// tan(slope) u: depth gained per metre along x and y.
         gradient: Vec2,
+        /// Shallowest depth, metres.
         d_min: f32,
+        /// Deepest depth, metres.
         d_max: f32,
     },
 }
 
 impl Bathymetry {
+    /// The scene's `[bottom]`.
     pub fn from_scene(bottom: &crate::scene::Bottom) -> Bathymetry {
         use crate::scene::Bottom;
         match *bottom {
@@ -130,7 +137,7 @@ impl Bathymetry {
     }
 
     /// Depth under the mean surface at (x, y) (positive, metres); None for infinite.
-    pub fn depth(&self, x: f32, y: f32) -> Option<f32> {
+    fn depth(&self, x: f32, y: f32) -> Option<f32> {
         match *self {
             Bathymetry::Infinite => None,
             Bathymetry::Constant(d) => Some(d),

@@ -9,10 +9,10 @@ use super::model::{l1_path_integral, Bathymetry, WaterLight};
 use crate::optics::water::Iop;
 
 /// Entries of the VSF table over u = sin(θ/2) (θ ≈ 2u near the forward peak: 0.11° steps).
-pub const VSF_ENTRIES: usize = 1024;
+pub(super) const VSF_ENTRIES: usize = 1024;
 
 /// β(θ) for four bands (RGBA) at u = sin(θ/2) = i / (N − 1), i.e. cos θ = 1 − 2u².
-pub fn vsf_table(iops: &[Iop; 4]) -> Vec<f32> {
+pub(super) fn vsf_table(iops: &[Iop; 4]) -> Vec<f32> {
     let mut out = Vec::with_capacity(VSF_ENTRIES * 4);
     for i in 0..VSF_ENTRIES {
         let u = i as f32 / (VSF_ENTRIES - 1) as f32;
@@ -22,19 +22,15 @@ pub fn vsf_table(iops: &[Iop; 4]) -> Vec<f32> {
     out
 }
 
-/// The cell-averaged VSF table: β̄(α, r) = the mean of β over a spherical cap of angular radius
-/// r whose centre is at angle α from the scattering direction. A direction cell of Eq. (1)
-/// stands for all of its directions, so the VSF map holds β averaged over the cell (as a cap of
-/// the same solid angle) rather than at its centre: without this, a forward peak falling
-/// between cell centres is missed or, falling on one, spikes. Layout: column i ↔ u = sin(α/2)
-/// = i/(N−1), row j ↔ r = R_MAX · j/(M−1); four bands in RGBA.
-pub const CAP_ANGLES: usize = 256;
-pub const CAP_RADII: usize = 24;
-/// Largest cell radius the table covers (larger cells are clamped to it).
-pub const CAP_R_MAX: f32 = 0.6;
+/// Largest cell radius [`cap_average`] is asked for, radians (larger cells are clamped to it).
+const CAP_R_MAX: f32 = 0.6;
 
-/// Mean of `f(cos γ)` over a cap of radius r centred at angle α from the pole.
-pub fn cap_average(f: impl Fn(f32) -> f32, alpha: f32, r: f32) -> f32 {
+/// Mean of `f(cos γ)` over a cap of radius r centred at angle α from the pole: for f = β, the
+/// cell-averaged β̄(α, r). A direction cell of Eq. (1) stands for all of its directions, so a
+/// sky beam's first scattering into it is β averaged over the cell (as a cap of the same solid
+/// angle) rather than at its centre: a forward peak falling between cell centres is otherwise
+/// missed or, falling on one, spikes.
+fn cap_average(f: impl Fn(f32) -> f32, alpha: f32, r: f32) -> f32 {
     if r <= 1e-6 {
         return f(alpha.cos());
     }
@@ -54,38 +50,23 @@ pub fn cap_average(f: impl Fn(f32) -> f32, alpha: f32, r: f32) -> f32 {
 }
 
 /// The radius of the cap with solid angle ω: ω = 2π (1 − cos r).
-pub fn cap_radius(omega: f32) -> f32 {
+pub(super) fn cap_radius(omega: f32) -> f32 {
     (1.0 - omega / std::f32::consts::TAU).clamp(-1.0, 1.0).acos()
-}
-
-pub fn cap_vsf_table(iops: &[Iop; 4]) -> Vec<f32> {
-    let mut out = vec![0f32; CAP_ANGLES * CAP_RADII * 4];
-    for j in 0..CAP_RADII {
-        let r = CAP_R_MAX * j as f32 / (CAP_RADII - 1) as f32;
-        for i in 0..CAP_ANGLES {
-            let u = i as f32 / (CAP_ANGLES - 1) as f32;
-            let alpha = 2.0 * u.asin();
-            for (b, iop) in iops.iter().enumerate() {
-                out[(j * CAP_ANGLES + i) * 4 + b] = cap_average(|c| iop.vsf(c), alpha, r);
-            }
-        }
-    }
-    out
 }
 
 /// Directions to the eye covered by the cell-integrated VSF table: |v.xy| ≤ V_RADIUS (the
 /// refracted view directions from above lie within 48.6° of the vertical, sin = 0.75).
-pub const V_RADIUS: f32 = 0.8;
+pub(super) const V_RADIUS: f32 = 0.8;
 
 /// Half-angle of the second scattering's forward peak about the direction to the eye that
 /// the peak pass integrates analytically (the cells integrate the rest of β), radians (12°).
-pub const PEAK_CONE: f32 = 0.2094;
+pub(super) const PEAK_CONE: f32 = 0.2094;
 
 /// The VSF map's table: for each cell m and direction to the eye v on an nv × nv grid over
 /// v.xy ∈ [−V_RADIUS, V_RADIUS]² (v.z > 0), ∫_cell β(ω·v) dω per band (RGBA), leaving out the
 /// peak cone (`Directions::cell_quadrature`). Row m·nv + j, column i. Directions beyond the
 /// refraction cone are clamped to its rim.
-pub fn cell_vsf_table(dirs: &Directions, iops: &[Iop; 4], nv: usize) -> Vec<f32> {
+pub(super) fn cell_vsf_table(dirs: &Directions, iops: &[Iop; 4], nv: usize) -> Vec<f32> {
     let nd = dirs.len();
     let mut out = vec![0f32; nd * nv * nv * 4];
     let points: Vec<(usize, usize)> = (0..nv).flat_map(|j| (0..nv).map(move |i| (i, j))).collect();
@@ -125,7 +106,7 @@ pub fn cell_vsf_table(dirs: &Directions, iops: &[Iop; 4], nv: usize) -> Vec<f32>
 
 /// The beams as a 2-row texture: row 0 (direction of travel, μ), row 1 the irradiance of the
 /// group's four bands.
-pub fn beam_texture(beams: &[WaterLight], group: usize, nbands: usize) -> Vec<f32> {
+pub(super) fn beam_texture(beams: &[WaterLight], group: usize, nbands: usize) -> Vec<f32> {
     let mut out = vec![0f32; beams.len().max(1) * 2 * 4];
     let w = beams.len().max(1);
     for (j, b) in beams.iter().enumerate() {
@@ -138,7 +119,7 @@ pub fn beam_texture(beams: &[WaterLight], group: usize, nbands: usize) -> Vec<f3
 }
 
 /// The path-length parameter of the luminance table: u = L / (L + scale), u = 1 at L = ∞.
-pub fn length_of(u: f32, scale: f32) -> f32 {
+fn length_of(u: f32, scale: f32) -> f32 {
     if u >= 1.0 {
         f32::INFINITY
     } else {
@@ -147,7 +128,7 @@ pub fn length_of(u: f32, scale: f32) -> f32 {
 }
 
 /// Largest value the luminance table holds (a finite cap for columns past the physical path).
-pub const TABLE_MAX: f32 = 1e30;
+const TABLE_MAX: f32 = 1e30;
 
 /// The luminance table for four bands: row k·n_d + m, column i ↔ L = length_of(i/(N−1)):
 ///   Σ_j E_j W_jm ∫_0^L e^{−c (z_k + l ω_m.z)/μ_j} e^{−c l} dl
@@ -155,7 +136,7 @@ pub const TABLE_MAX: f32 = 1e30;
 /// grid's axis), and the cap-averaged β times ΔΩ_m for the sky's beams. This is L1(z_k, ω_m),
 /// the radiance arriving from cell m averaged over the cell, for the luminance map of Eq. (1).
 #[allow(clippy::too_many_arguments)]
-pub fn l1_table(
+pub(super) fn l1_table(
     dirs: &Directions,
     beams: &[WaterLight],
     iops: &[Iop; 4],
@@ -214,14 +195,19 @@ pub fn l1_table(
 /// up from the floor): a G×G grid of points over `[min, max]` on the plane, row k·n_d + m,
 /// column gy·G + gx; 1e30 where the path never meets the floor. Constant depth and infinite
 /// water need no grid (G = 1, exact).
-pub struct FloorTable {
-    pub g: usize,
-    pub min: Vec2,
-    pub max: Vec2,
-    pub data: Vec<f32>,
+pub(super) struct FloorTable {
+    /// Grid points G per side.
+    pub(super) g: usize,
+    /// The grid's corners, metres.
+    pub(super) min: Vec2,
+    pub(super) max: Vec2,
+    /// Distances, metres.
+    pub(super) data: Vec<f32>,
 }
 
-pub fn floor_table(
+/// The distance table of `bathy` for `dirs` on the planes at `depths` (metres), on a `g` × `g`
+/// grid over [`min`, `max`] (two threads).
+pub(super) fn floor_table(
     bathy: &Bathymetry,
     dirs: &Directions,
     depths: &[f32],
