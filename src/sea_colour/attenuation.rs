@@ -91,7 +91,7 @@ impl AttenuationMaps {
             PassDesc {
                 name: NAME,
                 thesis: THESIS,
-                target: &self.atlas,
+                target: &*self.atlas,
                 clear: Clear::ALL,
                 state: STATE,
             },

@@ -130,7 +130,7 @@ impl ImagePass {
         let desc = |name, clear, state| PassDesc {
             name,
             thesis: THESIS,
-            target: &self.image,
+            target: &*self.image,
             clear,
             state,
         };

@@ -83,7 +83,7 @@ impl Integration {
             PassDesc {
                 name: NAME,
                 thesis: THESIS,
-                target: &self.integrated,
+                target: &*self.integrated,
                 clear: Clear::ALL,
                 state: STATE,
             },

@@ -84,7 +84,7 @@ impl SingleMaps {
             PassDesc {
                 name: NAME,
                 thesis: THESIS,
-                target: &self.atlas,
+                target: &*self.atlas,
                 clear: Clear::ALL,
                 state: STATE,
             },
