@@ -4,33 +4,67 @@
 //! Calculation of Optical Effects from Water" (University of Tokyo), on OpenGL 3.3+ core
 //! through EGL or OSMesa, with a CPU reference for every effect.
 //!
+//! Rendering a preset to PNG (and its scene-referred EXR):
+//!
+//! ```no_run
+//! use std::path::Path;
+//! use waterlight::{BackendChoice, Context, Pipeline, RenderOptions, Scene};
+//!
+//! let scene = Scene::load("fig3a")?; // a preset name or a scene file
+//! let ctx = Context::new(BackendChoice::Auto)?;
+//! let pipeline = Pipeline::new(&ctx, &scene)?;
+//! let opts = RenderOptions::default(); // §3: single and second-order scattering
+//! let rendered = pipeline.render(&ctx, &opts)?;
+//! waterlight::write_png(Path::new("fig3a.png"), &rendered.image, &scene.image.display())?;
+//! waterlight::write_exr(Path::new("fig3a.exr"), &rendered.image)?;
+//! // The CPU ground truth of the same scene, and the GPU image's error against it.
+//! let (reference, _) = waterlight::reference::render(&scene, opts.scattering, false)?;
+//! println!("{}", waterlight::compare(&rendered.image, &reference)?);
+//! # Ok::<(), waterlight::Error>(())
+//! ```
+//!
+//! The crate root holds that path: [`Scene`] (from a file, [`Scene::from_file`]; from TOML
+//! text, [`Scene::from_toml`]; by preset name or path, [`Scene::load`]; the presets,
+//! [`PRESETS`]), the GL [`Context`], the [`Pipeline`] a scene asks for and its
+//! [`RenderOptions`], the [`Section`] interface every method implements with the
+//! [`GroupSink`] it draws into ([`ReadBack`] to memory, or a sink of the caller's), the
+//! [`Image`] with its writers and readers, [`compare`] against a reference, and
+//! [`reference::render`], the CPU reference of any scene.
+//!
 //! | thesis | module | glsl | presets | tests |
 //! |---|---|---|---|---|
 //! | foundation: Fresnel reflection, refracted bottom view | [`above_water`] | `glsl/above_water/` | `surface` | `tests/above_water.rs` |
 //! | accumulation buffer, blending, stencil (§2) | [`gl`] | `glsl/common/` | — | `tests/gl_layer.rs` |
-//! | §3 sea colour, scattering maps, Eq. (1) | [`sea_colour`] | `glsl/sea_colour/` | `fig3a`, `fig3b`, `fig3c` | `tests/sea_colour.rs`, `tests/sea_colour_reference.rs` |
+//! | §3 sea colour, scattering maps, Eq. (1) | [`sea_colour`] | `glsl/sea_colour/` | `fig3a`, `fig3b`, `fig3c` | `tests/sea_colour.rs`, `tests/sea_colour_reference.rs`, `tests/sea_colour_range.rs` |
 //! | §4 shafts and caustics under water | [`underwater`], [`illumination`] | `glsl/underwater/` | `fig8a`, `fig8b` | `tests/underwater.rs`, `tests/underwater_presets.rs`, `tests/illumination.rs` |
-//! | §5 caustics seen from above | `surface_caustics` (+ `surface::ripples`, `reference::surface_caustics`) | `glsl/surface_caustics/` | `fig12a`, `fig12b` | `tests/surface_caustics.rs` |
+//! | §4 and §5 shared: band optics, shadow frame, figure 7's stencil caustics, culling, batching | [`water_light`] | `glsl/water_light/` | `fig8a`, `fig8b`, `fig12a`, `fig12b` | `tests/underwater.rs`, `tests/underwater_presets.rs`, `tests/surface_caustics.rs` |
+//! | §5 caustics seen from above | [`surface_caustics`] (+ [`surface::ripples`], [`reference::surface_caustics`]) | `glsl/surface_caustics/` | `fig12a`, `fig12b` | `tests/surface_caustics.rs` |
+//! | below every section: timing, band groups, shared uniforms, the [`Section`] interface | [`kit`] | `glsl/common/` | every preset | unit tests in `src/kit/` |
+//! | above every section: the dispatcher | [`pipeline`] | — | every preset | `tests/cli.rs`, `tests/fuzz_scenes.rs`, `tests/fuzz_corpus.rs` |
+//! | scenes: files, presets, objects cut at the waterline, floor depth | [`scene`], [`scene::geometry`] | — | every preset | `tests/scene_files.rs`, unit tests in `src/scene/` |
 //!
 //! Shared physics: [`optics`] (Snell, Fresnel, water IOPs, phase functions, spectra → colour,
-//! sun and sky) and [`surface`] (height fields and the grid mesh). Scenes: [`scene`]. Output:
-//! [`output`] (PNG display-referred, EXR scene-referred, JSON stats). Ground truth:
-//! [`reference`](mod@reference). CPU work split over the cores: [`parallel`].
+//! sun and sky) and [`surface`] (height fields and the grid mesh). Output: [`output`] (PNG
+//! display-referred, EXR scene-referred, JSON stats). Ground truth:
+//! [`reference`](mod@reference).
 //!
 //! Coordinates: z up, the mean water surface is z = 0, water below. Units: metres, m⁻¹,
 //! nanometres, W m⁻² nm⁻¹ (irradiance) and W m⁻² sr⁻¹ nm⁻¹ (spectral radiance).
 #![deny(unsafe_code)]
+#![warn(missing_docs)]
 
 pub mod above_water;
+#[doc(hidden)]
 pub mod bench;
+#[doc(hidden)]
 pub mod cli;
 pub mod gl;
 pub mod illumination;
 pub mod kit;
-pub mod memory;
+pub(crate) mod memory;
 pub mod optics;
 pub mod output;
-pub mod parallel;
+pub(crate) mod parallel;
 pub mod pipeline;
 pub mod reference;
 pub mod scene;
@@ -40,17 +74,29 @@ pub mod surface_caustics;
 pub mod underwater;
 pub mod water_light;
 
+pub use gl::{BackendChoice, Context};
+pub use kit::{Discard, GroupSink, ReadBack, Rendered, Section, Timer};
+pub use output::{compare, heatmap, read_exr, read_png_rgb8, write_exr, write_png, DiffStats, Display, Image, ToneMap};
+pub use pipeline::{Pipeline, RenderOptions};
+pub use scene::presets::{Preset, PRESETS};
+pub use scene::{Scene, SceneError};
+
 /// Every error the library returns, by layer.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
+    /// The GL layer: no context, a shader that does not compile, a GL error after a pass.
     #[error(transparent)]
     Gl(#[from] gl::GlError),
+    /// A scene file or text that does not parse or is out of range.
     #[error(transparent)]
     Scene(#[from] scene::SceneError),
+    /// A water surface that cannot be built or simulated (see [`surface::SurfaceError`]).
     #[error(transparent)]
     Surface(#[from] surface::SurfaceError),
+    /// Reading or writing an image or JSON file.
     #[error(transparent)]
     Output(#[from] output::OutputError),
+    /// A scene the method cannot render (the message says what and why).
     #[error("{0}")]
     Unsupported(String),
     /// The last line of defence: a render that produced NaN or infinite pixels is refused,
@@ -61,11 +107,17 @@ pub enum Error {
          (a defect: please report the scene)"
     )]
     NonFinite {
+        /// Which image: "the GPU image", "the reference image", …
         what: &'static str,
+        /// The scene's name.
         scene: String,
+        /// Pixels with a NaN or infinite channel.
         count: usize,
+        /// Pixels in the image.
         total: usize,
     },
+    /// A request the command line cannot satisfy (an output folder that does not exist, an
+    /// option for another method).
     #[error("{0}")]
     Usage(String),
 }

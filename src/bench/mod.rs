@@ -232,7 +232,7 @@ fn reference_run(
     let gpu_small = Pipeline::new(ctx, &small)?.render(ctx, &opts)?;
     let t0 = Instant::now();
     let (reference, reference_spectral) =
-        crate::cli::reference_image(&small, crate::sea_colour::Scattering::Double, false)?;
+        crate::reference::render(&small, crate::sea_colour::Scattering::Double, false)?;
     let ms_measured = t0.elapsed().as_secs_f64() * 1e3;
     let d = compare(&gpu_small.image, &reference)?;
     let scale = (scene.image.width * scene.image.height) as f64 / (reference_size.0 * reference_size.1) as f64;

@@ -15,7 +15,7 @@ use crate::Error;
 mod frames;
 mod render;
 mod run;
-pub use run::{reference_image, run, write_side_by_side};
+pub use run::{run, write_side_by_side};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -203,9 +203,5 @@ pub fn render_gpu(ctx: &Context, scene: &Scene) -> Result<Rendered, Error> {
 }
 
 pub fn display_of(scene: &Scene) -> Display {
-    Display {
-        exposure: scene.image.exposure,
-        tonemap: scene.image.tonemap,
-        white: scene.image.white,
-    }
+    scene.image.display()
 }

@@ -4,7 +4,6 @@ use crate::kit::spectral_to_image;
 use crate::output::{self, Display, Image};
 use crate::pipeline::{Pipeline, RenderOptions};
 use crate::scene::{presets, PipelineKind, Scene};
-use crate::sea_colour::Scattering;
 use crate::Error;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -50,7 +49,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             check_formats(&[(Some(&exr), "exr", "--exr"), (output.as_ref(), "png", "-o/--output")])?;
             check_outputs(&[Some(&exr), output.as_ref(), multiple.as_ref()])?;
             let t0 = Instant::now();
-            let (image, _) = reference_image(&scene, scattering, true)?;
+            let (image, _) = crate::reference::render(&scene, scattering, true)?;
             output::write_exr(&exr, &image)?;
             if let Some(p) = &output {
                 output::write_png(p, &image, &display_of(&scene))?;
@@ -107,7 +106,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             let gpu = pipeline.render(&ctx, &opts)?;
             let gpu_ms = t0.elapsed().as_secs_f64() * 1e3;
             let t1 = Instant::now();
-            let (reference, _) = reference_image(&scene, scattering, true)?;
+            let (reference, _) = crate::reference::render(&scene, scattering, true)?;
             let ref_ms = t1.elapsed().as_secs_f64() * 1e3;
             let d = output::compare(&gpu.image, &reference)?;
             println!(
@@ -216,41 +215,6 @@ pub fn run(cli: Cli) -> Result<(), Error> {
                 output::write_png(p, &hm, &Display::default())?;
             }
             Ok(())
-        }
-    }
-}
-
-/// The CPU reference for the scene's pipeline (linear sRGB image, spectral values).
-/// An image with any NaN or infinite pixel is an error, never returned.
-pub fn reference_image(scene: &Scene, scattering: Scattering, progress: bool) -> Result<(Image, Vec<f32>), Error> {
-    let (image, spectral) = reference_image_unchecked(scene, scattering, progress)?;
-    crate::kit::check_finite("the reference image", &scene.name, &image)?;
-    Ok((image, spectral))
-}
-
-fn reference_image_unchecked(
-    scene: &Scene,
-    scattering: Scattering,
-    progress: bool,
-) -> Result<(Image, Vec<f32>), Error> {
-    Pipeline::check(scene)?;
-    match scene.pipeline {
-        PipelineKind::Surface => crate::reference::above_water::render(scene, progress),
-        PipelineKind::SeaColour => {
-            let opts = crate::reference::sea_colour::ReferenceOptions {
-                progress,
-                ..Default::default()
-            };
-            let r = crate::reference::sea_colour::render(scene, &opts)?;
-            let [s1, s2] = scattering.weights().map(|w| w > 0.0);
-            let total = r.total(s1, s2);
-            Ok((spectral_to_image(r.width, r.height, &scene.bands, &total), total))
-        }
-        PipelineKind::Underwater => crate::reference::underwater::render(scene, progress),
-        PipelineKind::SurfaceCaustics => {
-            let mut scene = scene.clone();
-            crate::surface_caustics::animate::at_time(&mut scene)?;
-            crate::reference::surface_caustics::render(&scene, progress)
         }
     }
 }

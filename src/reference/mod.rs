@@ -9,6 +9,47 @@ pub mod underwater;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
+use crate::kit::spectral_to_image;
+use crate::output::Image;
+use crate::scene::{PipelineKind, Scene};
+use crate::sea_colour::Scattering;
+
+/// The CPU reference of `scene` for the method its `pipeline` names, with each reference's
+/// default settings: the linear sRGB image (W m⁻² sr⁻¹, luminous-weighted, row 0 at the top)
+/// and the spectral radiance it was made from (W m⁻² sr⁻¹ nm⁻¹, the scene's bands per pixel,
+/// row 0 at the top). `scattering` picks §3's orders (single, second, both; ignored by the
+/// other methods); `progress` shows a progress bar on a terminal. The scene is checked as
+/// [`crate::Pipeline::check`] checks it, and an image with any NaN or infinite pixel is an
+/// error ([`crate::Error::NonFinite`]), never returned.
+pub fn render(scene: &Scene, scattering: Scattering, progress: bool) -> Result<(Image, Vec<f32>), crate::Error> {
+    let (image, spectral) = render_unchecked(scene, scattering, progress)?;
+    crate::kit::check_finite("the reference image", &scene.name, &image)?;
+    Ok((image, spectral))
+}
+
+fn render_unchecked(scene: &Scene, scattering: Scattering, progress: bool) -> Result<(Image, Vec<f32>), crate::Error> {
+    crate::pipeline::Pipeline::check(scene)?;
+    match scene.pipeline {
+        PipelineKind::Surface => above_water::render(scene, progress),
+        PipelineKind::SeaColour => {
+            let opts = sea_colour::ReferenceOptions {
+                progress,
+                ..Default::default()
+            };
+            let r = sea_colour::render(scene, &opts)?;
+            let [s1, s2] = scattering.weights().map(|w| w > 0.0);
+            let total = r.total(s1, s2);
+            Ok((spectral_to_image(r.width, r.height, &scene.bands, &total), total))
+        }
+        PipelineKind::Underwater => underwater::render(scene, progress),
+        PipelineKind::SurfaceCaustics => {
+            let mut scene = scene.clone();
+            crate::surface_caustics::animate::at_time(&mut scene)?;
+            surface_caustics::render(&scene, progress)
+        }
+    }
+}
+
 /// A progress bar of `len` `unit`s (hidden where stderr is not a terminal), or none.
 pub fn progress_bar(show: bool, len: usize, what: &str, unit: &str) -> Option<ProgressBar> {
     show.then(|| {

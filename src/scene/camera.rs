@@ -4,38 +4,58 @@
 //! top, NDC y = 1 − 2 (row + ½) / height.
 use glam::{Mat4, Vec3};
 
+/// How the camera maps directions to the image.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Projection {
-    /// Vertical field of view, radians.
-    Perspective { fov_y: f32 },
-    /// Height of the view in metres.
-    Orthographic { height: f32 },
+    /// A pinhole camera.
+    Perspective {
+        /// Vertical field of view, radians.
+        fov_y: f32,
+    },
+    /// Parallel rays along the view direction.
+    Orthographic {
+        /// Height of the view, metres.
+        height: f32,
+    },
 }
 
+/// The camera (`[camera]`), world space, metres.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Camera {
+    /// Perspective or orthographic.
     pub projection: Projection,
+    /// Eye position, metres.
     pub position: Vec3,
+    /// The point the camera looks at, metres.
     pub look_at: Vec3,
+    /// Up direction (not parallel to the view direction; need not be unit).
     pub up: Vec3,
+    /// Near clip distance, metres.
     pub near: f32,
+    /// Far clip distance, metres.
     pub far: f32,
 }
 
 /// The camera's orthonormal frame and image-plane half extents, as uniforms.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CameraFrame {
+    /// Eye position, metres.
     pub position: Vec3,
+    /// Unit view direction.
     pub forward: Vec3,
+    /// Unit image-right direction.
     pub right: Vec3,
+    /// Unit image-up direction.
     pub up: Vec3,
     /// Half width and half height of the image plane: at distance 1 (perspective, i.e. tan of
     /// the half angles) or in metres (orthographic).
     pub half: [f32; 2],
+    /// Whether rays are parallel (orthographic) rather than from the eye.
     pub orthographic: bool,
 }
 
 impl Camera {
+    /// The orthonormal frame for an image of `aspect` = width / height.
     pub fn frame(&self, aspect: f32) -> CameraFrame {
         let forward = (self.look_at - self.position).normalize();
         let right = forward.cross(self.up).normalize();
@@ -54,6 +74,7 @@ impl Camera {
         }
     }
 
+    /// World → eye matrix (right-handed, looking down −z).
     pub fn view(&self) -> Mat4 {
         Mat4::look_at_rh(self.position, self.look_at, self.up)
     }
@@ -69,6 +90,7 @@ impl Camera {
         }
     }
 
+    /// World → GL clip space for an image of `aspect` = width / height.
     pub fn view_projection(&self, aspect: f32) -> Mat4 {
         self.projection_matrix(aspect) * self.view()
     }

@@ -7,8 +7,9 @@ use crate::scene::models::{self, TriangleMesh};
 use crate::scene::{Bottom, BottomPattern, Scene};
 
 /// Floor grid cells per side.
-pub const FLOOR_CELLS: usize = 160;
-/// The floor grid spans the surface mesh's extent grown by this factor about its centre.
+const FLOOR_CELLS: usize = 160;
+/// The floor grid spans the surface mesh's extent grown by this factor about its centre
+/// (dimensionless).
 pub const FLOOR_EXTENT: f32 = 4.0;
 /// Depth of the floor at (x, y) (positive metres), None without one.
 pub fn floor_depth(bottom: &Bottom, p: Vec2) -> Option<f32> {
@@ -43,7 +44,7 @@ pub fn floor_pattern(bottom: &Bottom, p: Vec2) -> f32 {
 /// side (fanned into triangles); each side has its own copies of the vertices, so no triangle
 /// spans both albedos. The crossing points are computed from each edge's corners in index order,
 /// so the two triangles sharing an edge cut it at the same point (no cracks).
-pub fn split_at_waterline(m: &TriangleMesh, above: f32, below: f32) -> (TriangleMesh, Vec<f32>) {
+fn split_at_waterline(m: &TriangleMesh, above: f32, below: f32) -> (TriangleMesh, Vec<f32>) {
     use std::collections::HashMap;
     let mut out = TriangleMesh::default();
     let mut albedo = Vec::new();
@@ -96,15 +97,19 @@ pub fn split_at_waterline(m: &TriangleMesh, above: f32, below: f32) -> (Triangle
     (out, albedo)
 }
 
-/// The objects (merged, with a scalar albedo per vertex) and the floor.
+/// The objects (merged, with a scalar albedo per vertex) and the floor, world space, metres.
 #[derive(Clone, Debug, Default)]
 pub struct SceneGeometry {
+    /// Every object's mesh, merged, cut at the waterline where its albedo differs below it.
     pub objects: TriangleMesh,
+    /// Lambertian albedo per vertex of `objects`.
     pub object_albedo: Vec<f32>,
+    /// The floor as a grid over [`floor_extent`], None for infinitely deep water.
     pub floor: Option<TriangleMesh>,
 }
 
 impl SceneGeometry {
+    /// The scene's objects (loaded from their models) and floor.
     pub fn build(scene: &Scene) -> Result<SceneGeometry, crate::Error> {
         SceneGeometry::build_with(scene, &models::ModelCache::default())
     }
@@ -145,7 +150,7 @@ pub fn floor_extent(scene: &Scene) -> (Vec2, Vec2) {
 }
 
 /// The floor as a `FLOOR_CELLS`² grid over [`floor_extent`].
-pub fn floor_mesh(scene: &Scene) -> Option<TriangleMesh> {
+fn floor_mesh(scene: &Scene) -> Option<TriangleMesh> {
     floor_depth(&scene.bottom, Vec2::ZERO)?;
     let (lo, hi) = floor_extent(scene);
     let (c, h) = ((lo + hi) * 0.5, (hi - lo) * 0.5);

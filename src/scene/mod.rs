@@ -28,33 +28,67 @@ use crate::surface::HeightField;
 pub use bottom::{Albedo, Bottom, BottomPattern, DepthGrid};
 pub use camera::{Camera, Projection};
 
+/// Why a scene was refused: each variant names the file (or `--size`, or the preset).
 #[derive(Debug, Error)]
 pub enum SceneError {
+    /// The TOML does not parse, or a key is unknown or of the wrong type.
     #[error("{file}: {message}")]
-    Parse { file: String, message: String },
+    Parse {
+        /// The scene file, or the preset and its file.
+        file: String,
+        /// Where (line, column, key) and what is wrong.
+        message: String,
+    },
+    /// A value out of its range.
     #[error("{file}: key `{key}`: expected {expected}, found {found}")]
     Invalid {
+        /// The scene file, or the preset and its file, or `--size`.
         file: String,
+        /// The dotted key, `camera.fov_deg`.
         key: String,
+        /// What the key takes.
         expected: String,
+        /// What it was given.
         found: String,
     },
+    /// A file (the scene, an OBJ model, a height-map PNG) cannot be read.
     #[error("{file}: cannot read: {source}")]
-    Io { file: String, source: std::io::Error },
+    Io {
+        /// The file.
+        file: String,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// Neither a preset nor an existing file: the name given, and the presets' names
+    /// (comma-separated).
     #[error("no preset or scene file named `{0}`; presets: {1}")]
     NotFound(String, String),
 }
 
-/// Output image settings.
+/// Output image settings (`[image]`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ImageSettings {
+    /// Pixels across, 1..=[`MAX_IMAGE_SIDE`].
     pub width: usize,
+    /// Pixels down, 1..=[`MAX_IMAGE_SIDE`].
     pub height: usize,
     /// Display exposure (PNG only): pixel = tonemap(exposure · radiance).
     pub exposure: f32,
+    /// Tone map (PNG only), after exposure: clamp or Reinhard on luminance.
     pub tonemap: ToneMap,
     /// Reinhard white point (after exposure).
     pub white: f32,
+}
+
+impl ImageSettings {
+    /// The display mapping a PNG of this scene is written with (exposure, tone map, white).
+    pub fn display(&self) -> crate::output::Display {
+        crate::output::Display {
+            exposure: self.exposure,
+            tonemap: self.tonemap,
+            white: self.white,
+        }
+    }
 }
 
 /// The sun: a distant disc of angular radius `optics::sky::SUN_ANGULAR_RADIUS`.
@@ -69,29 +103,38 @@ pub struct Sun {
     pub irradiance: f32,
 }
 
+/// The sky above the water (`[sky]`), as seen from the scene and lighting the water.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Sky {
+    /// No sky: black above the horizon (the sun alone lights the scene).
     None,
     /// Preetham et al. (1999) by turbidity, times `scale`.
     Preetham {
+        /// Atmospheric turbidity, 1.7..10 (2 clear, 10 hazy).
         turbidity: f32,
+        /// Factor on the Preetham spectral radiance (dimensionless).
         scale: f32,
     },
     /// The same spectral radiance (W m⁻² sr⁻¹ nm⁻¹, at 560 nm, D65-shaped) from every
     /// direction above the horizon — for analytic tests.
     Uniform {
+        /// Spectral radiance at 560 nm, W m⁻² sr⁻¹ nm⁻¹.
         radiance: f32,
     },
 }
 
+/// The water body (`[water]`): its inherent optical properties and refractive index.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Water {
+    /// Absorption, scattering and phase function by wavelength (Jerlov type, pure, custom).
     pub model: WaterModel,
     /// Constant refractive index; None = Quan & Fry (1995) by wavelength.
     pub index: Option<f32>,
 }
 
 impl Water {
+    /// Refractive index of the water at `lambda_nm` (nm): the constant if the scene gives
+    /// one, else Quan & Fry (1995) at 35 PSU, 20 °C.
     pub fn index(&self, lambda_nm: f32) -> f32 {
         self.index
             .unwrap_or_else(|| crate::optics::index::water_index(lambda_nm))
@@ -101,10 +144,16 @@ impl Water {
 /// The surface: a height field sampled on a grid mesh over [min, max] at time `time`.
 #[derive(Clone, Debug)]
 pub struct SurfaceSpec {
+    /// The height field: flat, sum of sines, FFT ocean or simulated ripples.
     pub field: HeightField,
+    /// The grid mesh's corner of least x and y, metres; beyond the grid the sea is the plane
+    /// z = 0.
     pub min: Vec2,
+    /// The grid mesh's corner of greatest x and y, metres.
     pub max: Vec2,
+    /// Grid cells in x and y (two triangles each).
     pub cells: [usize; 2],
+    /// Time of the frame, seconds.
     pub time: f32,
     /// Slope variance σ² of facets smaller than a grid cell (Gaussian, Cox–Munk style), which
     /// spread the sun's reflection into glitter; 0 = a mirror that reflects the sun's disc.
@@ -130,6 +179,7 @@ pub struct AnimationSpec {
     pub fps: f32,
     /// Frames of the whole animation (default 120), what `--frames` defaults to.
     pub frames: usize,
+    /// An object dropped into `ripples` water (`[animation.drop]`), if any.
     pub drop: Option<DropSpec>,
 }
 
@@ -137,7 +187,9 @@ pub struct AnimationSpec {
 /// comes to rest), entering the water and exciting the ripples.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DropSpec {
+    /// Index of the dropped object in [`Scene::objects`].
     pub object: usize,
+    /// Metres above its position (where it comes to rest) that it falls from.
     pub height: f32,
     /// Relaxation rate of the sinking speed once in the water, s⁻¹ (default 6).
     pub water_drag: f32,
@@ -161,6 +213,7 @@ pub struct SurfaceCausticsParams {
     /// Planes of the reflected illumination volumes above the water (default 8) and their
     /// spacing, metres (default 0.1), for reflective caustics.
     pub reflected_planes: usize,
+    /// Spacing of the reflected illumination volumes' planes, metres (default 0.1).
     pub reflected_spacing: f32,
     /// Shadow-map resolution (default 1024).
     pub shadow_map: usize,
@@ -181,23 +234,40 @@ pub enum PipelineKind {
     SurfaceCaustics,
 }
 
-/// A validated scene.
+/// A validated scene: every number in range, in the units its field names (metres, radians,
+/// nm, W m⁻² nm⁻¹, W m⁻² sr⁻¹ nm⁻¹). Made by [`Scene::load`], [`Scene::from_file`] or
+/// [`Scene::from_toml`].
 #[derive(Clone, Debug)]
 pub struct Scene {
+    /// The scene's name (`name = …`; a preset's file stem).
     pub name: String,
+    /// One line for `waterlight list`.
     pub description: String,
+    /// Which method renders it (`pipeline = …`).
     pub pipeline: PipelineKind,
+    /// Image size and display mapping (`[image]`).
     pub image: ImageSettings,
+    /// The camera (`[camera]`), above or below the water.
     pub camera: Camera,
+    /// The sun (`[sun]`).
     pub sun: Sun,
+    /// The sky (`[sky]`).
     pub sky: Sky,
+    /// The water's optical properties (`[water]`).
     pub water: Water,
+    /// The water surface (`[surface]`).
     pub surface: SurfaceSpec,
+    /// The bottom (`[bottom]`).
     pub bottom: Bottom,
+    /// The wavelength bands rendered (`[spectrum]`), nm.
     pub bands: Bands,
+    /// §3's parameters (`[sea_colour]`).
     pub sea_colour: SeaColourParams,
+    /// §4's parameters (`[underwater]`).
     pub underwater: UnderwaterParams,
+    /// §5's parameters (`[surface_caustics]`).
     pub surface_caustics: SurfaceCausticsParams,
+    /// Frame rate, length and a dropped object (`[animation]`), if the scene animates.
     pub animation: Option<AnimationSpec>,
     /// Objects in the scene (OBJ models, or the Utah teapot from Newell's patches).
     pub objects: Vec<ObjectSpec>,
@@ -253,11 +323,14 @@ pub struct SeaColourParams {
     pub planes: usize,
     /// Spacing Δz of the sample planes, metres (default 0.5); plane k is at depth (k + ½) Δz.
     pub spacing: f32,
-    /// Sample directions n_d = n_theta × n_phi for the second-order integral (default 8 × 16).
+    /// Polar sample directions of the second-order integral, n_d = n_theta × n_phi directions
+    /// in all (default 8).
     pub n_theta: usize,
+    /// Azimuthal sample directions of the second-order integral (default 16).
     pub n_phi: usize,
-    /// The sky split into sky_theta × sky_phi beams (default 4 × 8).
+    /// Polar sky beams: the sky is split into sky_theta × sky_phi beams (default 4).
     pub sky_theta: usize,
+    /// Azimuthal sky beams (default 8).
     pub sky_phi: usize,
     /// Resolution of the |P_k Q_P| distance table over each sample plane (default 32²).
     pub table_grid: usize,
@@ -268,7 +341,7 @@ pub struct SeaColourParams {
     pub map_stride: usize,
 }
 
-/// Image sides beyond this are refused as absurd.
+/// The largest image side, pixels: larger ones are refused as absurd.
 pub const MAX_IMAGE_SIDE: usize = 16384;
 
 /// The narrowest surface cell a scene may ask for, metres: below it the mesh is degenerate in

@@ -2,9 +2,10 @@
 //! bicubic Bézier patches (analytic normals), the shipped guardian-lion statue (OBJ, smooth
 //! normals computed here), or any OBJ file (tobj).
 //!
-//! An [`ObjectSpec`]'s `model` is `teapot`, `lion`, or a path to an OBJ file. `Scene` does not
-//! keep the folder of its scene file, so a relative path is resolved against the **current
-//! directory**. The model is scaled by `scale`, rotated about x, then y, then z (`rotation`,
+//! An [`ObjectSpec`]'s `model` is `teapot`, `lion`, or a path to an OBJ file: a scene file's
+//! relative path is joined to the file's folder when the scene is built
+//! ([`Scene::from_file`](super::Scene::from_file)); here a relative path is resolved against
+//! the current directory. The model is scaled by `scale`, rotated about x, then y, then z (`rotation`,
 //! radians) and moved to `position`. Model conventions:
 //! - `teapot`: Newell's units (about 6.5 wide, 3.15 high), z up, the base at z = 0 centred on
 //!   the spout–handle axis (x).
@@ -21,20 +22,21 @@ use glam::{Mat3, Vec3};
 use super::{ObjectSpec, SceneError};
 
 mod teapot;
-pub use teapot::{parse_patches, teapot, TEAPOT_PATCHES};
+use teapot::teapot;
 
 /// The guardian-lion statue, embedded (see `assets/models/README.md`).
-pub const LION_OBJ: &str = include_str!(concat!(
+const LION_OBJ: &str = include_str!(concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/assets/models/guardian-lion-statue.obj"
 ));
 
 /// Teapot tessellation: quads per patch side.
-pub const TEAPOT_RESOLUTION: usize = 10;
+const TEAPOT_RESOLUTION: usize = 10;
 
-/// A triangle mesh (world space after [`load`]).
+/// A triangle mesh (world space, metres, after [`load`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct TriangleMesh {
+    /// Vertex positions.
     pub positions: Vec<Vec3>,
     /// Unit vertex normals (orientation as in the model; shading treats faces as two-sided).
     pub normals: Vec<Vec3>,
@@ -43,6 +45,7 @@ pub struct TriangleMesh {
 }
 
 impl TriangleMesh {
+    /// Triangles in the mesh.
     pub fn triangle_count(&self) -> usize {
         self.indices.len() / 3
     }
@@ -143,7 +146,7 @@ fn parse_err(file: &str, message: impl Into<String>) -> SceneError {
 }
 
 /// Parses OBJ text (all its models merged, triangulated).
-pub fn parse_obj(text: &str, file: &str) -> Result<TriangleMesh, SceneError> {
+fn parse_obj(text: &str, file: &str) -> Result<TriangleMesh, SceneError> {
     let opts = tobj::LoadOptions {
         single_index: true,
         triangulate: true,
@@ -187,7 +190,7 @@ pub fn parse_obj(text: &str, file: &str) -> Result<TriangleMesh, SceneError> {
 }
 
 /// Area-weighted vertex normals (the cross product of each face's edges, summed per vertex).
-pub fn smooth_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
+pub(crate) fn smooth_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
     let mut n = vec![Vec3::ZERO; positions.len()];
     for t in indices.chunks_exact(3) {
         let [a, b, c] = [t[0], t[1], t[2]].map(|i| positions[i as usize]);

@@ -3,7 +3,9 @@
 /// One preset: its name (the file stem) and TOML text.
 #[derive(Clone, Copy, Debug)]
 pub struct Preset {
+    /// The preset's name, its file's stem (`fig3a`).
     pub name: &'static str,
+    /// The scene file's text.
     pub toml: &'static str,
 }
 
@@ -28,10 +30,12 @@ pub static PRESETS: &[Preset] = &[
     preset!("fig12b"),
 ];
 
+/// The preset named `name`, None if there is none.
 pub fn find(name: &str) -> Option<&'static Preset> {
     PRESETS.iter().find(|p| p.name == name)
 }
 
+/// Every preset's name, in [`PRESETS`]'s order.
 pub fn names() -> Vec<&'static str> {
     PRESETS.iter().map(|p| p.name).collect()
 }

@@ -46,7 +46,7 @@ const TAG: &str = "@@fuzz ";
 pub enum Run {
     /// `Pipeline::new` + `render`, and for an animated scene the scene of frame 1.
     Gpu,
-    /// `render` and the CPU reference (`waterlight::cli::reference_image`).
+    /// `render` and the CPU reference (`waterlight::reference::render`).
     GpuAndReference,
     /// Frames 0..n as `render --frames` makes them (`Animation::scene_at`), each rendered.
     Frames(usize),
@@ -260,7 +260,7 @@ pub fn attempt(ctx: &Context, case: &Case) -> Vec<(String, Got)> {
         }
         Run::GpuAndReference => {
             out.push(("render".into(), render_got(ctx, &scene)));
-            let r = waterlight::cli::reference_image(&scene, waterlight::sea_colour::Scattering::Double, false);
+            let r = waterlight::reference::render(&scene, waterlight::sea_colour::Scattering::Double, false);
             out.push((
                 "reference".into(),
                 match r {

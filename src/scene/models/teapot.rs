@@ -5,7 +5,7 @@ use glam::Vec3;
 use super::TriangleMesh;
 
 /// Newell's patches, embedded (see `assets/models/README.md`).
-pub const TEAPOT_PATCHES: &str = include_str!(concat!(
+const TEAPOT_PATCHES: &str = include_str!(concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/assets/models/utah-teapot-newell.patches"
 ));
@@ -54,7 +54,7 @@ fn patch_normal(cp: &[Vec3; 16], u: f32, v: f32) -> Vec3 {
 }
 
 /// Parses Newell's patches: `patch N` then 16 lines `x y z`; `#` comments.
-pub fn parse_patches(text: &str) -> Result<Vec<[Vec3; 16]>, String> {
+fn parse_patches(text: &str) -> Result<Vec<[Vec3; 16]>, String> {
     let mut patches = Vec::new();
     let mut current: Vec<Vec3> = Vec::new();
     let mut started = false;
@@ -103,7 +103,7 @@ fn to_patch(points: &[Vec3], line: usize) -> Result<[Vec3; 16], String> {
 
 /// The teapot in Newell's units, `res` × `res` quads per patch, analytic normals oriented
 /// outward (away from the teapot's vertical axis, or up/down for the lid and the bottom).
-pub fn teapot(res: usize) -> Result<TriangleMesh, String> {
+pub(super) fn teapot(res: usize) -> Result<TriangleMesh, String> {
     let res = res.max(1);
     let mut out = TriangleMesh::default();
     for cp in parse_patches(TEAPOT_PATCHES)? {
