@@ -1,18 +1,26 @@
-//! The dispatcher over the sections: the pipeline a scene asks for, built once and rendered
-//! any number of times. It sits above the sections; none of them imports it.
+//! The dispatcher over the sections: the pipeline a scene asks for (its `pipeline = …`), built
+//! once and rendered any number of times, or given a new scene of the same kind. It sits above
+//! the sections; none of them imports it.
 use crate::gl::Context;
 pub use crate::kit::RenderOptions;
 use crate::kit::{check_finite, Rendered, Section};
 
 /// The pipeline a scene asks for, built once and rendered any number of times.
 pub enum Pipeline {
+    /// The foundation's view from above: Fresnel reflection and the refracted floor.
     Surface(Box<crate::above_water::AboveWater>),
+    /// §3: the colour of the sea with single and second-order scattering.
     SeaColour(Box<crate::sea_colour::SeaColour>),
+    /// §4: light shafts and caustics under water.
     Underwater(Box<crate::underwater::Underwater>),
+    /// §5: caustics seen from above, with reflective caustics and reflections.
     SurfaceCaustics(Box<crate::surface_caustics::SurfaceCaustics>),
 }
 
 impl Pipeline {
+    /// Checks `scene` ([`Pipeline::check`]) and builds its section's pipeline: compiles the
+    /// programs, makes the targets and the scene's data (an animated §5 scene at the frame
+    /// nearest its `surface.time`).
     pub fn new(ctx: &Context, scene: &crate::scene::Scene) -> Result<Pipeline, crate::Error> {
         use crate::scene::PipelineKind;
         Self::check(scene)?;
@@ -29,7 +37,8 @@ impl Pipeline {
     }
 
     /// Whether the scene's pipeline can render it (camera side, bottom, grid, sizes) within the
-    /// machine's memory ([`crate::memory`]), checked
+    /// machine's memory (an estimate of what the pipeline allocates, against what the machine
+    /// has free), checked
     /// before any GL or CPU work: the GPU pipelines and the references both start with it.
     pub fn check(scene: &crate::scene::Scene) -> Result<(), crate::Error> {
         use crate::scene::PipelineKind;

@@ -1,4 +1,4 @@
-//! The `waterlight` commands. `main.rs` parses arguments into [`Cli`] and calls [`run`].
+//! The `waterlight` commands. `main.rs` parses arguments into [`Cli`] and calls `run`.
 use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};

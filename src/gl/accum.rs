@@ -8,12 +8,14 @@ use super::state::{Blend, RenderState};
 use super::target::FloatTarget;
 use super::{Context, GlError};
 
+/// The map arithmetic's program and full-screen quad (see the module doc).
 pub struct Accumulator {
     program: RawProgram,
     quad: Geometry,
 }
 
 impl Accumulator {
+    /// Compiles `glsl/common/map.frag`.
     pub fn new(ctx: &Context) -> Result<Accumulator, GlError> {
         let program = RawProgram::new(
             ctx,

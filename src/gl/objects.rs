@@ -8,9 +8,13 @@ use super::{Context, GlError};
 /// Primitive topology of a draw.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Primitive {
+    /// Independent triangles, three vertices each.
     Triangles,
+    /// A strip: each vertex after the second makes a triangle with the two before it.
     TriangleStrip,
+    /// Independent lines, two vertices each.
     Lines,
+    /// Points.
     Points,
 }
 
@@ -23,6 +27,7 @@ impl Primitive {
             Primitive::Points => glow::POINTS,
         }
     }
+    /// GL's name for it (`TRIANGLES`), for the pass trace.
     pub fn name(self) -> &'static str {
         match self {
             Primitive::Triangles => "TRIANGLES",
@@ -50,10 +55,12 @@ pub struct Geometry {
     gl: Rc<glow::Context>,
     vao: glow::VertexArray,
     _buffers: Vec<Buffer>,
+    /// How its vertices make primitives.
     pub primitive: Primitive,
     /// Vertices drawn (index count when indexed).
     pub count: usize,
     indexed: bool,
+    /// Its name in the pass trace and in errors.
     pub name: String,
 }
 
@@ -200,7 +207,9 @@ fn as_bytes_u32(data: &[u32]) -> &[u8] {
 /// Texel formats used by waterlight (all float, so radiance is never clamped).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum TextureFormat {
+    /// Four 32-bit float channels (four wavelength bands, or RGBA).
     Rgba32f,
+    /// One 32-bit float channel.
     R32f,
     /// Depth for shadow maps.
     Depth32f,
@@ -214,6 +223,7 @@ impl TextureFormat {
             TextureFormat::Depth32f => (glow::DEPTH_COMPONENT32F as i32, glow::DEPTH_COMPONENT, glow::FLOAT, 1),
         }
     }
+    /// GL's name for it (`RGBA32F`), for the pass trace.
     pub fn name(self) -> &'static str {
         match self {
             TextureFormat::Rgba32f => "RGBA32F",
@@ -226,6 +236,7 @@ impl TextureFormat {
 /// Filtering and wrapping of a texture.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Sampling {
+    /// Bilinear filtering (else nearest).
     pub linear: bool,
     /// Repeat in s (longitude of a sky map); t is always clamped.
     pub repeat_s: bool,
@@ -235,8 +246,11 @@ pub struct Sampling {
 pub struct Texture2d {
     gl: Rc<glow::Context>,
     pub(crate) id: glow::Texture,
+    /// Texels across.
     pub width: usize,
+    /// Texels down.
     pub height: usize,
+    /// Its texel format.
     pub format: TextureFormat,
 }
 

@@ -38,10 +38,12 @@ pub struct OsMesaContext {
     buffer: Vec<u8>,
     /// Keeps the library loaded while the function pointers above live.
     _lib: libloading::Library,
+    /// "OSMesa (the library opened)", for `waterlight info`.
     pub description: String,
 }
 
 impl OsMesaContext {
+    /// Loads `libOSMesa.so.8` (or `libOSMesa.so`) and makes a core 4.5 (else 3.3) context current.
     pub fn new() -> Result<OsMesaContext, GlError> {
         let names = ["libOSMesa.so.8", "libOSMesa.so"];
         let mut errs = Vec::new();
@@ -121,6 +123,7 @@ impl OsMesaContext {
         Err(GlError::OsMesa(last))
     }
 
+    /// Makes the context current on this thread.
     pub fn make_current(&mut self) -> Result<(), GlError> {
         // SAFETY: ctx is live; the buffer outlives the context (both owned by self) and holds
         // BUFFER_SIDE² RGBA8 pixels.
@@ -139,6 +142,7 @@ impl OsMesaContext {
         Ok(())
     }
 
+    /// The address of the GL function `name`, null when unknown.
     pub fn get_proc_address(&self, name: &CStr) -> *const c_void {
         // SAFETY: name is NUL-terminated; OSMesaGetProcAddress returns null when unknown.
         unsafe { (self.get_proc)(name.as_ptr()) }

@@ -11,17 +11,22 @@ use super::{Context, GlError};
 /// What a pass clears before drawing (with all write masks on, whatever the pass's state).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Clear {
+    /// Every colour attachment to this RGBA value, or left.
     pub color: Option<[f32; 4]>,
+    /// The depth buffer to this depth (0..=1, 1 the far plane), or left.
     pub depth: Option<f32>,
+    /// The stencil buffer to this value, or left.
     pub stencil: Option<i32>,
 }
 
 impl Clear {
+    /// Clears nothing: the pass draws over what the target holds.
     pub const NONE: Clear = Clear {
         color: None,
         depth: None,
         stencil: None,
     };
+    /// Colour to 0, depth to 1, stencil to 0.
     pub const ALL: Clear = Clear {
         color: Some([0.0; 4]),
         depth: Some(1.0),
@@ -38,10 +43,15 @@ impl Clear {
 
 /// A pass: its name, the thesis step it implements, its target, clear and render state.
 pub struct PassDesc<'a> {
+    /// The pass's name in the trace, the timings and errors.
     pub name: &'a str,
+    /// The thesis step it implements (`§3.2 single scattering`), for the trace.
     pub thesis: &'a str,
+    /// Where it draws.
     pub target: &'a FloatTarget,
+    /// What it clears first.
     pub clear: Clear,
+    /// Its whole render state.
     pub state: RenderState,
 }
 
@@ -57,6 +67,8 @@ pub struct Pass<'a> {
 }
 
 impl<'a> Pass<'a> {
+    /// Starts a pass: checks for earlier GL errors, binds the target, clears it and applies
+    /// the pass's state.
     pub fn begin(ctx: &'a Context, desc: PassDesc<'a>) -> Result<Pass<'a>, GlError> {
         ctx.check_errors(&format!("before pass `{}`", desc.name))?;
         desc.target.bind(ctx);

@@ -16,7 +16,9 @@ use super::{Context, GlError};
 /// A shader's text and the path it was embedded from (see the `glsl!` macro).
 #[derive(Clone, Copy, Debug)]
 pub struct ShaderSource {
+    /// Its path, `glsl/…`, as errors and the pass trace name it.
     pub name: &'static str,
+    /// The GLSL source.
     pub text: &'static str,
 }
 
@@ -24,7 +26,9 @@ pub struct ShaderSource {
 /// `#include`): the libraries are inserted after the main file's `#version` line, in order.
 #[derive(Clone, Debug)]
 pub struct ShaderText {
+    /// The main file's path with its libraries and defines, for errors.
     pub name: String,
+    /// The assembled GLSL source.
     pub text: String,
 }
 
@@ -53,6 +57,7 @@ impl ShaderSource {
         ShaderText::from(self).define(name, value)
     }
 
+    /// The shader with `libs` inserted after its `#version` line, in order.
     pub fn with_libraries(self, libs: &[ShaderSource]) -> ShaderText {
         let (first, rest) = self.text.split_once('\n').unwrap_or((self.text, ""));
         let mut text = format!("{first}\n");
@@ -69,13 +74,21 @@ impl ShaderSource {
 /// The GLSL type of a uniform, as declared by the pipeline.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum UniformKind {
+    /// `float`.
     Float,
+    /// `vec2`.
     Vec2,
+    /// `vec3`.
     Vec3,
+    /// `vec4`.
     Vec4,
+    /// `int` (or `bool`).
     Int,
+    /// `ivec2`.
     IVec2,
+    /// `mat4`.
     Mat4,
+    /// `sampler2D`.
     Sampler2d,
     /// `float name[n]`
     FloatArray(usize),
@@ -107,16 +120,25 @@ impl UniformKind {
 /// A uniform value for one draw.
 #[derive(Clone, Copy)]
 pub enum Uniform<'a> {
+    /// A `float`.
     Float(f32),
+    /// A `vec2`.
     Vec2([f32; 2]),
+    /// A `vec3`.
     Vec3([f32; 3]),
+    /// A `vec4`.
     Vec4([f32; 4]),
+    /// An `int` (or `bool`).
     Int(i32),
+    /// An `ivec2`.
     IVec2([i32; 2]),
-    /// Column-major.
+    /// A `mat4`, column-major.
     Mat4([f32; 16]),
+    /// A `sampler2D`'s texture (bound to a texture unit for the draw).
     Texture(&'a Texture2d),
+    /// A `float name[n]`, exactly n values.
     FloatArray(&'a [f32]),
+    /// A `vec4 name[n]`, exactly n values.
     Vec4Array(&'a [[f32; 4]]),
 }
 
@@ -142,10 +164,12 @@ struct Slot {
     kind: UniformKind,
 }
 
-/// A linked program with its checked uniform table.
+/// A linked program with its checked uniform table, set from `(name, value)` lists: the
+/// untyped form under [`Program`].
 pub struct RawProgram {
     gl: Rc<glow::Context>,
     id: glow::Program,
+    /// Its shaders' files, for errors and the pass trace.
     pub name: String,
     uniforms: HashMap<String, Slot>,
     order: Vec<String>,
@@ -511,7 +535,7 @@ impl<U: UniformSet> Program<U> {
     }
 
     /// The untyped program underneath (for [`crate::gl::Pass`]).
-    pub fn raw(&self) -> &RawProgram {
+    pub(crate) fn raw(&self) -> &RawProgram {
         &self.raw
     }
 }

@@ -5,12 +5,18 @@ use std::fmt::Write;
 
 use glow::HasContext;
 
+/// A blend factor (glBlendFunc's GL_ZERO, …).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BlendFactor {
+    /// 0.
     Zero,
+    /// 1.
     One,
+    /// The destination's colour.
     DstColor,
+    /// The source's alpha.
     SrcAlpha,
+    /// 1 − the source's alpha.
     OneMinusSrcAlpha,
 }
 
@@ -38,7 +44,9 @@ impl BlendFactor {
 /// Blending with equation FUNC_ADD: dst = src·src_factor + dst·dst_factor (same for alpha).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Blend {
+    /// Factor on the fragment's value.
     pub src: BlendFactor,
+    /// Factor on the value in the target.
     pub dst: BlendFactor,
 }
 
@@ -55,15 +63,25 @@ impl Blend {
     };
 }
 
+/// A depth or stencil comparison (GL_NEVER, GL_LESS, …): for depth, the fragment's depth
+/// against the stored one; for stencil, the reference against the stored value (both masked).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CompareFunc {
+    /// Never passes.
     Never,
+    /// Passes if less.
     Less,
+    /// Passes if equal.
     Equal,
+    /// Passes if less or equal.
     LessEqual,
+    /// Passes if greater.
     Greater,
+    /// Passes if not equal.
     NotEqual,
+    /// Passes if greater or equal.
     GreaterEqual,
+    /// Always passes.
     Always,
 }
 
@@ -94,13 +112,20 @@ impl CompareFunc {
     }
 }
 
+/// What a stencil test does to the stored value (GL_KEEP, …), through the write mask.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum StencilOp {
+    /// Leaves it.
     Keep,
+    /// Sets it to 0.
     Zero,
+    /// Sets it to the reference value.
     Replace,
+    /// Adds 1, clamped at the maximum (255).
     Incr,
+    /// Subtracts 1, clamped at 0.
     Decr,
+    /// Inverts its bits.
     Invert,
 }
 
@@ -130,35 +155,52 @@ impl StencilOp {
 /// Depth test (None = GL_DEPTH_TEST disabled) and depth writes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct DepthState {
+    /// The comparison, None for no depth test.
     pub test: Option<CompareFunc>,
+    /// Whether passing fragments write their depth.
     pub write: bool,
 }
 
 /// Stencil test for both faces: passes where (ref & mask) func (stencil & mask).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct StencilState {
+    /// The comparison of the reference with the stored value.
     pub func: CompareFunc,
+    /// The reference value (8 bits are stored).
     pub reference: i32,
+    /// Mask on the reference and the stored value before the comparison.
     pub mask: u32,
+    /// What a fragment failing the stencil test does.
     pub fail: StencilOp,
+    /// What a fragment passing the stencil test and failing the depth test does.
     pub depth_fail: StencilOp,
+    /// What a fragment passing both does.
     pub pass: StencilOp,
+    /// The bits the ops may write.
     pub write_mask: u32,
 }
 
+/// Which faces are culled (counter-clockwise is front).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CullFace {
+    /// Front faces.
     Front,
+    /// Back faces.
     Back,
 }
 
 /// Everything a pass sets. There is no `Default`: each pass writes its state out.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct RenderState {
+    /// Blending, None to overwrite.
     pub blend: Option<Blend>,
+    /// The depth test and depth writes.
     pub depth: DepthState,
+    /// The stencil test, None for none.
     pub stencil: Option<StencilState>,
+    /// Which of R, G, B, A are written.
     pub color_mask: [bool; 4],
+    /// Face culling, None for none.
     pub cull: Option<CullFace>,
 }
 

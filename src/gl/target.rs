@@ -1,10 +1,10 @@
 //! The float accumulation target: the thesis's accumulation buffer.
 //!
 //! One RGBA32F colour texture (so later passes can sample it) and a DEPTH24_STENCIL8
-//! renderbuffer in one FBO (an R32F one for a shadow map's depth, [`FloatTarget::red`]). Accumulation is additive blending (ONE, ONE) and map-by-map
-//! multiplication is (DST_COLOR, ZERO) — see [`super::Blend`]. RGBA16F is never used for
-//! accumulation: it rounds toward zero on every blend (1000 × 0.1 gives 84.06 on llvmpipe),
-//! whereas RGBA32F blending equals a sequential f32 sum.
+//! renderbuffer in one FBO (an R32F one for a shadow map's depth, [`FloatTarget::red`]).
+//! Accumulation is additive blending (ONE, ONE) and map-by-map multiplication is (DST_COLOR,
+//! ZERO) — see [`super::Blend`]. RGBA16F is never used for accumulation: it rounds toward zero
+//! on every blend, whereas RGBA32F blending equals a sequential f32 sum.
 use std::rc::Rc;
 
 use glow::HasContext;
@@ -12,6 +12,9 @@ use glow::HasContext;
 use super::objects::{Framebuffer, Renderbuffer, Sampling, Texture2d, TextureFormat};
 use super::{Context, GlError};
 
+/// A framebuffer of float colour textures (RGBA32F, or R32F) and a DEPTH24_STENCIL8
+/// renderbuffer: what every pass draws into. Values are whatever the passes write (radiance
+/// W m⁻² sr⁻¹ nm⁻¹, irradiance, depths), never clamped.
 pub struct FloatTarget {
     fbo: Framebuffer,
     color: Texture2d,
@@ -21,12 +24,16 @@ pub struct FloatTarget {
     depth_stencil: Rc<Renderbuffer>,
     /// RGBA32F, or R32F for [`FloatTarget::red`].
     format: TextureFormat,
+    /// Pixels across.
     pub width: usize,
+    /// Pixels down.
     pub height: usize,
+    /// Its name in the pass trace and errors.
     pub name: String,
 }
 
 impl FloatTarget {
+    /// A target with one RGBA32F colour texture of `width` × `height` pixels.
     pub fn new(ctx: &Context, name: &str, width: usize, height: usize) -> Result<FloatTarget, GlError> {
         FloatTarget::with_attachments(ctx, name, width, height, 1)
     }

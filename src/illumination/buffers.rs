@@ -136,7 +136,9 @@ impl IlluminationVolumes {
 /// [`IlluminationVolumes::slab_faces`] gives them, indexing these vertices.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SlabSubset {
+    /// The chosen slabs' vertices.
     pub vertices: SlabVertices,
+    /// Triangle indices of their closed outward faces.
     pub faces: Vec<u32>,
 }
 

@@ -18,8 +18,7 @@ pub fn band_groups(bands: &Bands) -> Vec<[f32; 4]> {
 }
 
 /// Combines per-group RGBA read-backs (row 0 at the bottom) into spectral values and a
-/// linear sRGB image (row 0 at the top); rows on the machine's cores (~7 ms of a 640×480
-/// frame on one).
+/// linear sRGB image (row 0 at the top); rows on the machine's cores.
 pub fn assemble(width: usize, height: usize, bands: &Bands, groups: &[Vec<f32>]) -> (Image, Vec<f32>) {
     let nb = bands.len();
     let conv = SpectralToRgb::new(bands);

@@ -47,20 +47,22 @@ pub const SURFACE_LIGHT_UNIFORMS: [(&str, crate::gl::UniformKind); 7] = {
     ]
 };
 
-/// The light at the surface for one band group, as [`SURFACE_LIGHT_UNIFORMS`] takes it.
+/// The light at the surface for one band group (four bands), as `glsl/common/surface_light.glsl`
+/// takes it ([`SurfaceLight::typed`]).
 pub struct SurfaceLight<'a> {
-    /// Refractive index per band.
+    /// Refractive index of water per band.
     pub n: [f32; 4],
-    /// Radiance inside the sun's disc per band.
+    /// Radiance inside the sun's disc per band, W m⁻² sr⁻¹ nm⁻¹.
     pub sun_radiance: [f32; 4],
-    /// Solar irradiance per band.
+    /// Solar irradiance perpendicular to the rays per band, W m⁻² nm⁻¹.
     pub sun_irradiance: [f32; 4],
     /// The lat-long sky texture of the group.
     pub sky: &'a crate::gl::Texture2d,
 }
 
 impl<'a> SurfaceLight<'a> {
-    pub fn uniforms(
+    /// Values for [`SURFACE_LIGHT_UNIFORMS`], with the surface's sub-grid slope variance.
+    pub(crate) fn uniforms(
         &self,
         light: &crate::scene::lighting::Lighting,
         slope_variance: f32,

@@ -15,19 +15,20 @@ mod mesh;
 mod section;
 
 pub use bands::{assemble, band_groups, pack, spectral_to_image};
-pub use light::{
-    camera_uniforms, sky_texture, Camera, SurfaceLight, SurfaceLightUniforms, CAMERA_UNIFORMS, SKY_TEXTURE,
-    SURFACE_LIGHT_UNIFORMS,
-};
-pub use mesh::{mesh_arrays_geometry, mesh_geometry};
+pub(crate) use light::{camera_uniforms, CAMERA_UNIFORMS, SURFACE_LIGHT_UNIFORMS};
+pub use light::{sky_texture, Camera, SurfaceLight, SurfaceLightUniforms, SKY_TEXTURE};
+pub(crate) use mesh::{mesh_arrays_geometry, mesh_geometry};
 pub use section::{Discard, GroupSink, ReadBack, RenderOptions, Section};
 
 /// Wall time of one pass (GL work included: the timer waits with glFinish), and what the GL
 /// pipeline did in it (none for CPU work, or where the driver has no pipeline statistics).
 #[derive(Clone, Debug, Serialize)]
 pub struct PassTime {
+    /// The pass's name (repeated passes of one name are summed).
     pub name: String,
+    /// Wall time, milliseconds.
     pub ms: f64,
+    /// Vertices, primitives and fragments the GL pipeline processed, where the driver counts.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub counts: Option<PipelineCounts>,
 }
@@ -35,11 +36,13 @@ pub struct PassTime {
 /// Per-pass times of a frame while the context profiles ([`Context::set_profiling`]); while it
 /// does not, the timer records nothing and adds no wait.
 pub struct Timer {
+    /// The passes timed so far, in order of their first run.
     pub passes: Vec<PassTime>,
     profiling: bool,
 }
 
 impl Timer {
+    /// A timer that records while `ctx` profiles.
     pub fn new(ctx: &Context) -> Timer {
         Timer {
             passes: Vec::new(),
@@ -111,15 +114,17 @@ impl Timer {
 
 /// A rendered image.
 pub struct Rendered {
-    /// Linear sRGB radiance (see the README's units), row 0 at the top.
+    /// Linear sRGB radiance (W m⁻² sr⁻¹, luminous-weighted: Y = ∫ L ȳ dλ), row 0 at the top.
     pub image: Image,
-    /// Spectral radiance per band, row 0 at the top, `bands.len()` values a pixel.
+    /// Spectral radiance per band, W m⁻² sr⁻¹ nm⁻¹, row 0 at the top, `bands.len()` values a
+    /// pixel.
     pub spectral: Vec<f32>,
+    /// Per-pass times while the context profiles ([`Context::set_profiling`]), else empty.
     pub timings: Vec<PassTime>,
 }
 
 /// Refuses an image with any NaN or infinite pixel ([`crate::Error::NonFinite`]).
-pub fn check_finite(what: &'static str, scene: &str, image: &Image) -> Result<(), crate::Error> {
+pub(crate) fn check_finite(what: &'static str, scene: &str, image: &Image) -> Result<(), crate::Error> {
     match image.non_finite_pixels() {
         0 => Ok(()),
         count => Err(crate::Error::NonFinite {

@@ -56,15 +56,22 @@ impl PetzoldStation {
 pub enum PhaseFunction {
     /// 1/(4π).
     Isotropic,
-    /// Henyey & Greenstein (1941), Astrophys. J. 93, 70; `g` is clamped to [−0.999, 0.999].
-    HenyeyGreenstein { g: f32 },
+    /// Henyey & Greenstein (1941), Astrophys. J. 93, 70.
+    HenyeyGreenstein {
+        /// Asymmetry parameter (mean cosine), clamped to [−0.999, 0.999].
+        g: f32,
+    },
     /// Morel (1974) molecular scattering of sea water, 0.06225 (1 + 0.835 cos²ψ).
     Molecular,
-    /// Fournier & Forand (1994), Proc. SPIE 2258, 194: `n` = real index of the particles relative
-    /// to water (clamped to [1.01, 1.5]), `mu` = slope of the hyperbolic (Junge) size
-    /// distribution (clamped to [3.01, 5]). Mobley et al. (2002), Appl. Opt. 41(6), 1035: n = 1.10,
-    /// μ = 3.5835 fits Petzold's average particle phase function (b_b/b = 0.0183).
-    FournierForand { n: f32, mu: f32 },
+    /// Fournier & Forand (1994), Proc. SPIE 2258, 194. Mobley et al. (2002), Appl. Opt. 41(6),
+    /// 1035: n = 1.10, μ = 3.5835 fits Petzold's average particle phase function
+    /// (b_b/b = 0.0183).
+    FournierForand {
+        /// Real refractive index of the particles relative to water, clamped to [1.01, 1.5].
+        n: f32,
+        /// Slope of the hyperbolic (Junge) size distribution, clamped to [3.01, 5].
+        mu: f32,
+    },
     /// Petzold (1972) measured VSF of one station, normalised so ∫₄π p dΩ = 1, interpolated
     /// linearly in ln p against angle between the tabulated angles.
     Petzold(PetzoldStation),

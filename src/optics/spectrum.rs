@@ -14,7 +14,9 @@ use super::data;
 /// Wavelength bands, nm: band i is `centres[i] ± widths[i]/2`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Bands {
+    /// Each band's centre wavelength, nm.
     pub centres: Vec<f32>,
+    /// Each band's width, nm.
     pub widths: Vec<f32>,
 }
 

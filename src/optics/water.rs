@@ -27,11 +27,17 @@ use super::phase::{PetzoldStation, PhaseFunction};
 /// oceanic IB, II, III and coastal 1C, 3C, 5C.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum JerlovType {
+    /// Oceanic IB (clearest oceanic of the set).
     IB,
+    /// Oceanic II.
     II,
+    /// Oceanic III.
     III,
+    /// Coastal 1C (clearest coastal).
     C1,
+    /// Coastal 3C.
     C3,
+    /// Coastal 5C.
     C5,
 }
 
@@ -109,7 +115,14 @@ pub enum WaterModel {
     /// A Jerlov water type (see the module doc).
     Jerlov(JerlovType),
     /// Wavelength-independent a, b (m⁻¹) with one phase function — for analytic test scenes.
-    Custom { a: f32, b: f32, phase: PhaseFunction },
+    Custom {
+        /// Absorption coefficient, m⁻¹.
+        a: f32,
+        /// Scattering coefficient, m⁻¹.
+        b: f32,
+        /// The normalised phase function of all scattering.
+        phase: PhaseFunction,
+    },
 }
 
 /// Inherent optical properties at one wavelength.

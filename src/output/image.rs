@@ -16,8 +16,11 @@ pub fn luminance(rgb: [f32; 3]) -> f32 {
 /// units "W m⁻² sr⁻¹, luminous-weighted".
 #[derive(Clone, Debug, PartialEq)]
 pub struct Image {
+    /// Pixels across.
     pub width: usize,
+    /// Pixels down.
     pub height: usize,
+    /// Linear RGB per pixel, `pixels[y * width + x]`, row 0 at the top.
     pub pixels: Vec<[f32; 3]>,
 }
 

@@ -38,28 +38,36 @@ pub enum OutputError {
     /// Creating, writing, flushing, renaming or opening a file failed.
     #[error("I/O error on '{}': {source}", path.display())]
     Io {
+        /// The file.
         path: PathBuf,
+        /// Why.
         #[source]
         source: std::io::Error,
     },
     /// PNG encoding or decoding failed.
     #[error("PNG error for '{}': {source}", path.display())]
     Png {
+        /// The file.
         path: PathBuf,
+        /// The encoder's or decoder's error.
         #[source]
         source: ::image::ImageError,
     },
     /// OpenEXR encoding or decoding failed.
     #[error("OpenEXR error for '{}': {source}", path.display())]
     Exr {
+        /// The file.
         path: PathBuf,
+        /// The encoder's or decoder's error.
         #[source]
         source: ::exr::error::Error,
     },
     /// JSON serialisation failed.
     #[error("JSON error for '{}': {source}", path.display())]
     Json {
+        /// The file.
         path: PathBuf,
+        /// The serialiser's error.
         #[source]
         source: serde_json::Error,
     },
@@ -80,10 +88,15 @@ pub enum OutputError {
         path.display()
     )]
     BufferLength {
+        /// The file it was to be written to.
         path: PathBuf,
+        /// Stated width, pixels.
         width: usize,
+        /// Stated height, pixels.
         height: usize,
+        /// Bytes the size needs (width × height × 3).
         expected: usize,
+        /// Bytes given.
         found: usize,
     },
 }

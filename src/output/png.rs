@@ -43,6 +43,7 @@ pub enum ToneMap {
 pub struct Display {
     /// Multiplier applied to radiance before tone mapping.
     pub exposure: f32,
+    /// The tone map after exposure.
     pub tonemap: ToneMap,
     /// Reinhard white point `w` (luminance after exposure that maps to 1).
     /// Unused by [`ToneMap::Clamp`].

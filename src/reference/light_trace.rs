@@ -30,10 +30,15 @@ use std::sync::Mutex;
 /// each, seeded by `seed`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RayGrid {
+    /// Corner of least x and y, metres.
     pub min: Vec2,
+    /// Corner of greatest x and y, metres.
     pub max: Vec2,
+    /// Strata along x.
     pub nx: usize,
+    /// Strata along y.
     pub ny: usize,
+    /// Seed of the jitter (one SplitMix64 stream per stratum row).
     pub seed: u64,
 }
 
@@ -51,14 +56,15 @@ impl RayGrid {
         }
     }
 
-    /// Horizontal area ΔA of one stratum.
+    /// Horizontal area ΔA of one stratum, m².
     pub fn stratum_area(&self) -> f32 {
         let s = (self.max - self.min) / Vec2::new(self.nx as f32, self.ny as f32);
         s.x * s.y
     }
 
-    /// Flux of one ray of a beam with perpendicular irradiance `e` from `sun_dir`:
-    /// E s_z ΔA (the beam's irradiance on a horizontal plane, times the stratum area).
+    /// Flux of one ray of a beam with perpendicular irradiance `e` (W m⁻² nm⁻¹) from
+    /// `sun_dir`: E s_z ΔA (the beam's irradiance on a horizontal plane, times the stratum
+    /// area), W nm⁻¹.
     pub fn ray_flux(&self, sun_dir: Vec3, e: f32) -> f32 {
         e * sun_dir.normalize().z.max(0.0) * self.stratum_area()
     }

@@ -1,6 +1,11 @@
 //! The CPU ground truth: brute-force integrators for every effect, sharing `optics`,
 //! `surface` and `scene` with the GPU pipelines but none of their discretisations (no
 //! rasterisation, no textures, no sample planes).
+//!
+//! [`render`] gives the reference of any scene for the method its `pipeline` names; each
+//! method's module ([`above_water`], [`sea_colour`], [`underwater`], [`surface_caustics`])
+//! also has its settings and its terms separately, and [`light_trace`] the caustic irradiance
+//! on a plane for the closed-form tests.
 pub mod above_water;
 pub mod light_trace;
 pub mod sea_colour;
@@ -51,7 +56,7 @@ fn render_unchecked(scene: &Scene, scattering: Scattering, progress: bool) -> Re
 }
 
 /// A progress bar of `len` `unit`s (hidden where stderr is not a terminal), or none.
-pub fn progress_bar(show: bool, len: usize, what: &str, unit: &str) -> Option<ProgressBar> {
+pub(crate) fn progress_bar(show: bool, len: usize, what: &str, unit: &str) -> Option<ProgressBar> {
     show.then(|| {
         let b = ProgressBar::new(len as u64);
         b.set_style(
@@ -64,7 +69,7 @@ pub fn progress_bar(show: bool, len: usize, what: &str, unit: &str) -> Option<Pr
 }
 
 /// Runs `row(y, out_row)` for every image row on all cores, with an optional progress bar.
-pub fn parallel_rows(
+pub(crate) fn parallel_rows(
     width: usize,
     height: usize,
     per_pixel: usize,

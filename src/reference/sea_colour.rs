@@ -20,9 +20,10 @@
 //!    * *double*: ∫ J2(s) e^{−c s} ds with J2(P) = ∫₄π β(ω·(−t)) L1(P, ω) dω and
 //!      L1(P, ω) = Σ_j β(ω_j·ω) E_j `model::l1_path_integral`(c, depth, μ_j, ω.z,
 //!      `model::backward_length`(P, −ω)) — the direction integral by the deterministic
-//!      multiple-importance quadrature of [`second_order`], J2 evaluated at nodes along the ray
+//!      multiple-importance quadrature of `second_order`, J2 evaluated at nodes along the ray
 //!      (0, `view_step`/16 doubling up to `view_step`, then growing ×1.2; `view_step` at most
-//!      0.5/c_max, [`Setup::view_step`]), ln J2 interpolated by local quadratics (`view::refine`), then log-linearly on 8 sub-steps each integrated exactly against
+//!      0.5/c_max, [`Setup::view_step`]), ln J2 interpolated by local quadratics
+//!      (`view::refine`), then log-linearly on 8 sub-steps each integrated exactly against
 //!      e^{−c s};
 //!    * *floor* (hit at Q after s_b): ρ(λ) pattern(Q)/π Σ_j E_j e^{−c depth(Q)/μ_j}
 //!      max(0, −ω_j·n_b(Q)) e^{−c s_b};
@@ -36,12 +37,12 @@
 #[path = "sea_colour/mc.rs"]
 pub mod mc;
 #[path = "sea_colour/second_order.rs"]
-pub mod second_order;
+mod second_order;
 #[cfg(test)]
 #[path = "sea_colour/tests.rs"]
 mod tests;
 #[path = "sea_colour/view.rs"]
-pub mod view;
+mod view;
 
 use glam::Vec3;
 
@@ -52,7 +53,7 @@ use crate::scene::Scene;
 use crate::sea_colour::model::{water_lights, Bathymetry, WaterLight};
 use crate::surface::SurfaceMesh;
 use second_order::{Quadrature, Scattering, MAX_COMPONENTS};
-use view::ViewRay;
+pub use view::ViewRay;
 
 /// Accuracy and cost settings of the reference.
 #[derive(Clone, Debug, PartialEq)]
@@ -61,12 +62,15 @@ pub struct ReferenceOptions {
     pub view_step: f32,
     /// Directions per strategy of the J2 quadrature for the sun's beam (sky beams: ⅛).
     pub second_order_samples: usize,
-    /// Sky split into beams (`model::water_lights`).
+    /// Polar beams of the sky split into sky_theta × sky_phi beams (`model::water_lights`).
     pub sky_theta: usize,
+    /// Azimuthal beams of the sky.
     pub sky_phi: usize,
     /// Monte Carlo paths per pixel and band; 0 skips the MC.
     pub mc_paths: usize,
+    /// Seed of the Monte Carlo's random streams ([`mc::pixel_seed`]).
     pub seed: u64,
+    /// Show a progress bar on a terminal.
     pub progress: bool,
 }
 
@@ -89,11 +93,17 @@ impl Default for ReferenceOptions {
 /// values a pixel, each term separately.
 #[derive(Clone, Debug)]
 pub struct SeaReference {
+    /// Pixels across.
     pub width: usize,
+    /// Pixels down.
     pub height: usize,
+    /// The surface's reflection of the sky and sun.
     pub reflected: Vec<f32>,
+    /// Single scattering in the water.
     pub single: Vec<f32>,
+    /// Second-order scattering in the water.
     pub double: Vec<f32>,
+    /// The floor, seen through the water.
     pub floor: Vec<f32>,
     /// MC, all orders in the water (volume and floor; no surface reflection), if mc_paths > 0.
     pub multiple: Option<Vec<f32>>,
@@ -121,23 +131,26 @@ impl SeaReference {
     }
 }
 
-/// Everything shared by the pixels of one scene.
+/// Everything shared by the pixels of one scene: the surface mesh, the light, the water's
+/// optics per band, the sky's beams in the water, the bottom and the J2 quadrature.
 pub struct Setup<'a> {
-    pub scene: &'a Scene,
-    pub opts: ReferenceOptions,
-    pub mesh: SurfaceMesh,
-    pub light: Lighting,
-    pub bands: Vec<BandOptics>,
-    pub n_path: f32,
-    pub beams: Vec<WaterLight>,
-    pub bathy: Bathymetry,
-    pub scattering: Scattering,
+    pub(crate) scene: &'a Scene,
+    pub(crate) opts: ReferenceOptions,
+    pub(crate) mesh: SurfaceMesh,
+    pub(crate) light: Lighting,
+    pub(crate) bands: Vec<BandOptics>,
+    pub(crate) n_path: f32,
+    pub(crate) beams: Vec<WaterLight>,
+    pub(crate) bathy: Bathymetry,
+    pub(crate) scattering: Scattering,
     /// Attenuation c per band, m⁻¹.
-    pub c: Vec<f32>,
-    pub quad: Quadrature,
+    pub(crate) c: Vec<f32>,
+    pub(crate) quad: Quadrature,
 }
 
 impl<'a> Setup<'a> {
+    /// Builds the setup of `scene` with `opts`; refuses a water whose phase-function
+    /// components differ between bands.
     pub fn new(scene: &'a Scene, opts: &ReferenceOptions) -> Result<Setup<'a>, crate::Error> {
         let s = &scene.surface;
         let mesh = SurfaceMesh::build(&s.field, s.time, s.min, s.max, s.cells[0], s.cells[1])?;
@@ -179,10 +192,9 @@ impl<'a> Setup<'a> {
         })
     }
 
-    /// The first spacing of the J2 nodes in use: `view_step`, or 0.5 / c_max where that is
-    /// less, so that the nodes resolve J2 near the surface in optical depth (at c = 100 m⁻¹
-    /// the default 0.25 m put the first node 1.6 optical depths deep, and the second order
-    /// came out 10% low; with 0.005 m it agrees with the GPU's to 1.1%).
+    /// The first spacing of the J2 nodes in use, metres: `view_step`, or 0.5 / c_max where
+    /// that is less, so that the nodes resolve J2 near the surface in optical depth (the first
+    /// node at most half an optical depth deep).
     pub fn view_step(&self) -> f32 {
         let c_max = self.c.iter().cloned().fold(0.0f32, f32::max);
         if c_max > 0.0 {
@@ -194,7 +206,7 @@ impl<'a> Setup<'a> {
 
     /// The refracted view ray from surface point `p` along `t`, or None when t does not go
     /// down into the water.
-    pub fn view_ray(&self, p: Vec3, t: Vec3) -> Option<ViewRay> {
+    pub(crate) fn view_ray(&self, p: Vec3, t: Vec3) -> Option<ViewRay> {
         if t.z >= -1e-6 {
             return None;
         }
@@ -213,9 +225,13 @@ impl<'a> Setup<'a> {
 /// The terms of one camera ray per band, in air.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct RayTerms {
+    /// The surface's reflection, W m⁻² sr⁻¹ nm⁻¹.
     pub reflected: Vec<f32>,
+    /// Single scattering, W m⁻² sr⁻¹ nm⁻¹.
     pub single: Vec<f32>,
+    /// Second-order scattering, W m⁻² sr⁻¹ nm⁻¹.
     pub double: Vec<f32>,
+    /// The floor, W m⁻² sr⁻¹ nm⁻¹.
     pub floor: Vec<f32>,
     /// The view ray in the water (None: the ray missed the sea or did not enter it).
     pub view: Option<ViewRay>,
@@ -312,7 +328,7 @@ fn water_terms(setup: &Setup, ray: &ViewRay, out: &mut RayTerms) {
 }
 
 /// Lambertian radiance of the floor at Q lit by the beams, per band (in the water).
-pub fn floor_radiance(
+pub(crate) fn floor_radiance(
     setup: &Setup,
     q: Vec3,
     albedo: &crate::scene::Albedo,

@@ -34,7 +34,7 @@
 //! r = √(N / (π ρ)) for ρ rays per m² (1.8 cm at the default 10⁵ m⁻²): the estimate is
 //! blurred with a standard deviation of r/√6 per axis on objects and about r on the floor
 //! (0.58 h), and its noise is about 1/√(0.75 N) (≈ 12%) on objects and 1/√(4.3 N/π) (≈ 9%) on
-//! the floor for independent rays, far less (≲ 1% in the tests) for the stratified rays where
+//! the floor for independent rays, far less for the stratified rays where
 //! the light is smooth; focused caustics hold more deposits and are less noisy in relative
 //! terms. Memory: deposits are kept only on objects; the floor has bins over the part the
 //! camera sees (or the points asked for), at most 16 M values.
@@ -70,7 +70,7 @@ use trace::Tracer;
 pub use matched::{box_compare, dimmed_below_water, matched_error, Compared, Matched, MatchedSettings};
 pub use view::{caustic_view, caustic_view_with, CausticView, Lookup};
 
-/// Deposits in a disc of radius r on a surface under unfocused light, by default.
+/// Deposits in a disc of radius r on a surface under unfocused light, by default (a count).
 pub const TARGET_DEPOSITS: f32 = 100.0;
 /// Most floor-bin values (bins × bands) kept: 16 M (128 MB).
 const MAX_BIN_VALUES: usize = 16 << 20;
@@ -82,6 +82,7 @@ pub struct Settings {
     pub rays_per_m2: f32,
     /// Density-estimation radius r, metres; None: √(TARGET_DEPOSITS / (π rays_per_m2)).
     pub radius: Option<f32>,
+    /// Seed of the rays' jitter.
     pub seed: u64,
 }
 
@@ -121,16 +122,20 @@ pub enum PixelKind {
 /// The reference's result, per pixel (row 0 at the top; `bands` values per pixel).
 #[derive(Clone, Debug)]
 pub struct Output {
+    /// Pixels across.
     pub width: usize,
+    /// Pixels down.
     pub height: usize,
+    /// Bands per pixel.
     pub bands: usize,
-    /// Spectral radiance.
+    /// Spectral radiance, W m⁻² sr⁻¹ nm⁻¹.
     pub spectral: Vec<f32>,
+    /// What each pixel's viewing ray sees first.
     pub kind: Vec<PixelKind>,
-    /// Refractive caustic irradiance E_c at the underwater point seen through the surface
+    /// Refractive caustic irradiance E_c, W m⁻² nm⁻¹, at the underwater point seen through the surface
     /// (`ObjectBelow`, `Floor`; 0 elsewhere).
     pub irradiance: Vec<f32>,
-    /// Reflective caustic irradiance E_refl at the object point seen directly (`ObjectAbove`;
+    /// Reflective caustic irradiance E_refl, W m⁻² nm⁻¹, at the object point seen directly (`ObjectAbove`;
     /// 0 elsewhere).
     pub reflective: Vec<f32>,
     /// The density-estimation radius used, metres.

@@ -59,8 +59,9 @@ pub struct Settings {
     pub rays_per_m2: f32,
     /// The shafts' quadrature: panels of at most `step` / 2 metres on each exact chord (for
     /// e^{−c l}, β, the shadow rays; 1/A is integrated exactly per panel). The chords make the
-    /// result all but independent of it (1e-5 between 0.05 and 0.0125 m along the beams).
+    /// result all but independent of it.
     pub step: f32,
+    /// Seed of the light-tracing rays' jitter.
     pub seed: u64,
 }
 

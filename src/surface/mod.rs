@@ -25,7 +25,7 @@ pub mod mesh;
 pub mod ripples;
 pub mod waves;
 
-pub use fft::{Complex, FftFrame, FftOcean, FftParams, SplitMix64};
+pub use fft::{FftFrame, FftOcean, FftParams, SplitMix64};
 pub use mesh::{SurfaceHit, SurfaceMesh};
 pub use ripples::{DropParams, RippleAnimation, RippleFrame, RippleParams, RippleSim};
 pub use waves::Wave;
@@ -41,27 +41,48 @@ pub const GRAVITY: f32 = 9.81;
 pub enum SurfaceError {
     /// A size that must be a non-zero power of two is not.
     #[error("{name} must be a non-zero power of two, got {value}")]
-    NotPowerOfTwo { name: &'static str, value: usize },
+    NotPowerOfTwo {
+        /// The parameter.
+        name: &'static str,
+        /// Its value.
+        value: usize,
+    },
     /// A parameter that must be finite (and possibly positive) is not.
     #[error("invalid parameter {name} = {value}: {reason}")]
     InvalidParameter {
+        /// The parameter.
         name: &'static str,
+        /// Its value.
         value: f64,
+        /// What it must be.
         reason: &'static str,
     },
     /// Mesh dimensions are zero or too large for 32-bit indices.
     #[error("invalid mesh size {cells_x} x {cells_y} cells: {reason}")]
     InvalidMeshSize {
+        /// Cells along x.
         cells_x: usize,
+        /// Cells along y.
         cells_y: usize,
+        /// What is wrong.
         reason: &'static str,
     },
     /// A grid buffer does not have the expected number of samples.
     #[error("grid has {got} samples, expected {expected}")]
-    GridLength { expected: usize, got: usize },
+    GridLength {
+        /// Samples the grid's size needs.
+        expected: usize,
+        /// Samples given.
+        got: usize,
+    },
     /// The mesh extent is empty or not finite.
     #[error("invalid mesh extent min = {min:?}, max = {max:?}")]
-    InvalidExtent { min: Vec2, max: Vec2 },
+    InvalidExtent {
+        /// Corner of least x and y, metres.
+        min: Vec2,
+        /// Corner of greatest x and y, metres.
+        max: Vec2,
+    },
 }
 
 /// Check that `value` is finite (and, if `positive`, strictly positive).

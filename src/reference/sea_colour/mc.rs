@@ -27,13 +27,16 @@ use crate::surface::SplitMix64;
 /// Per-order mean radiance in the water per band and its standard error.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Tally {
+    /// Mean radiance by order [1, 2, ≥ 3] per band, W m⁻² sr⁻¹ nm⁻¹ (in the water).
     pub mean: [Vec<f32>; 3],
+    /// Its standard error by order per band.
     pub stderr: [Vec<f32>; 3],
     /// Standard error of the sum of the orders.
     pub stderr_total: Vec<f32>,
     /// Order 2 of the paths that never met the floor (two volume scatterings: the model's
     /// double term, also over a floor) and its standard error.
     pub volume_double: Vec<f32>,
+    /// Standard error of `volume_double`.
     pub volume_double_stderr: Vec<f32>,
 }
 

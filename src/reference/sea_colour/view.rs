@@ -20,31 +20,35 @@ pub fn int_exp(k: f32, a: f32, b: f32) -> f32 {
 /// to `end` (the floor at `floor`, or the deep-water cutoff).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ViewRay {
+    /// P_s on the surface, metres.
     pub origin: Vec3,
+    /// The unit refracted direction t (down).
     pub dir: Vec3,
+    /// Length of the ray in the water, metres.
     pub end: f32,
+    /// Distance to the floor, metres, None in deep water.
     pub floor: Option<f32>,
 }
 
 impl ViewRay {
     /// μ_v = −t.z.
-    pub fn mu(&self) -> f32 {
+    pub(crate) fn mu(&self) -> f32 {
         -self.dir.z
     }
 
     /// Where depth max(0, −z) starts to grow (0 when P_s is at or under z = 0).
-    pub fn s_under(&self) -> f32 {
+    pub(crate) fn s_under(&self) -> f32 {
         (self.origin.z / self.mu()).clamp(0.0, self.end)
     }
 
     /// The point at `s`, with z clamped to the mean surface (depth max(0, −z)).
-    pub fn point(&self, s: f32) -> Vec3 {
+    pub(crate) fn point(&self, s: f32) -> Vec3 {
         let p = self.origin + self.dir * s;
         Vec3::new(p.x, p.y, p.z.min(0.0))
     }
 
     /// ∫_0^end e^{−c s} exp(−c depth(s)/μ) ds, exact (depth piecewise linear in s).
-    pub fn beam_integral(&self, c: f32, mu: f32) -> f32 {
+    pub(crate) fn beam_integral(&self, c: f32, mu: f32) -> f32 {
         let s0 = self.s_under();
         // On [s0, end]: depth = d0 + μ_v (s − s0), d0 the depth of P_s under z = 0 (0 over a
         // crest): a trough's beams start at the trough's own depth.
@@ -57,7 +61,7 @@ impl ViewRay {
     /// steps of `step`/16, /8, /4, /2 (J2 grows like z ln z just under the surface, where the
     /// light scattered down from near-horizontal directions builds up), then from `step` on
     /// steps growing by `GROWTH` each, and `end`.
-    pub fn nodes(&self, step: f32) -> Vec<f32> {
+    pub(crate) fn nodes(&self, step: f32) -> Vec<f32> {
         let mut s = vec![0.0];
         let s0 = self.s_under();
         if s0 > 0.0 {

@@ -55,7 +55,9 @@ pub struct Compared {
     pub pixels: usize,
     /// Per output pixel (row 0 at the top): (a − b) / mean b, NaN where not counted.
     pub error: Vec<f32>,
+    /// Output pixels across.
     pub width: usize,
+    /// Output pixels down.
     pub height: usize,
 }
 
@@ -115,15 +117,11 @@ pub fn box_compare(view: &CausticView, a: &[f32], b: &[f32], ss: usize, keep: &d
 pub struct MatchedSettings {
     /// Sub-pixels per output pixel along each axis (the box filter's width). Each sub-pixel
     /// point-samples the GPU's caustic network, whose lines are finer than a sub-pixel, so too
-    /// few alias: fig12a's caustic irradiance on the teapot measured 23.0% at 4 × 4, 16.1% at
-    /// 8 × 8, 14.6% at 16 × 16 (where the sun glints' sub-grid glitter starts to dominate the
-    /// radiance comparison: 17.3% → 27.8% without glints).
+    /// few alias.
     pub supersample: usize,
     /// The reference's sampling (rays launched only where light reaches the objects under the
-    /// water, see [`caustic_view`]); a radius well under the output pixels' footprint. At
-    /// r = 5 mm (4·10⁶ rays per m²) the kernel, leaving the surface at rims and edges, read
-    /// fig12a's teapot 1.6% low against r = 2.5 mm; r = 2.5 mm against 1.25 mm differs by 1.2%
-    /// (bias 0.7%), seed against seed by 0.16% (fig12a at 3.5 s, 1280 × 960 sub-pixels).
+    /// water, see [`caustic_view`]); a radius well under the output pixels' footprint (a
+    /// larger kernel leaves the surface at rims and edges and reads low).
     pub reference: Settings,
     /// The second GPU render's albedo, as a fraction of the objects' (0 < a < 1).
     pub albedo_ratio: f32,
@@ -134,8 +132,7 @@ pub struct MatchedSettings {
 
 impl Default for MatchedSettings {
     /// 8×8 sub-pixels, 1.6·10⁷ rays per m² near the objects with r = 2.5 mm (400 deposits a
-    /// disc), a = 0.5; the image reference with 10⁶ rays per m² (r = 5.6 mm; against 4·10⁶ rays
-    /// and r = 2.8 mm fig12a's floor radiance differs by 0.07%).
+    /// disc), a = 0.5; the image reference with 10⁶ rays per m² (r = 5.6 mm).
     fn default() -> MatchedSettings {
         MatchedSettings {
             supersample: 8,

@@ -13,22 +13,26 @@ use crate::scene::Scene;
 /// at the top; `bands` values per pixel where it says per band).
 #[derive(Clone, Debug)]
 pub struct CausticView {
+    /// Pixels across.
     pub width: usize,
+    /// Pixels down.
     pub height: usize,
+    /// Bands per pixel.
     pub bands: usize,
+    /// What each pixel's viewing ray sees first.
     pub kind: Vec<PixelKind>,
-    /// The reference's radiance per band (with only the light launched over `region`: the
+    /// The reference's radiance per band, W m⁻² sr⁻¹ nm⁻¹ (with only the light launched over `region`: the
     /// floor and the reflected caustics are incomplete unless it covers the mesh).
     pub radiance: Vec<f32>,
-    /// E_c per band at the object point seen through the surface (`ObjectBelow`, else 0).
+    /// E_c per band, W m⁻² nm⁻¹, at the object point seen through the surface (`ObjectBelow`, else 0).
     pub irradiance: Vec<f32>,
     /// Per band, ∂L/∂E at that point: (1 − R)/n² e^{−c l} ρ/π (`ObjectBelow`, else 0).
     pub gain: Vec<f32>,
-    /// Per band, the ambient irradiance E_a(z) at that point (`ObjectBelow`, else 0).
+    /// Per band, the ambient irradiance E_a(z) at that point, W m⁻² nm⁻¹ (`ObjectBelow`, else 0).
     pub ambient: Vec<f32>,
-    /// The object point seen through the surface and its unit normal (toward the eye's
-    /// side; `ObjectBelow`, else NaN).
+    /// The object point seen through the surface, metres (`ObjectBelow`, else NaN).
     pub point: Vec<Vec3>,
+    /// Its unit normal, toward the eye's side (`ObjectBelow`, else NaN).
     pub normal: Vec<Vec3>,
     /// The exact mirrored ray meets an object (the pixel's radiance depends on its albedo
     /// through the reflection too).
@@ -48,7 +52,7 @@ pub struct CausticView {
     pub sliced_offset: Vec<f32>,
     /// The density-estimation radius used, metres.
     pub radius: f32,
-    /// The launch region (min, max on z = 0).
+    /// The launch region (min, max on z = 0), metres.
     pub region: (Vec2, Vec2),
 }
 
@@ -56,9 +60,8 @@ pub struct CausticView {
 /// water: each submerged vertex and each point where an edge crosses z = 0 traced back up the
 /// flat-water refracted sun, grown by its depth times the tangent of the steepest slope of the
 /// mesh (a refracted ray turns by less than the slope), plus 2 cm and twice the radius. None
-/// without objects under the water. (From the vertices alone, a face reaching down from above
-/// the water had the rectangle only where its deep corners trace back to: a vertical plate
-/// 0.6 m down got no light on its upper 0.4 m.)
+/// without objects under the water. (The edges' crossings matter for a face reaching down from
+/// above the water, whose deep corners alone trace back to too small a rectangle.)
 fn under_region(ctx: &Context, r: f32) -> Option<(Vec2, Vec2)> {
     let s = ctx.light.sun_dir.normalize();
     let t = refract(-s, Vec3::Z, 1.0 / ctx.n_path).filter(|t| t.z < 0.0)?;
@@ -361,49 +364,6 @@ impl CausticView {
             for b in 0..nb {
                 let k = i * nb + b;
                 out[k] = (full[k] - scaled[k]) / ((1.0 - ratio) * self.gain[k]) - self.ambient[k];
-            }
-        }
-        out
-    }
-
-    /// Blurs a per-pixel, per-band quantity on the objects with the reference's kernel in
-    /// object space: each valid pixel becomes the Epanechnikov-weighted mean (radius `r`) of
-    /// the valid pixels within `window` pixels whose points lie within r and whose normals face
-    /// the same way (n·n' > 0.5), as the density estimate gathers deposits. Meaningful when
-    /// the pixels' footprint is well under r.
-    pub fn object_blur(&self, values: &[f32], r: f32, window: usize) -> Vec<f32> {
-        let (w, h, nb) = (self.width, self.height, self.bands);
-        let mut out = vec![0.0; values.len()];
-        let win = window as i64;
-        for y in 0..h as i64 {
-            for x in 0..w as i64 {
-                let i = (y as usize) * w + x as usize;
-                if !self.valid(i) {
-                    continue;
-                }
-                let (p, n) = (self.point[i], self.normal[i]);
-                let mut acc = vec![0.0f64; nb];
-                let mut ws = 0.0f64;
-                for yy in (y - win).max(0)..(y + win + 1).min(h as i64) {
-                    for xx in (x - win).max(0)..(x + win + 1).min(w as i64) {
-                        let j = yy as usize * w + xx as usize;
-                        if !self.valid(j) || self.normal[j].dot(n) <= 0.5 {
-                            continue;
-                        }
-                        let q2 = (self.point[j] - p).length_squared() / (r * r);
-                        if q2 >= 1.0 {
-                            continue;
-                        }
-                        let k = (1.0 - q2) as f64;
-                        ws += k;
-                        for b in 0..nb {
-                            acc[b] += k * values[j * nb + b] as f64;
-                        }
-                    }
-                }
-                for b in 0..nb {
-                    out[i * nb + b] = (acc[b] / ws.max(1e-30)) as f32;
-                }
             }
         }
         out

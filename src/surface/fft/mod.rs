@@ -17,7 +17,7 @@
 //!   even in k the statistics are the same either way.
 //! * h(x, t) = Σ_k h̃(k, t) e^{ik·x} and ∇h(x, t) = Σ_k i k h̃(k, t) e^{ik·x}
 //!   (Tessendorf 2001, height field and slope vector by FFT), evaluated with the
-//!   unnormalised inverse FFT of [`transform`]. As in Tessendorf's notes the
+//!   unnormalised inverse FFT of `transform`. As in Tessendorf's notes the
 //!   sum carries no 1/N² or Δk factor: the constant `A` absorbs the grid
 //!   normalisation, so the same `A` gives taller waves on a larger tile.
 //!
@@ -32,10 +32,10 @@
 //! different times take turns and recompute; give them their own `FftFrame`s.
 
 mod rng;
-pub mod transform;
+mod transform;
 
 pub use rng::SplitMix64;
-pub use transform::{fft_1d, fft_2d, Complex};
+use transform::{fft_2d, Complex};
 
 use super::{check_param, SurfaceError, GRAVITY};
 use glam::Vec2;
@@ -201,13 +201,14 @@ impl FftOcean {
         })
     }
 
+    /// The parameters it was drawn from.
     pub fn params(&self) -> &FftParams {
         &self.params
     }
 
     /// h̃(k, t) = h̃₀(k) e^{iωt} + conj(h̃₀(−k)) e^{−iωt} on the grid
     /// (Tessendorf 2001, time-dependent amplitudes).
-    pub fn spectrum(&self, t: f32) -> Vec<Complex> {
+    pub(crate) fn spectrum(&self, t: f32) -> Vec<Complex> {
         (0..self.h0.len())
             .map(|idx| {
                 let e = Complex::from_angle(self.omega[idx] * t);

@@ -34,6 +34,8 @@ impl Complex {
         Complex::new(self.re, -self.im)
     }
 
+    /// |z|² (for the tests' tolerances).
+    #[cfg(test)]
     pub fn norm_sqr(self) -> f32 {
         self.re * self.re + self.im * self.im
     }
