@@ -20,10 +20,8 @@ fn main() -> ExitCode {
 
 /// glibc returns freed blocks over 128 KiB (and a heap top over 128 KiB) to the kernel, and the
 /// next frame's buffers of the same sizes (vertex arrays, read-backs, llvmpipe's copies of
-/// them) fault their pages in again, zeroed: ~6000 page faults a 640×480 §5 frame, ~10 ms of
-/// system time. Blocks up to 32 MiB (glibc's largest threshold) come from the heap instead and
-/// freed memory stays for reuse (up to 1 GiB at the heap's top). Measured on fig12a
-/// (`bench --runs 15`, 31 frames): system time 0.45–0.53 → 0.16–0.18 s, wall 4.1–4.4 → 3.9 s.
+/// them) fault their pages in again, zeroed. Blocks up to 32 MiB (glibc's largest threshold)
+/// come from the heap instead and freed memory stays for reuse (up to 1 GiB at the heap's top).
 #[cfg(all(target_os = "linux", target_env = "gnu"))]
 #[allow(unsafe_code)]
 fn keep_freed_memory() {

@@ -2,19 +2,18 @@
 //! of a scene that would not fit the machine (an allocation failure aborts the process).
 //!
 //! The estimate is a sum of terms, each the product of the scene's values that drive it and a
-//! cost per unit. The costs are peak resident memory measured on llvmpipe (Mesa 22.3, whose
-//! render targets and buffers are host memory), 2026-12-18, by scaling one value of a preset at
-//! a time (`/usr/bin/time -f %M waterlight render …`), rounded up by about a quarter:
+//! cost per unit: peak resident memory on llvmpipe (whose render targets and buffers are host
+//! memory) by scaling one value of a preset at a time, rounded up by about a quarter:
 //!
-//! | pipeline | term | measured | cost used |
-//! |---|---|---|---|
-//! | every one | pixels (targets, read-back, image) | 82–209 B a pixel | 110 / 260 B |
-//! | foundation | surface mesh vertices | 63 B a cell | 80 B |
-//! | §3 | surface mesh (maps on its grid) | 640 B a cell | 800 B |
-//! | §3 | sample planes × map grid | 58 B a texel | 80 B |
-//! | §4 | illumination sub-volumes (cells × planes) | 4.7 KB | 6 KB |
-//! | §5 | surface mesh (its volumes through every slab) | 1.6 KB a cell | 2 KB |
-//! | §5 | caustic atlases (tiles × slice_size²) | ~77 B a texel | 100 B |
+//! | pipeline | term | cost |
+//! |---|---|---|
+//! | every one | pixels (targets, read-back, image) | 110 / 260 B a pixel |
+//! | foundation | surface mesh vertices | 80 B a cell |
+//! | §3 | surface mesh (maps on its grid) | 800 B a cell |
+//! | §3 | sample planes × map grid | 80 B a texel |
+//! | §4 | illumination sub-volumes (cells × planes) | 6 KB |
+//! | §5 | surface mesh (its volumes through every slab) | 2 KB a cell |
+//! | §5 | caustic atlases (tiles × slice_size²) | 100 B a texel |
 //!
 //! The README's "Memory" section gives the same table for users.
 use crate::scene::{PipelineKind, Scene};

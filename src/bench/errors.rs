@@ -132,8 +132,7 @@ fn underwater_breakdown(ctx: &Context, scene: &Scene, whole: &[f32]) -> Result<V
     }
     // The caustics with the GPU's pixel footprint matched to the reference's (which averages
     // the caustic radiance over each pixel exactly): SS × SS samples a pixel, box-filtered.
-    // Caustic lines are far finer than these pixels: 8 × 8 samples still alias them
-    // (fig8a: 19% of the part against 5.7% with 32 × 32).
+    // Caustic lines are far finer than these pixels: 8 × 8 samples still alias them.
     const SS: usize = crate::underwater::CAUSTIC_SUPERSAMPLING;
     let (w, h) = (scene.image.width, scene.image.height);
     let mut fine = scene.clone();

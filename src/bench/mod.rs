@@ -139,7 +139,7 @@ pub fn bench(
     let opts = RenderOptions::default();
     let pipeline = Pipeline::new(ctx, scene)?;
     // The warm-up frame counts what the GL pipeline does per pass; the others run without
-    // the queries (llvmpipe is ~10% slower with them active). The frame times are of frames
+    // the queries (llvmpipe is slower with them active). The frame times are of frames
     // as `render` runs them (no wait between passes, CPU work beside the GL where a pipeline
     // overlaps them); the per-pass times come from as many profiled frames (each pass timed to
     // its end, nothing overlapped), with what no pass timed as one more row.
@@ -218,9 +218,8 @@ fn reference_run(
     let opts = RenderOptions::default();
     // Scaling by pixel count estimates the reference at the full size with the noise a pixel it
     // has at the reduced size: §3's cost is all per pixel; §4's is mostly its light tracing
-    // (40 000 rays/m², ~19 s for fig8a at any size), whose rays must grow with the pixel count
-    // to keep a pixel's caustic noise (0.35% of the caustics at 80×60; ×8 at 640×480 with the
-    // same rays). §5's reference estimates the caustic density over a fixed radius (10⁵
+    // (40 000 rays/m², the same time at any size), whose rays must grow with the pixel count
+    // to keep a pixel's caustic noise. §5's reference estimates the caustic density over a fixed radius (10⁵
     // rays/m²), not per pixel, and costs little per pixel, so scaling a small render's time would
     // overstate it: it runs at the full size.
     let reference_size = match scene.pipeline {
@@ -251,8 +250,7 @@ fn reference_run(
 }
 
 /// §5: the reference at the settings the matched comparison validates against
-/// ([`crate::reference::surface_caustics::MatchedSettings`]: converged to ~1% on the objects'
-/// caustics and ~0.1% on the floor at its 2 cm pixels), timed at the full size — what a
+/// ([`crate::reference::surface_caustics::MatchedSettings`]), timed at the full size — what a
 /// reference good to the 3% the GPU is held to costs, against the default reference's blur of
 /// 1.8 cm.
 fn validation_reference_time(scene: &Scene, gpu_median_ms: f64) -> Result<String, crate::Error> {

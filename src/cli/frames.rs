@@ -9,7 +9,6 @@ use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use super::display_of;
 use crate::gl::Context;
 use crate::output;
 use crate::pipeline::{Pipeline, RenderOptions};
@@ -120,7 +119,7 @@ pub(super) fn render_frames(
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     bar.set_message(format!("{} shard {}/{}", scene.name, shard.0, shard.1));
-    let display = display_of(scene);
+    let display = scene.image.display();
     let t0 = Instant::now();
     for &k in &list {
         let s = anim.scene_at(k)?;

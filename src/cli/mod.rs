@@ -4,10 +4,8 @@ use std::path::PathBuf;
 use clap::{Parser, Subcommand};
 use serde::Serialize;
 
-use crate::gl::{BackendChoice, Context};
-use crate::kit::{PassTime, Rendered};
-use crate::output::Display;
-use crate::pipeline::{Pipeline, RenderOptions};
+use crate::gl::BackendChoice;
+use crate::kit::PassTime;
 use crate::scene::Scene;
 use crate::sea_colour::Scattering;
 use crate::Error;
@@ -15,7 +13,7 @@ use crate::Error;
 mod frames;
 mod render;
 mod run;
-pub use run::{run, write_side_by_side};
+pub use run::run;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -197,11 +195,42 @@ pub struct Stats<'a> {
     pub total_ms: f64,
 }
 
-/// Renders `scene` with the GPU pipeline for its kind.
-pub fn render_gpu(ctx: &Context, scene: &Scene) -> Result<Rendered, Error> {
-    Pipeline::new(ctx, scene)?.render(ctx, &RenderOptions::default())
+/// Refuses image outputs whose name does not end in the format written there
+/// (case-insensitive), before any work is done: a PNG is not written under `x.exr`, nor an EXR
+/// under `x.png`. Each output: (path, extension, the flag that gave it).
+fn check_formats(outputs: &[(Option<&PathBuf>, &str, &str)]) -> Result<(), Error> {
+    for (p, ext, flag) in outputs {
+        let Some(p) = p else { continue };
+        let found = p.extension().and_then(|e| e.to_str()).unwrap_or("");
+        if !found.eq_ignore_ascii_case(ext) {
+            let other = match *ext {
+                "png" => " (an EXR goes to --exr)",
+                _ => " (a PNG goes to -o/--output)",
+            };
+            return Err(Error::Usage(format!(
+                "{flag} {}: writes {}; give a name ending in .{ext}{other}",
+                p.display(),
+                ext.to_uppercase()
+            )));
+        }
+    }
+    Ok(())
 }
 
-pub fn display_of(scene: &Scene) -> Display {
-    scene.image.display()
+/// Refuses outputs whose directory does not exist, before any work is done.
+fn check_outputs(paths: &[Option<&PathBuf>]) -> Result<(), Error> {
+    for p in paths.iter().flatten() {
+        let dir = p
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(std::path::Path::new("."));
+        if !dir.is_dir() {
+            return Err(Error::Usage(format!(
+                "{}: directory {} does not exist",
+                p.display(),
+                dir.display()
+            )));
+        }
+    }
+    Ok(())
 }

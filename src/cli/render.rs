@@ -2,8 +2,7 @@
 //! [`super::frames::render_frames`]), with its EXR, statistics, pass trace and dumps.
 use std::time::Instant;
 
-use super::run::{check_formats, check_outputs};
-use super::{display_of, RenderArgs, Stats};
+use super::{check_formats, check_outputs, RenderArgs, Stats};
 use crate::gl::Context;
 use crate::output;
 use crate::pipeline::{Pipeline, RenderOptions};
@@ -62,7 +61,7 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
     if let (Some(d), Pipeline::Underwater(p)) = (&dump_caustics, &pipeline) {
         p.dump_caustics(&ctx, d)?;
     }
-    output::write_png(&output, &r.image, &display_of(&scene))?;
+    output::write_png(&output, &r.image, &scene.image.display())?;
     if let Some(p) = &exr {
         output::write_exr(p, &r.image)?;
     }

@@ -14,10 +14,9 @@
 //!   f̂)³) of that plane (ω̂ the direction from the eye, f̂ the forward axis; dA cos θ for an
 //!   orthographic camera), so each ray adds Φ T e^{−c l_in} (ρ(q)/π) e^{−c l} cos θ /
 //!   (l² (ω̂·f̂)³ Δx Δy) with q's own albedo, distance and normal. Silhouette pixels (teapot and
-//!   floor in one pixel) and grazing curves come out right; an earlier estimator, the pixel's
-//!   flux over the footprint of the surface at its centre, was 20× off on single silhouette
-//!   pixels (fig8a: 36% of the caustics' squared error from one pixel). The second output, the
-//!   irradiance on the surface each pixel's centre sees, is still that one: the flux landing
+//!   floor in one pixel) and grazing curves come out right (the pixel's flux over the footprint
+//!   of the surface at its centre is not, on silhouette pixels). The second output, the
+//!   irradiance on the surface each pixel's centre sees, is that footprint estimate: the flux landing
 //!   in the pixel over its footprint A = t² Ω_px / |cos θ_view| (Ω_px the pixel's solid
 //!   angle). Noise: about 1/√(rays per footprint).
 //! - **Shafts** by integrating along each viewing ray, up to its first hit or the surface, the
@@ -33,8 +32,8 @@
 //!   e^{−c l_v}, β(α) with the volume's interpolated ray direction, e^{−c s}, and the
 //!   visibility by a shadow ray along −r to the surface against the objects) at the panel's
 //!   midpoint: L += Σ_chords ∫ β(α) E_⊥ V e^{−c s} ds. Volumes narrowed by a focus to a few
-//!   millimetres, which a fixed-step march hits or misses by chance (a view along the beams:
-//!   13% relative RMSE between steps of 5 and 2.5 cm), are integrated like any other. Only
+//!   millimetres, which a fixed-step march hits or misses by chance, are integrated like any
+//!   other. Only
 //!   depths above the deepest sample plane are lit, as on the GPU.
 pub(crate) mod bvh;
 mod caustics;

@@ -4,113 +4,12 @@ use glam::Vec3;
 
 use super::build_bottom::build_bottom;
 use super::build_parts::{build_surface, build_water};
+use super::check::{short, Ctx};
 use super::raw::*;
 use super::*;
 
-pub(super) struct Ctx<'a> {
-    file: &'a str,
-}
-
-impl Ctx<'_> {
-    pub(super) fn err(&self, key: &str, expected: impl Into<String>, found: impl ToString) -> SceneError {
-        SceneError::Invalid {
-            file: self.file.to_string(),
-            key: key.to_string(),
-            expected: expected.into(),
-            found: found.to_string(),
-        }
-    }
-
-    /// A finite number in [lo, hi] (open ends when `open`), or the default. The range is
-    /// checked on the value as it is used, a 32-bit float: `1e-300` in (0, 1] rounds to 0 and
-    /// is refused.
-    pub(super) fn num(
-        &self,
-        key: &str,
-        v: Option<f64>,
-        default: f64,
-        lo: f64,
-        hi: f64,
-        open: bool,
-    ) -> Result<f32, SceneError> {
-        let x = v.unwrap_or(default);
-        let range = if open {
-            format!("a number in ({lo}, {hi})")
-        } else {
-            format!("a number in [{lo}, {hi}]")
-        };
-        let inside =
-            |x: f64, lo: f64, hi: f64| x.is_finite() && if open { x > lo && x < hi } else { x >= lo && x <= hi };
-        if !inside(x, lo, hi) {
-            return Err(self.err(key, range, short(x)));
-        }
-        let y = x as f32;
-        if !inside(f64::from(y), f64::from(lo as f32), f64::from(hi as f32)) {
-            return Err(self.err(
-                key,
-                format!(
-                    "{range} as a 32-bit float, the precision it is used at ({} rounds to {})",
-                    short(x),
-                    short(f64::from(y))
-                ),
-                short(x),
-            ));
-        }
-        Ok(y)
-    }
-
-    pub(super) fn int(&self, key: &str, v: Option<i64>, default: i64, lo: i64, hi: i64) -> Result<usize, SceneError> {
-        let x = v.unwrap_or(default);
-        if x < lo || x > hi {
-            return Err(self.err(key, format!("an integer in {lo}..={hi}"), x));
-        }
-        Ok(x as usize)
-    }
-
-    pub(super) fn vec3(&self, key: &str, v: [f64; 3]) -> Result<Vec3, SceneError> {
-        if v.iter().any(|x| !x.is_finite() || x.abs() > 1e6) {
-            return Err(self.err(key, "three finite numbers (metres, |x| ≤ 1e6)", format!("{v:?}")));
-        }
-        Ok(Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32))
-    }
-
-    pub(super) fn choice<'s>(
-        &self,
-        key: &str,
-        v: Option<&'s str>,
-        default: &'s str,
-        allowed: &[&str],
-    ) -> Result<&'s str, SceneError> {
-        let s = v.unwrap_or(default);
-        if !allowed.contains(&s) {
-            return Err(self.err(
-                key,
-                format!(
-                    "one of {}",
-                    allowed
-                        .iter()
-                        .map(|a| format!("\"{a}\""))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-                format!("\"{s}\""),
-            ));
-        }
-        Ok(s)
-    }
-}
-
-/// A number as a reader writes it: `1e-300`, not three hundred zeros.
-pub(super) fn short(x: f64) -> String {
-    if x == 0.0 || !x.is_finite() || (1e-4..1e9).contains(&x.abs()) {
-        x.to_string()
-    } else {
-        format!("{x:e}")
-    }
-}
-
 pub(super) fn build(raw: RawScene, file: &str, base_dir: Option<&std::path::Path>) -> Result<Scene, SceneError> {
-    let c = Ctx { file };
+    let c = Ctx::new(file);
     let pipeline = match c.choice(
         "pipeline",
         raw.pipeline.as_deref(),

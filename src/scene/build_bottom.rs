@@ -1,6 +1,6 @@
 //! Validation of the `[bottom]` table: the floor's kind, depth or bathymetry map, albedo and
 //! pattern (see `build.rs` for the rest).
-use super::build::Ctx;
+use super::check::Ctx;
 use super::raw::*;
 use super::*;
 use glam::Vec2;

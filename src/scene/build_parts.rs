@@ -1,6 +1,6 @@
 //! Validation of the water and surface tables (the bottom's: `build_bottom.rs`; the rest:
 //! `build.rs`).
-use super::build::{short, Ctx};
+use super::check::{short, Ctx};
 
 /// The steepest a water wave can stand, height over wavelength (Stokes, 1880; Michell 1893:
 /// 0.142).

@@ -9,6 +9,7 @@ mod build;
 mod build_bottom;
 mod build_parts;
 pub mod camera;
+mod check;
 pub mod geometry;
 pub mod lighting;
 pub mod models;

@@ -94,8 +94,7 @@ pub fn caustic_view(scene: &Scene, set: Settings, region: Option<(Vec2, Vec2)>) 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Lookup {
     /// `stacks.glsl`'s lookup (the first slab covered at its mid-plane crossing, one secant
-    /// step) in the thesis's images, projected straight down (the GPU's before it projected
-    /// them along the view).
+    /// step) in the thesis's images, projected straight down.
     Gpu,
     /// The same, bridging the cracks at the sample planes (see `sliced_lookup_at`).
     Bridged,
@@ -272,8 +271,7 @@ pub fn caustic_view_with(
 /// bridge makes the error fall steadily with more planes but takes the wrong surface where a
 /// ray went in through a steep wall under an overhang (biased bright at few planes): straight
 /// down a diagnostic of the cracks, not a fix. With the images projected along the view and
-/// f = ½ (the GPU's) it is a small gain (close-up at 8 slabs 5.8% → 5.2% against exact; f = 1
-/// made it 6.9%).
+/// f = ½ (the GPU's) it is a small gain (f = 1 is a loss).
 ///
 /// `proj` is the direction the slabs' images are projected along (unit, going down): −z as on
 /// the GPU, or (`Lookup::Oblique`) the camera's mean refracted viewing direction.
