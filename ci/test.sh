@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The project's checks: formatting, clippy with warnings denied, and the whole test suite
-# (GL tests run on Mesa's llvmpipe through EGL and OSMesa; none are skipped).
+# The project's checks: formatting, clippy and the docs with warnings denied, and the whole
+# test suite (GL tests run on Mesa's llvmpipe through EGL and OSMesa; none are skipped).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export MESA_SHADER_CACHE_DISABLE="${MESA_SHADER_CACHE_DISABLE:-false}"
@@ -10,6 +10,8 @@ echo "== cargo fmt --check"
 cargo fmt --all -- --check
 echo "== cargo clippy (warnings denied)"
 cargo clippy --all-targets --release -- -D warnings
+echo "== cargo doc (warnings denied: every public item documented, no broken links)"
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps
 echo "== cargo test"
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT

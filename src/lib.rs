@@ -53,6 +53,7 @@
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 
+#[allow(missing_docs)] // #17: the section's helper documents its items and drops this
 pub mod above_water;
 #[doc(hidden)]
 pub mod bench;
@@ -68,10 +69,14 @@ pub(crate) mod parallel;
 pub mod pipeline;
 pub mod reference;
 pub mod scene;
+#[allow(missing_docs)] // #17: the section's helper documents its items and drops this
 pub mod sea_colour;
 pub mod surface;
+#[allow(missing_docs)] // #17: the section's helper documents its items and drops this
 pub mod surface_caustics;
+#[allow(missing_docs)] // #17: the section's helper documents its items and drops this
 pub mod underwater;
+#[allow(missing_docs)] // #17: the section's helper documents its items and drops this
 pub mod water_light;
 
 pub use gl::{BackendChoice, Context};

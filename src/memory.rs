@@ -20,16 +20,16 @@ use crate::scene::{PipelineKind, Scene};
 
 /// One term of an estimate: what it is, the scene keys that drive it, bytes.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Term {
-    pub what: &'static str,
-    pub keys: &'static str,
-    pub bytes: f64,
+pub(crate) struct Term {
+    pub(crate) what: &'static str,
+    pub(crate) keys: &'static str,
+    pub(crate) bytes: f64,
 }
 
 /// The memory a scene's render is expected to take at its peak, by term.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Estimate {
-    pub terms: Vec<Term>,
+pub(crate) struct Estimate {
+    pub(crate) terms: Vec<Term>,
 }
 
 const MIB: f64 = 1024.0 * 1024.0;
@@ -38,7 +38,7 @@ const GIB: f64 = 1024.0 * MIB;
 impl Estimate {
     /// The estimate for the scene's pipeline (the GPU method; its CPU reference holds the same
     /// surface mesh and volumes, and is held to the same bound).
-    pub fn of(scene: &Scene) -> Estimate {
+    pub(crate) fn of(scene: &Scene) -> Estimate {
         let px = (scene.image.width * scene.image.height) as f64;
         let [cx, cy] = scene.surface.cells;
         let cells = (cx * cy) as f64;
@@ -105,18 +105,18 @@ impl Estimate {
         Estimate { terms }
     }
 
-    pub fn bytes(&self) -> f64 {
+    pub(crate) fn bytes(&self) -> f64 {
         self.terms.iter().map(|t| t.bytes).sum()
     }
 
     /// The largest term: what to lower first.
-    pub fn largest(&self) -> Option<&Term> {
+    pub(crate) fn largest(&self) -> Option<&Term> {
         self.terms.iter().max_by(|a, b| a.bytes.total_cmp(&b.bytes))
     }
 
     /// Refuses the scene when the estimate exceeds `available` bytes, naming the estimate, its
     /// largest term and the keys that drive it.
-    pub fn check(&self, scene: &Scene, available: f64) -> Result<(), crate::Error> {
+    pub(crate) fn check(&self, scene: &Scene, available: f64) -> Result<(), crate::Error> {
         let need = self.bytes();
         if need <= available {
             return Ok(());
@@ -138,7 +138,7 @@ impl Estimate {
 /// The memory this process may still take, bytes: the least of Linux's `MemAvailable`, what
 /// its cgroup's `memory.max` leaves, and what its address-space limit (`ulimit -v`) leaves;
 /// unbounded where none can be read (other systems).
-pub fn available() -> f64 {
+pub(crate) fn available() -> f64 {
     let read = |p: &str| std::fs::read_to_string(p).ok();
     let field = |text: &str, key: &str| -> Option<f64> {
         text.lines()

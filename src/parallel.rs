@@ -3,7 +3,7 @@ use std::ops::Range;
 
 /// `f` over `0..n` cut into one contiguous range a core (at least `min_len` items each), run
 /// on scoped threads; the results in range order. One range (no thread) when `n` is small.
-pub fn map_ranges<T: Send>(n: usize, min_len: usize, f: impl Fn(Range<usize>) -> T + Sync) -> Vec<T> {
+pub(crate) fn map_ranges<T: Send>(n: usize, min_len: usize, f: impl Fn(Range<usize>) -> T + Sync) -> Vec<T> {
     let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
     let parts = cores.min(n / min_len.max(1)).max(1);
     if parts == 1 {

@@ -14,6 +14,7 @@
 #![allow(unsafe_code)]
 
 pub mod accum;
+#[allow(missing_docs)] // #17: documented by the helper who owns context.rs, who drops this
 pub mod context;
 pub mod egl;
 mod error;

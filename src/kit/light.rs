@@ -3,7 +3,7 @@
 use crate::gl::{Context, GlError, Uniform};
 
 /// The uniforms of `glsl/common/camera.glsl`, declared once for every program that uses it.
-pub const CAMERA_UNIFORMS: [(&str, crate::gl::UniformKind); 7] = {
+pub(crate) const CAMERA_UNIFORMS: [(&str, crate::gl::UniformKind); 7] = {
     use crate::gl::UniformKind::*;
     [
         ("viewport", Vec2),
@@ -17,7 +17,7 @@ pub const CAMERA_UNIFORMS: [(&str, crate::gl::UniformKind); 7] = {
 };
 
 /// Values for [`CAMERA_UNIFORMS`]: the camera frame and the target size in pixels.
-pub fn camera_uniforms(
+pub(crate) fn camera_uniforms(
     f: &crate::scene::camera::CameraFrame,
     w: usize,
     h: usize,
@@ -34,7 +34,7 @@ pub fn camera_uniforms(
 }
 
 /// The uniforms of `glsl/common/surface_light.glsl`.
-pub const SURFACE_LIGHT_UNIFORMS: [(&str, crate::gl::UniformKind); 7] = {
+pub(crate) const SURFACE_LIGHT_UNIFORMS: [(&str, crate::gl::UniformKind); 7] = {
     use crate::gl::UniformKind::*;
     [
         ("n_water", Vec4),

@@ -3,13 +3,13 @@ use crate::gl::{Context, Geometry, GlError, Primitive};
 use crate::scene::models::TriangleMesh;
 
 /// A triangle mesh as GL geometry: position (location 0), normal (1), albedo (2) per vertex.
-pub fn mesh_geometry(ctx: &Context, name: &str, m: &TriangleMesh, albedo: &[f32]) -> Result<Geometry, GlError> {
+pub(crate) fn mesh_geometry(ctx: &Context, name: &str, m: &TriangleMesh, albedo: &[f32]) -> Result<Geometry, GlError> {
     mesh_arrays_geometry(ctx, name, &m.positions, &m.normals, &m.indices, albedo)
 }
 
 /// [`mesh_geometry`] from the arrays themselves (a surface mesh, without copying it into a
 /// [`TriangleMesh`]).
-pub fn mesh_arrays_geometry(
+pub(crate) fn mesh_arrays_geometry(
     ctx: &Context,
     name: &str,
     positions: &[glam::Vec3],

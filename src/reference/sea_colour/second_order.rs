@@ -29,27 +29,27 @@ use crate::optics::phase::PhaseFunction;
 use crate::sea_colour::model::{backward_length, l1_path_integral, Bathymetry, WaterLight};
 
 /// Most scattering components of a water model (Jerlov: molecular + particles).
-pub const MAX_COMPONENTS: usize = 4;
+pub(crate) const MAX_COMPONENTS: usize = 4;
 
 /// A component is sampled about both peaks when its mean cosine exceeds this.
 const PEAKED_MEAN_COSINE: f32 = 0.2;
 
 /// The water's scattering by band: the component shapes and b_i per band.
 #[derive(Clone, Debug)]
-pub struct Scattering {
-    pub shapes: Vec<PhaseFunction>,
+pub(crate) struct Scattering {
+    pub(crate) shapes: Vec<PhaseFunction>,
     /// `b[band][component]`, m⁻¹.
-    pub b: Vec<Vec<f32>>,
+    pub(crate) b: Vec<Vec<f32>>,
 }
 
 impl Scattering {
     /// β of band `band` from the component values `p` (sr⁻¹) at one angle.
-    pub fn vsf(&self, band: usize, p: &[f32; MAX_COMPONENTS]) -> f32 {
+    pub(crate) fn vsf(&self, band: usize, p: &[f32; MAX_COMPONENTS]) -> f32 {
         self.b[band].iter().zip(p).map(|(b, p)| b * p).sum()
     }
 
     /// The component values at cos ψ.
-    pub fn eval(&self, cos: f32) -> [f32; MAX_COMPONENTS] {
+    pub(crate) fn eval(&self, cos: f32) -> [f32; MAX_COMPONENTS] {
         let mut p = [0.0; MAX_COMPONENTS];
         for (o, s) in p.iter_mut().zip(&self.shapes) {
             *o = s.eval(cos);
@@ -59,20 +59,20 @@ impl Scattering {
 }
 
 /// One direction of the quadrature for a (beam, view) pair.
-pub struct Node {
-    pub dir: Vec3,
+pub(crate) struct Node {
+    pub(crate) dir: Vec3,
     /// Component values at ω·ω_j and at ω·v.
-    pub p_beam: [f32; MAX_COMPONENTS],
-    pub p_view: [f32; MAX_COMPONENTS],
+    pub(crate) p_beam: [f32; MAX_COMPONENTS],
+    pub(crate) p_view: [f32; MAX_COMPONENTS],
     /// 1 / D(ω).
-    pub weight: f32,
+    pub(crate) weight: f32,
 }
 
 /// Local lattice of one strategy: (cos θ, sin θ, cos φ, sin φ) about its axis.
 type Lattice = Vec<[f32; 4]>;
 
 /// The strategies' lattices for the sun's sample count and the sky beams'.
-pub struct Quadrature {
+pub(crate) struct Quadrature {
     peaked: Vec<usize>,
     sun: (Vec<Lattice>, Lattice),
     sky: (Vec<Lattice>, Lattice),
@@ -100,7 +100,7 @@ fn frame(a: Vec3) -> (Vec3, Vec3) {
 
 impl Quadrature {
     /// `n` directions per strategy for the sun, n/8 (≥ 16) for sky beams.
-    pub fn new(scattering: &Scattering, n: usize) -> Quadrature {
+    pub(crate) fn new(scattering: &Scattering, n: usize) -> Quadrature {
         let peaked: Vec<usize> = (0..scattering.shapes.len())
             .filter(|&i| scattering.shapes[i].mean_cosine() > PEAKED_MEAN_COSINE)
             .collect();
@@ -121,7 +121,7 @@ impl Quadrature {
 
     /// Visits every direction of the quadrature for beam direction `wj` and view direction `v`
     /// (both unit), with `sun` choosing the sample count.
-    pub fn visit(&self, sc: &Scattering, wj: Vec3, v: Vec3, sun: bool, mut f: impl FnMut(&Node)) {
+    pub(crate) fn visit(&self, sc: &Scattering, wj: Vec3, v: Vec3, sun: bool, mut f: impl FnMut(&Node)) {
         let (peak_lats, uniform) = if sun { &self.sun } else { &self.sky };
         let n = uniform.len() as f32;
         debug_assert!(peak_lats.iter().all(|l| l.len() == uniform.len()));
@@ -170,7 +170,7 @@ impl Quadrature {
 /// J2 at the points `points` (in the water, z ≤ 0) of one view ray (direction toward the eye
 /// `v`), for every band: `out[k * bands + b]` (W m⁻³ sr⁻¹ nm⁻¹), accumulated.
 #[allow(clippy::too_many_arguments)]
-pub fn j2_at(
+pub(crate) fn j2_at(
     quad: &Quadrature,
     sc: &Scattering,
     c: &[f32],

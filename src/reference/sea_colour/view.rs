@@ -3,7 +3,7 @@
 use glam::Vec3;
 
 /// ∫_a^b e^{−k s} ds (k may be 0 or negative).
-pub fn int_exp(k: f32, a: f32, b: f32) -> f32 {
+pub(crate) fn int_exp(k: f32, a: f32, b: f32) -> f32 {
     if b <= a {
         return 0.0;
     }
@@ -82,14 +82,14 @@ impl ViewRay {
 }
 
 /// Growth of the J2 node spacing along the view ray.
-pub const GROWTH: f32 = 1.2;
+pub(crate) const GROWTH: f32 = 1.2;
 
 /// Sub-segments per node interval when J is refined by [`refine`].
-pub const REFINE: usize = 8;
+pub(crate) const REFINE: usize = 8;
 
 /// ∫ J(s) e^{−c s} ds over the nodes, J interpolated log-linearly between them (linearly
 /// where a value is ≤ 0), each segment integrated exactly.
-pub fn integrate_nodes(s: &[f32], j: &[f32], c: f32) -> f32 {
+pub(crate) fn integrate_nodes(s: &[f32], j: &[f32], c: f32) -> f32 {
     let mut total = 0.0;
     for k in 0..s.len().saturating_sub(1) {
         let (a, b, ja, jb) = (s[k], s[k + 1], j[k], j[k + 1]);
@@ -124,7 +124,7 @@ fn quadratic(x: [f32; 3], y: [f32; 3], at: f32) -> f32 {
 /// the quadratics through the interval's neighbours on each side (one side at the ends), not
 /// across `break_at` (where the ray goes under z = 0 and J has a kink). With a value ≤ 0 in
 /// reach the interval is kept as it is (then [`integrate_nodes`] interpolates linearly).
-pub fn refine(s: &[f32], j: &[f32], break_at: f32) -> (Vec<f32>, Vec<f32>) {
+pub(crate) fn refine(s: &[f32], j: &[f32], break_at: f32) -> (Vec<f32>, Vec<f32>) {
     let n = s.len();
     let (mut rs, mut rj) = (vec![s[0]], vec![j[0]]);
     let ln: Vec<f32> = j.iter().map(|v| if *v > 0.0 { v.ln() } else { f32::NAN }).collect();

@@ -26,40 +26,40 @@ use glam::{Vec2, Vec3};
 
 /// Deposits of flux on objects: point, unit normal (toward the light's side), flux per band.
 #[derive(Clone, Debug, Default)]
-pub struct Deposits {
-    pub nb: usize,
-    pub p: Vec<Vec3>,
-    pub n: Vec<Vec3>,
-    pub flux: Vec<f32>,
+pub(crate) struct Deposits {
+    pub(crate) nb: usize,
+    pub(crate) p: Vec<Vec3>,
+    pub(crate) n: Vec<Vec3>,
+    pub(crate) flux: Vec<f32>,
 }
 
 impl Deposits {
-    pub fn new(nb: usize) -> Deposits {
+    pub(crate) fn new(nb: usize) -> Deposits {
         Deposits {
             nb,
             ..Deposits::default()
         }
     }
 
-    pub fn push(&mut self, p: Vec3, n: Vec3, flux: &[f32]) {
+    pub(crate) fn push(&mut self, p: Vec3, n: Vec3, flux: &[f32]) {
         self.p.push(p);
         self.n.push(n);
         self.flux.extend_from_slice(flux);
     }
 
-    pub fn append(&mut self, other: &Deposits) {
+    pub(crate) fn append(&mut self, other: &Deposits) {
         self.p.extend(&other.p);
         self.n.extend(&other.n);
         self.flux.extend(&other.flux);
     }
 
-    pub fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         self.p.len()
     }
 }
 
 /// Deposits sorted into a hash grid of cells of side r, for the disc estimate.
-pub struct PhotonGrid {
+pub(crate) struct PhotonGrid {
     r: f32,
     d: Deposits,
     cells: HashMap<[i32; 3], (u32, u32)>,
@@ -72,7 +72,7 @@ fn cell_of(p: Vec3, r: f32) -> [i32; 3] {
 
 impl PhotonGrid {
     /// Sorts `d` by cell (stably: the order within a cell is the deposit order).
-    pub fn new(d: Deposits, r: f32) -> PhotonGrid {
+    pub(crate) fn new(d: Deposits, r: f32) -> PhotonGrid {
         let mut order: Vec<u32> = (0..d.len() as u32).collect();
         order.sort_by_key(|&i| cell_of(d.p[i as usize], r));
         let nb = d.nb;
@@ -96,13 +96,13 @@ impl PhotonGrid {
     }
 
     #[cfg(test)]
-    pub fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         self.d.len()
     }
 
     /// Irradiance per band at `x` on a surface of unit normal `n` (the side that is lit) into
     /// `out`: Σ K Φ_p over the facing deposits within r, K = 2 (1 − d²/r²) / (π r²).
-    pub fn irradiance(&self, x: Vec3, n: Vec3, out: &mut [f32]) {
+    pub(crate) fn irradiance(&self, x: Vec3, n: Vec3, out: &mut [f32]) {
         out.iter_mut().for_each(|v| *v = 0.0);
         let (r, nb) = (self.r, self.d.nb);
         let c = cell_of(x, r);
@@ -134,11 +134,11 @@ impl PhotonGrid {
 const QUANTA: f64 = 4_294_967_296.0;
 
 /// Flux bins over a rectangle of the floor plane.
-pub struct FloorBins {
-    pub min: Vec2,
-    pub h: f32,
-    pub nx: usize,
-    pub ny: usize,
+pub(crate) struct FloorBins {
+    pub(crate) min: Vec2,
+    pub(crate) h: f32,
+    pub(crate) nx: usize,
+    pub(crate) ny: usize,
     nb: usize,
     /// The flux of one ray per band (the fixed-point unit is this over 2³²).
     unit: Vec<f64>,
@@ -148,7 +148,7 @@ pub struct FloorBins {
 impl FloorBins {
     /// Bins of side about `h` covering [lo, hi] (grown by two bins), at most `max_bins` of them
     /// (h grows when the rectangle needs more).
-    pub fn new(lo: Vec2, hi: Vec2, h: f32, ray_flux: &[f32], max_bins: usize) -> FloorBins {
+    pub(crate) fn new(lo: Vec2, hi: Vec2, h: f32, ray_flux: &[f32], max_bins: usize) -> FloorBins {
         let (lo, hi) = if lo.cmple(hi).all() {
             (lo, hi)
         } else {
@@ -175,7 +175,7 @@ impl FloorBins {
 
     /// Adds the flux `flux` (per band) landing at `q`, shared bilinearly among the four bins
     /// whose centres surround it (cloud-in-cell); the share of bins outside is dropped.
-    pub fn add(&self, q: Vec2, flux: &[f32]) {
+    pub(crate) fn add(&self, q: Vec2, flux: &[f32]) {
         let f = (q - self.min) / self.h - Vec2::splat(0.5);
         let (i, j) = (f.x.floor(), f.y.floor());
         let (u, v) = ((f.x - i) as f64, (f.y - j) as f64);
@@ -210,7 +210,7 @@ impl FloorBins {
 
     /// Total flux in the bins, per band.
     #[cfg(test)]
-    pub fn total(&self) -> Vec<f64> {
+    pub(crate) fn total(&self) -> Vec<f64> {
         (0..self.nb)
             .map(|b| {
                 (0..self.nx as i64 * self.ny as i64)
@@ -222,7 +222,7 @@ impl FloorBins {
 
     /// Irradiance per band at floor point `q` into `out`: bilinear between bin centres of the
     /// flux per bin area.
-    pub fn irradiance(&self, q: Vec2, out: &mut [f32]) {
+    pub(crate) fn irradiance(&self, q: Vec2, out: &mut [f32]) {
         let f = (q - self.min) / self.h - Vec2::splat(0.5);
         let (i, j) = (f.x.floor() as i64, f.y.floor() as i64);
         let (u, v) = ((f.x - i as f32) as f64, (f.y - j as f32) as f64);

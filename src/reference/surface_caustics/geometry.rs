@@ -10,29 +10,29 @@ use crate::scene::{Bottom, Scene, SceneError};
 
 /// A ray's hit with an object.
 #[derive(Clone, Copy, Debug)]
-pub struct ObjectHit {
+pub(crate) struct ObjectHit {
     /// Ray parameter (metres for a unit direction) and the point.
-    pub t: f32,
-    pub p: Vec3,
+    pub(crate) t: f32,
+    pub(crate) p: Vec3,
     /// Unit geometric normal of the hit triangle, turned toward the ray's origin (n·d < 0).
-    pub ng: Vec3,
+    pub(crate) ng: Vec3,
     /// Unit interpolated shading normal, turned to the same side as `ng`.
-    pub ns: Vec3,
+    pub(crate) ns: Vec3,
     /// Lambertian albedo (the same in every band).
-    pub albedo: f32,
+    pub(crate) albedo: f32,
 }
 
 /// The objects of the scene as one triangle set.
-pub struct Objects {
+pub(crate) struct Objects {
     bvh: Bvh,
     mesh: TriangleMesh,
     albedo: Vec<f32>,
     /// Highest z of any object (−∞ without objects).
-    pub top: f32,
+    pub(crate) top: f32,
 }
 
 impl Objects {
-    pub fn new(scene: &Scene) -> Result<Objects, crate::Error> {
+    pub(crate) fn new(scene: &Scene) -> Result<Objects, crate::Error> {
         let g = SceneGeometry::build(scene)?;
         let m = g.objects;
         let tris = m.triangles().collect();
@@ -46,7 +46,7 @@ impl Objects {
     }
 
     /// Nearest hit with t in (t_min, t_max) of the ray o + t d (d unit).
-    pub fn hit(&self, o: Vec3, d: Vec3, t_min: f32, t_max: f32) -> Option<ObjectHit> {
+    pub(crate) fn hit(&self, o: Vec3, d: Vec3, t_min: f32, t_max: f32) -> Option<ObjectHit> {
         let h = self.bvh.intersect(o, d, t_min, t_max)?;
         let c = &self.mesh.indices[3 * h.tri..3 * h.tri + 3];
         let [p0, p1, p2] = self.bvh.tris[h.tri];
@@ -72,13 +72,13 @@ impl Objects {
     }
 
     /// The objects' vertices.
-    pub fn positions(&self) -> impl Iterator<Item = Vec3> + '_ {
+    pub(crate) fn positions(&self) -> impl Iterator<Item = Vec3> + '_ {
         self.mesh.positions.iter().copied()
     }
 
     /// The objects' surface under z = 0 as points: the vertices under it and where edges cross
     /// it (a face reaching from above the water down has no vertex near the waterline).
-    pub fn submerged_points(&self) -> Vec<Vec3> {
+    pub(crate) fn submerged_points(&self) -> Vec<Vec3> {
         let mut out: Vec<Vec3> = self.positions().filter(|p| p.z < 0.0).collect();
         for t in self.mesh.triangles() {
             for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
@@ -91,13 +91,13 @@ impl Objects {
     }
 
     /// Whether anything lies on the ray for t in (t_min, t_max).
-    pub fn blocks(&self, o: Vec3, d: Vec3, t_min: f32, t_max: f32) -> bool {
+    pub(crate) fn blocks(&self, o: Vec3, d: Vec3, t_min: f32, t_max: f32) -> bool {
         self.bvh.intersect(o, d, t_min, t_max).is_some()
     }
 }
 
 /// The floor of §5: None for infinitely deep water, else its depth (positive metres).
-pub fn floor_depth(scene: &Scene) -> Result<Option<f32>, crate::Error> {
+pub(crate) fn floor_depth(scene: &Scene) -> Result<Option<f32>, crate::Error> {
     match scene.bottom {
         Bottom::Infinite => Ok(None),
         Bottom::Constant { depth, .. } => Ok(Some(depth)),
@@ -113,7 +113,7 @@ pub fn floor_depth(scene: &Scene) -> Result<Option<f32>, crate::Error> {
 
 /// Parameter of the ray o + t d (d unit) where it meets the floor plane z = −depth going
 /// down, None when it does not.
-pub fn floor_hit(depth: Option<f32>, o: Vec3, d: Vec3) -> Option<f32> {
+pub(crate) fn floor_hit(depth: Option<f32>, o: Vec3, d: Vec3) -> Option<f32> {
     let depth = depth?;
     if d.z >= 0.0 {
         return None;
@@ -123,6 +123,6 @@ pub fn floor_hit(depth: Option<f32>, o: Vec3, d: Vec3) -> Option<f32> {
 }
 
 /// The floor's albedo at (x, y) in one band: the band's albedo times the pattern.
-pub fn floor_albedo(scene: &Scene, band_albedo: f32, p: Vec2) -> f32 {
+pub(crate) fn floor_albedo(scene: &Scene, band_albedo: f32, p: Vec2) -> f32 {
     band_albedo * crate::scene::geometry::floor_pattern(&scene.bottom, p)
 }

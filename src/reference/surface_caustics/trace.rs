@@ -35,30 +35,30 @@ use crate::reference::light_trace::RayGrid;
 use crate::surface::{SplitMix64, SurfaceMesh};
 
 /// What the tracer needs to know of the scene, per band where it says so.
-pub struct Tracer<'a> {
-    pub mesh: &'a SurfaceMesh,
-    pub objects: &'a Objects,
-    pub floor: Option<f32>,
+pub(crate) struct Tracer<'a> {
+    pub(crate) mesh: &'a SurfaceMesh,
+    pub(crate) objects: &'a Objects,
+    pub(crate) floor: Option<f32>,
     /// Unit direction toward the sun.
-    pub sun: Vec3,
-    pub n_path: f32,
-    pub n_band: Vec<f32>,
-    pub c_band: Vec<f32>,
-    pub grid: RayGrid,
+    pub(crate) sun: Vec3,
+    pub(crate) n_path: f32,
+    pub(crate) n_band: Vec<f32>,
+    pub(crate) c_band: Vec<f32>,
+    pub(crate) grid: RayGrid,
     /// Flux of one ray per band, E_sun s_z ΔA.
-    pub ray_flux: Vec<f32>,
+    pub(crate) ray_flux: Vec<f32>,
 }
 
 /// The traced flux.
-pub struct Traced {
+pub(crate) struct Traced {
     /// Refracted deposits on objects under the water.
-    pub under: Deposits,
+    pub(crate) under: Deposits,
     /// Reflected deposits on objects above the water.
-    pub reflected: Deposits,
+    pub(crate) reflected: Deposits,
     /// Per band: Σ Φ T over the rays entering the water, and Σ Φ over the rays blocked by
     /// objects before reaching it (f64, summed in chunk order).
-    pub transmitted: Vec<f64>,
-    pub blocked: Vec<f64>,
+    pub(crate) transmitted: Vec<f64>,
+    pub(crate) blocked: Vec<f64>,
 }
 
 struct Chunk {
@@ -71,7 +71,7 @@ struct Chunk {
 impl Tracer<'_> {
     /// Traces every ray on `threads` threads, adding the floor's flux to `bins`.
     /// `bar` advances a row of the launch grid at a time.
-    pub fn run(&self, bins: &FloorBins, threads: usize, bar: Option<&indicatif::ProgressBar>) -> Traced {
+    pub(crate) fn run(&self, bins: &FloorBins, threads: usize, bar: Option<&indicatif::ProgressBar>) -> Traced {
         let nb = self.ray_flux.len();
         let ny = self.grid.ny;
         let chunks = ny.clamp(1, 64);

@@ -4,12 +4,12 @@
 use glam::Vec3;
 
 #[derive(Clone, Copy, Debug)]
-pub struct Hit {
-    pub t: f32,
-    pub tri: usize,
+pub(crate) struct Hit {
+    pub(crate) t: f32,
+    pub(crate) tri: usize,
     /// Barycentric weights of corners 1 and 2 (corner 0: 1 − u − v).
-    pub u: f32,
-    pub v: f32,
+    pub(crate) u: f32,
+    pub(crate) v: f32,
 }
 
 struct Node {
@@ -22,8 +22,8 @@ struct Node {
     right: usize,
 }
 
-pub struct Bvh {
-    pub tris: Vec<[Vec3; 3]>,
+pub(crate) struct Bvh {
+    pub(crate) tris: Vec<[Vec3; 3]>,
     order: Vec<usize>,
     nodes: Vec<Node>,
 }
@@ -31,7 +31,7 @@ pub struct Bvh {
 const LEAF: usize = 4;
 
 impl Bvh {
-    pub fn new(tris: Vec<[Vec3; 3]>) -> Bvh {
+    pub(crate) fn new(tris: Vec<[Vec3; 3]>) -> Bvh {
         let mut b = Bvh {
             order: (0..tris.len()).collect(),
             tris,
@@ -90,7 +90,7 @@ impl Bvh {
     }
 
     /// Nearest hit with t in (t_min, t_max).
-    pub fn intersect(&self, o: Vec3, d: Vec3, t_min: f32, t_max: f32) -> Option<Hit> {
+    pub(crate) fn intersect(&self, o: Vec3, d: Vec3, t_min: f32, t_max: f32) -> Option<Hit> {
         if self.nodes.is_empty() {
             return None;
         }
@@ -124,7 +124,7 @@ impl Bvh {
 }
 
 /// Möller–Trumbore: (t, u, v) of the ray's hit with the triangle, None if it misses.
-pub fn triangle(o: Vec3, d: Vec3, p: [Vec3; 3]) -> Option<(f32, f32, f32)> {
+pub(crate) fn triangle(o: Vec3, d: Vec3, p: [Vec3; 3]) -> Option<(f32, f32, f32)> {
     let (e1, e2) = (p[1] - p[0], p[2] - p[0]);
     let pv = d.cross(e2);
     let det = e1.dot(pv);

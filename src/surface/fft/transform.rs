@@ -11,36 +11,36 @@ use std::ops::{Add, AddAssign, Mul, Neg, Sub};
 
 /// A complex number in f32.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Complex {
-    pub re: f32,
-    pub im: f32,
+pub(crate) struct Complex {
+    pub(crate) re: f32,
+    pub(crate) im: f32,
 }
 
 impl Complex {
-    pub const ZERO: Complex = Complex { re: 0.0, im: 0.0 };
-    pub const I: Complex = Complex { re: 0.0, im: 1.0 };
+    pub(crate) const ZERO: Complex = Complex { re: 0.0, im: 0.0 };
+    pub(crate) const I: Complex = Complex { re: 0.0, im: 1.0 };
 
-    pub const fn new(re: f32, im: f32) -> Self {
+    pub(crate) const fn new(re: f32, im: f32) -> Self {
         Complex { re, im }
     }
 
     /// e^{iθ} = cos θ + i sin θ.
-    pub fn from_angle(theta: f32) -> Self {
+    pub(crate) fn from_angle(theta: f32) -> Self {
         let (s, c) = theta.sin_cos();
         Complex::new(c, s)
     }
 
-    pub fn conj(self) -> Self {
+    pub(crate) fn conj(self) -> Self {
         Complex::new(self.re, -self.im)
     }
 
     /// |z|² (for the tests' tolerances).
     #[cfg(test)]
-    pub fn norm_sqr(self) -> f32 {
+    pub(crate) fn norm_sqr(self) -> f32 {
         self.re * self.re + self.im * self.im
     }
 
-    pub fn scale(self, s: f32) -> Self {
+    pub(crate) fn scale(self, s: f32) -> Self {
         Complex::new(self.re * s, self.im * s)
     }
 }
@@ -91,7 +91,7 @@ fn check_len(n: usize) -> Result<(), SurfaceError> {
 
 /// In-place 1D FFT of a power-of-two length slice. `inverse` selects the
 /// e^{+2πi m n/N} kernel (unnormalised).
-pub fn fft_1d(data: &mut [Complex], inverse: bool) -> Result<(), SurfaceError> {
+pub(crate) fn fft_1d(data: &mut [Complex], inverse: bool) -> Result<(), SurfaceError> {
     let n = data.len();
     check_len(n)?;
     let bits = n.trailing_zeros();
@@ -126,7 +126,7 @@ pub fn fft_1d(data: &mut [Complex], inverse: bool) -> Result<(), SurfaceError> {
 }
 
 /// In-place 2D FFT of an `n × n` row-major grid (index `j * n + i`, i along x).
-pub fn fft_2d(data: &mut [Complex], n: usize, inverse: bool) -> Result<(), SurfaceError> {
+pub(crate) fn fft_2d(data: &mut [Complex], n: usize, inverse: bool) -> Result<(), SurfaceError> {
     check_len(n)?;
     if data.len() != n * n {
         return Err(SurfaceError::GridLength {
