@@ -66,22 +66,7 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
         output::write_exr(p, &r.image)?;
     }
     if let Some(p) = &trace_passes {
-        let text = format!(
-            "# waterlight pass trace: scene `{}`, {}x{}, {} ({})\n\n{}",
-            scene.name,
-            scene.image.width,
-            scene.image.height,
-            ctx.info().renderer,
-            ctx.info().version,
-            ctx.take_trace().join("\n")
-        );
-        output::write_atomic(p, |f| {
-            use std::io::Write;
-            f.write_all(text.as_bytes()).map_err(|source| output::OutputError::Io {
-                path: p.clone(),
-                source,
-            })
-        })?;
+        write_trace(&ctx, &scene, p)?;
     }
     let i = ctx.info();
     if let Some(p) = &stats {
@@ -114,5 +99,26 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
         setup_ms,
         output.display()
     );
+    Ok(())
+}
+
+/// `--trace-passes`: the trace of every pass the context recorded, as plain text.
+fn write_trace(ctx: &Context, scene: &crate::scene::Scene, p: &std::path::Path) -> Result<(), Error> {
+    let text = format!(
+        "# waterlight pass trace: scene `{}`, {}x{}, {} ({})\n\n{}",
+        scene.name,
+        scene.image.width,
+        scene.image.height,
+        ctx.info().renderer,
+        ctx.info().version,
+        ctx.take_trace().join("\n")
+    );
+    output::write_atomic(p, |f| {
+        use std::io::Write;
+        f.write_all(text.as_bytes()).map_err(|source| output::OutputError::Io {
+            path: p.to_path_buf(),
+            source,
+        })
+    })?;
     Ok(())
 }

@@ -8,27 +8,72 @@ use super::check::{short, Ctx};
 use super::raw::*;
 use super::*;
 
+/// Validates a raw scene table by table, in this order (the first error is the one reported).
 pub(super) fn build(raw: RawScene, file: &str, base_dir: Option<&std::path::Path>) -> Result<Scene, SceneError> {
     let c = Ctx::new(file);
-    let pipeline = match c.choice(
-        "pipeline",
-        raw.pipeline.as_deref(),
-        "surface",
-        &["surface", "sea_colour", "underwater", "surface_caustics"],
-    )? {
-        "sea_colour" => PipelineKind::SeaColour,
-        "underwater" => PipelineKind::Underwater,
-        "surface_caustics" => PipelineKind::SurfaceCaustics,
-        _ => PipelineKind::Surface,
-    };
-    let img = raw.image.unwrap_or(RawImage {
+    let pipeline = build_pipeline(&c, raw.pipeline.as_deref())?;
+    let image = build_image(&c, raw.image)?;
+    let camera = build_camera(&c, raw.camera)?;
+    let sun = build_sun(&c, raw.sun)?;
+    let sky = build_sky(&c, raw.sky)?;
+    let water = build_water(&c, raw.water)?;
+    let surface = build_surface(&c, raw.surface)?;
+    let bottom = build_bottom(&c, raw.bottom, base_dir)?;
+    let underwater = build_underwater(&c, raw.underwater.unwrap_or_default())?;
+    let surface_caustics = build_surface_caustics(&c, raw.surface_caustics.unwrap_or_default())?;
+    let n_objects = raw.objects.as_ref().map_or(0, |o| o.len());
+    let animation = build_animation(&c, raw.animation, n_objects)?;
+    check_ripple_time(&c, &surface, animation.as_ref())?;
+    let objects = build_objects(&c, &raw.objects.unwrap_or_default(), base_dir)?;
+    let sea_colour = build_sea_colour(&c, raw.sea_colour.unwrap_or_default())?;
+    let bands = build_bands(&c, raw.spectrum)?;
+    Ok(Scene {
+        name: raw.name.unwrap_or_else(|| "unnamed".into()),
+        description: raw.description.unwrap_or_default(),
+        pipeline,
+        image,
+        camera,
+        sun,
+        sky,
+        water,
+        surface,
+        bottom,
+        bands,
+        sea_colour,
+        underwater,
+        surface_caustics,
+        animation,
+        objects,
+    })
+}
+
+/// `pipeline = …`.
+fn build_pipeline(c: &Ctx, pipeline: Option<&str>) -> Result<PipelineKind, SceneError> {
+    Ok(
+        match c.choice(
+            "pipeline",
+            pipeline,
+            "surface",
+            &["surface", "sea_colour", "underwater", "surface_caustics"],
+        )? {
+            "sea_colour" => PipelineKind::SeaColour,
+            "underwater" => PipelineKind::Underwater,
+            "surface_caustics" => PipelineKind::SurfaceCaustics,
+            _ => PipelineKind::Surface,
+        },
+    )
+}
+
+/// `[image]`.
+fn build_image(c: &Ctx, img: Option<RawImage>) -> Result<ImageSettings, SceneError> {
+    let img = img.unwrap_or(RawImage {
         width: None,
         height: None,
         exposure: None,
         tonemap: None,
         white: None,
     });
-    let image = ImageSettings {
+    Ok(ImageSettings {
         width: c.int("image.width", img.width, 640, 1, MAX_IMAGE_SIDE as i64)?,
         height: c.int("image.height", img.height, 480, 1, MAX_IMAGE_SIDE as i64)?,
         exposure: c.num("image.exposure", img.exposure, 1.0, 0.0, 1e9, true)?,
@@ -42,9 +87,11 @@ pub(super) fn build(raw: RawScene, file: &str, base_dir: Option<&std::path::Path
             _ => ToneMap::Reinhard,
         },
         white: c.num("image.white", img.white, 4.0, 0.0, 1e9, true)?,
-    };
+    })
+}
 
-    let cam = raw.camera;
+/// `[camera]`: its position, target and up direction, then its projection and clip planes.
+fn build_camera(c: &Ctx, cam: RawCamera) -> Result<Camera, SceneError> {
     let position = c.vec3("camera.position", cam.position)?;
     let look_at = c.vec3("camera.look_at", cam.look_at)?;
     let up = c.vec3("camera.up", cam.up.unwrap_or([0.0, 0.0, 1.0]))?;
@@ -97,21 +144,24 @@ pub(super) fn build(raw: RawScene, file: &str, base_dir: Option<&std::path::Path
     };
     let near = c.num("camera.near", cam.near, 0.05, 0.0, 1e6, true)?;
     let far = c.num("camera.far", cam.far, 5000.0, near as f64, 1e7, true)?;
-    let camera = Camera {
+    Ok(Camera {
         projection,
         position,
         look_at,
         up: up.normalize(),
         near,
         far,
-    };
+    })
+}
 
-    let sun = raw.sun.unwrap_or(RawSun {
+/// `[sun]`: degrees in the file, radians in the scene.
+fn build_sun(c: &Ctx, sun: Option<RawSun>) -> Result<Sun, SceneError> {
+    let sun = sun.unwrap_or(RawSun {
         zenith_deg: None,
         azimuth_deg: None,
         irradiance: None,
     });
-    let sun = Sun {
+    Ok(Sun {
         zenith: c
             .num("sun.zenith_deg", sun.zenith_deg, 30.0, 0.0, 90.0, false)?
             .to_radians(),
@@ -119,36 +169,39 @@ pub(super) fn build(raw: RawScene, file: &str, base_dir: Option<&std::path::Path
             .num("sun.azimuth_deg", sun.azimuth_deg, 0.0, -360.0, 360.0, false)?
             .to_radians(),
         irradiance: c.num("sun.irradiance", sun.irradiance, 1.8, 0.0, 1e6, false)?,
-    };
+    })
+}
 
-    let sky = raw.sky.unwrap_or(RawSky {
+/// `[sky]`.
+fn build_sky(c: &Ctx, sky: Option<RawSky>) -> Result<Sky, SceneError> {
+    let sky = sky.unwrap_or(RawSky {
         model: None,
         turbidity: None,
         scale: None,
         radiance: None,
     });
-    let sky = match c.choice(
-        "sky.model",
-        sky.model.as_deref(),
-        "preetham",
-        &["preetham", "none", "uniform"],
-    )? {
-        "none" => Sky::None,
-        "uniform" => Sky::Uniform {
-            radiance: c.num("sky.radiance", sky.radiance, 0.05, 0.0, 1e6, false)?,
+    Ok(
+        match c.choice(
+            "sky.model",
+            sky.model.as_deref(),
+            "preetham",
+            &["preetham", "none", "uniform"],
+        )? {
+            "none" => Sky::None,
+            "uniform" => Sky::Uniform {
+                radiance: c.num("sky.radiance", sky.radiance, 0.05, 0.0, 1e6, false)?,
+            },
+            _ => Sky::Preetham {
+                turbidity: c.num("sky.turbidity", sky.turbidity, 2.5, 1.7, 10.0, false)?,
+                scale: c.num("sky.scale", sky.scale, 1.0, 0.0, 1e6, false)?,
+            },
         },
-        _ => Sky::Preetham {
-            turbidity: c.num("sky.turbidity", sky.turbidity, 2.5, 1.7, 10.0, false)?,
-            scale: c.num("sky.scale", sky.scale, 1.0, 0.0, 1e6, false)?,
-        },
-    };
+    )
+}
 
-    let water = build_water(&c, raw.water)?;
-    let surface = build_surface(&c, raw.surface)?;
-    let bottom = build_bottom(&c, raw.bottom, base_dir)?;
-    let sc = raw.sea_colour.unwrap_or_default();
-    let uw = raw.underwater.unwrap_or_default();
-    let underwater = UnderwaterParams {
+/// `[underwater]` (§4).
+fn build_underwater(c: &Ctx, uw: RawUnderwater) -> Result<UnderwaterParams, SceneError> {
+    Ok(UnderwaterParams {
         planes: c.int("underwater.planes", uw.planes, 24, 1, 256)?,
         spacing: c.num("underwater.spacing", uw.spacing, 0.5, 0.0, 1e3, true)?,
         shadow_map: c.int("underwater.shadow_map", uw.shadow_map, 1024, 16, 8192)?,
@@ -161,9 +214,12 @@ pub(super) fn build(raw: RawScene, file: &str, base_dir: Option<&std::path::Path
             "vertex" => PhaseAt::Vertex,
             _ => PhaseAt::Fragment,
         },
-    };
-    let sc5 = raw.surface_caustics.unwrap_or_default();
-    let surface_caustics = SurfaceCausticsParams {
+    })
+}
+
+/// `[surface_caustics]` (§5).
+fn build_surface_caustics(c: &Ctx, sc5: RawSurfaceCaustics) -> Result<SurfaceCausticsParams, SceneError> {
+    Ok(SurfaceCausticsParams {
         planes: c.int("surface_caustics.planes", sc5.planes, 12, 1, 128)?,
         spacing: c.num("surface_caustics.spacing", sc5.spacing, 0.05, 0.0, 100.0, true)?,
         slice_size: c.int("surface_caustics.slice_size", sc5.slice_size, 256, 8, 4096)?,
@@ -179,46 +235,60 @@ pub(super) fn build(raw: RawScene, file: &str, base_dir: Option<&std::path::Path
             true,
         )?,
         shadow_map: c.int("surface_caustics.shadow_map", sc5.shadow_map, 1024, 16, 8192)?,
-    };
-    let n_objects = raw.objects.as_ref().map_or(0, |o| o.len());
-    let animation = match raw.animation {
-        None => None,
-        Some(a) => Some(AnimationSpec {
-            fps: c.num("animation.fps", a.fps, 30.0, 0.0, 1e4, true)?,
-            frames: c.int("animation.frames", a.frames, 120, 1, 1_000_000)?,
-            drop: match a.drop {
-                None => None,
-                Some(d) => {
-                    if n_objects == 0 {
-                        return Err(c.err("animation.drop", "an [[objects]] entry to drop", "no objects"));
-                    }
-                    Some(DropSpec {
-                        object: c.int("animation.drop.object", d.object, 0, 0, n_objects as i64 - 1)?,
-                        height: c.num("animation.drop.height", d.height, 0.5, 0.0, 1e3, true)?,
-                        water_drag: c.num("animation.drop.water_drag", d.water_drag, 6.0, 0.0, 1e4, true)?,
-                    })
+    })
+}
+
+/// `[animation]` and its `[animation.drop]`, which needs one of the scene's `n_objects`.
+fn build_animation(c: &Ctx, a: Option<RawAnimation>, n_objects: usize) -> Result<Option<AnimationSpec>, SceneError> {
+    let Some(a) = a else { return Ok(None) };
+    Ok(Some(AnimationSpec {
+        fps: c.num("animation.fps", a.fps, 30.0, 0.0, 1e4, true)?,
+        frames: c.int("animation.frames", a.frames, 120, 1, 1_000_000)?,
+        drop: match a.drop {
+            None => None,
+            Some(d) => {
+                if n_objects == 0 {
+                    return Err(c.err("animation.drop", "an [[objects]] entry to drop", "no objects"));
                 }
-            },
-        }),
-    };
-    // A ripple surface is simulated from rest to `surface.time`: its cost grows with the time,
-    // so the time is held to the animation's length (frames / fps).
-    if surface.ripples.is_some() {
-        let len = animation.as_ref().map_or(0.0, |a| a.frames as f64 / f64::from(a.fps));
-        let t = f64::from(surface.time);
-        if !(0.0..=len).contains(&t) {
-            return Err(c.err(
-                "surface.time",
-                format!(
-                    "a time in [0, {}] s for kind = \"ripples\": the animation's length, animation.frames / animation.fps (without an [animation] the water stays still)",
-                    short(len)
-                ),
-                short(t),
-            ));
-        }
+                Some(DropSpec {
+                    object: c.int("animation.drop.object", d.object, 0, 0, n_objects as i64 - 1)?,
+                    height: c.num("animation.drop.height", d.height, 0.5, 0.0, 1e3, true)?,
+                    water_drag: c.num("animation.drop.water_drag", d.water_drag, 6.0, 0.0, 1e4, true)?,
+                })
+            }
+        },
+    }))
+}
+
+/// A ripple surface is simulated from rest to `surface.time`: its cost grows with the time, so
+/// the time is held to the animation's length (frames / fps).
+fn check_ripple_time(c: &Ctx, surface: &SurfaceSpec, animation: Option<&AnimationSpec>) -> Result<(), SceneError> {
+    if surface.ripples.is_none() {
+        return Ok(());
     }
+    let len = animation.map_or(0.0, |a| a.frames as f64 / f64::from(a.fps));
+    let t = f64::from(surface.time);
+    if !(0.0..=len).contains(&t) {
+        return Err(c.err(
+            "surface.time",
+            format!(
+                "a time in [0, {}] s for kind = \"ripples\": the animation's length, animation.frames / animation.fps (without an [animation] the water stays still)",
+                short(len)
+            ),
+            short(t),
+        ));
+    }
+    Ok(())
+}
+
+/// `[[objects]]`: degrees in the file, radians in the scene; OBJ paths joined to `base_dir`.
+fn build_objects(
+    c: &Ctx,
+    raw: &[RawObject],
+    base_dir: Option<&std::path::Path>,
+) -> Result<Vec<ObjectSpec>, SceneError> {
     let mut objects = Vec::new();
-    for (i, o) in raw.objects.unwrap_or_default().iter().enumerate() {
+    for (i, o) in raw.iter().enumerate() {
         let k = |f: &str| format!("objects[{i}].{f}");
         if o.model.trim().is_empty() {
             return Err(c.err(&k("model"), "a model name (teapot, lion) or an OBJ file path", "\"\""));
@@ -248,7 +318,12 @@ pub(super) fn build(raw: RawScene, file: &str, base_dir: Option<&std::path::Path
             },
         });
     }
-    let sea_colour = SeaColourParams {
+    Ok(objects)
+}
+
+/// `[sea_colour]` (§3).
+fn build_sea_colour(c: &Ctx, sc: RawSeaColour) -> Result<SeaColourParams, SceneError> {
+    Ok(SeaColourParams {
         planes: c.int("sea_colour.planes", sc.planes, 32, 1, 256)?,
         spacing: c.num("sea_colour.spacing", sc.spacing, 0.5, 0.0, 1e3, true)?,
         n_theta: c.int("sea_colour.n_theta", sc.n_theta, 8, 1, 128)?,
@@ -258,8 +333,12 @@ pub(super) fn build(raw: RawScene, file: &str, base_dir: Option<&std::path::Path
         table_grid: c.int("sea_colour.table_grid", sc.table_grid, 32, 2, 256)?,
         table_lengths: c.int("sea_colour.table_lengths", sc.table_lengths, 32, 2, 1024)?,
         map_stride: c.int("sea_colour.map_stride", sc.map_stride, 1, 1, 64)?,
-    };
-    let spec = raw.spectrum.unwrap_or(RawSpectrum {
+    })
+}
+
+/// `[spectrum]`: equal bands over the range, nm.
+fn build_bands(c: &Ctx, spec: Option<RawSpectrum>) -> Result<Bands, SceneError> {
+    let spec = spec.unwrap_or(RawSpectrum {
         bands: None,
         range_nm: None,
     });
@@ -274,22 +353,5 @@ pub(super) fn build(raw: RawScene, file: &str, base_dir: Option<&std::path::Path
         780.0,
         false,
     )?;
-    Ok(Scene {
-        name: raw.name.unwrap_or_else(|| "unnamed".into()),
-        description: raw.description.unwrap_or_default(),
-        pipeline,
-        image,
-        camera,
-        sun,
-        sky,
-        water,
-        surface,
-        bottom,
-        bands: Bands::uniform(n, lo, hi),
-        sea_colour,
-        underwater,
-        surface_caustics,
-        animation,
-        objects,
-    })
+    Ok(Bands::uniform(n, lo, hi))
 }

@@ -64,49 +64,7 @@ pub(super) fn build_bottom(
         }
         _ => {
             let depth = c.num("bottom.depth", b.depth, 5.0, 0.0, 1e4, true)?;
-            let albedo = match (b.albedo, &b.albedo_spectrum) {
-                (Some(_), Some(_)) => {
-                    return Err(c.err("bottom.albedo", "either albedo or albedo_spectrum, not both", "both"))
-                }
-                (_, Some(points)) => {
-                    if points.is_empty() {
-                        return Err(c.err(
-                            "bottom.albedo_spectrum",
-                            "at least one [wavelength_nm, albedo] pair",
-                            "[]",
-                        ));
-                    }
-                    let mut out: Vec<(f32, f32)> = Vec::new();
-                    for (i, p) in points.iter().enumerate() {
-                        let l = c.num(
-                            &format!("bottom.albedo_spectrum[{i}][0]"),
-                            Some(p[0]),
-                            0.0,
-                            300.0,
-                            900.0,
-                            false,
-                        )?;
-                        let a = c.num(
-                            &format!("bottom.albedo_spectrum[{i}][1]"),
-                            Some(p[1]),
-                            0.0,
-                            0.0,
-                            1.0,
-                            false,
-                        )?;
-                        if out.last().is_some_and(|q| q.0 >= l) {
-                            return Err(c.err(
-                                &format!("bottom.albedo_spectrum[{i}][0]"),
-                                "wavelengths in increasing order",
-                                l,
-                            ));
-                        }
-                        out.push((l, a));
-                    }
-                    Albedo(out)
-                }
-                (a, None) => Albedo(vec![(550.0, c.num("bottom.albedo", a, 0.3, 0.0, 1.0, false)?)]),
-            };
+            let albedo = albedo(c, &b)?;
             let pattern = match c.choice("bottom.pattern", b.pattern.as_deref(), "none", &["none", "ripples"])? {
                 "ripples" => BottomPattern::Ripples,
                 _ => BottomPattern::Uniform,
@@ -122,28 +80,79 @@ pub(super) fn build_bottom(
                     pattern,
                 });
             }
-            let origin = b.origin.unwrap_or([0.0, 0.0]);
-            if origin.iter().any(|v| !v.is_finite() || v.abs() > 1e6) {
-                return Err(c.err("bottom.origin", "two finite numbers (metres)", format!("{origin:?}")));
-            }
-            let min_depth = c.num("bottom.min_depth", b.min_depth, 0.5, 0.0, 1e4, true)?;
-            let max_depth = c.num("bottom.max_depth", b.max_depth, 30.0, min_depth as f64, 1e4, false)?;
-            Ok(Bottom::Slope {
-                depth,
-                origin: Vec2::new(origin[0] as f32, origin[1] as f32),
-                slope: c
-                    .num("bottom.slope_deg", b.slope_deg, 5.0, 0.0, 80.0, false)?
-                    .to_radians(),
-                direction: c
-                    .num("bottom.direction_deg", b.direction_deg, 90.0, -360.0, 360.0, false)?
-                    .to_radians(),
-                min_depth,
-                max_depth,
-                albedo,
-                pattern,
-            })
+            slope(c, &b, depth, albedo, pattern)
         }
     }
+}
+
+/// `bottom.albedo` (one value) or `bottom.albedo_spectrum` ([nm, albedo] pairs, increasing).
+fn albedo(c: &Ctx, b: &RawBottom) -> Result<Albedo, SceneError> {
+    Ok(match (b.albedo, &b.albedo_spectrum) {
+        (Some(_), Some(_)) => return Err(c.err("bottom.albedo", "either albedo or albedo_spectrum, not both", "both")),
+        (_, Some(points)) => {
+            if points.is_empty() {
+                return Err(c.err(
+                    "bottom.albedo_spectrum",
+                    "at least one [wavelength_nm, albedo] pair",
+                    "[]",
+                ));
+            }
+            let mut out: Vec<(f32, f32)> = Vec::new();
+            for (i, p) in points.iter().enumerate() {
+                let l = c.num(
+                    &format!("bottom.albedo_spectrum[{i}][0]"),
+                    Some(p[0]),
+                    0.0,
+                    300.0,
+                    900.0,
+                    false,
+                )?;
+                let a = c.num(
+                    &format!("bottom.albedo_spectrum[{i}][1]"),
+                    Some(p[1]),
+                    0.0,
+                    0.0,
+                    1.0,
+                    false,
+                )?;
+                if out.last().is_some_and(|q| q.0 >= l) {
+                    return Err(c.err(
+                        &format!("bottom.albedo_spectrum[{i}][0]"),
+                        "wavelengths in increasing order",
+                        l,
+                    ));
+                }
+                out.push((l, a));
+            }
+            Albedo(out)
+        }
+        (a, None) => Albedo(vec![(550.0, c.num("bottom.albedo", a, 0.3, 0.0, 1.0, false)?)]),
+    })
+}
+
+/// `bottom.kind = "slope"`: `depth` at `origin`, growing at `slope_deg` along `direction_deg`,
+/// clamped to [min_depth, max_depth].
+fn slope(c: &Ctx, b: &RawBottom, depth: f32, albedo: Albedo, pattern: BottomPattern) -> Result<Bottom, SceneError> {
+    let origin = b.origin.unwrap_or([0.0, 0.0]);
+    if origin.iter().any(|v| !v.is_finite() || v.abs() > 1e6) {
+        return Err(c.err("bottom.origin", "two finite numbers (metres)", format!("{origin:?}")));
+    }
+    let min_depth = c.num("bottom.min_depth", b.min_depth, 0.5, 0.0, 1e4, true)?;
+    let max_depth = c.num("bottom.max_depth", b.max_depth, 30.0, min_depth as f64, 1e4, false)?;
+    Ok(Bottom::Slope {
+        depth,
+        origin: Vec2::new(origin[0] as f32, origin[1] as f32),
+        slope: c
+            .num("bottom.slope_deg", b.slope_deg, 5.0, 0.0, 80.0, false)?
+            .to_radians(),
+        direction: c
+            .num("bottom.direction_deg", b.direction_deg, 90.0, -360.0, 360.0, false)?
+            .to_radians(),
+        min_depth,
+        max_depth,
+        albedo,
+        pattern,
+    })
 }
 
 /// `bottom.kind = "heightmap"`: a grey-scale PNG (8 or 16 bit) over [min, max] — image x along

@@ -110,6 +110,46 @@ pub(super) fn build_surface(c: &Ctx, s: Option<RawSurface>) -> Result<SurfaceSpe
         fft: None,
         ripples: None,
     });
+    let (min, max, cells) = surface_grid(c, &s)?;
+    let time = c.num("surface.time", s.time, 0.0, -1e6, 1e6, false)?;
+    let slope_variance = c.num("surface.slope_variance", s.slope_variance, 0.0, 0.0, 1.0, false)?;
+    let kind = c.choice(
+        "surface.kind",
+        s.kind.as_deref(),
+        "flat",
+        &["flat", "waves", "fft", "ripples"],
+    )?;
+    let ripples = ripple_spec(c, kind, s.ripples.as_ref())?;
+    let field = match kind {
+        // Ripples start still; the simulation (`surface::ripples`) sets each frame's field.
+        "flat" | "ripples" => HeightField::Flat,
+        "waves" => HeightField::Waves(waves(c, s.waves.as_deref())?),
+        _ => HeightField::Fft(fft_ocean(c, s.fft.as_ref())?),
+    };
+    if kind != "waves" && s.waves.is_some() {
+        return Err(c.err(
+            "surface.waves",
+            format!("no [[surface.waves]] for kind = \"{kind}\""),
+            "waves",
+        ));
+    }
+    if kind != "fft" && s.fft.is_some() {
+        return Err(c.err("surface.fft", format!("no [surface.fft] for kind = \"{kind}\""), "fft"));
+    }
+    Ok(SurfaceSpec {
+        field,
+        min,
+        max,
+        cells,
+        time,
+        slope_variance,
+        ripples,
+    })
+}
+
+/// `surface.min`, `surface.max` and `surface.cells`: the grid's corners (metres, as the 32-bit
+/// floats they are used as) and cells, each cell at least [`MIN_SURFACE_CELL`] wide.
+fn surface_grid(c: &Ctx, s: &RawSurface) -> Result<(Vec2, Vec2, [usize; 2]), SceneError> {
     let min = s.min.unwrap_or([-50.0, -50.0]);
     let max = s.max.unwrap_or([50.0, 50.0]);
     for (k, v) in [("surface.min", min), ("surface.max", max)] {
@@ -145,36 +185,31 @@ pub(super) fn build_surface(c: &Ctx, s: Option<RawSurface>) -> Result<SurfaceSpe
             ));
         }
     }
-    let time = c.num("surface.time", s.time, 0.0, -1e6, 1e6, false)?;
-    let slope_variance = c.num("surface.slope_variance", s.slope_variance, 0.0, 0.0, 1.0, false)?;
-    let kind = c.choice(
-        "surface.kind",
-        s.kind.as_deref(),
-        "flat",
-        &["flat", "waves", "fft", "ripples"],
-    )?;
-    let ripples = match (kind, &s.ripples) {
-        ("ripples", r) => {
-            let r = r.as_ref();
-            Some(RippleSpec {
-                wave_speed: c.num(
-                    "surface.ripples.wave_speed",
-                    r.and_then(|r| r.wave_speed),
-                    0.3,
-                    0.0,
-                    100.0,
-                    true,
-                )?,
-                damping: c.num(
-                    "surface.ripples.damping",
-                    r.and_then(|r| r.damping),
-                    0.5,
-                    0.0,
-                    1e3,
-                    false,
-                )?,
-            })
-        }
+    Ok((Vec2::from(min32), Vec2::from(max32), cells))
+}
+
+/// `[surface.ripples]`: the damped wave equation's parameters for kind = "ripples" (refused for
+/// the other kinds).
+fn ripple_spec(c: &Ctx, kind: &str, r: Option<&RawRipples>) -> Result<Option<RippleSpec>, SceneError> {
+    Ok(match (kind, r) {
+        ("ripples", r) => Some(RippleSpec {
+            wave_speed: c.num(
+                "surface.ripples.wave_speed",
+                r.and_then(|r| r.wave_speed),
+                0.3,
+                0.0,
+                100.0,
+                true,
+            )?,
+            damping: c.num(
+                "surface.ripples.damping",
+                r.and_then(|r| r.damping),
+                0.5,
+                0.0,
+                1e3,
+                false,
+            )?,
+        }),
         (_, Some(_)) => {
             return Err(c.err(
                 "surface.ripples",
@@ -183,103 +218,81 @@ pub(super) fn build_surface(c: &Ctx, s: Option<RawSurface>) -> Result<SurfaceSpe
             ))
         }
         _ => None,
-    };
-    let field = match kind {
-        // Ripples start still; the simulation (`surface::ripples`) sets each frame's field.
-        "flat" | "ripples" => HeightField::Flat,
-        "waves" => {
-            let ws = s.waves.as_ref().filter(|w| !w.is_empty()).ok_or_else(|| {
-                c.err(
-                    "surface.waves",
-                    "at least one [[surface.waves]] table for kind = \"waves\"",
-                    "none",
-                )
-            })?;
-            let mut out = Vec::new();
-            for (i, w) in ws.iter().enumerate() {
-                let k = |f: &str| format!("surface.waves[{i}].{f}");
-                let amplitude = c.num(&k("amplitude"), Some(w.amplitude), 0.0, 0.0, 100.0, false)?;
-                let wavelength = c.num(&k("wavelength"), Some(w.wavelength), 1.0, 0.0, 1e5, true)?;
-                // A wave steeper than Stokes's limit, height 2A / λ ≤ 0.142, breaks: the
-                // height field folds over its own facets (flipped normals, NaN in the views).
-                if 2.0 * amplitude > STOKES_STEEPNESS * wavelength {
-                    return Err(c.err(
-                        &k("amplitude"),
-                        format!(
-                            "at most {} m for wavelength {} m (a wave's height 2A / λ ≤ {STOKES_STEEPNESS}, Stokes's limit)",
-                            short(f64::from(0.5 * STOKES_STEEPNESS * wavelength)),
-                            short(f64::from(wavelength))
-                        ),
-                        short(f64::from(amplitude)),
-                    ));
-                }
-                out.push(Wave {
-                    amplitude,
-                    wavelength,
-                    direction: c
-                        .num(&k("direction_deg"), w.direction_deg, 0.0, -360.0, 360.0, false)?
-                        .to_radians(),
-                    phase: c
-                        .num(&k("phase_deg"), w.phase_deg, 0.0, -360.0, 360.0, false)?
-                        .to_radians(),
-                });
-            }
-            HeightField::Waves(out)
-        }
-        _ => {
-            let f = s
-                .fft
-                .as_ref()
-                .ok_or_else(|| c.err("surface.fft", "a [surface.fft] table for kind = \"fft\"", "none"))?;
-            let res = c.int("surface.fft.resolution", f.resolution, 128, 2, 1024)?;
-            if !res.is_power_of_two() {
-                return Err(c.err("surface.fft.resolution", "a power of two in 2..=1024", res));
-            }
-            let params = FftParams {
-                tile_size: c.num("surface.fft.tile_size", f.tile_size, 100.0, 0.0, 1e5, true)?,
-                resolution: res,
-                wind_speed: c.num("surface.fft.wind_speed", f.wind_speed, 8.0, 0.0, 60.0, true)?,
-                wind_direction: c
-                    .num(
-                        "surface.fft.wind_direction_deg",
-                        f.wind_direction_deg,
-                        0.0,
-                        -360.0,
-                        360.0,
-                        false,
-                    )?
-                    .to_radians(),
-                amplitude: c.num("surface.fft.amplitude", f.amplitude, 2e-4, 0.0, 1e3, false)?,
-                small_wave_cutoff: c.num(
-                    "surface.fft.small_wave_cutoff",
-                    f.small_wave_cutoff,
-                    0.05,
-                    0.0,
-                    1e3,
-                    false,
-                )?,
-                seed: c.int("surface.fft.seed", f.seed, 1, 0, i64::MAX)? as u64,
-            };
-            HeightField::Fft(FftOcean::new(params).map_err(|e| c.err("surface.fft", "valid FFT ocean parameters", e))?)
-        }
-    };
-    if kind != "waves" && s.waves.is_some() {
-        return Err(c.err(
-            "surface.waves",
-            format!("no [[surface.waves]] for kind = \"{kind}\""),
-            "waves",
-        ));
-    }
-    if kind != "fft" && s.fft.is_some() {
-        return Err(c.err("surface.fft", format!("no [surface.fft] for kind = \"{kind}\""), "fft"));
-    }
-    Ok(SurfaceSpec {
-        field,
-        min: Vec2::from(min32),
-        max: Vec2::from(max32),
-        cells,
-        time,
-        slope_variance,
-        ripples,
     })
+}
+
+/// `[[surface.waves]]` for kind = "waves": at least one, each below Stokes's steepness.
+fn waves(c: &Ctx, ws: Option<&[RawWave]>) -> Result<Vec<Wave>, SceneError> {
+    let ws = ws.filter(|w| !w.is_empty()).ok_or_else(|| {
+        c.err(
+            "surface.waves",
+            "at least one [[surface.waves]] table for kind = \"waves\"",
+            "none",
+        )
+    })?;
+    let mut out = Vec::new();
+    for (i, w) in ws.iter().enumerate() {
+        let k = |f: &str| format!("surface.waves[{i}].{f}");
+        let amplitude = c.num(&k("amplitude"), Some(w.amplitude), 0.0, 0.0, 100.0, false)?;
+        let wavelength = c.num(&k("wavelength"), Some(w.wavelength), 1.0, 0.0, 1e5, true)?;
+        // A wave steeper than Stokes's limit, height 2A / λ ≤ 0.142, breaks: the
+        // height field folds over its own facets (flipped normals, NaN in the views).
+        if 2.0 * amplitude > STOKES_STEEPNESS * wavelength {
+            return Err(c.err(
+                &k("amplitude"),
+                format!(
+                    "at most {} m for wavelength {} m (a wave's height 2A / λ ≤ {STOKES_STEEPNESS}, Stokes's limit)",
+                    short(f64::from(0.5 * STOKES_STEEPNESS * wavelength)),
+                    short(f64::from(wavelength))
+                ),
+                short(f64::from(amplitude)),
+            ));
+        }
+        out.push(Wave {
+            amplitude,
+            wavelength,
+            direction: c
+                .num(&k("direction_deg"), w.direction_deg, 0.0, -360.0, 360.0, false)?
+                .to_radians(),
+            phase: c
+                .num(&k("phase_deg"), w.phase_deg, 0.0, -360.0, 360.0, false)?
+                .to_radians(),
+        });
+    }
+    Ok(out)
+}
+
+/// `[surface.fft]` for kind = "fft": Tessendorf's ocean, its resolution a power of two.
+fn fft_ocean(c: &Ctx, f: Option<&RawFft>) -> Result<FftOcean, SceneError> {
+    let f = f.ok_or_else(|| c.err("surface.fft", "a [surface.fft] table for kind = \"fft\"", "none"))?;
+    let res = c.int("surface.fft.resolution", f.resolution, 128, 2, 1024)?;
+    if !res.is_power_of_two() {
+        return Err(c.err("surface.fft.resolution", "a power of two in 2..=1024", res));
+    }
+    let params = FftParams {
+        tile_size: c.num("surface.fft.tile_size", f.tile_size, 100.0, 0.0, 1e5, true)?,
+        resolution: res,
+        wind_speed: c.num("surface.fft.wind_speed", f.wind_speed, 8.0, 0.0, 60.0, true)?,
+        wind_direction: c
+            .num(
+                "surface.fft.wind_direction_deg",
+                f.wind_direction_deg,
+                0.0,
+                -360.0,
+                360.0,
+                false,
+            )?
+            .to_radians(),
+        amplitude: c.num("surface.fft.amplitude", f.amplitude, 2e-4, 0.0, 1e3, false)?,
+        small_wave_cutoff: c.num(
+            "surface.fft.small_wave_cutoff",
+            f.small_wave_cutoff,
+            0.05,
+            0.0,
+            1e3,
+            false,
+        )?,
+        seed: c.int("surface.fft.seed", f.seed, 1, 0, i64::MAX)? as u64,
+    };
+    FftOcean::new(params).map_err(|e| c.err("surface.fft", "valid FFT ocean parameters", e))
 }
