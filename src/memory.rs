@@ -2,35 +2,34 @@
 //! of a scene that would not fit the machine (an allocation failure aborts the process).
 //!
 //! The estimate is a sum of terms, each the product of the scene's values that drive it and a
-//! cost per unit. The costs are peak resident memory measured on llvmpipe (Mesa 22.3, whose
-//! render targets and buffers are host memory), 2026-12-18, by scaling one value of a preset at
-//! a time (`/usr/bin/time -f %M waterlight render …`), rounded up by about a quarter:
+//! cost per unit: peak resident memory on llvmpipe (whose render targets and buffers are host
+//! memory) by scaling one value of a preset at a time, rounded up by about a quarter:
 //!
-//! | pipeline | term | measured | cost used |
-//! |---|---|---|---|
-//! | every one | pixels (targets, read-back, image) | 82–209 B a pixel | 110 / 260 B |
-//! | foundation | surface mesh vertices | 63 B a cell | 80 B |
-//! | §3 | surface mesh (maps on its grid) | 640 B a cell | 800 B |
-//! | §3 | sample planes × map grid | 58 B a texel | 80 B |
-//! | §4 | illumination sub-volumes (cells × planes) | 4.7 KB | 6 KB |
-//! | §5 | surface mesh (its volumes through every slab) | 1.6 KB a cell | 2 KB |
-//! | §5 | caustic atlases (tiles × slice_size²) | ~77 B a texel | 100 B |
+//! | pipeline | term | cost |
+//! |---|---|---|
+//! | every one | pixels (targets, read-back, image) | 110 / 260 B a pixel |
+//! | foundation | surface mesh vertices | 80 B a cell |
+//! | §3 | surface mesh (maps on its grid) | 800 B a cell |
+//! | §3 | sample planes × map grid | 80 B a texel |
+//! | §4 | illumination sub-volumes (cells × planes) | 6 KB |
+//! | §5 | surface mesh (its volumes through every slab) | 2 KB a cell |
+//! | §5 | caustic atlases (tiles × slice_size²) | 100 B a texel |
 //!
 //! The README's "Memory" section gives the same table for users.
 use crate::scene::{PipelineKind, Scene};
 
 /// One term of an estimate: what it is, the scene keys that drive it, bytes.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Term {
-    pub what: &'static str,
-    pub keys: &'static str,
-    pub bytes: f64,
+pub(crate) struct Term {
+    pub(crate) what: &'static str,
+    pub(crate) keys: &'static str,
+    pub(crate) bytes: f64,
 }
 
 /// The memory a scene's render is expected to take at its peak, by term.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Estimate {
-    pub terms: Vec<Term>,
+pub(crate) struct Estimate {
+    pub(crate) terms: Vec<Term>,
 }
 
 const MIB: f64 = 1024.0 * 1024.0;
@@ -39,7 +38,7 @@ const GIB: f64 = 1024.0 * MIB;
 impl Estimate {
     /// The estimate for the scene's pipeline (the GPU method; its CPU reference holds the same
     /// surface mesh and volumes, and is held to the same bound).
-    pub fn of(scene: &Scene) -> Estimate {
+    pub(crate) fn of(scene: &Scene) -> Estimate {
         let px = (scene.image.width * scene.image.height) as f64;
         let [cx, cy] = scene.surface.cells;
         let cells = (cx * cy) as f64;
@@ -106,18 +105,18 @@ impl Estimate {
         Estimate { terms }
     }
 
-    pub fn bytes(&self) -> f64 {
+    pub(crate) fn bytes(&self) -> f64 {
         self.terms.iter().map(|t| t.bytes).sum()
     }
 
     /// The largest term: what to lower first.
-    pub fn largest(&self) -> Option<&Term> {
+    pub(crate) fn largest(&self) -> Option<&Term> {
         self.terms.iter().max_by(|a, b| a.bytes.total_cmp(&b.bytes))
     }
 
     /// Refuses the scene when the estimate exceeds `available` bytes, naming the estimate, its
     /// largest term and the keys that drive it.
-    pub fn check(&self, scene: &Scene, available: f64) -> Result<(), crate::Error> {
+    pub(crate) fn check(&self, scene: &Scene, available: f64) -> Result<(), crate::Error> {
         let need = self.bytes();
         if need <= available {
             return Ok(());
@@ -139,7 +138,7 @@ impl Estimate {
 /// The memory this process may still take, bytes: the least of Linux's `MemAvailable`, what
 /// its cgroup's `memory.max` leaves, and what its address-space limit (`ulimit -v`) leaves;
 /// unbounded where none can be read (other systems).
-pub fn available() -> f64 {
+pub(crate) fn available() -> f64 {
     let read = |p: &str| std::fs::read_to_string(p).ok();
     let field = |text: &str, key: &str| -> Option<f64> {
         text.lines()

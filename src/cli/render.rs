@@ -2,8 +2,7 @@
 //! [`super::frames::render_frames`]), with its EXR, statistics, pass trace and dumps.
 use std::time::Instant;
 
-use super::run::{check_formats, check_outputs};
-use super::{display_of, RenderArgs, Stats};
+use super::{check_formats, check_outputs, RenderArgs, Stats};
 use crate::gl::Context;
 use crate::output;
 use crate::pipeline::{Pipeline, RenderOptions};
@@ -62,27 +61,12 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
     if let (Some(d), Pipeline::Underwater(p)) = (&dump_caustics, &pipeline) {
         p.dump_caustics(&ctx, d)?;
     }
-    output::write_png(&output, &r.image, &display_of(&scene))?;
+    output::write_png(&output, &r.image, &scene.image.display())?;
     if let Some(p) = &exr {
         output::write_exr(p, &r.image)?;
     }
     if let Some(p) = &trace_passes {
-        let text = format!(
-            "# waterlight pass trace: scene `{}`, {}x{}, {} ({})\n\n{}",
-            scene.name,
-            scene.image.width,
-            scene.image.height,
-            ctx.info().renderer,
-            ctx.info().version,
-            ctx.take_trace().join("\n")
-        );
-        output::write_atomic(p, |f| {
-            use std::io::Write;
-            f.write_all(text.as_bytes()).map_err(|source| output::OutputError::Io {
-                path: p.clone(),
-                source,
-            })
-        })?;
+        write_trace(&ctx, &scene, p)?;
     }
     let i = ctx.info();
     if let Some(p) = &stats {
@@ -115,5 +99,26 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
         setup_ms,
         output.display()
     );
+    Ok(())
+}
+
+/// `--trace-passes`: the trace of every pass the context recorded, as plain text.
+fn write_trace(ctx: &Context, scene: &crate::scene::Scene, p: &std::path::Path) -> Result<(), Error> {
+    let text = format!(
+        "# waterlight pass trace: scene `{}`, {}x{}, {} ({})\n\n{}",
+        scene.name,
+        scene.image.width,
+        scene.image.height,
+        ctx.info().renderer,
+        ctx.info().version,
+        ctx.take_trace().join("\n")
+    );
+    output::write_atomic(p, |f| {
+        use std::io::Write;
+        f.write_all(text.as_bytes()).map_err(|source| output::OutputError::Io {
+            path: p.to_path_buf(),
+            source,
+        })
+    })?;
     Ok(())
 }

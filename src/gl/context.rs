@@ -19,7 +19,9 @@ pub enum BackendChoice {
     /// EGL, then OSMesa.
     #[default]
     Auto,
+    /// EGL only (`EGL_EXT_platform_device`, then `EGL_MESA_platform_surfaceless`).
     Egl,
+    /// OSMesa only (`libOSMesa.so.8`, the legacy backend).
     Osmesa,
 }
 
@@ -27,7 +29,9 @@ pub enum BackendChoice {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum BackendKind {
+    /// A headless EGL context of waterlight's own.
     Egl,
+    /// An OSMesa context of waterlight's own.
     Osmesa,
     /// A context the host made, adopted with [`Context::from_loader`].
     Host,
@@ -82,17 +86,29 @@ fn debug_output(gl: &mut glow::Context) -> Arc<Mutex<Vec<String>>> {
 /// What the context is: backend, renderer, version and limits (`waterlight info`).
 #[derive(Clone, Debug, Serialize)]
 pub struct GlInfo {
+    /// The backend in use.
     pub backend: BackendKind,
+    /// The EGL display or OSMesa library it runs on, in words.
     pub display: String,
+    /// GL_VENDOR.
     pub vendor: String,
+    /// GL_RENDERER (`llvmpipe …` on Mesa's software rasteriser).
     pub renderer: String,
+    /// GL_VERSION.
     pub version: String,
+    /// GL_SHADING_LANGUAGE_VERSION.
     pub glsl_version: String,
+    /// GL_MAX_TEXTURE_SIZE, texels.
     pub max_texture_size: i32,
+    /// GL_MAX_RENDERBUFFER_SIZE, pixels.
     pub max_renderbuffer_size: i32,
+    /// GL_MAX_VIEWPORT_DIMS, pixels.
     pub max_viewport: [i32; 2],
+    /// GL_MAX_COLOR_ATTACHMENTS.
     pub max_color_attachments: i32,
+    /// GL_MAX_DRAW_BUFFERS.
     pub max_draw_buffers: i32,
+    /// Whether the context reports through KHR_debug (a debug context).
     pub khr_debug: bool,
     /// Pipeline-statistics queries (GL 4.6 or ARB_pipeline_statistics_query): the benchmark's
     /// per-pass counts.
@@ -316,6 +332,7 @@ impl Context {
         self.programs_linked.set(self.programs_linked.get() + 1);
     }
 
+    /// Backend, renderer, version and limits.
     pub fn info(&self) -> &GlInfo {
         &self.info
     }
@@ -453,6 +470,7 @@ impl Context {
         self.profiling.set(on);
     }
 
+    /// Whether the context profiles ([`Context::set_profiling`]).
     pub fn profiling(&self) -> bool {
         self.profiling.get()
     }
