@@ -15,8 +15,7 @@ pub struct SurfaceLight<'a> {
     pub sky: &'a crate::gl::Texture2d,
 }
 
-impl<'a> SurfaceLight<'a> {
-}
+impl<'a> SurfaceLight<'a> {}
 
 /// Size of the lat-long sky textures (upper hemisphere), texels.
 pub const SKY_TEXTURE: [usize; 2] = [512, 128];

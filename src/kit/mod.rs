@@ -14,12 +14,14 @@ mod bands;
 mod light;
 mod mesh;
 pub mod present;
+mod scattering;
 mod section;
 
 pub use bands::{assemble, band_groups, pack, spectral_to_image};
 pub use light::{sky_texture, Camera, SurfaceLight, SurfaceLightUniforms, SKY_TEXTURE};
 pub(crate) use mesh::{mesh_arrays_geometry, mesh_geometry};
 pub use present::IntoHost;
+pub use scattering::Scattering;
 pub use section::{Discard, GroupSink, ReadBack, RenderOptions, Section};
 
 /// Wall time of one pass (GL work included: the timer waits with glFinish), and what the GL

@@ -11,7 +11,7 @@ use super::{Rendered, Timer};
 #[derive(Clone, Debug, Default)]
 pub struct RenderOptions {
     /// §3: which scattering orders the image contains.
-    pub scattering: crate::sea_colour::Scattering,
+    pub scattering: super::Scattering,
     /// §3: write every map as EXR into this folder.
     pub dump_maps: Option<std::path::PathBuf>,
 }

@@ -7,8 +7,8 @@
 //! with the orders' weights w of [`Scattering::weights`].
 use super::kept::Kept;
 use super::maps::{self, AtlasUniforms, Layout};
-use super::scattering::Scattering;
 use crate::gl::{Clear, Context, FloatTarget, Geometry, GlError, Pass, PassDesc, Program, RenderState, Texture2d};
+use crate::kit::Scattering;
 
 crate::uniforms! {
     /// The uniforms of `glsl/sea_colour/integrate.frag` and `atlas.vert`.

@@ -51,10 +51,9 @@ pub mod model;
 mod peak;
 mod pipeline;
 mod samples;
-mod scattering;
 mod second;
 mod single;
 mod tables;
 
+pub use crate::kit::Scattering;
 pub use pipeline::{check_scene, SeaColour};
-pub use scattering::Scattering;

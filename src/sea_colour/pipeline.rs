@@ -10,10 +10,10 @@ use super::image::ImagePass;
 use super::integrate::Integration;
 use super::peak::ForwardPeak;
 use super::samples::SamplePoints;
-use super::scattering::Scattering;
 use super::second::ScatteringMaps;
 use super::single::SingleMaps;
 use crate::gl::{Context, GlError};
+use crate::kit::Scattering;
 use crate::kit::{GroupSink, RenderOptions, Rendered, Section, Timer};
 use crate::scene::Scene;
 

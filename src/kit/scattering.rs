@@ -1,4 +1,5 @@
-//! `--scattering`: which orders of scattering in the water the image contains.
+//! `--scattering`: which orders of scattering in the water the image contains (§3 renders
+//! them; the other sections have no in-water scattering orders to choose).
 
 /// Which orders of scattering in the water the image contains (`--scattering`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum, serde::Serialize)]
