@@ -80,7 +80,7 @@ pub fn frame_path(pattern: &Path, k: usize) -> Result<PathBuf, Error> {
 }
 
 /// `render --frames`: the shard's frames of an animated scene (`[animation]`), each written
-/// whole: §5's pipeline is kept and given each frame's scene, the others are built per frame.
+/// whole, by one pipeline given each frame's scene in turn (its programs compiled once).
 pub(super) fn render_frames(
     scene: &Scene,
     backend: crate::gl::BackendChoice,
@@ -105,13 +105,15 @@ pub(super) fn render_frames(
     let mut anim = crate::surface_caustics::animate::Animation::new(scene)?;
     let ctx = Context::new(backend)?;
     let first = anim.scene_at(*list.first().unwrap_or(&0))?;
-    // §5's pipeline is built from the first frame's (already animated) scene, not through
-    // `Pipeline::new`, which would animate it again to `surface.time`.
-    let mut section = match scene.pipeline {
-        PipelineKind::SurfaceCaustics => Some(Pipeline::SurfaceCaustics(Box::new(
-            crate::surface_caustics::SurfaceCaustics::new(&ctx, &first)?,
-        ))),
-        _ => None,
+    // Built once from the first frame's scene and given each frame's scene after it, keeping
+    // its compiled programs. §5's pipeline is built from the already animated scene, not
+    // through `Pipeline::new`/`Pipeline::set_scene`, which would animate it again to
+    // `surface.time`.
+    let mut pipeline = match scene.pipeline {
+        PipelineKind::SurfaceCaustics => {
+            Pipeline::SurfaceCaustics(Box::new(crate::surface_caustics::SurfaceCaustics::new(&ctx, &first)?))
+        }
+        _ => Pipeline::new(&ctx, &first)?,
     };
     let bar = indicatif::ProgressBar::new(list.len() as u64);
     bar.set_style(
@@ -122,16 +124,14 @@ pub(super) fn render_frames(
     let display = scene.image.display();
     let t0 = Instant::now();
     for &k in &list {
-        let s = anim.scene_at(k)?;
-        let image = match &mut section {
-            Some(p) => {
-                if let Pipeline::SurfaceCaustics(sc) = p {
-                    sc.set_scene(&ctx, &s)?;
-                }
-                p.render(&ctx, &RenderOptions::default())?.image
+        if k != list[0] {
+            let s = anim.scene_at(k)?;
+            match &mut pipeline {
+                Pipeline::SurfaceCaustics(sc) => crate::kit::Section::set_scene(sc.as_mut(), &ctx, &s)?,
+                p => p.set_scene(&ctx, &s)?,
             }
-            None => Pipeline::new(&ctx, &s)?.render(&ctx, &RenderOptions::default())?.image,
-        };
+        }
+        let image = pipeline.render(&ctx, &RenderOptions::default())?.image;
         output::write_png(&frame_path(output, k)?, &image, &display)?;
         if let Some(e) = exr {
             output::write_exr(&frame_path(e, k)?, &image)?;
