@@ -11,7 +11,7 @@
 // r = sum_v lambda_v r_v; added: E_perp(P) x max(0, -r . n_P) x the shadow-map visibility of P.
 // n_P and P come from the G-buffer. P counts only in the slab whose height range (top, bottom]
 // (vol_levels) holds it: the faces on a sample plane are moved out of the slab a little
-// (src/underwater/caustics/mod.rs, OVERLAP), so that a surface on the plane is found by both slabs' stencils,
+// (src/water_light/caustics.rs, OVERLAP), so that a surface on the plane is found by both slabs' stencils,
 // and this test gives it to one.
 in vec3 world;
 in vec3 ray;

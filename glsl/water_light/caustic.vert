@@ -3,7 +3,7 @@
 // and reflected volumes). Per corner: its position, ray and interpolated E_perp (world, ray,
 // e: the face's own values, the thesis's form). caustic.frag evaluates the volume model at the
 // object point P instead, from its volume's terms that every corner of a sub-volume carries
-// alike and that pass on flat (src/underwater/caustics/mod.rs, SlabTerms): per corner v of the
+// alike and that pass on flat (src/water_light/caustics.rs, SlabTerms): per corner v of the
 // volume's triangle the surface point o_v of its ray, the unit ray r_v and the flux term
 // K_v = Phi T_v / |r_v.z| (4 bands; R instead of T for reflected volumes), the focusing
 // clamp's floor A_min and the z of the slab's bounding planes.

@@ -3,25 +3,34 @@
 //! draws it with (DST_COLOR, ZERO). Both are full-screen passes of `glsl/common/map.frag`.
 use super::objects::{Geometry, Texture2d};
 use super::pass::{Clear, Pass, PassDesc};
-use super::program::{RawProgram, Uniform, UniformKind};
+use super::program::Program;
 use super::state::{Blend, RenderState};
 use super::target::FloatTarget;
 use super::{Context, GlError};
 
+crate::uniforms! {
+    /// The uniforms of `glsl/common/map.frag`.
+    pub struct MapUniforms<'a> {
+        /// The map drawn onto the target.
+        pub map: &'a Texture2d,
+        /// Per-channel factor applied to the map.
+        pub scale: [f32; 4],
+    }
+}
+
 /// The map arithmetic's program and full-screen quad (see the module doc).
 pub struct Accumulator {
-    program: RawProgram,
+    program: Program<MapUniforms<'static>>,
     quad: Geometry,
 }
 
 impl Accumulator {
     /// Compiles `glsl/common/map.frag`.
     pub fn new(ctx: &Context) -> Result<Accumulator, GlError> {
-        let program = RawProgram::new(
+        let program = Program::new(
             ctx,
             crate::glsl!("common/fullscreen.vert"),
             crate::glsl!("common/map.frag"),
-            &[("map", UniformKind::Sampler2d), ("scale", UniformKind::Vec4)],
         )?;
         Ok(Accumulator {
             program,
@@ -51,12 +60,7 @@ impl Accumulator {
                 },
             },
         )?;
-        pass.draw_raw(
-            &self.program,
-            &self.quad,
-            &[("map", Uniform::Texture(map)), ("scale", Uniform::Vec4(scale))],
-            1,
-        )?;
+        pass.draw(&self.program, &self.quad, &MapUniforms { map, scale }, 1)?;
         pass.end()
     }
 
