@@ -91,33 +91,18 @@ struct Visible {
     albedo: Vec<f32>,
 }
 
-/// The reference with explicit settings and parts; returns (spectral radiance, caustic
-/// irradiance on the visible surfaces), both spectral per pixel, row 0 at the top.
-pub fn render_with(
+/// Each pixel's primary hit on the objects or the floor (`all`, objects first; `albedo` −1
+/// marks the floor's corners), None where the ray meets neither before the far plane.
+fn primary_hits(
     scene: &Scene,
-    set: Settings,
-    progress: bool,
-    parts: crate::underwater::Parts,
-) -> Result<(Vec<f32>, Vec<f32>), crate::Error> {
+    bands: &[BandOptics],
+    scene_bvh: &Bvh,
+    all: &crate::scene::models::TriangleMesh,
+    albedo: &[f32],
+) -> Vec<Option<Visible>> {
     let (w, h) = (scene.image.width, scene.image.height);
-    let light = Lighting::new(scene);
-    let bands = BandOptics::all(scene, &light);
-    let nb = bands.len();
-    let n_path = path_index(&bands);
-    let (mesh, vols) = crate::underwater::volumes(scene, &bands, &light)?;
-    let geo = SceneGeometry::build(scene)?;
-    // Triangles: objects first, then the floor; per corner normal and albedo (−1: floor).
-    let mut all = geo.objects.clone();
-    let mut albedo = geo.object_albedo.clone();
-    if let Some(f) = &geo.floor {
-        albedo.extend(std::iter::repeat_n(-1.0, f.positions.len()));
-        all.append(f);
-    }
-    let scene_bvh = Bvh::new(all.triangles().collect());
-    let object_bvh = Bvh::new(geo.objects.triangles().collect());
     let cam = &scene.camera;
-    // Primary hits.
-    let visible: Vec<Option<Visible>> = (0..w * h)
+    (0..w * h)
         .map(|i| {
             let (o, d) = cam.ray((i % w) as f32, (i / w) as f32, w, h);
             let hit = scene_bvh.intersect(o, d, 0.0, cam.far)?;
@@ -147,7 +132,35 @@ pub fn render_with(
                 albedo: rho,
             })
         })
-        .collect();
+        .collect()
+}
+
+/// The reference with explicit settings and parts; returns (spectral radiance, caustic
+/// irradiance on the visible surfaces), both spectral per pixel, row 0 at the top.
+pub fn render_with(
+    scene: &Scene,
+    set: Settings,
+    progress: bool,
+    parts: crate::underwater::Parts,
+) -> Result<(Vec<f32>, Vec<f32>), crate::Error> {
+    let (w, h) = (scene.image.width, scene.image.height);
+    let light = Lighting::new(scene);
+    let bands = BandOptics::all(scene, &light);
+    let nb = bands.len();
+    let n_path = path_index(&bands);
+    let (mesh, vols) = crate::underwater::volumes(scene, &bands, &light)?;
+    let geo = SceneGeometry::build(scene)?;
+    // Triangles: objects first, then the floor; per corner normal and albedo (−1: floor).
+    let mut all = geo.objects.clone();
+    let mut albedo = geo.object_albedo.clone();
+    if let Some(f) = &geo.floor {
+        albedo.extend(std::iter::repeat_n(-1.0, f.positions.len()));
+        all.append(f);
+    }
+    let scene_bvh = Bvh::new(all.triangles().collect());
+    let object_bvh = Bvh::new(geo.objects.triangles().collect());
+    let cam = &scene.camera;
+    let visible = primary_hits(scene, &bands, &scene_bvh, &all, &albedo);
     let surfaces = Surfaces {
         bvh: &scene_bvh,
         mesh: &all,

@@ -137,7 +137,6 @@ pub fn caustic_view_with(
         .or_else(|| under_region(&ctx, r))
         .unwrap_or((ctx.mesh.min, ctx.mesh.min));
     let est = ctx.estimate_in(set, Some(region), &[], threads(), false);
-    let sun = ctx.light.sun_dir.normalize();
     let cos_glint = (ctx.light.sun_cos_radius().acos() + 0.5f32.to_radians()).cos();
     let sigma2 = scene.surface.slope_variance;
     let p = &scene.surface_caustics;
@@ -169,18 +168,7 @@ pub fn caustic_view_with(
             let m = m.normalize();
             let mirror = ctx.objects.hit(hit.position, m, 1e-4, f32::INFINITY).is_some();
             let cos_i = -d.dot(n);
-            let glint = !mirror
-                && if sigma2 > 0.0 {
-                    let lsum: f32 = l.iter().sum();
-                    let gl: f32 = ctx
-                        .bands
-                        .iter()
-                        .map(|b| glitter(-d, n, sun, sigma2, b.under.e_sun, b.under.n))
-                        .sum();
-                    gl > 0.25 * lsum
-                } else {
-                    m.dot(sun) >= cos_glint
-                };
+            let glint = !mirror && sun_glint(&ctx, (d, n, m), l, sigma2, cos_glint);
             let mut miss = false;
             if let Below::Object(oh) = below {
                 let t = refract(d, n, 1.0 / ctx.n_path).unwrap_or(d);
@@ -210,46 +198,74 @@ pub fn caustic_view_with(
             rest[7] = (glint as u8 | (mirror as u8) << 1 | (miss as u8) << 2) as f32;
         }
     });
-    let mut v = CausticView {
-        width: w,
-        height: h,
-        bands: nb,
-        kind: Vec::with_capacity(w * h),
-        radiance: Vec::with_capacity(w * h * nb),
-        irradiance: Vec::with_capacity(w * h * nb),
-        gain: Vec::with_capacity(w * h * nb),
-        ambient: Vec::with_capacity(w * h * nb),
-        point: Vec::with_capacity(w * h),
-        normal: Vec::with_capacity(w * h),
-        mirror_object: Vec::with_capacity(w * h),
-        glint: Vec::with_capacity(w * h),
-        sliced: Vec::with_capacity(w * h * nb),
-        sliced_miss: Vec::with_capacity(w * h),
-        sliced_offset: Vec::with_capacity(w * h),
-        radius: r,
-        region,
-    };
-    for px in packed.chunks_exact(per) {
-        let (l, rest) = px.split_at(nb);
-        let (e, rest) = rest.split_at(nb);
-        let (g, rest) = rest.split_at(nb);
-        let (a, rest) = rest.split_at(nb);
-        let (sl, rest) = rest.split_at(nb);
-        v.sliced.extend_from_slice(sl);
-        v.radiance.extend_from_slice(l);
-        v.irradiance.extend_from_slice(e);
-        v.gain.extend_from_slice(g);
-        v.ambient.extend_from_slice(a);
-        v.point.push(Vec3::new(rest[0], rest[1], rest[2]));
-        v.normal.push(Vec3::new(rest[3], rest[4], rest[5]));
-        v.kind.push(KINDS[rest[6] as usize]);
-        let f = rest[7] as u8;
-        v.glint.push(f & 1 != 0);
-        v.mirror_object.push(f & 2 != 0);
-        v.sliced_miss.push(f & 4 != 0);
-        v.sliced_offset.push(rest[8]);
+    Ok(CausticView::unpack(&packed, (w, h, nb), r, region))
+}
+
+impl CausticView {
+    /// The view from the rows' packed values: per pixel radiance, E, gain, ambient, sliced
+    /// (`nb` each), point, normal (3 each), kind, flags, the sliced lookup's offset.
+    fn unpack(packed: &[f32], (w, h, nb): (usize, usize, usize), r: f32, region: (Vec2, Vec2)) -> CausticView {
+        let per = 5 * nb + 9;
+        let mut v = CausticView {
+            width: w,
+            height: h,
+            bands: nb,
+            kind: Vec::with_capacity(w * h),
+            radiance: Vec::with_capacity(w * h * nb),
+            irradiance: Vec::with_capacity(w * h * nb),
+            gain: Vec::with_capacity(w * h * nb),
+            ambient: Vec::with_capacity(w * h * nb),
+            point: Vec::with_capacity(w * h),
+            normal: Vec::with_capacity(w * h),
+            mirror_object: Vec::with_capacity(w * h),
+            glint: Vec::with_capacity(w * h),
+            sliced: Vec::with_capacity(w * h * nb),
+            sliced_miss: Vec::with_capacity(w * h),
+            sliced_offset: Vec::with_capacity(w * h),
+            radius: r,
+            region,
+        };
+        for px in packed.chunks_exact(per) {
+            let (l, rest) = px.split_at(nb);
+            let (e, rest) = rest.split_at(nb);
+            let (g, rest) = rest.split_at(nb);
+            let (a, rest) = rest.split_at(nb);
+            let (sl, rest) = rest.split_at(nb);
+            v.sliced.extend_from_slice(sl);
+            v.radiance.extend_from_slice(l);
+            v.irradiance.extend_from_slice(e);
+            v.gain.extend_from_slice(g);
+            v.ambient.extend_from_slice(a);
+            v.point.push(Vec3::new(rest[0], rest[1], rest[2]));
+            v.normal.push(Vec3::new(rest[3], rest[4], rest[5]));
+            v.kind.push(KINDS[rest[6] as usize]);
+            let f = rest[7] as u8;
+            v.glint.push(f & 1 != 0);
+            v.mirror_object.push(f & 2 != 0);
+            v.sliced_miss.push(f & 4 != 0);
+            v.sliced_offset.push(rest[8]);
+        }
+        v
     }
-    Ok(v)
+}
+
+/// Whether the sun's glint rules the radiance `l` of a surface pixel seen along `d` (surface
+/// normal `n`, mirror direction `m`): the sub-grid glitter over a quarter of it when the
+/// surface has sub-grid slopes (variance `sigma2`), else the mirror direction within the sun's
+/// disc grown by half a degree (`cos_glint`).
+fn sun_glint(ctx: &Context, (d, n, m): (Vec3, Vec3, Vec3), l: &[f32], sigma2: f32, cos_glint: f32) -> bool {
+    let sun = ctx.light.sun_dir.normalize();
+    if sigma2 > 0.0 {
+        let lsum: f32 = l.iter().sum();
+        let gl: f32 = ctx
+            .bands
+            .iter()
+            .map(|b| glitter(-d, n, sun, sigma2, b.under.e_sun, b.under.n))
+            .sum();
+        gl > 0.25 * lsum
+    } else {
+        m.dot(sun) >= cos_glint
+    }
 }
 
 /// The refraction mapping of `surface_caustics` (`glsl/surface_caustics/stacks.glsl`) on exact
