@@ -27,7 +27,8 @@
 //! text, [`Scene::from_toml`]; by preset name or path, [`Scene::load`]; the presets,
 //! [`PRESETS`]), the GL [`Context`], the [`Pipeline`] a scene asks for and its
 //! [`RenderOptions`], the [`Section`] interface every method implements with the
-//! [`GroupSink`] it draws into ([`ReadBack`] to memory, or a sink of the caller's), the
+//! [`GroupSink`] it draws into ([`ReadBack`] to memory, or [`kit::IntoHost`] into a texture
+//! or framebuffer of a host program whose own GL context [`Context::from_loader`] adopts), the
 //! [`Image`] with its writers and readers, [`compare`] against a reference, and
 //! [`reference::render`], the CPU reference of any scene.
 //!
