@@ -1,4 +1,5 @@
-//! The `waterlight` program end to end: files written whole, bad input refused with one line.
+//! The `waterlight` program end to end, tier: the command line. Files written whole, bad input
+//! refused with one line.
 use std::path::PathBuf;
 use std::process::Command;
 

@@ -1,10 +1,11 @@
-//! The regression corpus of issue 24: each case that mutating the presets found, as a preset
-//! at 16×12 pixels and a change, with the outcome it must have — a finite image, or an error
-//! whose message names the key (with a memory estimate where the scene needs more than the
-//! machine). Accuracy against the reference is `sea_colour_reference.rs`'s; here only that a
-//! render is finite. Two groups go beyond the issue's list: `ripple_time`, and the fuzz
-//! cases kept whole in `tests/fuzz/found/`. The harness is `tests/fuzz/`; a failure writes the
-//! case's scene to `target/tmp/fuzz_scenes/`.
+//! The regression corpus of issue 24, tier: the command line (scenes as a user gives them).
+//! Each case that mutating the presets found, as a preset at 16×12 pixels and a change, with
+//! the outcome it must have — a finite image, or an error whose message names the key (with a
+//! memory estimate where the scene needs more than the machine). Accuracy against the reference
+//! is `sea_colour_range.rs`'s; here only that a render is finite. Two groups go beyond the
+//! issue's list: `ripple_time`, and the fuzz cases kept whole in `tests/fuzz/found/`. The
+//! harness is `tests/fuzz/`; a failure writes the case's scene to `target/tmp/fuzz_scenes/`.
+mod common;
 mod fuzz;
 
 use std::time::Duration;

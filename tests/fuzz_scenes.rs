@@ -1,4 +1,5 @@
-//! Issue 24's mutation test of the scene loader and the renderers.
+//! Issue 24's mutation test of the scene loader and the renderers, tier: the command
+//! line (the scenes as a user gives them, each case in a worker process).
 //!
 //! A fixed seed, a few hundred mutations of the presets (`assets/scenes/*.toml`) made cheap
 //! to render (16×12 pixels, coarser meshes, small shadow maps and atlases:
@@ -14,6 +15,7 @@
 //!
 //! `WATERLIGHT_FUZZ_CASES=n` runs n cases instead of the default; a failure prints each
 //! failing case's number, mutations and scene, written to `target/tmp/fuzz_scenes/`.
+mod common;
 mod fuzz;
 
 use std::time::{Duration, Instant};

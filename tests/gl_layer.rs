@@ -1,13 +1,13 @@
-//! The GL layer on llvmpipe: accumulation exactness, the two-pass stencil intersection of the
-//! thesis's figure 7, uniform checking, shader errors and the pass trace.
+//! The GL layer on llvmpipe, tier: closed forms and exact properties. Accumulation exactness,
+//! the two-pass stencil intersection of the thesis's figure 7, uniform checking, shader errors,
+//! the pass trace, pipeline statistics, clears and scissors.
+mod common;
+
+use common::ctx_on as ctx;
 use waterlight::gl::objects::Sampling;
 use waterlight::gl::*;
 
 const IDENTITY: [f32; 16] = [1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1.];
-
-fn ctx(backend: BackendChoice) -> Context {
-    Context::new(backend).expect("headless GL context (Mesa EGL/OSMesa must be installed)")
-}
 
 fn flat_program(c: &Context) -> RawProgram {
     RawProgram::new(
@@ -20,7 +20,7 @@ fn flat_program(c: &Context) -> RawProgram {
 }
 
 /// 1000 additions of 0.1 into RGBA32F equal the sequential f32 sum exactly; RGBA16F would
-/// give 84.06 (measured), so this also proves the target is 32-bit.
+/// give 84.06, so this also proves the target is 32-bit.
 fn accumulation_is_exact(backend: BackendChoice) {
     let c = ctx(backend);
     let (w, h) = (8, 4);
@@ -399,7 +399,7 @@ fn debug_output_is_on_in_tests() {
 /// The pipeline statistics the benchmark prints per pass (`Context::pipeline_counts`): two
 /// triangles covering a 64 × 64 target are 2 primitives and at least its 4096 pixels of
 /// fragment-shader invocations, at most the pixels of the 4 × 4 blocks each triangle touches
-/// (llvmpipe shades whole blocks: measured 4096 + the 16 blocks on the diagonal, twice); one
+/// (llvmpipe shades whole blocks: 4096 + the 16 blocks on the diagonal, twice); one
 /// more triangle over 512 pixels (36 blocks) adds 1 primitive and 512..=576 invocations.
 /// Only with counting on (`Context::set_counting`).
 #[test]

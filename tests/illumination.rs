@@ -1,5 +1,6 @@
-//! Illumination volumes (§4.1, §4.2, §5.1) against closed forms and against light tracing
-//! (`reference::light_trace`), plus the GL buffers and the build time.
+//! Illumination volumes (§4.1, §4.2, §5.1), tier: closed forms (CPU only). The volumes against
+//! closed forms and against light tracing (`reference::light_trace`), the vertex and index
+//! arrays handed to GL, and the build time.
 use glam::{Vec2, Vec3};
 use std::time::Instant;
 use waterlight::illumination::{IlluminationVolumes, BAND_GROUP};
@@ -21,7 +22,9 @@ fn mean(v: &[f32]) -> f32 {
     v.iter().sum::<f32>() / v.len() as f32
 }
 
-/// √(mean (a − b)²) / mean b.
+/// √(mean (a − b)²) / mean b: the RMSE relative to the mean (not to the RMS of `b`, as
+/// `output::diff` and the other tests' `rel_rmse`), for caustic maps whose cells are compared
+/// with the mean irradiance.
 fn relative_rmse(a: &[f32], b: &[f32]) -> f32 {
     let se: f32 = a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum();
     (se / a.len() as f32).sqrt() / mean(b)

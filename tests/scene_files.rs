@@ -1,5 +1,6 @@
-//! Scene files: exact test cases parse to the stated values; every error names the file, the
-//! key and what was expected.
+//! Scene files, tier: closed forms (exact parsing). Exact test cases parse to the stated
+//! values; every error names the file, the key and what was expected. The scene texts stay
+//! inline: they are the inputs whose lines and columns the errors name.
 use waterlight::scene::{presets, Bottom, Projection, Scene, Sky};
 use waterlight::surface::HeightField;
 

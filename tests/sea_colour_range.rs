@@ -1,7 +1,10 @@
-//! §3 over the range of the water's a and b, the floor and the plane spacing (issue 24): every
-//! image finite, and the light scattered in the water (single + second order) against the CPU
-//! reference's, by its mean and its per-pixel relative RMSE, within measured limits.
-use waterlight::gl::{BackendChoice, Context};
+//! §3 over the range of the water's a and b, the floor and the plane spacing (issue 24), tier:
+//! the GPU against the CPU reference. Every image finite, and the light scattered in the water
+//! (single + second order) against the reference's, by its mean and its per-pixel relative
+//! RMSE, at 8 × 6 pixels.
+mod common;
+
+use waterlight::gl::BackendChoice;
 use waterlight::reference::sea_colour::{render as reference, ReferenceOptions};
 use waterlight::scene::Scene;
 use waterlight::sea_colour::{Scattering, SeaColour};
@@ -34,12 +37,25 @@ struct Agreement {
     mean: f64,
     /// Per-pixel relative RMSE of the scattered light.
     rmse: f64,
+    /// The scene compared, at its size.
+    scene: Scene,
+    /// The scattered light per pixel and band: the GPU's and the reference's.
+    gpu: Vec<f32>,
+    reference: Vec<f32>,
 }
 
 impl Agreement {
-    /// |mean| under `mean` and the per-pixel RMSE under `rmse`.
-    fn assert_within(&self, mean: f64, rmse: f64, what: &str) {
-        assert!(
+    /// |mean| under `mean` and the per-pixel RMSE under `rmse`; else the scattered light's
+    /// failure images under `test`/`what`.
+    fn assert_within(&self, mean: f64, rmse: f64, test: &str, what: &str) {
+        let folder: String = what
+            .split(|c: char| !c.is_ascii_alphanumeric() && c != '.')
+            .filter(|w| !w.is_empty())
+            .collect::<Vec<_>>()
+            .join("_");
+        common::assert_images!(
+            format!("{test}/{folder}"),
+            common::spectra(&self.scene, &self.gpu, &self.reference),
             self.mean.abs() < mean && self.rmse < rmse,
             "{what}: mean {:+.4}, RMSE {:.4}",
             self.mean,
@@ -53,7 +69,7 @@ impl Agreement {
 /// single + double, over every pixel and band.
 fn agreement(mut s: Scene, w: usize, h: usize) -> Agreement {
     s.set_size(w, h).unwrap();
-    let ctx = Context::new(BackendChoice::Auto).unwrap();
+    let ctx = common::ctx_on(BackendChoice::Auto);
     let p = SeaColour::new(&ctx, &s).unwrap();
     let full = p.render(&ctx, Scattering::Double, None).unwrap().spectral;
     let none = p.render(&ctx, Scattering::None, None).unwrap().spectral;
@@ -68,10 +84,13 @@ fn agreement(mut s: Scene, w: usize, h: usize) -> Agreement {
     let a = Agreement {
         mean: sg / sr - 1.0,
         rmse: (d2 / r2).sqrt(),
+        gpu: gpu.iter().map(|&v| v as f32).collect(),
+        reference: rf.iter().map(|&v| v as f32).collect(),
+        scene: s,
     };
     eprintln!(
         "{}: spacing {:.4} m; scattered light: mean {:+.2}%, relative RMSE {:.2}%",
-        s.name,
+        a.scene.name,
         p.spacing(),
         100.0 * a.mean,
         100.0 * a.rmse
@@ -80,8 +99,8 @@ fn agreement(mut s: Scene, w: usize, h: usize) -> Agreement {
 }
 
 /// Up to b = 100 m⁻¹ and a = 100 m⁻¹ on a flat sea: the sample planes' spacing follows 1/c
-/// (`sea_colour::maps::plane_spacing`). Before, b = 10 gave 9× the reference and b ≥ 70 NaN.
-/// Measured at 8×6: mean +0.57…+0.88%, relative RMSE 1.31…1.45% (the 4 × 8 direction grid's).
+/// (`sea_colour::maps::plane_spacing`), so each case is within 2% in the mean and 2.5% per
+/// pixel, what the 4 × 8 direction grid leaves.
 #[test]
 fn flat_sea_holds_over_the_range_of_a_and_b() {
     for (a, b) in [
@@ -93,35 +112,43 @@ fn flat_sea_holds_over_the_range_of_a_and_b() {
         (100.0, 100.0),
     ] {
         let r = agreement(custom(a, b, true), 8, 6);
-        r.assert_within(0.02, 0.025, &format!("a = {a}, b = {b}"));
+        r.assert_within(
+            0.02,
+            0.025,
+            "flat_sea_holds_over_the_range_of_a_and_b",
+            &format!("a = {a}, b = {b}"),
+        );
     }
 }
 
 /// fig3a's waves: the maps live on the surface grid's vertices and the image reads them
-/// bilinearly between vertices (it read the nearest vertex's: squares the size of map cells).
-/// The reference's single scattering started a trough's beams at depth 0 (−18% of the GPU's
-/// single at b = 10 came from that). Measured at 8×6: b = 0.5 +0.83% (RMSE 1.17%), b = 2
-/// +1.16% (1.68%), b = 10 +2.36% (4.37%): the second order runs high on a wavy sea (+4.8% at
-/// b = 10, 16×12; flat: +1.2%); before, −0.01% (2.1%), −1.8% (6.1%), −7.4% (18.8%).
+/// bilinearly between vertices; the reference's single scattering starts a trough's beams at
+/// the surface. The second order runs high on a wavy sea, the more the more the water
+/// scatters, so the limits grow with b: within 1.2% in the mean and 1.5% per pixel at
+/// b = 0.5 m⁻¹, 1.5% and 2.1% at b = 2, 3% and 5% at b = 10.
 #[test]
 fn wavy_sea_stays_near_the_reference_as_scattering_grows() {
     for (b, mean, rmse) in [(0.5, 0.012, 0.015), (2.0, 0.015, 0.021), (10.0, 0.03, 0.05)] {
         let r = agreement(custom(0.05, b, false), 8, 6);
-        r.assert_within(mean, rmse, &format!("b = {b}"));
+        r.assert_within(
+            mean,
+            rmse,
+            "wavy_sea_stays_near_the_reference_as_scattering_grows",
+            &format!("b = {b}"),
+        );
     }
 }
 
-/// A floor under turbid water: planes below it rendered NaN (fig3b with a floor: every pixel;
-/// fig3a in 1C/3C/5C water over 5 m). Measured at 8×6: fig3b +6.4% (RMSE 6.4%: its second
-/// order is +13% on its rough sea with or without the floor, single +1.1%; the +1.5% measured
-/// before hid it behind the reference's trough single scattering, 10% too bright), 1C +0.3% (0.9%), 5C +0.3%
-/// (1.2%).
+/// A floor under turbid water, the sample planes below it included: fig3b over a floor 5 m
+/// down within 7.5% in the mean and per pixel (its second order runs high on its rough sea,
+/// with or without the floor), fig3a in Jerlov 1C and 5C water over 5 m within 1% and 2%.
 #[test]
 fn a_floor_under_turbid_water_is_finite_and_matches_the_reference() {
+    let test = "a_floor_under_turbid_water_is_finite_and_matches_the_reference";
     let floor = "kind = \"constant\"\ndepth = 5.0";
     let b = preset("fig3b", &[("kind = \"infinite\"", floor)], false);
     let r = agreement(b, 8, 6);
-    r.assert_within(0.075, 0.075, "fig3b over a floor");
+    r.assert_within(0.075, 0.075, test, "fig3b over a floor");
     for jerlov in ["1C", "5C"] {
         let water = format!("jerlov = \"{jerlov}\"");
         let s = preset(
@@ -130,16 +157,20 @@ fn a_floor_under_turbid_water_is_finite_and_matches_the_reference() {
             false,
         );
         let r = agreement(s, 8, 6);
-        r.assert_within(0.01, 0.02, &format!("{jerlov} over a floor"));
+        r.assert_within(0.01, 0.02, test, &format!("{jerlov} over a floor"));
     }
 }
 
-/// sea_colour.spacing = 500 (in its documented range): NaN everywhere before; the planes now
-/// sit at most 0.1 optical depths apart, so this renders like fig3a. Measured at 8×6: +0.14%
-/// (RMSE 1.1%).
+/// sea_colour.spacing = 500 (in its documented range): the planes are refined to at most 0.1
+/// optical depths apart, so this renders like fig3a: within 2% in the mean, 3% per pixel.
 #[test]
 fn a_coarse_plane_spacing_is_refined_to_the_water() {
     let s = preset("fig3a", &[("spacing = 2.0", "spacing = 500.0")], false);
     let r = agreement(s, 8, 6);
-    r.assert_within(0.02, 0.03, "spacing 500");
+    r.assert_within(
+        0.02,
+        0.03,
+        "a_coarse_plane_spacing_is_refined_to_the_water",
+        "spacing 500",
+    );
 }

@@ -1,5 +1,5 @@
-//! §4 against the CPU reference on the figure-8 presets (at 64×48): shafts, caustics, the
-//! error budget, the volume model against light tracing.
+//! §4 under water, tier: the GPU against the CPU reference, on the figure-8 presets (at
+//! 64×48): shafts, caustics, the error budget, the volume model against light tracing.
 use waterlight::reference::underwater::{render_with, Settings};
 use waterlight::scene::Scene;
 use waterlight::underwater::{Parts, Underwater};
@@ -8,17 +8,15 @@ use waterlight::water_light::BandOptics;
 mod common;
 use common::*;
 
-/// fig8a at 64×48, GPU vs reference part by part. Measured (llvmpipe): ambient + Snell's
-/// window relative RMSE 6e-5; shafts (β per fragment, the default) 0.009, means +0.3% — with
-/// β at the vertices (the thesis) 0.22 and +19%, the forward peak interpolated linearly over
-/// tetrahedra; see `preset_shafts_with_petzold_water_match_the_reference` for the 3% limits;
-/// caustic irradiance: compared per pixel only after box-filtering an 8×-supersampled GPU render
-/// (512×384) down to 64×48. The GPU point-samples E at each pixel centre, the reference averages
-/// the flux over the pixel's footprint; at 64×48 a pixel spans several cells of the caustic
-/// network, so point samples against footprint means gave relative RMSE 1.75, max 22.4 vs 2.8 and
-/// 15% zero pixels (centres in the network's dark gaps or the teapot's sub-pixel shadows). Box-filtered
-/// (4×, 8×, 12×): RMSE 0.38, 0.38, 0.30, max 2.6–3.1 vs 2.8, 592–597 lit pixels vs 588; the rest sits
-/// on the teapot's silhouette and grazing lid, where the reference's pixel is one surface's
+/// fig8a at 64×48, GPU vs reference part by part: ambient + Snell's window (relative RMSE
+/// < 1e-3); shafts (< 0.3, means within 25%;
+/// [`preset_shafts_with_petzold_water_match_the_reference`] holds them to the issue's 3%); and
+/// the caustic irradiance, compared per pixel only after box-filtering an 8×-supersampled
+/// GPU render (512×384) down to 64×48. The GPU point-samples E at each pixel centre, the
+/// reference averages the flux over the pixel's footprint, and at 64×48 a pixel spans several
+/// cells of the caustic network. Box-filtered: means within 10%, relative RMSE < 0.45, the
+/// maximum under 1.5× the reference's, lit pixels within 3%; what is left sits on the
+/// teapot's silhouette and grazing lid, where the reference's pixel is one surface's
 /// irradiance and the filtered GPU pixel a mix of surfaces.
 #[test]
 fn fig8a_small_matches_the_reference() {
@@ -37,17 +35,32 @@ fn fig8a_small_matches_the_reference() {
         shafts: false,
     };
     let m = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
+    let test = "fig8a_small_matches_the_reference";
     let (g, _) = p.render_parts(&c, ambient).unwrap();
     let (r, _) = render_with(&scene, set, false, ambient).unwrap();
-    assert!(
+    assert_images!(
+        format!("{test}/ambient"),
+        spectra(&scene, &g.spectral, &r),
         rel_rmse(&g.spectral, &r) < 1e-3,
         "ambient {}",
         rel_rmse(&g.spectral, &r)
     );
     let (g, _) = p.render_parts(&c, SHAFTS).unwrap();
     let (r, _) = render_with(&scene, set, false, SHAFTS).unwrap();
-    assert!(rel_rmse(&g.spectral, &r) < 0.3, "shafts {}", rel_rmse(&g.spectral, &r));
-    assert!((m(&g.spectral) / m(&r) - 1.0).abs() < 0.25, "shaft means");
+    let shafts = || spectra(&scene, &g.spectral, &r);
+    assert_images!(
+        format!("{test}/shafts"),
+        shafts(),
+        rel_rmse(&g.spectral, &r) < 0.3,
+        "shafts {}",
+        rel_rmse(&g.spectral, &r)
+    );
+    assert_images!(
+        format!("{test}/shafts"),
+        shafts(),
+        (m(&g.spectral) / m(&r) - 1.0).abs() < 0.25,
+        "shaft means"
+    );
     let (_, r) = render_with(&scene, set, false, CAUSTICS).unwrap();
     const SS: usize = 8;
     let mut fine = scene.clone();
@@ -61,18 +74,31 @@ fn fig8a_small_matches_the_reference() {
         box_filtered[(y * 64 + x) * nb + b] += v / (SS * SS) as f32;
     }
     let g = box_filtered;
-    assert!(
+    let caustics = || spectra(&scene, &g, &r);
+    let test = format!("{test}/caustics");
+    assert_images!(
+        test,
+        caustics(),
         (m(&g) / m(&r) - 1.0).abs() < 0.1,
         "caustic means {} vs {}",
         m(&g),
         m(&r)
     );
     let e = rel_rmse(&g, &r);
-    assert!(e < 0.45, "caustic per-pixel relative RMSE {e}");
+    assert_images!(test, caustics(), e < 0.45, "caustic per-pixel relative RMSE {e}");
     let max = |v: &[f32]| v.iter().copied().fold(0.0f32, f32::max);
-    assert!(max(&g) < 1.5 * max(&r), "caustic max {} vs {}", max(&g), max(&r));
+    assert_images!(
+        test,
+        caustics(),
+        max(&g) < 1.5 * max(&r),
+        "caustic max {} vs {}",
+        max(&g),
+        max(&r)
+    );
     let lit = |v: &[f32]| v.chunks(nb).filter(|p| p.iter().any(|&x| x > 0.0)).count() as f32;
-    assert!(
+    assert_images!(
+        test,
+        caustics(),
         (lit(&g) / lit(&r) - 1.0).abs() < 0.03,
         "lit pixels {} vs {}",
         lit(&g),
@@ -83,11 +109,8 @@ fn fig8a_small_matches_the_reference() {
 /// fig8a at 64×48 with the same wavy surface, teapot and view, but custom isotropic water
 /// (a = 0.05, b = 0.02): the vertex radiance is then smooth and the shafts match the reference
 /// closely, pinning down E_⊥ (foci clamps included), shadows and the tetrahedra's chord
-/// integrals apart from the Petzold peak's interpolation. Measured (llvmpipe): relative RMSE
-/// 0.0173, means within 0.45% against the former fixed-step reference; 0.0159, +0.43% against
-/// the exact chords (0.0060, +0.14% with the shafts' per-slab flux-conserving factor, see
-/// [`along_beam_shafts_converge_to_the_exact_chord_reference`]); asserted with margin: RMSE <
-/// 0.012, means within 0.5%.
+/// integrals apart from the Petzold peak's interpolation: relative RMSE < 0.012, means within
+/// 0.5%.
 #[test]
 fn fig8a_isotropic_shafts_match_the_reference() {
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenes/fig8a.toml")).unwrap();
@@ -107,18 +130,38 @@ fn fig8a_isotropic_shafts_match_the_reference() {
     };
     let (r, _) = render_with(&scene, set, false, SHAFTS).unwrap();
     let m = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
+    let test = "fig8a_isotropic_shafts_match_the_reference";
+    let images = || spectra(&scene, &g.spectral, &r);
     let e = rel_rmse(&g.spectral, &r);
-    assert!(e < 0.012, "isotropic shafts relative RMSE {e}");
+    assert_images!(test, images(), e < 0.012, "isotropic shafts relative RMSE {e}");
     let ratio = m(&g.spectral) / m(&r);
-    assert!(
+    assert_images!(
+        test,
+        images(),
         (ratio - 1.0).abs() < 0.005,
         "isotropic shaft means: GPU / reference {ratio}"
     );
 }
 
-/// Shafts of a preset at 64×48 with Petzold water, GPU (`phase_at`) against the reference:
-/// (relative RMSE, GPU mean / reference mean).
-fn preset_shafts(name: &str, phase_at: &str) -> (f32, f32) {
+/// The shafts of a scene, GPU and reference, and how they compare.
+struct Shafts {
+    /// Relative RMSE of the GPU's against the reference's.
+    error: f32,
+    /// GPU mean / reference mean.
+    ratio: f32,
+    scene: Scene,
+    gpu: Vec<f32>,
+    reference: Vec<f32>,
+}
+
+impl Shafts {
+    fn images(&self) -> (waterlight::output::Image, waterlight::output::Image) {
+        spectra(&self.scene, &self.gpu, &self.reference)
+    }
+}
+
+/// Shafts of a preset at 64×48 with Petzold water, GPU (`phase_at`) against the reference.
+fn preset_shafts(name: &str, phase_at: &str) -> Shafts {
     let path = format!("{}/assets/scenes/{name}.toml", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(&path).unwrap();
     let text = text.replacen(
@@ -137,32 +180,54 @@ fn preset_shafts(name: &str, phase_at: &str) -> (f32, f32) {
     };
     let (r, _) = render_with(&scene, set, false, SHAFTS).unwrap();
     let m = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
-    let out = (rel_rmse(&g.spectral, &r), m(&g.spectral) / m(&r));
+    let (error, ratio) = (rel_rmse(&g.spectral, &r), m(&g.spectral) / m(&r));
     eprintln!(
-        "{name} phase_at = {phase_at}: relative RMSE {:.4}, means GPU / reference {:.4} (reference mean {:e}, {} objects)",
-        out.0,
-        out.1,
+        "{name} phase_at = {phase_at}: relative RMSE {error:.4}, means GPU / reference {ratio:.4} (reference mean {:e}, {} objects)",
         m(&r),
         scene.objects.len()
     );
-    out
+    Shafts {
+        error,
+        ratio,
+        scene,
+        gpu: g.spectral,
+        reference: r,
+    }
 }
 
 /// The presets' shafts in their Petzold (Jerlov IB) water at 64×48 against the reference, with
-/// β per fragment (the default) and at the vertices (the thesis). Measured (llvmpipe): see the
-/// printed lines and the README's §4 table; the limits are the issue's 3%.
+/// β per fragment (the default) and at the vertices (the thesis): per fragment within the
+/// issue's 3% (relative RMSE and means); at the vertices the forward peak interpolated over
+/// the tetrahedra makes the shafts clearly too bright (the ratio of the means 0.05 or more
+/// above the per-fragment one).
 #[test]
 fn preset_shafts_with_petzold_water_match_the_reference() {
+    let test = "preset_shafts_with_petzold_water_match_the_reference";
     for n in ["fig8a", "fig8b"] {
-        let (e, ratio) = preset_shafts(n, "fragment");
-        assert!(e < 0.03, "{n}: per-fragment β, shafts relative RMSE {e}");
-        assert!(
+        let fragment = preset_shafts(n, "fragment");
+        let (e, ratio) = (fragment.error, fragment.ratio);
+        let test = format!("{test}/{n}_fragment");
+        assert_images!(
+            test,
+            fragment.images(),
+            e < 0.03,
+            "{n}: per-fragment β, shafts relative RMSE {e}"
+        );
+        assert_images!(
+            test,
+            fragment.images(),
             (ratio - 1.0).abs() < 0.03,
             "{n}: per-fragment β, shaft means GPU / reference {ratio}"
         );
         // The thesis's vertex evaluation interpolates the forward peak: clearly too bright.
-        let (_, vertex) = preset_shafts(n, "vertex");
-        assert!(vertex > ratio + 0.05, "{n}: vertex β {vertex} vs fragment {ratio}");
+        let at_vertices = preset_shafts(n, "vertex");
+        let vertex = at_vertices.ratio;
+        assert_images!(
+            format!("{test}/{n}_vertex"),
+            at_vertices.images(),
+            vertex > ratio + 0.05,
+            "{n}: vertex β {vertex} vs fragment {ratio}"
+        );
     }
 }
 
@@ -202,23 +267,14 @@ fn along_beam_scene(planes_scale: usize) -> Scene {
     scene
 }
 
-/// The along-beam view (see [`along_beam_scene`]): the reference's exact chords have converged,
-/// and the GPU's error is its sample-plane spacing. Measured (llvmpipe, 32×24):
-///
-/// - reference, exact chords: steps 0.05 vs 0.0125 m differ by 1e-5 relative RMSE; the former
-///   fixed-step midpoint march (step 0.05, 0.025, 0.0125, 0.00625, 0.003125 m) differed from one
-///   step to the next by 13%, 5.5%, 4.6%, 1.8% and its finest agrees with the chords (means within
-///   0.01%): a focus narrows a volume to millimetres, which a fixed step hits or misses by chance.
-/// - GPU with the preset's planes (13 × 0.5 m): relative RMSE 0.163 against the converged
-///   reference, mean +5.8%; with 2×, 4×, 8× the planes: 0.061, 0.034, 0.018 (means +1.8%,
-///   +0.7%, +0.2%) — before `underwater::shafts::flux_conserving_factor`: the linear
-///   interpolation of E_⊥ ∝ 1/A(d) between the planes gave each slab more than its volume's
-///   flux (A(d) · lerp(1/A) ≥ 1 by the AM–HM inequality, focusing and defocusing alike). With
-///   the per-slab factor: the preset's planes 0.0311 (mean +0.61%), 4× the planes 0.0127
-///   (+0.14%).
-///
-/// Asserted: the reference converged (< 1e-3); the GPU's error falls to under half with 4× the
-/// planes, and stays under 0.04 (mean within 1%) with the preset's, under 0.02 (0.5%) with 4×.
+/// The along-beam view (see [`along_beam_scene`]): the reference's exact chords have converged
+/// (steps 0.05 and 0.0125 m within 1e-3 relative RMSE), and the GPU's error is its
+/// sample-plane spacing: it falls to under half with 4× the planes, and stays under 0.04 (mean
+/// within 1%) with the preset's 13 × 0.5 m, under 0.02 (0.5%) with 4×. Each slab carries its
+/// volume's flux through the shafts' per-slab factor (`underwater::shafts::
+/// flux_conserving_factor`): interpolated linearly between the planes alone, E_⊥ ∝ 1/A(d) would
+/// give each slab more (A(d) · lerp(1/A) ≥ 1 by the AM–HM inequality, focusing and defocusing
+/// alike).
 #[test]
 fn along_beam_shafts_converge_to_the_exact_chord_reference() {
     let scene = along_beam_scene(1);
@@ -229,11 +285,18 @@ fn along_beam_shafts_converge_to_the_exact_chord_reference() {
     };
     let (r, _) = render_with(&scene, set(0.05), false, SHAFTS).unwrap();
     let (r_fine, _) = render_with(&scene, set(0.0125), false, SHAFTS).unwrap();
+    let test = "along_beam_shafts_converge_to_the_exact_chord_reference";
     let conv = rel_rmse(&r, &r_fine);
-    assert!(conv < 1e-3, "reference: steps 0.05 vs 0.0125 m differ by {conv}");
+    assert_images!(
+        format!("{test}/reference_steps"),
+        spectra(&scene, &r, &r_fine),
+        conv < 1e-3,
+        "reference: steps 0.05 vs 0.0125 m differ by {conv}"
+    );
     let m = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
     let c = ctx();
     let mut errors = Vec::new();
+    let mut gpu = Vec::new();
     for scale in [1, 4] {
         let (g, _) = Underwater::new(&c, &along_beam_scene(scale))
             .unwrap()
@@ -242,17 +305,27 @@ fn along_beam_shafts_converge_to_the_exact_chord_reference() {
         let (e, ratio) = (rel_rmse(&g.spectral, &r), m(&g.spectral) / m(&r));
         eprintln!("along the beams, planes ×{scale}: relative RMSE {e:.4}, means GPU / reference {ratio:.4}");
         errors.push((e, ratio));
+        gpu.push(g.spectral);
     }
     let ((e1, m1), (e4, m4)) = (errors[0], errors[1]);
-    assert!(
+    assert_images!(
+        format!("{test}/preset_planes"),
+        spectra(&scene, &gpu[0], &r),
         e1 < 0.04 && (m1 - 1.0).abs() < 0.01,
         "preset planes: RMSE {e1}, mean ratio {m1}"
     );
-    assert!(
+    assert_images!(
+        format!("{test}/4x_planes"),
+        spectra(&scene, &gpu[1], &r),
         e4 < 0.02 && (m4 - 1.0).abs() < 0.005,
         "4× planes: RMSE {e4}, mean ratio {m4}"
     );
-    assert!(e4 < 0.5 * e1, "the error should be the plane spacing's: {e1} → {e4}");
+    assert_images!(
+        format!("{test}/4x_planes"),
+        spectra(&scene, &gpu[1], &r),
+        e4 < 0.5 * e1,
+        "the error should be the plane spacing's: {e1} → {e4}"
+    );
 }
 
 /// A preset at 64×48 with `planes_scale` × its sample planes (the same depth range).
@@ -270,15 +343,12 @@ fn preset_scene(name: &str, planes_scale: usize) -> Scene {
 /// (the light-traced reference averages over it), nor its noise, nor the volume model's own
 /// error (against light tracing: [`volume_model_floor_caustics_match_light_tracing`]) enters.
 /// The front-face shader evaluates the same model at P (`water_light::caustics`, "Shading at
-/// P"), so most pixels agree to float rounding (median 1.4e-7 relative); what is left is
-/// which pixels a sub-volume lights. Measured (llvmpipe, 64×48, preset planes, the floor on
-/// plane 12): fig8a relative RMSE 0.0214, means 0.9936; fig8b 0.0157, 1.0022 (was 0.53 with E
-/// interpolated on the front face). Left: the shadow map against the shadow rays (fig8a: 16
-/// pixels at the teapot's contact shadow; without visibility 0 there), and P in the slivers
-/// between a sub-volume's triangulated side faces and the exact (ruled) volume boundary or in
-/// the wrongly wound part of a slab holding a focus (an hourglass), which no sub-volume's faces
-/// find: single pixels, fig8a with the floor at 5.98 / 6.02 m 0.065 / 0.28 (one focal pixel
-/// 30 against 47 is 95% of it), the same with 2× and 4× planes.
+/// P"), so most pixels agree to float rounding; what is left is which pixels a sub-volume
+/// lights: the shadow map against the shadow rays (at the teapot's contact shadow), and P in
+/// the slivers between a sub-volume's triangulated side faces and the exact (ruled) volume
+/// boundary or in the wrongly wound part of a slab holding a focus (an hourglass), which no
+/// sub-volume's faces find: single pixels. Asserted on fig8a and fig8b at 64×48 with the
+/// preset planes (the floor on plane 12): relative RMSE < 0.03, means within 2%.
 #[test]
 fn preset_caustics_match_the_volume_model() {
     let c = ctx();
@@ -289,18 +359,23 @@ fn preset_caustics_match_the_volume_model() {
         let (_, e) = Underwater::new(&c, &scene).unwrap().render_parts(&c, CAUSTICS).unwrap();
         let (err, ratio) = (rel_rmse(&e, &want), m(&e) / m(&want));
         eprintln!("{name}: caustic irradiance vs the volume model: relative RMSE {err:.4}, means {ratio:.4}");
-        assert!(err < 0.03, "{name}: relative RMSE {err}");
-        assert!((ratio - 1.0).abs() < 0.02, "{name}: means GPU / volume model {ratio}");
+        let test = format!("preset_caustics_match_the_volume_model/{name}");
+        let images = || spectra(&scene, &e, &want);
+        assert_images!(test, images(), err < 0.03, "{name}: relative RMSE {err}");
+        assert_images!(
+            test,
+            images(),
+            (ratio - 1.0).abs() < 0.02,
+            "{name}: means GPU / volume model {ratio}"
+        );
     }
 }
 
 /// Whole image and parts of a preset at 64×48 against the reference, with the caustics
 /// compared through the same filter: the GPU's caustic radiance rendered with
 /// `CAUSTIC_SUPERSAMPLING`² samples a pixel and box-filtered to the reference's pixels (whose
-/// light tracing averages each hit's radiance over its pixel). Returns (whole image point-sampled, whole image matched, caustic radiance
-/// matched, caustic means matched GPU / reference, reference noise of the caustics), all
-/// relative RMSE against the reference's whole image except the caustics' (against its own).
-fn preset_error_budget(name: &str) -> (f32, f32, f32, f32, f32) {
+/// light tracing averages each hit's radiance over its pixel).
+fn preset_error_budget(name: &str) -> Budget {
     let scene = preset_scene(name, 1);
     let c = ctx();
     let p = Underwater::new(&c, &scene).unwrap();
@@ -336,25 +411,58 @@ fn preset_error_budget(name: &str) -> (f32, f32, f32, f32, f32) {
     let reference = sum(&ra, &rs, &rc);
     let matched = sum(&ga.spectral, &gs.spectral, &gc);
     let m = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
-    let out = (
-        rel_rmse(&all.spectral, &reference),
-        rel_rmse(&matched, &reference),
-        rel_rmse(&gc, &rc),
-        m(&gc) / m(&rc),
-        rel_rmse(&rc, &rc2) / 2f32.sqrt(),
-    );
+    let out = Budget {
+        point: rel_rmse(&all.spectral, &reference),
+        matched: rel_rmse(&matched, &reference),
+        caustic: rel_rmse(&gc, &rc),
+        means: m(&gc) / m(&rc),
+        noise: rel_rmse(&rc, &rc2) / 2f32.sqrt(),
+        images: BudgetImages {
+            point: spectra(&scene, &all.spectral, &reference),
+            matched: spectra(&scene, &matched, &reference),
+            caustic: spectra(&scene, &gc, &rc),
+            noise: spectra(&scene, &rc, &rc2),
+        },
+    };
     eprintln!(
         "{name} 64×48 against the reference: whole image {:.4} point-sampled, {:.4} with the caustics matched; \
          ambient {:.2e}, shafts {:.4}; caustic radiance (matched) {:.4}, means {:.4}, reference noise {:.4}",
-        out.0,
-        out.1,
+        out.point,
+        out.matched,
         rel_rmse(&ga.spectral, &ra),
         rel_rmse(&gs.spectral, &rs),
-        out.2,
-        out.3,
-        out.4
+        out.caustic,
+        out.means,
+        out.noise
     );
     out
+}
+
+/// A preset's error budget against the reference ([`preset_error_budget`]): relative RMSE
+/// against the reference's whole image, except the caustics' (against its own caustics).
+struct Budget {
+    /// The whole image, point-sampled.
+    point: f32,
+    /// The whole image, the caustics matched.
+    matched: f32,
+    /// The caustic radiance, matched.
+    caustic: f32,
+    /// The caustic means, matched: GPU / reference.
+    means: f32,
+    /// The reference's caustic noise (two seeds).
+    noise: f32,
+    /// The (actual, expected) images of each figure.
+    images: BudgetImages,
+}
+
+type Pair = (waterlight::output::Image, waterlight::output::Image);
+
+/// The images behind [`Budget`]'s figures, for its failure images.
+struct BudgetImages {
+    point: Pair,
+    matched: Pair,
+    caustic: Pair,
+    noise: Pair,
 }
 
 /// The volume model itself against light tracing, both box-filtered over the same cells of the
@@ -362,11 +470,11 @@ fn preset_error_budget(name: &str) -> (f32, f32, f32, f32, f32) {
 /// maps ignore them): `plane_irradiance_at`'s E_h averaged over 16 × 16 texels (one surface
 /// cell, 0.3125 m) against `light_trace::caustics_on_plane` on the same cells (400 rays a cell).
 /// The texels point-sample the cross-sections, and near a focus a cross-section is a sliver
-/// finer than a texel: cell averages of 4 × 4 texels measured 0.50 relative RMSE (which an
-/// earlier note took for the model's own error), 8 × 8 0.17, 16 × 16 0.094, light tracing's
-/// noise 0.007 (two seeds), means 1.0019. What is left is the model: each surface triangle's
-/// light spread uniformly over its cross-section (flux / area) rather than each ray refracted
-/// by the interpolated normal. Asserted: < 0.12 at 16 × 16, and below the 8 × 8 figure.
+/// finer than a texel, so the error falls as more texels are averaged a cell; at 16 × 16 what
+/// is left is the model: each surface triangle's light spread uniformly over its cross-section
+/// (flux / area) rather than each ray refracted by the interpolated normal. Asserted: relative
+/// RMSE < 0.12 at 16 × 16 and below the 8 × 8 figure, means within 2%, light tracing's noise
+/// (two seeds) under 2%.
 #[test]
 fn volume_model_floor_caustics_match_light_tracing() {
     let scene = preset_scene("fig8a", 1);
@@ -376,29 +484,38 @@ fn volume_model_floor_caustics_match_light_tracing() {
         let (maps, (lo, hi), [mw, mh]) = p.plane_irradiance_at(&c, agg).unwrap();
         floor_cells_against_light_tracing(&scene, &maps, (lo, hi), [mw, mh], agg)
     };
-    let (coarse, _, _) = per_cell(8);
-    let (err, ratio, noise) = per_cell(16);
+    let (coarse, _, _, _) = per_cell(8);
+    let (err, ratio, noise, images) = per_cell(16);
     eprintln!(
         "fig8a floor plane, per surface cell: relative RMSE {err:.4} from 16 × 16 texels ({coarse:.4} from 8 × 8), \
          means {ratio:.4}, light-tracing noise {noise:.4}"
     );
+    let test = "volume_model_floor_caustics_match_light_tracing";
     assert!(noise < 0.02, "light tracing's noise {noise}");
-    assert!((ratio - 1.0).abs() < 0.02, "means volume model / light tracing {ratio}");
-    assert!(
+    assert_images!(
+        test,
+        images,
+        (ratio - 1.0).abs() < 0.02,
+        "means volume model / light tracing {ratio}"
+    );
+    assert_images!(
+        test,
+        images,
         err < 0.12 && err < coarse,
         "per-cell relative RMSE {err} (8 × 8: {coarse})"
     );
 }
 
 /// Plane 12's map averaged over `agg` × `agg` texels a surface cell against light tracing on
-/// the same cells: (relative RMSE, means map / light tracing, light tracing's noise).
+/// the same cells: (relative RMSE, means map / light tracing, light tracing's noise, the two
+/// per-cell maps as images for a failure).
 fn floor_cells_against_light_tracing(
     scene: &Scene,
     maps: &[Vec<f32>],
     (lo, hi): (glam::Vec2, glam::Vec2),
     [mw, mh]: [usize; 2],
     agg: usize,
-) -> (f32, f32, f32) {
+) -> (f32, f32, f32, Pair) {
     let k = 11;
     assert!(
         (scene.underwater.spacing * (k + 1) as f32 - 6.0).abs() < 1e-6,
@@ -451,56 +568,83 @@ fn floor_cells_against_light_tracing(
         }
     }
     let m = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
-    (rel_rmse(&g, &r), m(&g) / m(&r), rel_rmse(&r, &r2) / 2f32.sqrt())
+    // The cells band after band, row j from the bottom, as an image (row 0 at the top).
+    let image = |v: &[f32]| {
+        let mut px = vec![0.0f32; cw * ch * nb];
+        for (k, &e) in v.iter().enumerate() {
+            let (b, j, i) = (k / (cw * ch), k / cw % ch, k % cw);
+            px[((ch - 1 - j) * cw + i) * nb + b] = e;
+        }
+        waterlight::kit::spectral_to_image(cw, ch, &scene.bands, &px)
+    };
+    let images = (image(&g), image(&r));
+    (rel_rmse(&g, &r), m(&g) / m(&r), rel_rmse(&r, &r2) / 2f32.sqrt(), images)
 }
 
-/// fig8a's error budget at 64×48 (see [`preset_error_budget`]); limits and measured values at
-/// [`LIMIT_8A`]. With the pixel footprints matched the whole image is within the issue's 3%
+/// fig8a's error budget at 64×48 (see [`preset_error_budget`]); limits at [`LIMIT_8A`]. With the pixel footprints matched the whole image is within the issue's 3%
 /// (asserted under 1%); point-sampled it is not, because the caustic lines are far finer than
 /// these pixels (an 80×60 or 64×48 image aliases them; the reference averages them).
 #[test]
 fn fig8a_error_budget() {
-    assert_error_budget("fig8a", LIMIT_8A);
+    assert_error_budget("fig8a_error_budget", "fig8a", LIMIT_8A);
 }
 
 /// fig8b's error budget at 64×48 (see [`preset_error_budget`]).
 #[test]
 fn fig8b_error_budget() {
-    assert_error_budget("fig8b", LIMIT_8B);
+    assert_error_budget("fig8b_error_budget", "fig8b", LIMIT_8B);
 }
 
 /// The preset's [`preset_error_budget`] within `limits` (whole image matched, point-sampled,
 /// caustic radiance matched, |caustic means − 1|), the reference's caustic noise under 1%.
-fn assert_error_budget(name: &str, limits: (f32, f32, f32, f32)) {
-    let (point, matched, caustic, means, noise) = preset_error_budget(name);
-    assert!(noise < 0.01, "reference caustic noise {noise}");
-    assert!(
+fn assert_error_budget(test: &str, name: &str, limits: (f32, f32, f32, f32)) {
+    let Budget {
+        point,
+        matched,
+        caustic,
+        means,
+        noise,
+        images,
+    } = preset_error_budget(name);
+    assert_images!(
+        format!("{test}/reference_noise"),
+        images.noise,
+        noise < 0.01,
+        "reference caustic noise {noise}"
+    );
+    let whole = if matched < limits.0 {
+        images.point
+    } else {
+        images.matched
+    };
+    assert_images!(
+        format!("{test}/whole_image"),
+        whole,
         matched < limits.0 && point < limits.1,
         "whole image: matched {matched}, point {point}"
     );
-    assert!(
+    assert_images!(
+        format!("{test}/caustics"),
+        images.caustic,
         caustic < limits.2 && (means - 1.0).abs() < limits.3,
         "caustics: {caustic}, means {means}"
     );
 }
 
 /// fig8a's limits: (whole image matched, point-sampled, caustic radiance matched, |caustic
-/// means − 1|). Measured: 0.0055, 0.1853, 0.0510, 0.012; ambient 6.4e-5, shafts 0.0082,
-/// reference noise 0.0043. Before the reference averaged each hit's own radiance over the
-/// pixel (it divided the pixel's flux by the footprint of the surface at its centre, wrong on
-/// silhouettes and grazing curves) and before the GPU's caustics were box-filtered from 32 × 32
-/// samples a pixel instead of 8 × 8 (which still alias the caustic lines): 0.0635, 0.1955,
-/// 0.5910, 0.139 — which an earlier note took for the volume model's own error.
+/// means − 1|). The caustics are compared through the same pixel filter on both sides (the
+/// reference averages each hit's radiance over its pixel, the GPU box-filters its
+/// `CAUSTIC_SUPERSAMPLING`² samples a pixel), so what the matched figures leave is the volume
+/// model's and the sampling's error.
 const LIMIT_8A: (f32, f32, f32, f32) = (0.01, 0.20, 0.07, 0.03);
 
-/// fig8b's limits, as [`LIMIT_8A`]. Measured: 0.0045, 0.1852, 0.0317, 0.0015; ambient 6.5e-5,
-/// shafts 0.0082, reference noise 0.0034 (before, as for fig8a: 0.0254, 0.1856, 0.3028, 0.0026).
+/// fig8b's limits, as [`LIMIT_8A`].
 const LIMIT_8B: (f32, f32, f32, f32) = (0.01, 0.19, 0.05, 0.02);
 
 /// The shafts' "under the floor" cull (`water_light::cull`): fig8a's last slab (6.0–6.5 m) lies
 /// under its flat floor at 6 m and is left out; the same floor given as a slope of 0° (which
-/// the cull does not know as flat) keeps it. The two images agree to rounding (measured 2e-8
-/// relative RMSE on the full preset), and the flat one draws fewer sub-volumes.
+/// the cull does not know as flat) keeps it, and the flat one draws fewer sub-volumes. The two
+/// images agree to rounding: relative RMSE under 1e-5.
 #[test]
 fn shafts_under_the_floor_are_left_out_exactly() {
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenes/fig8a.toml")).unwrap();
@@ -520,6 +664,11 @@ fn shafts_under_the_floor_are_left_out_exactly() {
     let (b, _) = Underwater::new(&c, &sloped).unwrap().render_parts(&c, SHAFTS).unwrap();
     let e = rel_rmse(&a.spectral, &b.spectral);
     eprintln!("shafts with the under-floor cull vs without: relative RMSE {e:.2e}");
-    assert!(e < 1e-5, "relative RMSE {e}");
+    assert_images!(
+        "shafts_under_the_floor_are_left_out_exactly",
+        spectra(&flat, &a.spectral, &b.spectral),
+        e < 1e-5,
+        "relative RMSE {e}"
+    );
     assert!(a.spectral.iter().any(|&v| v > 0.0), "shafts drawn");
 }

@@ -3,14 +3,18 @@
 //! actual, expected and difference images under `target/test-failures/<test>/` when they
 //! fail.
 //!
-//! The tests come in tiers, one per file group: closed forms (`*_closed_forms.rs`,
-//! `gl_layer.rs`, `illumination.rs`, `scene_files.rs`), the GPU against the CPU reference
-//! (`*_reference.rs`, `*_presets.rs`, `sea_colour_range.rs`), animation (`*_animation.rs`) and
-//! the command line (`cli.rs`, `fuzz_*.rs`).
+//! The tests come in tiers, one per file group, each file's doc naming its tier:
+//! - closed forms and exact properties (`*_closed_forms.rs`, `gl_layer.rs`,
+//!   `illumination.rs`, `scene_files.rs`);
+//! - the GPU against the CPU reference or another render (`*_reference.rs`, `*_presets.rs`,
+//!   `sea_colour_range.rs`);
+//! - animation: frames and `set_scene` (`*_animation.rs`);
+//! - the command line (`cli.rs`, `fuzz_*.rs`).
 #![allow(dead_code)]
 use std::path::PathBuf;
 
 use waterlight::gl::{BackendChoice, Context};
+use waterlight::kit::spectral_to_image;
 use waterlight::output::{compare, heatmap, write_exr, write_png, DiffStats, Display, Image};
 use waterlight::scene::Scene;
 use waterlight::underwater::Parts;
@@ -39,12 +43,44 @@ pub fn ctx_on(backend: BackendChoice) -> Context {
     Context::new(backend).unwrap_or_else(|e| panic!("headless GL ({backend:?}): {e}"))
 }
 
+/// The path of the scene file `tests/scenes/<name>.toml`.
+pub fn scene_path(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/scenes")
+        .join(format!("{name}.toml"))
+}
+
 /// The scene file `tests/scenes/<name>.toml`.
 pub fn scene_file(name: &str) -> Scene {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/scenes")
-        .join(format!("{name}.toml"));
+    let path = scene_path(name);
     Scene::load(&path.to_string_lossy()).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// The scene file `tests/scenes/<name>.toml` with `tables` (TOML) in place of its own: each
+/// top-level table or key of `tables` replaces the file's of that name whole (or is added).
+/// OBJ paths are taken as written (absolute, or a built-in model such as `teapot`).
+pub fn scene_with(name: &str, tables: &str) -> Scene {
+    let path = scene_path(name);
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut file: toml::Table = text.parse().unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let edits: toml::Table = tables
+        .parse()
+        .unwrap_or_else(|e| panic!("{name}'s edits: {e}\n{tables}"));
+    file.extend(edits);
+    let merged = toml::to_string(&file).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let label = format!("{} with the test's tables", path.display());
+    Scene::from_toml(&merged, &label).unwrap_or_else(|e| panic!("{e}\n{merged}"))
+}
+
+/// Spectral values per pixel of `scene`'s image (its bands, row 0 at the top) as a linear
+/// sRGB image, for the failure images of comparisons of spectra.
+pub fn spectral_image(scene: &Scene, spectral: &[f32]) -> Image {
+    spectral_to_image(scene.image.width, scene.image.height, &scene.bands, spectral)
+}
+
+/// (`actual`, `expected`) spectra of `scene`'s image as images ([`spectral_image`]).
+pub fn spectra(scene: &Scene, actual: &[f32], expected: &[f32]) -> (Image, Image) {
+    (spectral_image(scene, actual), spectral_image(scene, expected))
 }
 
 /// Relative RMSE of two equally long value lists: √(Σ (a − b)²) / √(Σ b²).
@@ -113,3 +149,22 @@ pub fn check_images(test: &str, actual: &Image, expected: &Image, ok: impl Fn(&D
 pub fn assert_rel_rmse(test: &str, actual: &Image, expected: &Image, limit: f64) -> DiffStats {
     check_images(test, actual, expected, |d| d.relative_rmse <= limit)
 }
+
+/// `assert!(cond, message…)` for a comparison of images under its own metric:
+/// `assert_images!(test, images, cond, message…)`. When `cond` is false, `images` (evaluated only
+/// then: an `(actual, expected)` pair of [`Image`]s) are written ([`write_failure_images`]) and
+/// the test fails with the message and the folder.
+#[allow(unused_macros)]
+macro_rules! assert_images {
+    ($test:expr, $images:expr, $cond:expr, $($msg:tt)+) => {{
+        let ok: bool = $cond;
+        if !ok {
+            let test: &str = &$test;
+            let (actual, expected) = $images;
+            let dir = $crate::common::write_failure_images(test, &actual, &expected);
+            panic!("{test}: {}; images in {}", format_args!($($msg)+), dir.display());
+        }
+    }};
+}
+#[allow(unused_imports)]
+pub(crate) use assert_images;

@@ -25,7 +25,7 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use toml::Value;
-use waterlight::gl::{BackendChoice, Context};
+use waterlight::gl::Context;
 use waterlight::pipeline::{Pipeline, RenderOptions};
 use waterlight::scene::{presets, Scene, SceneError};
 
@@ -397,7 +397,7 @@ pub fn worker(cases: impl FnOnce(&[&str]) -> (Vec<Case>, usize, usize)) {
             .unwrap_or_else(|| "(no message)".into());
         *LAST_PANIC.lock().unwrap_or_else(|e| e.into_inner()) = Some(format!("{msg}{place}"));
     }));
-    let ctx = Context::new(BackendChoice::Egl).expect("headless GL (EGL)");
+    let ctx = crate::common::ctx();
     let say = |v: serde_json::Value| {
         use std::io::Write;
         let mut out = std::io::stdout().lock();

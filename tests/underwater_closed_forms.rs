@@ -1,5 +1,8 @@
-//! §4 under water: model loading, closed forms under a flat surface, shafts and shadows, the
-//! sample-plane dumps (the figure-8 presets against the reference: `underwater_presets.rs`).
+//! §4 under water, tier: closed forms and exact properties. Under a flat surface the floor's
+//! irradiance, the shafts and the dumped sample-plane maps against closed forms, the
+//! reference's caustic radiance against its closed form, shadows, flux conservation in the
+//! plane maps, and model errors (the figure-8 presets against the reference:
+//! `underwater_presets.rs`).
 use glam::Vec3;
 use waterlight::optics::interface::fresnel_reflectance;
 use waterlight::reference::underwater::{render_with, Settings};
@@ -11,53 +14,11 @@ use waterlight::water_light::BandOptics;
 mod common;
 use common::*;
 
-/// Under a flat surface: an orthographic camera 1 m above a flat floor 4 m deep, looking down.
+/// `tests/scenes/underwater_flat.toml` (under a flat surface, an orthographic camera 1 m above
+/// a flat floor 4 m deep, looking down) with `water` (its lines but the index, 1.34) and the
+/// tables `extra`.
 fn flat_scene(water: &str, extra: &str) -> Scene {
-    flat_scene_sun(water, extra, 30.0)
-}
-
-fn flat_scene_sun(water: &str, extra: &str, zenith: f32) -> Scene {
-    let text = format!(
-        r#"
-name = "flat"
-pipeline = "underwater"
-[image]
-width = 48
-height = 36
-[camera]
-projection = "orthographic"
-position = [0.0, 0.0, -3.0]
-look_at = [0.0, 0.0, -4.0]
-up = [0.0, 1.0, 0.0]
-height = 3.0
-[sun]
-zenith_deg = {zenith}
-azimuth_deg = 0.0
-irradiance = 1.8
-[sky]
-model = "none"
-[water]
-{water}
-index = 1.34
-[surface]
-kind = "flat"
-min = [-8.0, -8.0]
-max = [8.0, 8.0]
-cells = [16, 16]
-[bottom]
-kind = "constant"
-depth = 4.0
-albedo = 0.5
-[underwater]
-planes = 9
-spacing = 0.5
-shadow_map = 512
-[spectrum]
-bands = 3
-{extra}
-"#
-    );
-    Scene::from_toml(&text, "flat test scene").unwrap()
+    scene_with("underwater_flat", &format!("[water]\n{water}\nindex = 1.34\n{extra}"))
 }
 
 const CUSTOM: &str = "type = \"custom\"\na = 0.08\nb = 0.04\nphase = \"isotropic\"";
@@ -66,21 +27,15 @@ const CUSTOM: &str = "type = \"custom\"\na = 0.08\nb = 0.04\nphase = \"isotropic
 /// against the closed form L = (ρ/π) E e^{−c t} on a flat floor under a flat surface (E of
 /// [`closed_form`], t the viewing distance along each pixel's centre ray): for an orthographic
 /// and a perspective camera (where each hit's cover of the image plane, cos θ / (l² (ω̂·f̂)³),
-/// varies across the pixel). Measured (100 000 rays/m²): means within 0.05%, per pixel
-/// 0.6–0.8% (the stratified rays' noise).
+/// varies across the pixel), on `tests/scenes/underwater_flat_small.toml`. At 100 000 rays per
+/// m² the stratified rays' noise leaves the means within 0.3% and each pixel within 2%.
 #[test]
 fn flat_floor_caustic_radiance_matches_the_closed_form() {
     for camera in [
-        "projection = \"orthographic\"\nposition = [0.0, 0.0, -3.0]\nlook_at = [0.0, 0.0, -4.0]\nup = [0.0, 1.0, 0.0]\nheight = 1.0",
-        "projection = \"perspective\"\nposition = [0.0, 0.0, -3.0]\nlook_at = [0.3, 0.4, -4.0]\nup = [0.0, 1.0, 0.0]\nfov_deg = 40.0",
+        "",
+        "[camera]\nprojection = \"perspective\"\nposition = [0.0, 0.0, -3.0]\nlook_at = [0.3, 0.4, -4.0]\nup = [0.0, 1.0, 0.0]\nfov_deg = 40.0",
     ] {
-        let text = format!(
-            "name = \"flat\"\npipeline = \"underwater\"\n[image]\nwidth = 16\nheight = 12\n[camera]\n{camera}\n\
-             [sun]\nzenith_deg = 30.0\nazimuth_deg = 0.0\nirradiance = 1.8\n[sky]\nmodel = \"none\"\n[water]\n{CUSTOM}\nindex = 1.34\n\
-             [surface]\nkind = \"flat\"\nmin = [-3.0, -3.0]\nmax = [3.0, 3.0]\ncells = [6, 6]\n\
-             [bottom]\nkind = \"constant\"\ndepth = 4.0\nalbedo = 0.5\n[underwater]\nplanes = 9\nspacing = 0.5\n[spectrum]\nbands = 3\n"
-        );
-        let scene = Scene::from_toml(&text, "flat caustic radiance scene").unwrap();
+        let scene = scene_with("underwater_flat_small", camera);
         let e = closed_form(&scene);
         let light = waterlight::scene::lighting::Lighting::new(&scene);
         let c: Vec<f32> = BandOptics::all(&scene, &light).iter().map(|b| b.c).collect();
@@ -192,7 +147,8 @@ fn flat_shafts_match_the_closed_form() {
 #[test]
 fn shadowed_floor_gets_no_caustic() {
     let obj = "[[objects]]\nmodel = \"teapot\"\nposition = [0.3, 0.0, -4.0]\nscale = 0.2\nalbedo = 0.5";
-    let scene = flat_scene_sun(CUSTOM, obj, 70.0);
+    let mut scene = flat_scene(CUSTOM, obj);
+    scene.sun.zenith = 70f32.to_radians();
     let c = ctx();
     let (_, gpu) = Underwater::new(&c, &scene).unwrap().render_parts(&c, CAUSTICS).unwrap();
     let teapot = models::load(&scene.objects[0]).unwrap();
@@ -369,19 +325,11 @@ fn dumped_plane_irradiance_matches_the_closed_form() {
 /// Σ_volumes Φ · mean T_v (within 1%).
 #[test]
 fn dumped_plane_flux_equals_the_transmitted_flux() {
-    let waves = "[[surface.waves]]\namplitude = 0.05\nwavelength = 3.1\ndirection_deg = 80.0\n\
+    let waves = "[surface]\nkind = \"waves\"\nmin = [-8.0, -8.0]\nmax = [8.0, 8.0]\ncells = [32, 32]\n\
+                 [[surface.waves]]\namplitude = 0.05\nwavelength = 3.1\ndirection_deg = 80.0\n\
                  [[surface.waves]]\namplitude = 0.03\nwavelength = 2.3\ndirection_deg = 20.0\n";
     let water = "type = \"custom\"\na = 0.0\nb = 0.0\nphase = \"isotropic\"";
-    let mut scene = flat_scene(water, "");
-    scene.surface = Scene::from_toml(
-        &format!(
-            "name = \"w\"\npipeline = \"underwater\"\n[camera]\nposition = [0.0, 0.0, -3.0]\nlook_at = [0.0, 0.0, -4.0]\nup = [0.0, 1.0, 0.0]\n\
-             [surface]\nkind = \"waves\"\nmin = [-8.0, -8.0]\nmax = [8.0, 8.0]\ncells = [32, 32]\n{waves}"
-        ),
-        "waves",
-    )
-    .unwrap()
-    .surface;
+    let scene = flat_scene(water, waves);
     let c = ctx();
     let p = Underwater::new(&c, &scene).unwrap();
     let (maps, (lo, hi), [w, h]) = p.plane_irradiance(&c).unwrap();
@@ -412,48 +360,4 @@ fn dumped_plane_flux_equals_the_transmitted_flux() {
         focused && !clamped,
         "the waves should focus (a cross-section halved) without the clamp"
     );
-}
-
-/// `Section::set_scene` keeps the compiled programs and leaves the image a fresh pipeline on
-/// the new scene draws, bit for bit: fig8a at 64×48, then another surface time (the shafts'
-/// and caustics' volumes), another sun (volumes and sky), other water (phase tables), the
-/// teapot moved (objects) and another image size (targets).
-#[test]
-fn set_scene_keeps_the_programs_and_matches_a_new_pipeline() {
-    use waterlight::kit::Section;
-    let c = ctx();
-    let mut scene = Scene::load("fig8a").unwrap();
-    scene.set_size(64, 48).unwrap();
-    let mut p = Underwater::new(&c, &scene).unwrap();
-    let mut last = p.render(&c).unwrap().spectral;
-    let mut later = scene.clone();
-    later.surface.time = 0.5;
-    let mut sun = later.clone();
-    sun.sun.zenith = 50f32.to_radians();
-    let mut water = sun.clone();
-    water.water = flat_scene(CUSTOM, "").water;
-    let mut moved = water.clone();
-    moved.objects[0].position.x += 0.5;
-    let mut resized = moved.clone();
-    resized.set_size(48, 40).unwrap();
-    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-    for (what, next) in [
-        ("surface.time", later),
-        ("sun", sun),
-        ("water", water),
-        ("objects", moved),
-        ("image size", resized),
-    ] {
-        let linked = c.programs_linked();
-        p.set_scene(&c, &next).unwrap();
-        let kept = p.render(&c).unwrap().spectral;
-        assert_eq!(c.programs_linked(), linked, "{what}: set_scene linked programs");
-        let fresh = Underwater::new(&c, &next).unwrap().render(&c).unwrap().spectral;
-        assert!(
-            bits(&kept) == bits(&fresh),
-            "{what}: the image differs from a new pipeline's"
-        );
-        assert!(bits(&kept) != bits(&last), "{what}: the new scene changed nothing");
-        last = kept;
-    }
 }

@@ -1,5 +1,8 @@
-//! The §3 CPU reference against closed forms (single scattering, isotropic second order, the
-//! floor through absorbing water) and its Monte Carlo against its deterministic orders.
+//! The §3 CPU reference, tier: closed forms. Single scattering, isotropic second order and the
+//! floor through absorbing water against closed forms, and its Monte Carlo against its
+//! deterministic orders.
+mod common;
+
 use std::f64::consts::PI;
 
 use glam::Vec3;
@@ -11,41 +14,15 @@ use waterlight::scene::Scene;
 
 const N: f32 = 1.34;
 
-/// A flat sea seen by a perspective camera (rays at 0°–25° from the nadir over the image).
+/// `tests/scenes/sea_colour_reference_flat.toml` (a flat sea seen by a perspective camera, rays
+/// at 0°–25° from the nadir over the image) with `water` (its lines but the index: [`N`]),
+/// `sky` and `bottom`, the sun `sun_zenith` degrees from the zenith, at `size`.
 fn scene(water: &str, sun_zenith: f32, sky: &str, bottom: &str, size: (usize, usize)) -> Scene {
-    let text = format!(
-        r#"
-name = "analytic"
-[image]
-width = {w}
-height = {h}
-[camera]
-position = [0.0, -2.0, 8.0]
-look_at = [0.0, 0.0, 0.0]
-fov_deg = 40.0
-[surface]
-kind = "flat"
-min = [-30.0, -30.0]
-max = [30.0, 30.0]
-cells = [4, 4]
-[sun]
-zenith_deg = {sun_zenith}
-azimuth_deg = 70.0
-irradiance = 1.5
-[water]
-{water}
-index = {N}
-[sky]
-{sky}
-[bottom]
-{bottom}
-[spectrum]
-bands = 3
-"#,
-        w = size.0,
-        h = size.1
-    );
-    Scene::from_toml(&text, "analytic.toml").unwrap()
+    let tables = format!("[water]\n{water}\nindex = {N}\n[sky]\n{sky}\n[bottom]\n{bottom}\n");
+    let mut s = common::scene_with("sea_colour_reference_flat", &tables);
+    s.sun.zenith = sun_zenith.to_radians();
+    s.set_size(size.0, size.1).unwrap();
+    s
 }
 
 const DEEP: &str = "kind = \"infinite\"";
