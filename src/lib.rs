@@ -34,14 +34,14 @@
 //!
 //! | thesis | module | glsl | presets | tests |
 //! |---|---|---|---|---|
-//! | foundation: Fresnel reflection, refracted bottom view | [`above_water`] | `glsl/above_water/` | `surface` | `tests/above_water.rs` |
+//! | foundation: Fresnel reflection, refracted bottom view | [`above_water`] | `glsl/above_water/` | `surface` | `tests/above_water_*.rs` |
 //! | accumulation buffer, blending, stencil (§2) | [`gl`] | `glsl/common/` | — | `tests/gl_layer.rs` |
-//! | §3 sea colour, scattering maps, Eq. (1) | [`sea_colour`] | `glsl/sea_colour/` | `fig3a`, `fig3b`, `fig3c` | `tests/sea_colour.rs`, `tests/sea_colour_reference.rs`, `tests/sea_colour_range.rs` |
-//! | §4 shafts and caustics under water | [`underwater`], [`illumination`] | `glsl/underwater/` | `fig8a`, `fig8b` | `tests/underwater.rs`, `tests/underwater_presets.rs`, `tests/illumination.rs` |
-//! | §4 and §5 shared: band optics, shadow frame, figure 7's stencil caustics, culling, batching | [`water_light`] | `glsl/water_light/` | `fig8a`, `fig8b`, `fig12a`, `fig12b` | `tests/underwater.rs`, `tests/underwater_presets.rs`, `tests/surface_caustics.rs` |
-//! | §5 caustics seen from above | [`surface_caustics`] (+ [`surface::ripples`], [`reference::surface_caustics`]) | `glsl/surface_caustics/` | `fig12a`, `fig12b` | `tests/surface_caustics.rs` |
-//! | below every section: timing, band groups, shared uniforms, the [`Section`] interface | [`kit`] | `glsl/common/` | every preset | unit tests in `src/kit/` |
-//! | above every section: the dispatcher | [`pipeline`] | — | every preset | `tests/cli.rs`, `tests/fuzz_scenes.rs`, `tests/fuzz_corpus.rs` |
+//! | §3 sea colour, scattering maps, Eq. (1) | [`sea_colour`] | `glsl/sea_colour/` | `fig3a`, `fig3b`, `fig3c` | `tests/sea_colour_*.rs` |
+//! | §4 shafts and caustics under water | [`underwater`], [`illumination`] | `glsl/underwater/` | `fig8a`, `fig8b` | `tests/underwater_*.rs`, `tests/illumination.rs` |
+//! | §4 and §5 shared: band optics, shadow frame, figure 7's stencil caustics, culling, batching | [`water_light`] | `glsl/water_light/` | `fig8a`, `fig8b`, `fig12a`, `fig12b` | `tests/underwater_*.rs`, `tests/surface_caustics_*.rs` |
+//! | §5 caustics seen from above | [`surface_caustics`] (+ [`surface::ripples`], [`reference::surface_caustics`]) | `glsl/surface_caustics/` | `fig12a`, `fig12b` | `tests/surface_caustics_*.rs` |
+//! | below every section: timing, band groups, shared uniforms, the [`Section`] interface | [`kit`] | `glsl/common/` | every preset | unit tests in `src/kit/`, `tests/embedding.rs`, `tests/examples.rs` |
+//! | above every section: the dispatcher | [`pipeline`] | — | every preset | `tests/cli.rs`, `tests/fuzz_scenes.rs`, `tests/fuzz_corpus.rs`, `tests/layout.rs` |
 //! | scenes: files, presets, objects cut at the waterline, floor depth | [`scene`], [`scene::geometry`] | — | every preset | `tests/scene_files.rs`, unit tests in `src/scene/` |
 //!
 //! Shared physics: [`optics`] (Snell, Fresnel, water IOPs, phase functions, spectra → colour,

@@ -420,28 +420,26 @@ fn pipeline_counts_count_primitives_and_fragments() {
         ("transform", Uniform::Mat4(IDENTITY)),
         ("colour", Uniform::Vec4([1.0; 4])),
     ];
+    let desc = |name, target| PassDesc {
+        name,
+        thesis: "-",
+        target,
+        clear: Clear::ALL,
+        state: RenderState::OVERWRITE,
+    };
     let (_, one) = c
         .pipeline_counts(|| {
-            run(
-                &c,
-                ("full", "-"),
-                &t,
-                Clear::ALL,
-                RenderState::OVERWRITE,
-                &[(&prog, &full, &u)],
-            )
+            let mut p = Pass::begin(&c, desc("full", &t))?;
+            p.draw_raw(&prog, &full, &u, 1)?;
+            p.end()
         })
         .unwrap();
     let (_, two) = c
         .pipeline_counts(|| {
-            run(
-                &c,
-                ("full and a triangle", "-"),
-                &t,
-                Clear::ALL,
-                RenderState::OVERWRITE,
-                &[(&prog, &full, &u), (&prog, &tri, &u)],
-            )
+            let mut p = Pass::begin(&c, desc("full and a triangle", &t))?;
+            p.draw_raw(&prog, &full, &u, 1)?;
+            p.draw_raw(&prog, &tri, &u, 1)?;
+            p.end()
         })
         .unwrap();
     let (one, two) = (one.expect("pipeline statistics on llvmpipe"), two.unwrap());

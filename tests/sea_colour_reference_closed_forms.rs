@@ -154,7 +154,7 @@ fn isotropic_second_order_matches_1d_integral() {
 }
 
 /// Constant depth D, b = 0: floor = T_v/n² ρ/π E cos θ T(θ) e^{−c D/μ_s} e^{−c D/μ_v}, and no
-/// scattering (tests/above_water.rs's closed form, here at oblique views).
+/// scattering (tests/above_water_closed_forms.rs's closed form, here at oblique views).
 #[test]
 fn floor_through_absorbing_water_matches_closed_form() {
     let (c, depth, rho) = (0.12f64, 3.0f64, 0.3f64);

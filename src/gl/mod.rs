@@ -35,7 +35,7 @@ pub use context::{BackendChoice, BackendKind, Context, GlInfo, PipelineCounts};
 pub use error::GlError;
 pub use host::HostTarget;
 pub use objects::{Geometry, Primitive, Texture2d, TextureFormat};
-pub use pass::{run, run_range, Clear, Draw, Pass, PassDesc, RenderTarget};
+pub use pass::{Clear, Pass, PassDesc, RenderTarget};
 pub use program::{
     Program, RawProgram, ShaderSource, ShaderText, Uniform, UniformField, UniformKind, UniformSet, Uniforms,
 };
