@@ -318,3 +318,32 @@ fn reference_and_render_refuse_what_the_pipeline_cannot_render() {
         }
     }
 }
+
+/// `reference --multiple` is checked before the reference renders: `--paths 0` and a scene that
+/// is not §3 are refused at once (no panic, nothing written).
+#[test]
+fn reference_multiple_is_checked_before_rendering() {
+    let d = tmp("multiple");
+    let (exr, mc) = (d.join("r.exr"), d.join("mc.exr"));
+    for (scene, paths, expect) in [("fig3a", "0", "--paths"), ("fig8a", "4", "sea_colour")] {
+        let t0 = std::time::Instant::now();
+        let out = bin()
+            .args(["reference", scene, "--size", "16x12", "--exr"])
+            .arg(&exr)
+            .arg("--multiple")
+            .arg(&mc)
+            .args(["--paths", paths])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{scene} --paths {paths}: {err}");
+        assert!(err.contains(expect) && !err.contains("panicked"), "{scene}: {err}");
+        assert!(!exr.exists() && !mc.exists(), "{scene}: an output was written");
+        // fig8a's reference light tracing alone takes ~20 s.
+        assert!(
+            t0.elapsed().as_secs_f64() < 10.0,
+            "{scene}: refused only after {:?}",
+            t0.elapsed()
+        );
+    }
+}

@@ -87,6 +87,21 @@ fn reference(
     let scene = scene.load()?;
     check_formats(&[(Some(exr), "exr", "--exr"), (output, "png", "-o/--output")])?;
     check_outputs(&[Some(exr), output, multiple.map(|(m, _)| m)])?;
+    if let Some((_, n)) = multiple {
+        // Refused before the reference renders (it can take minutes), not after.
+        if scene.pipeline != PipelineKind::SeaColour {
+            return Err(Error::Usage(format!(
+                "--multiple is for sea-colour (§3) scenes (pipeline = \"sea_colour\"); `{}` has pipeline = {}",
+                scene.name,
+                serde_json::to_string(&scene.pipeline).unwrap_or_default()
+            )));
+        }
+        if n == 0 {
+            return Err(Error::Usage(
+                "--paths: expected at least 1 path a pixel, found 0".into(),
+            ));
+        }
+    }
     let t0 = Instant::now();
     let (image, _) = crate::reference::render(&scene, scattering, true)?;
     output::write_exr(exr, &image)?;
@@ -100,9 +115,6 @@ fn reference(
         exr.display()
     );
     if let Some((m, n)) = multiple {
-        if scene.pipeline != PipelineKind::SeaColour {
-            return Err(Error::Usage("--multiple is for sea-colour (§3) scenes".into()));
-        }
         let t1 = Instant::now();
         let opts = crate::reference::sea_colour::ReferenceOptions {
             mc_paths: n,
