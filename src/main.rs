@@ -1,5 +1,5 @@
 //! The `waterlight` program: parse arguments, call the library, map errors to exit codes
-//! (0 success, 1 failure, 2 bad usage — clap's own).
+//! (0 success, 1 failure, 2 bad usage: clap's own and `Error::Usage`).
 use std::process::ExitCode;
 
 use clap::Parser;
@@ -11,9 +11,14 @@ fn main() -> ExitCode {
     match waterlight::cli::run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
+            // Bad usage exits 2 wherever it is found (clap's own errors do too), a failure 1.
+            let code = match e {
+                waterlight::Error::Usage(_) => 2,
+                _ => 1,
+            };
             let e = anyhow::Error::from(e);
             eprintln!("error: {e:#}");
-            ExitCode::FAILURE
+            ExitCode::from(code)
         }
     }
 }

@@ -336,7 +336,7 @@ fn reference_multiple_is_checked_before_rendering() {
             .output()
             .unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(1), "{scene} --paths {paths}: {err}");
+        assert_eq!(out.status.code(), Some(2), "{scene} --paths {paths}: {err}");
         assert!(err.contains(expect) && !err.contains("panicked"), "{scene}: {err}");
         assert!(!exr.exists() && !mc.exists(), "{scene}: an output was written");
         // fig8a's reference light tracing alone takes ~20 s.
@@ -345,5 +345,38 @@ fn reference_multiple_is_checked_before_rendering() {
             "{scene}: refused only after {:?}",
             t0.elapsed()
         );
+    }
+}
+
+/// Bad usage exits 2 wherever it is found, a failure of a well-formed command 1; a negative or
+/// zero `--size` gets a message about the size.
+#[test]
+fn usage_errors_exit_2_and_failures_1() {
+    let d = tmp("exit-codes");
+    let png = d.join("a.png");
+    let cases: [(&[&str], i32, &str); 6] = [
+        (&["render", "fig3a", "-o", "a.exr"], 2, ".png"),
+        (&["render", "fig3a", "-o", "nodir/a.png"], 2, "does not exist"),
+        (&["render", "fig3a", "--size", "0x0", "-o", "PNG"], 2, "1..=16384"),
+        (&["render", "fig3a", "--size", "-5x120", "-o", "PNG"], 2, "1..=16384"),
+        (&["render", "fig3a", "--frames", "0..2", "-o", "PNG"], 2, "[animation]"),
+        (&["render", "nosuch", "-o", "PNG"], 1, "no preset or scene file"),
+    ];
+    for (args, code, expect) in cases {
+        let args: Vec<String> = args
+            .iter()
+            .map(|a| {
+                if *a == "PNG" {
+                    png.display().to_string()
+                } else {
+                    a.to_string()
+                }
+            })
+            .collect();
+        let out = bin().current_dir(&d).args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(code), "{args:?}: {err}");
+        assert!(err.contains(expect), "{args:?}: {err}");
+        assert!(!png.exists(), "{args:?} wrote {}", png.display());
     }
 }

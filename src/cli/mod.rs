@@ -30,8 +30,8 @@ pub struct Cli {
 pub struct SceneArgs {
     /// A preset name (see `waterlight list`) or a scene file (TOML).
     pub scene: String,
-    /// Override the image size, e.g. 320x240.
-    #[arg(long, value_parser = parse_size)]
+    /// Override the image size, e.g. 320x240 (each side 1..=16384 pixels).
+    #[arg(long, value_parser = parse_size, allow_hyphen_values = true)]
     pub size: Option<(usize, usize)>,
 }
 
@@ -158,12 +158,21 @@ fn parse_size(s: &str) -> Result<(usize, usize), String> {
     let (w, h) = s
         .split_once(['x', 'X'])
         .ok_or_else(|| format!("`{s}`: expected WIDTHxHEIGHT, e.g. 640x480"))?;
-    let p = |v: &str| {
+    // The scene's own range for `image.width` and `image.height`, checked here so that a bad
+    // size is a usage error naming the key.
+    let p = |v: &str, key: &str| {
         v.trim()
             .parse::<usize>()
-            .map_err(|_| format!("`{s}`: expected WIDTHxHEIGHT with positive integers"))
+            .ok()
+            .filter(|n| (1..=16384).contains(n))
+            .ok_or_else(|| {
+                format!(
+                    "`{s}`: key `{key}`: expected an integer in 1..=16384, found `{}`",
+                    v.trim()
+                )
+            })
     };
-    Ok((p(w)?, p(h)?))
+    Ok((p(w, "image.width")?, p(h, "image.height")?))
 }
 
 impl SceneArgs {
