@@ -16,11 +16,25 @@ fn main() -> ExitCode {
                 waterlight::Error::Usage(_) => 2,
                 _ => 1,
             };
-            let e = anyhow::Error::from(e);
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", message(&e));
             ExitCode::from(code)
         }
     }
+}
+
+/// The error and its causes in one line, each cause once: a cause whose text the message
+/// already holds (an I/O error the message quotes) is not repeated.
+fn message(e: &waterlight::Error) -> String {
+    let mut text = e.to_string();
+    let mut cause = std::error::Error::source(e);
+    while let Some(c) = cause {
+        let c_text = c.to_string();
+        if !text.contains(&c_text) {
+            text = format!("{text}: {c_text}");
+        }
+        cause = c.source();
+    }
+    text
 }
 
 /// glibc returns freed blocks over 128 KiB (and a heap top over 128 KiB) to the kernel, and the

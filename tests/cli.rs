@@ -380,3 +380,20 @@ fn usage_errors_exit_2_and_failures_1() {
         assert!(!png.exists(), "{args:?} wrote {}", png.display());
     }
 }
+
+/// An error's cause is printed once: a missing file's I/O error is not repeated after the
+/// message that quotes it.
+#[test]
+fn the_cause_is_printed_once() {
+    let d = tmp("cause-once");
+    let out = bin()
+        .arg("diff")
+        .arg(d.join("missing-a.exr"))
+        .arg(d.join("missing-b.exr"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert_eq!(err.matches("No such file or directory").count(), 1, "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+}
