@@ -72,7 +72,7 @@ sky_phi = 8
 map_stride = 2
 "#;
 
-fn main() -> anyhow::Result<()> {
+fn main() -> Result<(), Box<dyn std::error::Error>> {
     let out = std::env::args_os()
         .nth(1)
         .map_or_else(|| PathBuf::from("target/examples/library.exr"), PathBuf::from);

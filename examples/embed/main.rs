@@ -31,13 +31,13 @@ const QUAD: [i32; 4] = [208, 152, 80, 56];
 /// Its colour, linear: a pure red no water scene has, bright enough to show as (255, 0, 0).
 const QUAD_COLOUR: [f32; 4] = [100.0, 0.0, 0.0, 1.0];
 
-fn main() -> anyhow::Result<()> {
+fn main() -> Result<(), Box<dyn std::error::Error>> {
     let out = std::env::args_os()
         .nth(1)
         .map_or_else(|| PathBuf::from("target/examples/embed.png"), PathBuf::from);
     let debug = std::env::var_os("WATERLIGHT_GL_DEBUG").is_some();
-    let host = host::HostGl::new(debug).map_err(anyhow::Error::msg)?;
-    let frame = host.rgba32f_framebuffer(WIDTH, HEIGHT).map_err(anyhow::Error::msg)?;
+    let host = host::HostGl::new(debug)?;
+    let frame = host.rgba32f_framebuffer(WIDTH, HEIGHT)?;
 
     // SAFETY: `host`'s context is current on this thread and stays so (it is dropped last);
     // its loader returns that context's entry points.
@@ -49,8 +49,8 @@ fn main() -> anyhow::Result<()> {
     let mut sink = IntoHost::new(&ctx, target, &scene.bands)?;
     pipeline.draw(&ctx, &RenderOptions::default(), &mut Timer::new(&ctx), &mut sink)?;
 
-    host.draw_quad(&frame, QUAD, QUAD_COLOUR).map_err(anyhow::Error::msg)?;
-    let rgba = host.read_rgba(&frame).map_err(anyhow::Error::msg)?;
+    host.draw_quad(&frame, QUAD, QUAD_COLOUR)?;
+    let rgba = host.read_rgba(&frame)?;
     let image = Image::from_rgba_f32_bottom_up(WIDTH, HEIGHT, &rgba);
     if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir)?;
