@@ -397,3 +397,101 @@ fn the_cause_is_printed_once() {
     assert_eq!(err.matches("No such file or directory").count(), 1, "{err}");
     assert_eq!(err.lines().count(), 1, "{err}");
 }
+
+/// Every output has a path of its own and the extension of what is written there, checked
+/// before any work: `--stats out.png` beside `-o out.png`, `--trace-passes out.exr`, a JSON
+/// written under a PNG's name are all refused, and nothing is written.
+#[test]
+fn outputs_are_distinct_and_of_their_kind() {
+    let d = tmp("outputs");
+    let p = |n: &str| d.join(n).display().to_string();
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            vec![
+                "render".into(),
+                "fig3a".into(),
+                "-o".into(),
+                p("a.png"),
+                "--stats".into(),
+                p("a.png"),
+            ],
+            "--stats",
+        ),
+        (
+            vec![
+                "reference".into(),
+                "fig3a".into(),
+                "--size".into(),
+                "8x6".into(),
+                "--exr".into(),
+                p("r.exr"),
+                "--multiple".into(),
+                p("r.exr"),
+                "--paths".into(),
+                "1".into(),
+            ],
+            "two outputs",
+        ),
+        (
+            vec![
+                "reference".into(),
+                "fig3a".into(),
+                "--size".into(),
+                "8x6".into(),
+                "--exr".into(),
+                p("s.exr"),
+                "--multiple".into(),
+                d.join("./x/../s.exr").display().to_string(),
+                "--paths".into(),
+                "1".into(),
+            ],
+            "two outputs",
+        ),
+        (
+            vec![
+                "render".into(),
+                "fig3a".into(),
+                "-o".into(),
+                p("c.png"),
+                "--exr".into(),
+                p("c.exr"),
+                "--trace-passes".into(),
+                p("c.exr"),
+            ],
+            "--trace-passes",
+        ),
+        (
+            vec![
+                "render".into(),
+                "fig3a".into(),
+                "-o".into(),
+                p("d.png"),
+                "--stats".into(),
+                p("d.txt"),
+            ],
+            ".json",
+        ),
+        (
+            vec!["diff".into(), p("x.exr"), p("y.exr"), "--heatmap".into(), p("h.exr")],
+            ".png",
+        ),
+    ];
+    for (args, expect) in cases {
+        let out = bin().args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(expect), "{args:?}: {err}");
+        let left: Vec<_> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name()).collect();
+        assert!(left.is_empty(), "{args:?} left {left:?}");
+    }
+    // Two distinct, well-named outputs still work.
+    let out = bin()
+        .args(["render", "surface", "--size", "32x24", "-o"])
+        .arg(d.join("ok.png"))
+        .arg("--stats")
+        .arg(d.join("ok.json"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(d.join("ok.png").exists() && d.join("ok.json").exists());
+}

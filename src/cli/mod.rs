@@ -204,9 +204,9 @@ pub struct Stats<'a> {
     pub total_ms: f64,
 }
 
-/// Refuses image outputs whose name does not end in the format written there
-/// (case-insensitive), before any work is done: a PNG is not written under `x.exr`, nor an EXR
-/// under `x.png`. Each output: (path, extension, the flag that gave it).
+/// Refuses outputs whose name does not end in the format written there (case-insensitive),
+/// before any work is done: a PNG is not written under `x.exr`, nor an EXR under `x.png`, nor
+/// JSON statistics over an image. Each output: (path, extension, the flag that gave it).
 fn check_formats(outputs: &[(Option<&PathBuf>, &str, &str)]) -> Result<(), Error> {
     for (p, ext, flag) in outputs {
         let Some(p) = p else { continue };
@@ -214,7 +214,8 @@ fn check_formats(outputs: &[(Option<&PathBuf>, &str, &str)]) -> Result<(), Error
         if !found.eq_ignore_ascii_case(ext) {
             let other = match *ext {
                 "png" => " (an EXR goes to --exr)",
-                _ => " (a PNG goes to -o/--output)",
+                "exr" => " (a PNG goes to -o/--output)",
+                _ => "",
             };
             return Err(Error::Usage(format!(
                 "{flag} {}: writes {}; give a name ending in .{ext}{other}",
@@ -226,8 +227,36 @@ fn check_formats(outputs: &[(Option<&PathBuf>, &str, &str)]) -> Result<(), Error
     Ok(())
 }
 
-/// Refuses outputs whose directory does not exist, before any work is done.
+/// `p` made absolute with `.` and `..` folded away (without following links).
+fn lexical(p: &std::path::Path) -> PathBuf {
+    use std::path::Component;
+    let abs = std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+    let mut out = PathBuf::new();
+    for c in abs.components() {
+        match c {
+            Component::ParentDir => {
+                out.pop();
+            }
+            Component::CurDir => {}
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// Refuses outputs whose directory does not exist, or one path given for two outputs, before
+/// any work is done.
 fn check_outputs(paths: &[Option<&PathBuf>]) -> Result<(), Error> {
+    let given: Vec<&PathBuf> = paths.iter().flatten().copied().collect();
+    for (i, a) in given.iter().enumerate() {
+        let same = |b: &PathBuf| lexical(a) == lexical(b);
+        if given[i + 1..].iter().any(|b| same(b)) {
+            return Err(Error::Usage(format!(
+                "{} is given for two outputs: each output needs a path of its own",
+                a.display()
+            )));
+        }
+    }
     for p in paths.iter().flatten() {
         let dir = p
             .parent()

@@ -24,7 +24,12 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
         shard,
     } = args;
     let scene = scene.load()?;
-    check_formats(&[(Some(&output), "png", "-o/--output"), (exr.as_ref(), "exr", "--exr")])?;
+    check_formats(&[
+        (Some(&output), "png", "-o/--output"),
+        (exr.as_ref(), "exr", "--exr"),
+        (stats.as_ref(), "json", "--stats"),
+        (trace_passes.as_ref(), "txt", "--trace-passes"),
+    ])?;
     if let Some(range) = frames {
         return super::frames::render_frames(&scene, backend, range, shard.unwrap_or((0, 1)), &output, exr.as_deref());
     }

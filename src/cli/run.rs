@@ -85,7 +85,11 @@ fn reference(
     multiple: Option<(&PathBuf, usize)>,
 ) -> Result<(), Error> {
     let scene = scene.load()?;
-    check_formats(&[(Some(exr), "exr", "--exr"), (output, "png", "-o/--output")])?;
+    check_formats(&[
+        (Some(exr), "exr", "--exr"),
+        (output, "png", "-o/--output"),
+        (multiple.map(|(m, _)| m), "exr", "--multiple"),
+    ])?;
     check_outputs(&[Some(exr), output, multiple.map(|(m, _)| m)])?;
     if let Some((_, n)) = multiple {
         // Refused before the reference renders (it can take minutes), not after.
@@ -183,6 +187,7 @@ fn bench(
     backend: BackendChoice,
     json: Option<&PathBuf>,
 ) -> Result<(), Error> {
+    check_formats(&[(json, "json", "--json")])?;
     check_outputs(&[json])?;
     let names: Vec<String> = if names.is_empty() {
         presets::names()
@@ -211,6 +216,7 @@ fn bench(
 /// grid are refined.
 fn converge(scene: &SceneArgs, backend: BackendChoice, json: Option<&PathBuf>) -> Result<(), Error> {
     let scene = scene.load()?;
+    check_formats(&[(json, "json", "--json")])?;
     check_outputs(&[json])?;
     if scene.pipeline != PipelineKind::SeaColour {
         return Err(Error::Usage("converge is for sea-colour (§3) scenes".into()));
@@ -264,6 +270,7 @@ fn converge(scene: &SceneArgs, backend: BackendChoice, json: Option<&PathBuf>) -
 
 /// `waterlight diff`: the error statistics of EXR `a` against EXR `b`, and a heat map.
 fn diff(a: &Path, b: &Path, heatmap: Option<&PathBuf>) -> Result<(), Error> {
+    check_formats(&[(heatmap, "png", "--heatmap")])?;
     check_outputs(&[heatmap])?;
     let ia = output::read_exr(a)?;
     let ib = output::read_exr(b)?;
