@@ -6,8 +6,14 @@ use clap::Parser;
 
 fn main() -> ExitCode {
     keep_freed_memory();
-    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("waterlight=info,warn")).init();
     let cli = waterlight::cli::Cli::parse();
+    // Quiet by default: warnings and errors; the render's one summary line is printed apart.
+    let filter = match cli.verbose {
+        0 => "warn",
+        1 => "waterlight=info,warn",
+        _ => "waterlight=debug,info",
+    };
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or(filter)).init();
     match waterlight::cli::run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

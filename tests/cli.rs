@@ -18,7 +18,7 @@ fn tmp(name: &str) -> PathBuf {
 fn render_writes_png_exr_stats_and_trace() {
     let d = tmp("render");
     let out = bin()
-        .args(["render", "surface", "--size", "96x72", "-o"])
+        .args(["render", "-v", "surface", "--size", "96x72", "-o"])
         .arg(d.join("s.png"))
         .arg("--exr")
         .arg(d.join("s.exr"))
@@ -494,4 +494,39 @@ fn outputs_are_distinct_and_of_their_kind() {
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(d.join("ok.png").exists() && d.join("ok.json").exists());
+}
+
+/// Quiet by default: a render prints one summary line on stderr and nothing on stdout, a still
+/// and `--frames` alike; `-v` adds the INFO lines (the GL renderer first).
+#[test]
+fn a_render_prints_one_summary_line_on_stderr() {
+    let d = tmp("quiet");
+    let still = bin()
+        .args(["render", "surface", "--size", "32x24", "-o"])
+        .arg(d.join("s.png"))
+        .output()
+        .unwrap();
+    let frames = bin()
+        .args(["render", "fig8a", "--size", "32x24", "--frames", "0..2", "-o"])
+        .arg(d.join("f_{:02}.png"))
+        .output()
+        .unwrap();
+    for (what, out) in [("still", &still), ("frames", &frames)] {
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{what}: {err}");
+        assert!(
+            out.stdout.is_empty(),
+            "{what}: stdout {:?}",
+            String::from_utf8_lossy(&out.stdout)
+        );
+        assert_eq!(err.lines().count(), 1, "{what}: {err}");
+        assert!(err.starts_with("rendered "), "{what}: {err}");
+    }
+    let verbose = bin()
+        .args(["-v", "render", "surface", "--size", "32x24", "-o"])
+        .arg(d.join("v.png"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&verbose.stderr);
+    assert!(err.contains("GL: ") && err.lines().count() > 1, "{err}");
 }

@@ -139,7 +139,7 @@ pub(super) fn render_frames(
         bar.inc(1);
     }
     bar.finish_and_clear();
-    println!(
+    eprintln!(
         "rendered {} frames of `{}` (shard {}/{}) on {} in {:.1} s → {}",
         list.len(),
         scene.name,

@@ -22,6 +22,10 @@ pub use run::run;
     about = "Headless GPU rendering of the optical effects of water (Iwasaki's thesis)"
 )]
 pub struct Cli {
+    /// More log lines on stderr: -v adds waterlight's INFO lines (the GL renderer, the passes'
+    /// setup), -vv DEBUG. Without it only warnings and errors are logged; RUST_LOG overrides.
+    #[arg(short, long, action = clap::ArgAction::Count, global = true)]
+    pub verbose: u8,
     #[command(subcommand)]
     pub command: Command,
 }
