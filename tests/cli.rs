@@ -530,3 +530,30 @@ fn a_render_prints_one_summary_line_on_stderr() {
     let err = String::from_utf8_lossy(&verbose.stderr);
     assert!(err.contains("GL: ") && err.lines().count() > 1, "{err}");
 }
+
+/// `--frames` checks every frame's outputs before the first is rendered: an EXR pattern in a
+/// folder that does not exist leaves no PNG behind.
+#[test]
+fn frames_check_every_output_folder_first() {
+    let d = tmp("frames-folders");
+    let out = bin()
+        .current_dir(&d)
+        .args([
+            "render",
+            "fig8a",
+            "--size",
+            "16x12",
+            "--frames",
+            "0..2",
+            "-o",
+            "f_{:02}.png",
+        ])
+        .args(["--exr", "nosuch/f_{:02}.exr"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("nosuch"), "{err}");
+    let left: Vec<_> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert!(left.is_empty(), "left {left:?}");
+}

@@ -95,13 +95,15 @@ pub(super) fn render_frames(
             scene.name
         )));
     }
-    // Check the patterns before any work.
-    frame_path(output, 0)?;
-    if let Some(e) = exr {
-        frame_path(e, 0)?;
+    // Check the patterns and their folders before any work (the folder may hold the frame
+    // number too: every frame's is checked).
+    let list = shard_frames(range, shard);
+    for &k in &list {
+        let png = frame_path(output, k)?;
+        let exr = exr.map(|e| frame_path(e, k)).transpose()?;
+        super::check_outputs(&[Some(&png), exr.as_ref()])?;
     }
     Pipeline::check(scene)?;
-    let list = shard_frames(range, shard);
     let mut anim = crate::surface_caustics::animate::Animation::new(scene)?;
     let ctx = Context::new(backend)?;
     let first = anim.scene_at(*list.first().unwrap_or(&0))?;
