@@ -121,4 +121,15 @@ pub enum Error {
     /// option for another method).
     #[error("{0}")]
     Usage(String),
+    /// An image's relative RMSE against its reference over the limit the command was given
+    /// (`--threshold`): the comparison ran, and failed.
+    #[error("{what}: relative RMSE {relative_rmse:.4e} exceeds --threshold {threshold:.4e}")]
+    Threshold {
+        /// What was compared.
+        what: String,
+        /// The relative RMSE measured ([`output::DiffStats::relative_rmse`]).
+        relative_rmse: f64,
+        /// The limit given.
+        threshold: f64,
+    },
 }

@@ -557,3 +557,63 @@ fn frames_check_every_output_folder_first() {
     let left: Vec<_> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name()).collect();
     assert!(left.is_empty(), "left {left:?}");
 }
+
+/// `diff --threshold X` exits 1 when A's relative RMSE against B exceeds X and 0 when it does
+/// not; `diff` reads PNG as well as EXR (identical files: relative RMSE 0).
+#[test]
+fn diff_fails_past_its_threshold_and_reads_png() {
+    let d = tmp("threshold");
+    for (name, size) in [("a", "32x24"), ("b", "32x24")] {
+        let scene = if name == "a" { "surface" } else { "fig3a" };
+        let out = bin()
+            .args(["render", scene, "--size", size, "-o"])
+            .arg(d.join(format!("{name}.png")))
+            .arg("--exr")
+            .arg(d.join(format!("{name}.exr")))
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    }
+    let diff = |a: &str, b: &str, t: &str| {
+        bin()
+            .arg("diff")
+            .arg(d.join(a))
+            .arg(d.join(b))
+            .args(["--threshold", t])
+            .output()
+            .unwrap()
+    };
+    // Two different scenes: far apart.
+    let far = diff("a.exr", "b.exr", "0.01");
+    let err = String::from_utf8_lossy(&far.stderr);
+    assert_eq!(far.status.code(), Some(1), "{err}");
+    assert!(err.contains("exceeds --threshold"), "{err}");
+    assert!(diff("a.exr", "b.exr", "1e9").status.success());
+    // The same image, as PNG: within any threshold.
+    let same = diff("a.png", "a.png", "0");
+    assert!(same.status.success(), "{}", String::from_utf8_lossy(&same.stderr));
+    assert!(
+        String::from_utf8_lossy(&same.stdout).contains("relative RMSE"),
+        "{same:?}"
+    );
+    // A negative threshold is bad usage.
+    assert_eq!(diff("a.exr", "b.exr", "-1").status.code(), Some(2));
+}
+
+/// `validate --threshold X` fails (exit 1) when the GPU image is further than X from the
+/// reference, and passes when within it.
+#[test]
+fn validate_fails_past_its_threshold() {
+    let run = |t: &str| {
+        bin()
+            .args(["validate", "surface", "--size", "16x12", "--threshold", t])
+            .output()
+            .unwrap()
+    };
+    let strict = run("0");
+    let err = String::from_utf8_lossy(&strict.stderr);
+    assert_eq!(strict.status.code(), Some(1), "{err}");
+    assert!(err.contains("exceeds --threshold"), "{err}");
+    let loose = run("0.5");
+    assert!(loose.status.success(), "{}", String::from_utf8_lossy(&loose.stderr));
+}

@@ -98,6 +98,9 @@ pub enum Command {
         output: Option<PathBuf>,
         #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
         backend: BackendChoice,
+        /// Exit 1 when the GPU image's relative RMSE against the reference exceeds this.
+        #[arg(long, value_name = "X", value_parser = parse_threshold)]
+        threshold: Option<f64>,
     },
     /// §3: GPU vs reference as sample planes, directions and the map grid are refined.
     Converge {
@@ -110,11 +113,16 @@ pub enum Command {
     },
     /// Compare two EXR images: relative RMSE, max error, PSNR (b is the reference).
     Diff {
+        /// The image compared (EXR, linear; or PNG, display-referred, decoded to linear).
         a: PathBuf,
+        /// The reference (EXR or PNG, as A).
         b: PathBuf,
         /// Relative-error heat map PNG (0–10% full scale).
         #[arg(long)]
         heatmap: Option<PathBuf>,
+        /// Exit 1 when A's relative RMSE against B exceeds this.
+        #[arg(long, value_name = "X", value_parser = parse_threshold)]
+        threshold: Option<f64>,
     },
 }
 
@@ -156,6 +164,26 @@ pub struct RenderArgs {
     /// the same files a single run would.
     #[arg(long, value_name = "i/n", value_parser = frames::parse_shard, requires = "frames")]
     pub shard: Option<(usize, usize)>,
+}
+
+fn parse_threshold(s: &str) -> Result<f64, String> {
+    s.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|x| x.is_finite() && *x >= 0.0)
+        .ok_or_else(|| format!("`{s}`: expected a relative RMSE, a number >= 0 (e.g. 0.01)"))
+}
+
+/// Fails with [`Error::Threshold`] when `relative_rmse` exceeds `threshold` (if one was given).
+fn check_threshold(what: &str, relative_rmse: f64, threshold: Option<f64>) -> Result<(), Error> {
+    match threshold {
+        Some(t) if !(relative_rmse <= t) => Err(Error::Threshold {
+            what: what.to_string(),
+            relative_rmse,
+            threshold: t,
+        }),
+        _ => Ok(()),
+    }
 }
 
 fn parse_size(s: &str) -> Result<(usize, usize), String> {

@@ -35,7 +35,8 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             output,
             backend,
             scattering,
-        } => validate(&scene, scattering, output.as_ref(), backend),
+            threshold,
+        } => validate(&scene, scattering, output.as_ref(), backend, threshold),
         Command::Bench {
             presets: names,
             runs,
@@ -51,7 +52,12 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             json.as_ref(),
         ),
         Command::Converge { scene, backend, json } => converge(&scene, backend, json.as_ref()),
-        Command::Diff { a, b, heatmap } => diff(&a, &b, heatmap.as_ref()),
+        Command::Diff {
+            a,
+            b,
+            heatmap,
+            threshold,
+        } => diff(&a, &b, heatmap.as_ref(), threshold),
     }
 }
 
@@ -149,6 +155,7 @@ fn validate(
     scattering: Scattering,
     output: Option<&PathBuf>,
     backend: BackendChoice,
+    threshold: Option<f64>,
 ) -> Result<(), Error> {
     let scene = scene.load()?;
     check_formats(&[(output, "png", "-o/--output")])?;
@@ -176,7 +183,11 @@ fn validate(
     if let Some(p) = output {
         write_side_by_side(p, &gpu.image, &reference, &scene.image.display())?;
     }
-    Ok(())
+    super::check_threshold(
+        &format!("`{}`: the GPU image against the reference", scene.name),
+        d.relative_rmse,
+        threshold,
+    )
 }
 
 /// `waterlight bench`: a row per preset (every thesis figure's when `names` is empty).
@@ -268,19 +279,40 @@ fn converge(scene: &SceneArgs, backend: BackendChoice, json: Option<&PathBuf>) -
     Ok(())
 }
 
-/// `waterlight diff`: the error statistics of EXR `a` against EXR `b`, and a heat map.
-fn diff(a: &Path, b: &Path, heatmap: Option<&PathBuf>) -> Result<(), Error> {
+/// An image to compare: an EXR as it is (linear), a PNG decoded from sRGB to linear values
+/// (display-referred: after its exposure and tone map).
+fn read_image(path: &Path) -> Result<Image, Error> {
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    if ext.eq_ignore_ascii_case("png") {
+        let (w, h, rgb) = output::read_png_rgb8(path)?;
+        let mut im = Image::new(w, h);
+        for (i, p) in im.pixels.iter_mut().enumerate() {
+            *p = [0, 1, 2].map(|c| output::srgb_eotf(rgb[i * 3 + c] as f32 / 255.0));
+        }
+        Ok(im)
+    } else {
+        Ok(output::read_exr(path)?)
+    }
+}
+
+/// `waterlight diff`: the error statistics of image `a` against image `b` (EXR or PNG), a heat
+/// map, and a failure past `threshold`.
+fn diff(a: &Path, b: &Path, heatmap: Option<&PathBuf>, threshold: Option<f64>) -> Result<(), Error> {
     check_formats(&[(heatmap, "png", "--heatmap")])?;
     check_outputs(&[heatmap])?;
-    let ia = output::read_exr(a)?;
-    let ib = output::read_exr(b)?;
+    let ia = read_image(a)?;
+    let ib = read_image(b)?;
     let d = output::compare(&ia, &ib)?;
     println!("{d}");
     if let Some(p) = heatmap {
         let hm = output::heatmap(&ia, &ib)?;
         output::write_png(p, &hm, &Display::default())?;
     }
-    Ok(())
+    super::check_threshold(
+        &format!("{} against {}", a.display(), b.display()),
+        d.relative_rmse,
+        threshold,
+    )
 }
 
 /// GPU | reference | heat map, each display-mapped (the heat map as is).
