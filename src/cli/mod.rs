@@ -177,7 +177,7 @@ fn parse_threshold(s: &str) -> Result<f64, String> {
 /// Fails with [`Error::Threshold`] when `relative_rmse` exceeds `threshold` (if one was given).
 fn check_threshold(what: &str, relative_rmse: f64, threshold: Option<f64>) -> Result<(), Error> {
     match threshold {
-        Some(t) if !(relative_rmse <= t) => Err(Error::Threshold {
+        Some(t) if relative_rmse.is_nan() || relative_rmse > t => Err(Error::Threshold {
             what: what.to_string(),
             relative_rmse,
             threshold: t,
