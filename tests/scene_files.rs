@@ -218,8 +218,9 @@ fn values_that_round_out_of_range_as_f32_are_refused() {
         assert!(!e.contains("000000000000"), "numbers written short: {e}");
     }
     // Just inside: a millimetre cell and a tiny but representable spacing are accepted.
+    // (An under-water scene: `[underwater]` belongs to it.)
     let ok = format!(
-        "{BASE}\n[surface]\nmin = [0.0, 0.0]\nmax = [0.065, 0.073]\ncells = [64, 72]\n[underwater]\nspacing = 1e-30\n"
+        "pipeline = \"underwater\"\n{BASE}\n[surface]\nmin = [0.0, 0.0]\nmax = [0.065, 0.073]\ncells = [64, 72]\n[underwater]\nspacing = 1e-30\n"
     );
     Scene::from_toml(&ok, "t.toml").unwrap();
 }
@@ -252,4 +253,46 @@ fn fixed_length_arrays_take_exactly_their_length() {
     .unwrap_err()
     .to_string();
     assert!(e.contains("key `camera.position`") && e.contains("exactly 3"), "{e}");
+}
+
+/// A table or objects that only another method uses are refused, naming the table and the
+/// scene's pipeline (nothing in a scene file is silently ignored).
+#[test]
+fn tables_of_another_pipeline_are_refused() {
+    let camera = "[camera]\nposition = [0.0, -18.0, 12.0]\nlook_at = [0.0, 8.0, -4.0]\n";
+    let cases = [
+        (
+            "pipeline = \"sea_colour\"\n",
+            "[underwater]\nplanes = 4\n",
+            "underwater",
+            "sea_colour",
+        ),
+        (
+            "pipeline = \"underwater\"\n",
+            "[sea_colour]\nplanes = 4\n",
+            "sea_colour",
+            "underwater",
+        ),
+        ("", "[surface_caustics]\nplanes = 4\n", "surface_caustics", "surface"),
+        (
+            "pipeline = \"sea_colour\"\n",
+            "[[objects]]\nmodel = \"teapot\"\n",
+            "objects",
+            "sea_colour",
+        ),
+    ];
+    for (pipeline, table, key, kind) in cases {
+        let text = format!("{pipeline}{camera}{table}");
+        let e = Scene::from_toml(&text, "t.toml").expect_err(&text).to_string();
+        assert!(e.contains(&format!("key `{key}`")), "{text}: {e}");
+        assert!(e.contains(&format!("pipeline = \"{kind}\"")), "{text}: {e}");
+    }
+    // The same tables in their own method's scene load.
+    for (pipeline, table) in [
+        ("pipeline = \"underwater\"\n", "[underwater]\nplanes = 4\n"),
+        ("pipeline = \"sea_colour\"\n", "[sea_colour]\nplanes = 4\n"),
+    ] {
+        let text = format!("{pipeline}{camera}{table}");
+        Scene::from_toml(&text, "t.toml").unwrap_or_else(|e| panic!("{text}: {e}"));
+    }
 }

@@ -12,6 +12,7 @@ use super::*;
 pub(super) fn build(raw: RawScene, file: &str, base_dir: Option<&std::path::Path>) -> Result<Scene, SceneError> {
     let c = Ctx::new(file);
     let pipeline = build_pipeline(&c, raw.pipeline.as_deref())?;
+    let used = TablesGiven::of(&raw);
     let image = build_image(&c, raw.image)?;
     let camera = build_camera(&c, raw.camera)?;
     let sun = build_sun(&c, raw.sun)?;
@@ -27,6 +28,7 @@ pub(super) fn build(raw: RawScene, file: &str, base_dir: Option<&std::path::Path
     let objects = build_objects(&c, &raw.objects.unwrap_or_default(), base_dir)?;
     let sea_colour = build_sea_colour(&c, raw.sea_colour.unwrap_or_default())?;
     let bands = build_bands(&c, raw.spectrum)?;
+    check_tables_used(&c, pipeline, used)?;
     Ok(Scene {
         name: raw.name.unwrap_or_else(|| "unnamed".into()),
         description: raw.description.unwrap_or_default(),
@@ -62,6 +64,61 @@ fn build_pipeline(c: &Ctx, pipeline: Option<&str>) -> Result<PipelineKind, Scene
             _ => PipelineKind::Surface,
         },
     )
+}
+
+/// Which of the tables that only some methods use a scene file gives.
+#[derive(Clone, Copy)]
+struct TablesGiven {
+    sea_colour: bool,
+    underwater: bool,
+    surface_caustics: bool,
+    objects: bool,
+}
+
+impl TablesGiven {
+    fn of(raw: &RawScene) -> TablesGiven {
+        TablesGiven {
+            sea_colour: raw.sea_colour.is_some(),
+            underwater: raw.underwater.is_some(),
+            surface_caustics: raw.surface_caustics.is_some(),
+            objects: raw.objects.as_ref().is_some_and(|o| !o.is_empty()),
+        }
+    }
+}
+
+/// Tables and objects only one method uses are refused in a scene of another, naming the
+/// table and the scene's pipeline: nothing in a scene file is silently ignored. Checked after
+/// every table's values (an out-of-range value is reported as that first).
+fn check_tables_used(c: &Ctx, pipeline: PipelineKind, given: TablesGiven) -> Result<(), SceneError> {
+    use PipelineKind::*;
+    let name = |p: PipelineKind| match p {
+        Surface => "surface",
+        SeaColour => "sea_colour",
+        Underwater => "underwater",
+        SurfaceCaustics => "surface_caustics",
+    };
+    let tables: [(&str, bool, &[PipelineKind]); 4] = [
+        ("sea_colour", given.sea_colour, &[SeaColour]),
+        ("underwater", given.underwater, &[Underwater]),
+        ("surface_caustics", given.surface_caustics, &[SurfaceCaustics]),
+        ("objects", given.objects, &[Underwater, SurfaceCaustics]),
+    ];
+    for (table, present, users) in tables {
+        if present && !users.contains(&pipeline) {
+            let users: Vec<String> = users.iter().map(|&p| format!("pipeline = \"{}\"", name(p))).collect();
+            let shown = if table == "objects" {
+                "[[objects]]".to_string()
+            } else {
+                format!("[{table}]")
+            };
+            return Err(c.err(
+                table,
+                format!("no {shown} in this scene: only {} uses it", users.join(" or ")),
+                format!("{shown} with pipeline = \"{}\"", name(pipeline)),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// `[image]`.
