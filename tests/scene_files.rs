@@ -296,3 +296,20 @@ fn tables_of_another_pipeline_are_refused() {
         Scene::from_toml(&text, "t.toml").unwrap_or_else(|e| panic!("{text}: {e}"));
     }
 }
+
+/// A camera under the floor is refused with the floor's depth; a scene name's control
+/// characters are escaped (a name is printed in every message).
+#[test]
+fn camera_under_the_floor_and_control_characters_in_names() {
+    let text = "pipeline = \"underwater\"\n[camera]\nposition = [0.0, 0.0, -7.0]\nlook_at = [0.0, 1.0, -7.0]\n\
+                [bottom]\nkind = \"constant\"\ndepth = 5.0\n";
+    let e = Scene::from_toml(text, "t.toml")
+        .expect_err("camera at z = -7 under a floor 5 m deep")
+        .to_string();
+    assert!(e.contains("key `camera.position`") && e.contains("5 m deep"), "{e}");
+    let above = text.replace("-7.0", "-4.0");
+    Scene::from_toml(&above, "t.toml").unwrap_or_else(|e| panic!("camera at z = -4: {e}"));
+    let named = format!("name = \"a\\u001b[31mred\\nline \\\"é\\\"\"\n{above}");
+    let s = Scene::from_toml(&named, "t.toml").unwrap();
+    assert_eq!(s.name, "a\\u{1b}[31mred\\nline \"é\"");
+}

@@ -29,8 +29,10 @@ pub(super) fn build(raw: RawScene, file: &str, base_dir: Option<&std::path::Path
     let sea_colour = build_sea_colour(&c, raw.sea_colour.unwrap_or_default())?;
     let bands = build_bands(&c, raw.spectrum)?;
     check_tables_used(&c, pipeline, used)?;
+    check_camera_above_floor(&c, &camera, &bottom)?;
     Ok(Scene {
-        name: raw.name.unwrap_or_else(|| "unnamed".into()),
+        // Printed in messages: control characters escaped (`\n`, `\u{1b}`).
+        name: raw.name.map_or_else(|| "unnamed".into(), |n| escape_controls(&n)),
         description: raw.description.unwrap_or_default(),
         pipeline,
         image,
@@ -64,6 +66,37 @@ fn build_pipeline(c: &Ctx, pipeline: Option<&str>) -> Result<PipelineKind, Scene
             _ => PipelineKind::Surface,
         },
     )
+}
+
+/// `text` with its control characters escaped (`\n`, `\u{1b}`), the rest as it is.
+fn escape_controls(text: &str) -> String {
+    text.chars()
+        .map(|ch| {
+            if ch.is_control() {
+                ch.escape_debug().to_string()
+            } else {
+                ch.to_string()
+            }
+        })
+        .collect()
+}
+
+/// A camera under the floor sees nothing the methods model: refused, naming the floor's depth
+/// under the camera (metres).
+fn check_camera_above_floor(c: &Ctx, camera: &Camera, bottom: &Bottom) -> Result<(), SceneError> {
+    let p = camera.position;
+    match super::geometry::floor_depth(bottom, p.truncate()) {
+        Some(depth) if p.z < -depth => Err(c.err(
+            "camera.position",
+            format!(
+                "a camera above the floor, which lies {} m deep under it (z > {})",
+                short(depth as f64),
+                short(-depth as f64)
+            ),
+            format!("z = {}", short(p.z as f64)),
+        )),
+        _ => Ok(()),
+    }
 }
 
 /// Which of the tables that only some methods use a scene file gives.
