@@ -617,3 +617,19 @@ fn validate_fails_past_its_threshold() {
     let loose = run("0.5");
     assert!(loose.status.success(), "{}", String::from_utf8_lossy(&loose.stderr));
 }
+
+/// `--frames` past the animation's `[animation] frames` renders them, with a warning that says
+/// how long the animation is.
+#[test]
+fn frames_past_the_animation_warn() {
+    let d = tmp("frames-past");
+    let out = bin()
+        .args(["render", "fig8a", "--size", "16x12", "--frames", "119..121", "-o"])
+        .arg(d.join("f_{}.png"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("WARN") && err.contains("120 frames"), "{err}");
+    assert!(d.join("f_119.png").exists() && d.join("f_120.png").exists());
+}

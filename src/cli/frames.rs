@@ -95,6 +95,18 @@ pub(super) fn render_frames(
             scene.name
         )));
     }
+    if let Some(a) = &scene.animation {
+        if range.end > a.frames {
+            log::warn!(
+                "--frames {}..{}: `{}`'s animation has {} frames ([animation] frames); frames past {} continue its motion",
+                range.start,
+                range.end,
+                scene.name,
+                a.frames,
+                a.frames - 1
+            );
+        }
+    }
     // Check the patterns and their folders before any work (the folder may hold the frame
     // number too: every frame's is checked).
     let list = shard_frames(range, shard);
