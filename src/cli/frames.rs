@@ -83,7 +83,7 @@ pub fn frame_path(pattern: &Path, k: usize) -> Result<PathBuf, Error> {
 /// whole, by one pipeline given each frame's scene in turn (its programs compiled once).
 pub(super) fn render_frames(
     scene: &Scene,
-    backend: crate::gl::BackendChoice,
+    (backend, profile): (crate::gl::BackendChoice, crate::gl::Profile),
     range: std::ops::Range<usize>,
     shard: (usize, usize),
     output: &Path,
@@ -103,7 +103,7 @@ pub(super) fn render_frames(
     Pipeline::check(scene)?;
     let list = shard_frames(range, shard);
     let mut anim = crate::surface_caustics::animate::Animation::new(scene)?;
-    let ctx = Context::new(backend)?;
+    let ctx = Context::new_with(backend, profile)?;
     let first = anim.scene_at(*list.first().unwrap_or(&0))?;
     // Built once from the first frame's scene and given each frame's scene after it, keeping
     // its compiled programs. §5's pipeline is built from the already animated scene, not

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use clap::{Parser, Subcommand};
 use serde::Serialize;
 
-use crate::gl::BackendChoice;
+use crate::gl::{BackendChoice, Profile};
 use crate::kit::PassTime;
 use crate::scene::Scene;
 use crate::sea_colour::Scattering;
@@ -43,6 +43,9 @@ pub enum Command {
     Info {
         #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
         backend: BackendChoice,
+        /// The OpenGL profile: core33 (desktop GL 3.3+ core) or es30 (OpenGL ES 3.0, EGL only).
+        #[arg(long, value_enum, default_value_t = Profile::Core33)]
+        profile: Profile,
     },
     /// Render a scene with the GPU method.
     Render(RenderArgs),
@@ -78,6 +81,9 @@ pub enum Command {
         gpu_only: bool,
         #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
         backend: BackendChoice,
+        /// The OpenGL profile: core33 (desktop GL 3.3+ core) or es30 (OpenGL ES 3.0, EGL only).
+        #[arg(long, value_enum, default_value_t = Profile::Core33)]
+        profile: Profile,
         /// Also write the rows as JSON.
         #[arg(long)]
         json: Option<PathBuf>,
@@ -94,6 +100,9 @@ pub enum Command {
         output: Option<PathBuf>,
         #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
         backend: BackendChoice,
+        /// The OpenGL profile: core33 (desktop GL 3.3+ core) or es30 (OpenGL ES 3.0, EGL only).
+        #[arg(long, value_enum, default_value_t = Profile::Core33)]
+        profile: Profile,
     },
     /// §3: GPU vs reference as sample planes, directions and the map grid are refined.
     Converge {
@@ -101,6 +110,9 @@ pub enum Command {
         scene: SceneArgs,
         #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
         backend: BackendChoice,
+        /// The OpenGL profile: core33 (desktop GL 3.3+ core) or es30 (OpenGL ES 3.0, EGL only).
+        #[arg(long, value_enum, default_value_t = Profile::Core33)]
+        profile: Profile,
         #[arg(long)]
         json: Option<PathBuf>,
     },
@@ -131,6 +143,9 @@ pub struct RenderArgs {
     pub stats: Option<PathBuf>,
     #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
     pub backend: BackendChoice,
+    /// The OpenGL profile: core33 (desktop GL 3.3+ core) or es30 (OpenGL ES 3.0, EGL only).
+    #[arg(long, value_enum, default_value_t = Profile::Core33)]
+    pub profile: Profile,
     /// Write a plain-text log of every pass: thesis step, target, full render state, draws.
     #[arg(long)]
     pub trace_passes: Option<PathBuf>,
@@ -184,6 +199,7 @@ pub struct Stats<'a> {
     pub height: usize,
     pub bands: &'a [f32],
     pub backend: crate::gl::BackendKind,
+    pub profile: Profile,
     pub display: &'a str,
     pub renderer: &'a str,
     pub gl_version: &'a str,

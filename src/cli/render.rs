@@ -16,6 +16,7 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
         exr,
         stats,
         backend,
+        profile,
         trace_passes,
         scattering,
         dump_maps,
@@ -26,7 +27,7 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
     let scene = scene.load()?;
     check_formats(&[(Some(&output), "png", "-o/--output"), (exr.as_ref(), "exr", "--exr")])?;
     if let Some(range) = frames {
-        return super::frames::render_frames(&scene, backend, range, shard.unwrap_or((0, 1)), &output, exr.as_deref());
+        return super::frames::render_frames(&scene, (backend, profile), range, shard.unwrap_or((0, 1)), &output, exr.as_deref());
     }
     check_outputs(&[Some(&output), exr.as_ref(), stats.as_ref(), trace_passes.as_ref()])?;
     if let Some(d) = &dump_maps {
@@ -47,7 +48,7 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
     }
     let opts = RenderOptions { scattering, dump_maps };
     let t0 = Instant::now();
-    let ctx = Context::new(backend)?;
+    let ctx = Context::new_with(backend, profile)?;
     if trace_passes.is_some() {
         ctx.enable_trace();
     }
@@ -78,6 +79,7 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
                 height: scene.image.height,
                 bands: &scene.bands.centres,
                 backend: i.backend,
+                profile: i.profile,
                 display: &i.display,
                 renderer: &i.renderer,
                 gl_version: &i.version,
@@ -105,10 +107,11 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
 /// `--trace-passes`: the trace of every pass the context recorded, as plain text.
 fn write_trace(ctx: &Context, scene: &crate::scene::Scene, p: &std::path::Path) -> Result<(), Error> {
     let text = format!(
-        "# waterlight pass trace: scene `{}`, {}x{}, {} ({})\n\n{}",
+        "# waterlight pass trace: scene `{}`, {}x{}, profile {}, {} ({})\n\n{}",
         scene.name,
         scene.image.width,
         scene.image.height,
+        ctx.profile().name(),
         ctx.info().renderer,
         ctx.info().version,
         ctx.take_trace().join("\n")

@@ -1,5 +1,5 @@
 //! Running the commands parsed into [`Cli`]: one function per command.
-use crate::gl::{BackendChoice, Context};
+use crate::gl::{BackendChoice, Context, Profile};
 use crate::kit::spectral_to_image;
 use crate::output::{self, Display, Image};
 use crate::pipeline::{Pipeline, RenderOptions};
@@ -20,7 +20,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             }
             Ok(())
         }
-        Command::Info { backend } => info(backend),
+        Command::Info { backend, profile } => info(backend, profile),
         Command::Render(args) => super::render::render(args),
         Command::Reference {
             scene,
@@ -34,32 +34,40 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             scene,
             output,
             backend,
+            profile,
             scattering,
-        } => validate(&scene, scattering, output.as_ref(), backend),
+        } => validate(&scene, scattering, output.as_ref(), (backend, profile)),
         Command::Bench {
             presets: names,
             runs,
             reference_size,
             gpu_only,
             backend,
+            profile,
             json,
         } => bench(
             names,
             runs,
             (!gpu_only).then_some(reference_size),
-            backend,
+            (backend, profile),
             json.as_ref(),
         ),
-        Command::Converge { scene, backend, json } => converge(&scene, backend, json.as_ref()),
+        Command::Converge {
+            scene,
+            backend,
+            profile,
+            json,
+        } => converge(&scene, (backend, profile), json.as_ref()),
         Command::Diff { a, b, heatmap } => diff(&a, &b, heatmap.as_ref()),
     }
 }
 
 /// `waterlight info`: the backend, renderer, version and limits.
-fn info(backend: BackendChoice) -> Result<(), Error> {
-    let ctx = Context::new(backend)?;
+fn info(backend: BackendChoice, profile: Profile) -> Result<(), Error> {
+    let ctx = Context::new_with(backend, profile)?;
     let i = ctx.info();
     println!("backend:          {:?} — {}", i.backend, i.display);
+    println!("profile:          {}", i.profile.name());
     println!("vendor:           {}", i.vendor);
     println!("renderer:         {}", i.renderer);
     println!("version:          {}", i.version);
@@ -72,6 +80,12 @@ fn info(backend: BackendChoice) -> Result<(), Error> {
         i.max_color_attachments, i.max_draw_buffers
     );
     println!("KHR_debug:        {}", i.khr_debug);
+    if !i.extensions_needed.is_empty() {
+        println!("extensions the passes need (all present):");
+        for (ext, why) in i.profile.required_extensions() {
+            println!("  {ext:<28} {why}");
+        }
+    }
     Ok(())
 }
 
@@ -132,12 +146,12 @@ fn validate(
     scene: &SceneArgs,
     scattering: Scattering,
     output: Option<&PathBuf>,
-    backend: BackendChoice,
+    (backend, profile): (BackendChoice, Profile),
 ) -> Result<(), Error> {
     let scene = scene.load()?;
     check_formats(&[(output, "png", "-o/--output")])?;
     check_outputs(&[output])?;
-    let ctx = Context::new(backend)?;
+    let ctx = Context::new_with(backend, profile)?;
     let opts = RenderOptions {
         scattering,
         dump_maps: None,
@@ -168,7 +182,7 @@ fn bench(
     names: Vec<String>,
     runs: usize,
     reference_size: Option<(usize, usize)>,
-    backend: BackendChoice,
+    (backend, profile): (BackendChoice, Profile),
     json: Option<&PathBuf>,
 ) -> Result<(), Error> {
     check_outputs(&[json])?;
@@ -181,7 +195,7 @@ fn bench(
     } else {
         names
     };
-    let ctx = Context::new(backend)?;
+    let ctx = Context::new_with(backend, profile)?;
     let mut rows = Vec::new();
     for n in &names {
         let scene = Scene::load(n)?;
@@ -197,13 +211,13 @@ fn bench(
 
 /// `waterlight converge`: §3's GPU against its reference as planes, directions and the map
 /// grid are refined.
-fn converge(scene: &SceneArgs, backend: BackendChoice, json: Option<&PathBuf>) -> Result<(), Error> {
+fn converge(scene: &SceneArgs, (backend, profile): (BackendChoice, Profile), json: Option<&PathBuf>) -> Result<(), Error> {
     let scene = scene.load()?;
     check_outputs(&[json])?;
     if scene.pipeline != PipelineKind::SeaColour {
         return Err(Error::Usage("converge is for sea-colour (§3) scenes".into()));
     }
-    let ctx = Context::new(backend)?;
+    let ctx = Context::new_with(backend, profile)?;
     let settings = [
         (8, 8, 16, 2),
         (16, 8, 16, 2),

@@ -25,6 +25,69 @@ pub enum BackendChoice {
     Osmesa,
 }
 
+/// Which OpenGL profile the passes run on (`--profile`): the same GLSL sources on both, with
+/// the version line and precision qualifiers added where shaders are compiled
+/// ([`Profile::adapt`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Profile {
+    /// Desktop OpenGL 3.3 or newer, core profile (EGL or OSMesa): `#version 330 core`.
+    #[default]
+    Core33,
+    /// OpenGL ES 3.0 or newer through EGL (`EGL_OPENGL_ES_API`): `#version 300 es`, with
+    /// `EXT_color_buffer_float`, `EXT_float_blend` and `OES_texture_float_linear` required
+    /// ([`Profile::required_extensions`]).
+    Es30,
+}
+
+impl Profile {
+    /// Its name on the command line and in the pass trace (`core33`, `es30`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Profile::Core33 => "core33",
+            Profile::Es30 => "es30",
+        }
+    }
+
+    /// The GL extensions the passes need on this profile, each with what needs it. Desktop
+    /// GL 3.3 has all of them in core; ES 3.0 needs `EXT_color_buffer_float` (rendering to
+    /// RGBA32F/R32F and reading them back as floats), `EXT_float_blend` (additive and
+    /// multiplicative blending into them: the accumulation) and `OES_texture_float_linear`
+    /// (the sky and the light-under-water tables are RGBA32F sampled bilinearly).
+    pub fn required_extensions(self) -> &'static [(&'static str, &'static str)] {
+        match self {
+            Profile::Core33 => &[],
+            Profile::Es30 => &[
+                ("GL_EXT_color_buffer_float", "float render targets (RGBA32F, R32F) and their read-back"),
+                ("GL_EXT_float_blend", "blending into float targets (accumulation)"),
+                ("GL_OES_texture_float_linear", "bilinear filtering of RGBA32F tables (sky, light under water)"),
+            ],
+        }
+    }
+
+    /// A shader's text for this profile: core33 keeps it as written (`#version 330 core`);
+    /// es30 replaces that first line with `#version 300 es` and the precision qualifiers ES
+    /// needs (`highp` float, int and sampler2D: desktop GL computes at 32-bit float, and so do
+    /// the passes on ES).
+    pub fn adapt(self, text: &str) -> String {
+        match self {
+            Profile::Core33 => text.to_string(),
+            Profile::Es30 => {
+                let (first, rest) = text.split_once('\n').unwrap_or((text, ""));
+                if first.trim() == "#version 330 core" {
+                    format!("#version 300 es\n{ES_PRECISION}\n{rest}")
+                } else {
+                    text.to_string()
+                }
+            }
+        }
+    }
+}
+
+/// The default precisions every shader gets on ES (GLSL ES 3.00 §4.5.4: fragment shaders have
+/// no default float precision, and sampler2D defaults to lowp).
+const ES_PRECISION: &str = "precision highp float; precision highp int; precision highp sampler2D;";
+
 /// Which backend is in use.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -88,6 +151,10 @@ fn debug_output(gl: &mut glow::Context) -> Arc<Mutex<Vec<String>>> {
 pub struct GlInfo {
     /// The backend in use.
     pub backend: BackendKind,
+    /// The profile the passes run on.
+    pub profile: Profile,
+    /// The extensions the passes need on this profile (all present: checked at creation).
+    pub extensions_needed: Vec<String>,
     /// The EGL display or OSMesa library it runs on, in words.
     pub display: String,
     /// GL_VENDOR.
@@ -134,15 +201,32 @@ pub struct Context {
 }
 
 impl Context {
-    /// Opens a headless context. `Auto` tries EGL, then OSMesa; with neither, the error names
-    /// the Debian packages to install. Debug builds (or WATERLIGHT_GL_DEBUG=1) ask for a
-    /// KHR_debug context.
+    /// Opens a headless desktop GL 3.3+ core context ([`Profile::Core33`]). `Auto` tries EGL,
+    /// then OSMesa; with neither, the error names the Debian packages to install. Debug builds
+    /// (or WATERLIGHT_GL_DEBUG=1) ask for a KHR_debug context.
     pub fn new(choice: BackendChoice) -> Result<Context, GlError> {
+        Context::new_with(choice, Profile::Core33)
+    }
+
+    /// Opens a headless context of `profile`. [`Profile::Es30`] is EGL only (`Auto` means
+    /// EGL there; OSMesa makes desktop GL contexts only and is refused), and is refused with
+    /// the name of the first missing extension of [`Profile::required_extensions`]: nothing
+    /// falls back to RGBA16F.
+    pub fn new_with(choice: BackendChoice, profile: Profile) -> Result<Context, GlError> {
         let debug = wants_debug();
+        let es = profile == Profile::Es30;
         let platform = match choice {
-            BackendChoice::Egl => Platform::Egl(Box::new(EglContext::new(debug)?)),
+            BackendChoice::Osmesa if es => {
+                return Err(GlError::OsMesa(
+                    "OSMesa makes desktop OpenGL contexts only; --profile es30 (OpenGL ES 3.0) needs the EGL \
+                     backend (--backend egl)"
+                        .into(),
+                ))
+            }
+            BackendChoice::Egl => Platform::Egl(Box::new(EglContext::new(debug, es)?)),
+            BackendChoice::Auto if es => Platform::Egl(Box::new(EglContext::new(debug, es)?)),
             BackendChoice::Osmesa => Platform::OsMesa(OsMesaContext::new()?),
-            BackendChoice::Auto => match EglContext::new(debug) {
+            BackendChoice::Auto => match EglContext::new(debug, es) {
                 Ok(e) => Platform::Egl(Box::new(e)),
                 Err(egl_err) => match OsMesaContext::new() {
                     Ok(o) => {
@@ -175,7 +259,7 @@ impl Context {
                 Platform::Host(_) => unreachable!("Context::new makes a context of its own"),
             }
         };
-        Context::over(gl, platform, (backend, display), debug)
+        Context::over(gl, platform, (backend, display, profile), debug)
     }
 
     /// Adopts the OpenGL context the host made and made current on this thread, through the
@@ -218,17 +302,33 @@ impl Context {
             debug_before,
         });
         let display = "the host's context (adopted through its loader)".to_string();
-        Context::over(gl, platform, (BackendKind::Host, display), wants_debug())
+        Context::over(gl, platform, (BackendKind::Host, display, Profile::Core33), wants_debug())
     }
 
     /// The context over `gl`: its info, and KHR_debug checking when `debug` and the context has it.
     fn over(
         gl: glow::Context,
         platform: Platform,
-        (backend, display): (BackendKind, String),
+        (backend, display, profile): (BackendKind, String, Profile),
         debug: bool,
     ) -> Result<Context, GlError> {
         let mut gl = gl;
+        if profile == Profile::Es30 {
+            if !gl.version().is_embedded || gl.version().major < 3 {
+                return Err(GlError::Invalid(format!(
+                    "--profile es30: the context is not OpenGL ES 3.0 or newer (GL_VERSION {:?})",
+                    gl.version()
+                )));
+            }
+            for (ext, why) in profile.required_extensions() {
+                if !gl.supported_extensions().contains(*ext) {
+                    return Err(GlError::Invalid(format!(
+                        "--profile es30: the OpenGL ES context lacks {ext} (needed for {why}); RGBA16F is never \
+                         substituted (its accumulation drifts)"
+                    )));
+                }
+            }
+        }
         let khr_debug = gl.supported_extensions().contains("GL_KHR_debug")
             || gl.version().major > 4
             || (gl.version().major == 4 && gl.version().minor >= 3);
@@ -241,6 +341,8 @@ impl Context {
             gl.get_parameter_i32_slice(glow::MAX_VIEWPORT_DIMS, &mut vp);
             GlInfo {
                 backend,
+                profile,
+                extensions_needed: profile.required_extensions().iter().map(|(e, _)| e.to_string()).collect(),
                 display,
                 vendor: gl.get_parameter_string(glow::VENDOR),
                 renderer: gl.get_parameter_string(glow::RENDERER),
@@ -257,9 +359,10 @@ impl Context {
         };
         let debug_messages = (debug && khr_debug).then(|| debug_output(&mut gl));
         log::info!(
-            "GL: {} | {} | {} ({})",
+            "GL: {} | {} | {} | {} ({})",
             info.renderer,
             info.version,
+            profile.name(),
             info.display,
             match backend {
                 BackendKind::Egl => "egl",
@@ -335,6 +438,11 @@ impl Context {
     /// Backend, renderer, version and limits.
     pub fn info(&self) -> &GlInfo {
         &self.info
+    }
+
+    /// The profile the passes run on.
+    pub fn profile(&self) -> Profile {
+        self.info.profile
     }
 
     pub(crate) fn gl(&self) -> &Rc<glow::Context> {

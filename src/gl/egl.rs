@@ -1,4 +1,5 @@
-//! The EGL backend: a headless OpenGL core context with no window system.
+//! The EGL backend: a headless OpenGL core context (or, for `--profile es30`, an OpenGL ES
+//! 3.0 context through `EGL_OPENGL_ES_API`) with no window system.
 //!
 //! Display selection, in order (each tried until one initialises and gives a GL context):
 //! 1. `EGL_EXT_platform_device`: every device from `eglQueryDevicesEXT`, hardware devices first
@@ -66,8 +67,11 @@ pub struct EglContext {
 
 impl EglContext {
     /// Loads `libEGL.so.1`, picks a display (see the module docs) and creates an OpenGL core
-    /// context, 4.5 if offered, else 3.3; `debug` asks for a debug context (KHR_debug output).
-    pub fn new(debug: bool) -> Result<EglContext, GlError> {
+    /// context, 4.5 if offered, else 3.3, or with `es` an OpenGL ES context of version 3.0 or
+    /// newer (`EGL_OPENGL_ES_API`, an `EGL_OPENGL_ES3_BIT` config; Mesa gives its newest ES,
+    /// 3.2, which runs every ES 3.0 program unchanged); `debug` asks for a debug context
+    /// (KHR_debug output).
+    pub fn new(debug: bool, es: bool) -> Result<EglContext, GlError> {
         // SAFETY: loading libEGL runs its initialisers; the library is the system's EGL (glvnd).
         let egl = unsafe { Egl::load_required() }
             .map_err(|e| GlError::Egl(format!("cannot load libEGL.so.1 (EGL 1.5): {e}")))?;
@@ -95,7 +99,7 @@ impl EglContext {
             tried.push("EGL_MESA_platform_surfaceless not offered".into());
         }
         for (name, platform, native) in candidates {
-            match open_display(&egl, platform, native, debug) {
+            match open_display(&egl, platform, native, debug, es) {
                 Ok((display, context)) => {
                     return Ok(EglContext {
                         egl,
@@ -199,6 +203,7 @@ fn open_display(
     platform: egl::Enum,
     native: *mut c_void,
     debug: bool,
+    es: bool,
 ) -> Result<(egl::Display, egl::Context), String> {
     // SAFETY: `native` is an EGLDeviceEXT from eglQueryDevicesEXT for the device platform, or
     // EGL_DEFAULT_DISPLAY (null) for the surfaceless platform, as those extensions require.
@@ -212,8 +217,13 @@ fn open_display(
         }
         Err(msg)
     };
-    if let Err(e) = egl.bind_api(egl::OPENGL_API) {
-        return fail(format!("eglBindAPI(OpenGL): {e}"));
+    let (api, api_name, renderable) = if es {
+        (egl::OPENGL_ES_API, "OpenGL ES", egl::OPENGL_ES3_BIT)
+    } else {
+        (egl::OPENGL_API, "OpenGL", egl::OPENGL_BIT)
+    };
+    if let Err(e) = egl.bind_api(api) {
+        return fail(format!("eglBindAPI({api_name}): {e}"));
     }
     let dpy_ext = egl
         .query_string(Some(display), egl::EXTENSIONS)
@@ -226,7 +236,7 @@ fn open_display(
         egl::SURFACE_TYPE,
         egl::PBUFFER_BIT,
         egl::RENDERABLE_TYPE,
-        egl::OPENGL_BIT,
+        renderable,
         egl::NONE,
     ];
     let config = match egl.choose_first_config(display, &wanted) {
@@ -235,18 +245,15 @@ fn open_display(
             // SAFETY: EGL_NO_CONFIG_KHR (null) is valid for eglCreateContext under this extension.
             unsafe { egl::Config::from_ptr(std::ptr::null_mut()) }
         }
-        _ => return fail("no PBUFFER/OpenGL config and no EGL_KHR_no_config_context".into()),
+        _ => return fail(format!("no PBUFFER/{api_name} config and no EGL_KHR_no_config_context")),
     };
     let mut last_err = String::new();
-    for (major, minor) in [(4, 5), (3, 3)] {
-        let mut attribs = vec![
-            egl::CONTEXT_MAJOR_VERSION,
-            major,
-            egl::CONTEXT_MINOR_VERSION,
-            minor,
-            egl::CONTEXT_OPENGL_PROFILE_MASK,
-            egl::CONTEXT_OPENGL_CORE_PROFILE_BIT,
-        ];
+    let versions: &[(egl::Int, egl::Int)] = if es { &[(3, 0)] } else { &[(4, 5), (3, 3)] };
+    for &(major, minor) in versions {
+        let mut attribs = vec![egl::CONTEXT_MAJOR_VERSION, major, egl::CONTEXT_MINOR_VERSION, minor];
+        if !es {
+            attribs.extend([egl::CONTEXT_OPENGL_PROFILE_MASK, egl::CONTEXT_OPENGL_CORE_PROFILE_BIT]);
+        }
         if debug {
             attribs.extend([egl::CONTEXT_OPENGL_DEBUG, egl::TRUE as egl::Int]);
         }
@@ -260,7 +267,10 @@ fn open_display(
                 }
                 return Ok((display, ctx));
             }
-            Err(e) => last_err = format!("eglCreateContext {major}.{minor} core: {e}"),
+            Err(e) => {
+                let kind = if es { "ES" } else { "core" };
+                last_err = format!("eglCreateContext {major}.{minor} {kind}: {e}")
+            }
         }
     }
     fail(last_err)

@@ -52,7 +52,13 @@ pub(crate) struct Saved {
 }
 
 /// Saves the host's bindings and sets what waterlight relies on (the module docs, "On entry").
+/// On an OpenGL ES context of waterlight's own (`--profile es30`) only what ES 3.0 has is set:
+/// the pack/unpack parameters ES has, the depth range, the sampler objects, and
+/// `RASTERIZER_DISCARD`, `POLYGON_OFFSET_FILL`, `SAMPLE_ALPHA_TO_COVERAGE` and
+/// `SAMPLE_COVERAGE` disabled (polygon mode, depth clamp, logic op, smoothing, clip distances
+/// and byte swapping are desktop GL only; ES has none of them to leave set).
 pub(crate) fn enter(gl: &glow::Context, clip_control: Option<ClipControl>) -> Saved {
+    let es = gl.version().is_embedded;
     // SAFETY: queries and state setters with valid GL 3.3 core enums on the current context;
     // `clip_control` is glClipControl of this context, called with its initial values.
     unsafe {
@@ -72,8 +78,6 @@ pub(crate) fn enter(gl: &glow::Context, clip_control: Option<ClipControl>) -> Sa
             glow::PACK_ROW_LENGTH,
             glow::PACK_SKIP_ROWS,
             glow::PACK_SKIP_PIXELS,
-            glow::PACK_IMAGE_HEIGHT,
-            glow::PACK_SKIP_IMAGES,
             glow::UNPACK_ROW_LENGTH,
             glow::UNPACK_SKIP_ROWS,
             glow::UNPACK_SKIP_PIXELS,
@@ -82,18 +86,26 @@ pub(crate) fn enter(gl: &glow::Context, clip_control: Option<ClipControl>) -> Sa
         ] {
             gl.pixel_store_i32(p, 0);
         }
-        for p in [
-            glow::PACK_SWAP_BYTES,
-            glow::PACK_LSB_FIRST,
-            glow::UNPACK_SWAP_BYTES,
-            glow::UNPACK_LSB_FIRST,
-        ] {
-            gl.pixel_store_bool(p, false);
+        if !es {
+            for p in [glow::PACK_IMAGE_HEIGHT, glow::PACK_SKIP_IMAGES] {
+                gl.pixel_store_i32(p, 0);
+            }
+            for p in [
+                glow::PACK_SWAP_BYTES,
+                glow::PACK_LSB_FIRST,
+                glow::UNPACK_SWAP_BYTES,
+                glow::UNPACK_LSB_FIRST,
+            ] {
+                gl.pixel_store_bool(p, false);
+            }
         }
         gl.pixel_store_i32(glow::PACK_ALIGNMENT, 4);
         gl.pixel_store_i32(glow::UNPACK_ALIGNMENT, 4);
-        gl.polygon_mode(glow::FRONT_AND_BACK, glow::FILL);
-        gl.depth_range_f64(0.0, 1.0);
+        if !es {
+            gl.polygon_mode(glow::FRONT_AND_BACK, glow::FILL);
+        }
+        // glDepthRange on desktop GL, glDepthRangef on ES (glow picks).
+        gl.depth_range(0.0, 1.0);
         if let Some(clip_control) = clip_control {
             if gl.get_parameter_i32(CLIP_ORIGIN) as u32 != LOWER_LEFT
                 || gl.get_parameter_i32(CLIP_DEPTH_MODE) as u32 != NEGATIVE_ONE_TO_ONE
@@ -107,6 +119,15 @@ pub(crate) fn enter(gl: &glow::Context, clip_control: Option<ClipControl>) -> Sa
         for cap in [
             glow::RASTERIZER_DISCARD,
             glow::POLYGON_OFFSET_FILL,
+            glow::SAMPLE_ALPHA_TO_COVERAGE,
+            glow::SAMPLE_COVERAGE,
+        ] {
+            gl.disable(cap);
+        }
+        if es {
+            return saved;
+        }
+        for cap in [
             glow::POLYGON_OFFSET_LINE,
             glow::POLYGON_OFFSET_POINT,
             glow::POLYGON_SMOOTH,
@@ -114,9 +135,7 @@ pub(crate) fn enter(gl: &glow::Context, clip_control: Option<ClipControl>) -> Sa
             glow::COLOR_LOGIC_OP,
             glow::PRIMITIVE_RESTART,
             glow::DEPTH_CLAMP,
-            glow::SAMPLE_ALPHA_TO_COVERAGE,
             glow::SAMPLE_ALPHA_TO_ONE,
-            glow::SAMPLE_COVERAGE,
             glow::SAMPLE_MASK,
             glow::PROGRAM_POINT_SIZE,
         ]
@@ -169,7 +188,7 @@ pub(crate) fn leave(gl: &glow::Context, saved: &Saved) {
         gl.depth_mask(true);
         gl.stencil_mask(!0);
         gl.clear_color(0.0, 0.0, 0.0, 0.0);
-        gl.clear_depth_f64(1.0);
+        gl.clear_depth(1.0);
         gl.clear_stencil(0);
         gl.pixel_store_i32(glow::PACK_ALIGNMENT, 4);
         gl.pixel_store_i32(glow::UNPACK_ALIGNMENT, 4);

@@ -31,7 +31,7 @@ pub mod state;
 pub mod target;
 
 pub use accum::Accumulator;
-pub use context::{BackendChoice, BackendKind, Context, GlInfo, PipelineCounts};
+pub use context::{BackendChoice, BackendKind, Context, GlInfo, PipelineCounts, Profile};
 pub use error::GlError;
 pub use host::HostTarget;
 pub use objects::{Geometry, Primitive, Texture2d, TextureFormat};

@@ -113,7 +113,8 @@ impl<'a> Pass<'a> {
             }
             if let Some(d) = c.depth {
                 gl.depth_mask(true);
-                gl.clear_depth_f64(d as f64);
+                // glClearDepth on desktop GL, glClearDepthf on ES (glow picks).
+                gl.clear_depth(d as f64);
                 bits |= glow::DEPTH_BUFFER_BIT;
             }
             if let Some(s) = c.stencil {

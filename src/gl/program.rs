@@ -1,5 +1,9 @@
 //! Shader programs from `glsl/`, compiled at pipeline creation.
 //!
+//! One set of sources for both profiles: every file starts `#version 330 core`, and on
+//! [`Profile::Es30`](super::Profile::Es30) that line becomes `#version 300 es` plus default
+//! precisions, here and nowhere else ([`Profile::adapt`](super::Profile::adapt)).
+//!
 //! A compile error names the file and shows the numbered source. Every uniform a program uses
 //! is declared with its type when the program is built and checked against the linked
 //! program's active uniforms then (missing, optimised away, wrong type or undeclared are all
@@ -199,6 +203,11 @@ impl RawProgram {
         let id = unsafe {
             let mut shaders = Vec::new();
             for (stage, src) in [(glow::VERTEX_SHADER, vertex), (glow::FRAGMENT_SHADER, fragment)] {
+                // The one place the profiles differ in GLSL: the version line and precisions.
+                let src = ShaderText {
+                    text: ctx.profile().adapt(&src.text),
+                    name: src.name,
+                };
                 let sh = gl.create_shader(stage).map_err(GlError::Invalid)?;
                 gl.shader_source(sh, &src.text);
                 gl.compile_shader(sh);

@@ -217,7 +217,15 @@ impl FloatTarget {
 
     /// Reads the red channel of the colour attachment back, one f32 a texel, row 0 at the
     /// bottom (a quarter of [`FloatTarget::read_rgba`]'s bytes: a shadow map's depth).
+    ///
+    /// On ES 3.0 glReadPixels of a float buffer is guaranteed for `RGBA`/`FLOAT` only (with
+    /// `EXT_color_buffer_float`), so there the texels are read as RGBA and the red channel
+    /// kept: the same floats, four times the bytes.
     pub fn read_red(&self, ctx: &Context) -> Result<Vec<f32>, GlError> {
+        if ctx.profile() == super::Profile::Es30 {
+            let rgba = self.read_at(ctx, 0, glow::RGBA, 4)?;
+            return Ok(rgba.chunks_exact(4).map(|t| t[0]).collect());
+        }
         self.read_at(ctx, 0, glow::RED, 1)
     }
 
@@ -252,8 +260,16 @@ impl FloatTarget {
         Ok(out)
     }
 
-    /// Reads the stencil buffer back (row 0 at the bottom), for tests and debugging.
+    /// Reads the stencil buffer back (row 0 at the bottom), for tests and debugging. Desktop
+    /// GL only (`glReadPixels(STENCIL_INDEX)`, which ES 3.0 lacks): an error on
+    /// [`Profile::Es30`](super::Profile::Es30). No pass reads the stencil back.
     pub fn read_stencil(&self, ctx: &Context) -> Result<Vec<u8>, GlError> {
+        if ctx.profile() == super::Profile::Es30 {
+            return Err(GlError::Invalid(format!(
+                "reading the stencil of `{}`: glReadPixels(STENCIL_INDEX) is desktop GL only (not in OpenGL ES 3.0)",
+                self.name
+            )));
+        }
         let mut out = vec![0u8; self.width * self.height];
         // SAFETY: `out` holds width × height bytes with PACK_ALIGNMENT 1.
         unsafe {
