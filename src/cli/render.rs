@@ -27,7 +27,14 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
     let scene = scene.load()?;
     check_formats(&[(Some(&output), "png", "-o/--output"), (exr.as_ref(), "exr", "--exr")])?;
     if let Some(range) = frames {
-        return super::frames::render_frames(&scene, (backend, profile), range, shard.unwrap_or((0, 1)), &output, exr.as_deref());
+        return super::frames::render_frames(
+            &scene,
+            (backend, profile),
+            range,
+            shard.unwrap_or((0, 1)),
+            &output,
+            exr.as_deref(),
+        );
     }
     check_outputs(&[Some(&output), exr.as_ref(), stats.as_ref(), trace_passes.as_ref()])?;
     if let Some(d) = &dump_maps {

@@ -211,7 +211,11 @@ fn bench(
 
 /// `waterlight converge`: §3's GPU against its reference as planes, directions and the map
 /// grid are refined.
-fn converge(scene: &SceneArgs, (backend, profile): (BackendChoice, Profile), json: Option<&PathBuf>) -> Result<(), Error> {
+fn converge(
+    scene: &SceneArgs,
+    (backend, profile): (BackendChoice, Profile),
+    json: Option<&PathBuf>,
+) -> Result<(), Error> {
     let scene = scene.load()?;
     check_outputs(&[json])?;
     if scene.pipeline != PipelineKind::SeaColour {

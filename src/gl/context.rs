@@ -58,9 +58,15 @@ impl Profile {
         match self {
             Profile::Core33 => &[],
             Profile::Es30 => &[
-                ("GL_EXT_color_buffer_float", "float render targets (RGBA32F, R32F) and their read-back"),
+                (
+                    "GL_EXT_color_buffer_float",
+                    "float render targets (RGBA32F, R32F) and their read-back",
+                ),
                 ("GL_EXT_float_blend", "blending into float targets (accumulation)"),
-                ("GL_OES_texture_float_linear", "bilinear filtering of RGBA32F tables (sky, light under water)"),
+                (
+                    "GL_OES_texture_float_linear",
+                    "bilinear filtering of RGBA32F tables (sky, light under water)",
+                ),
             ],
         }
     }
@@ -302,7 +308,12 @@ impl Context {
             debug_before,
         });
         let display = "the host's context (adopted through its loader)".to_string();
-        Context::over(gl, platform, (BackendKind::Host, display, Profile::Core33), wants_debug())
+        Context::over(
+            gl,
+            platform,
+            (BackendKind::Host, display, Profile::Core33),
+            wants_debug(),
+        )
     }
 
     /// The context over `gl`: its info, and KHR_debug checking when `debug` and the context has it.
@@ -342,7 +353,11 @@ impl Context {
             GlInfo {
                 backend,
                 profile,
-                extensions_needed: profile.required_extensions().iter().map(|(e, _)| e.to_string()).collect(),
+                extensions_needed: profile
+                    .required_extensions()
+                    .iter()
+                    .map(|(e, _)| e.to_string())
+                    .collect(),
                 display,
                 vendor: gl.get_parameter_string(glow::VENDOR),
                 renderer: gl.get_parameter_string(glow::RENDERER),
