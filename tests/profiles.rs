@@ -113,3 +113,53 @@ fn every_shader_gets_the_es_version_line_and_precisions_and_core33_is_unchanged(
         src.split_once('\n').unwrap().1
     );
 }
+
+fn bin() -> std::process::Command {
+    std::process::Command::new(env!("CARGO_BIN_EXE_waterlight"))
+}
+
+#[test]
+fn info_with_es30_prints_the_es_context_and_the_extensions_the_passes_need() {
+    let out = bin().args(["info", "--profile", "es30"]).output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.contains("profile:          es30"), "{stdout}");
+    assert!(stdout.contains("version:          OpenGL ES 3."), "{stdout}");
+    assert!(stdout.contains("renderer:"), "{stdout}");
+    for ext in [
+        "GL_EXT_color_buffer_float",
+        "GL_EXT_float_blend",
+        "GL_OES_texture_float_linear",
+    ] {
+        assert!(stdout.contains(ext), "{ext}: {stdout}");
+    }
+    let out = bin()
+        .args(["info", "--profile", "es30", "--backend", "osmesa"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(stderr.contains("OSMesa makes desktop OpenGL contexts only"), "{stderr}");
+}
+
+#[test]
+fn render_with_es30_names_the_profile_in_the_trace_and_the_stats() {
+    let d = std::env::temp_dir().join(format!("waterlight-profiles-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    let out = bin()
+        .args(["render", "surface", "--size", "32x24", "--profile", "es30", "-o"])
+        .arg(d.join("s.png"))
+        .arg("--stats")
+        .arg(d.join("s.json"))
+        .arg("--trace-passes")
+        .arg(d.join("trace.txt"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let trace = std::fs::read_to_string(d.join("trace.txt")).unwrap();
+    assert!(trace.lines().next().unwrap().contains("profile es30"), "{trace}");
+    let stats: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.join("s.json")).unwrap()).unwrap();
+    assert_eq!(stats["profile"], "es30");
+    assert!(stats["gl_version"].as_str().unwrap().starts_with("OpenGL ES 3."));
+    let _ = std::fs::remove_dir_all(&d);
+}
