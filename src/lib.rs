@@ -35,7 +35,7 @@
 //! | thesis | module | glsl | presets | tests |
 //! |---|---|---|---|---|
 //! | foundation: Fresnel reflection, refracted bottom view | [`above_water`] | `glsl/above_water/` | `surface` | `tests/above_water_*.rs` |
-//! | accumulation buffer, blending, stencil (§2) | [`gl`] | `glsl/common/` | — | `tests/gl_layer.rs` |
+//! | accumulation buffer, blending, stencil (§2); the profiles (desktop GL 3.3 core, OpenGL ES 3.0) | [`gl`] | `glsl/common/` | every preset on both profiles | `tests/gl_layer.rs`, `tests/profiles.rs` |
 //! | §3 sea colour, scattering maps, Eq. (1) | [`sea_colour`] | `glsl/sea_colour/` | `fig3a`, `fig3b`, `fig3c` | `tests/sea_colour_*.rs` |
 //! | §4 shafts and caustics under water | [`underwater`], [`illumination`] | `glsl/underwater/` | `fig8a`, `fig8b` | `tests/underwater_*.rs`, `tests/illumination.rs` |
 //! | §4 and §5 shared: band optics, shadow frame, figure 7's stencil caustics, culling, batching | [`water_light`] | `glsl/water_light/` | `fig8a`, `fig8b`, `fig12a`, `fig12b` | `tests/underwater_*.rs`, `tests/surface_caustics_*.rs` |

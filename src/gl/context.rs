@@ -53,7 +53,7 @@ impl Profile {
     /// GL 3.3 has all of them in core; ES 3.0 needs `EXT_color_buffer_float` (rendering to
     /// RGBA32F/R32F and reading them back as floats), `EXT_float_blend` (additive and
     /// multiplicative blending into them: the accumulation) and `OES_texture_float_linear`
-    /// (the sky and the light-under-water tables are RGBA32F sampled bilinearly).
+    /// (the sky texture and §4's phase-function table are RGBA32F sampled bilinearly).
     pub fn required_extensions(self) -> &'static [(&'static str, &'static str)] {
         match self {
             Profile::Core33 => &[],

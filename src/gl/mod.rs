@@ -1,6 +1,7 @@
 //! The GL layer: the only module with `unsafe`.
 //!
-//! - [`context`]: one [`Context`] over a headless OpenGL 3.3+ core context, made by [`egl`]
+//! - [`context`]: one [`Context`] over a headless OpenGL 3.3+ core context (or, with
+//!   [`Profile::Es30`], an OpenGL ES 3.0 context through EGL), made by [`egl`]
 //!   (the default: `EGL_EXT_platform_device`, then `EGL_MESA_platform_surfaceless`) or by
 //!   [`osmesa`] (the legacy backend, `libOSMesa.so.8`, removed from Mesa in 25.1), or adopted
 //!   from the host ([`Context::from_loader`]).
