@@ -13,7 +13,7 @@
 #![allow(dead_code)]
 use std::path::PathBuf;
 
-use waterlight::gl::{BackendChoice, Context};
+use waterlight::gl::{BackendChoice, Context, Profile};
 use waterlight::kit::spectral_to_image;
 use waterlight::output::{compare, heatmap, write_exr, write_png, DiffStats, Display, Image};
 use waterlight::scene::Scene;
@@ -38,9 +38,25 @@ pub fn ctx() -> Context {
     ctx_on(BackendChoice::Egl)
 }
 
-/// A headless context on `backend`.
+/// The profile the GL tests run on: `WATERLIGHT_TEST_PROFILE=es30` runs every test that takes
+/// its context here on OpenGL ES 3.0 through EGL (OSMesa contexts stay desktop GL: OSMesa has
+/// no ES); unset, or `core33`, desktop GL 3.3+ core.
+pub fn profile() -> Profile {
+    match std::env::var("WATERLIGHT_TEST_PROFILE").as_deref() {
+        Ok("es30") => Profile::Es30,
+        Ok("core33") | Err(_) => Profile::Core33,
+        Ok(other) => panic!("WATERLIGHT_TEST_PROFILE={other}: expected core33 or es30"),
+    }
+}
+
+/// A headless context on `backend`, of [`profile`] (core33 on OSMesa).
 pub fn ctx_on(backend: BackendChoice) -> Context {
-    Context::new(backend).unwrap_or_else(|e| panic!("headless GL ({backend:?}): {e}"))
+    let profile = if backend == BackendChoice::Osmesa {
+        Profile::Core33
+    } else {
+        profile()
+    };
+    Context::new_with(backend, profile).unwrap_or_else(|e| panic!("headless GL ({backend:?}, {profile:?}): {e}"))
 }
 
 /// The path of the scene file `tests/scenes/<name>.toml`.
