@@ -633,3 +633,25 @@ fn frames_past_the_animation_warn() {
     assert!(err.contains("WARN") && err.contains("120 frames"), "{err}");
     assert!(d.join("f_119.png").exists() && d.join("f_120.png").exists());
 }
+
+/// Every option and argument of every command has help text, and `info` prints the backend as
+/// `--backend` spells it.
+#[test]
+fn every_option_has_help_and_info_spells_the_backend_as_the_flag() {
+    use clap::CommandFactory;
+    let cli = waterlight::cli::Cli::command();
+    let mut missing = Vec::new();
+    for sub in cli.get_subcommands() {
+        for arg in sub.get_arguments() {
+            let id = arg.get_id().as_str();
+            if id != "help" && id != "version" && arg.get_help().is_none() {
+                missing.push(format!("{} {id}", sub.get_name()));
+            }
+        }
+    }
+    assert!(missing.is_empty(), "without help: {missing:?}");
+    let out = bin().arg("info").output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    let line = text.lines().find(|l| l.starts_with("backend:")).unwrap_or_default();
+    assert!(line.contains(" egl ") || line.contains(" osmesa "), "{line}");
+}

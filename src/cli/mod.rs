@@ -45,6 +45,7 @@ pub enum Command {
     List,
     /// Show the GL backend, renderer, version and limits.
     Info {
+        /// The headless backend: auto (EGL, then OSMesa), egl or osmesa.
         #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
         backend: BackendChoice,
         /// The OpenGL profile: core33 (desktop GL 3.3+ core) or es30 (OpenGL ES 3.0, EGL only).
@@ -57,8 +58,10 @@ pub enum Command {
     Reference {
         #[command(flatten)]
         scene: SceneArgs,
+        /// The reference image, scene-referred EXR (linear sRGB primaries).
         #[arg(long)]
         exr: PathBuf,
+        /// Also the reference as a display-referred PNG.
         #[arg(short, long)]
         output: Option<PathBuf>,
         /// §3: scattering orders in the water, as for `render`.
@@ -68,6 +71,7 @@ pub enum Command {
         /// write it (all orders, plus the surface reflection) to this EXR.
         #[arg(long, value_name = "EXR", requires = "paths")]
         multiple: Option<PathBuf>,
+        /// Monte Carlo paths a pixel for --multiple (at least 1).
         #[arg(long, value_name = "N")]
         paths: Option<usize>,
     },
@@ -75,6 +79,7 @@ pub enum Command {
     Bench {
         /// Presets (default: every thesis figure preset).
         presets: Vec<String>,
+        /// Timed runs a preset (the median is reported).
         #[arg(long, default_value_t = 5)]
         runs: usize,
         /// Size of the reference render (its time is scaled to the full size by pixel count).
@@ -83,6 +88,7 @@ pub enum Command {
         /// Time the GPU method only: no reference render, no error breakdown.
         #[arg(long)]
         gpu_only: bool,
+        /// The headless backend: auto (EGL, then OSMesa), egl or osmesa.
         #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
         backend: BackendChoice,
         /// The OpenGL profile: core33 (desktop GL 3.3+ core) or es30 (OpenGL ES 3.0, EGL only).
@@ -102,6 +108,7 @@ pub enum Command {
         /// Side-by-side PNG: GPU, reference, relative-error heat map (0–10%).
         #[arg(short, long)]
         output: Option<PathBuf>,
+        /// The headless backend: auto (EGL, then OSMesa), egl or osmesa.
         #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
         backend: BackendChoice,
         /// Exit 1 when the GPU image's relative RMSE against the reference exceeds this.
@@ -115,11 +122,13 @@ pub enum Command {
     Converge {
         #[command(flatten)]
         scene: SceneArgs,
+        /// The headless backend: auto (EGL, then OSMesa), egl or osmesa.
         #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
         backend: BackendChoice,
         /// The OpenGL profile: core33 (desktop GL 3.3+ core) or es30 (OpenGL ES 3.0, EGL only).
         #[arg(long, value_enum, default_value_t = Profile::Core33)]
         profile: Profile,
+        /// Also write the convergence rows as JSON.
         #[arg(long)]
         json: Option<PathBuf>,
     },
@@ -153,6 +162,7 @@ pub struct RenderArgs {
     /// JSON statistics: scene, size, backend, renderer, per-pass milliseconds, total.
     #[arg(long)]
     pub stats: Option<PathBuf>,
+    /// The headless backend: auto (EGL, then OSMesa), egl or osmesa.
     #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
     pub backend: BackendChoice,
     /// The OpenGL profile: core33 (desktop GL 3.3+ core) or es30 (OpenGL ES 3.0, EGL only).

@@ -72,7 +72,12 @@ pub fn run(cli: Cli) -> Result<(), Error> {
 fn info(backend: BackendChoice, profile: Profile) -> Result<(), Error> {
     let ctx = Context::new_with(backend, profile)?;
     let i = ctx.info();
-    println!("backend:          {:?} — {}", i.backend, i.display);
+    // The backend as `--backend` spells it.
+    let backend = serde_json::to_value(i.backend)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_else(|| format!("{:?}", i.backend));
+    println!("backend:          {backend} — {}", i.display);
     println!("profile:          {}", i.profile.name());
     println!("vendor:           {}", i.vendor);
     println!("renderer:         {}", i.renderer);
