@@ -107,13 +107,20 @@ pub(super) fn render_frames(
             );
         }
     }
-    // Check the patterns and their folders before any work (the folder may hold the frame
-    // number too: every frame's is checked).
+    // Check the patterns and their folders before any work. The folder may hold the frame
+    // number too, so every frame's folder is checked, each distinct one once.
     let list = shard_frames(range, shard);
+    let mut seen = std::collections::HashSet::new();
     for &k in &list {
         let png = frame_path(output, k)?;
         let exr = exr.map(|e| frame_path(e, k)).transpose()?;
-        super::check_outputs(&[Some(&png), exr.as_ref()])?;
+        let folders = (
+            png.parent().map(Path::to_path_buf),
+            exr.as_ref().and_then(|e| e.parent().map(Path::to_path_buf)),
+        );
+        if seen.insert(folders) {
+            super::check_outputs(&[Some(&png), exr.as_ref()])?;
+        }
     }
     Pipeline::check(scene)?;
     let mut anim = crate::surface_caustics::animate::Animation::new(scene)?;
