@@ -655,3 +655,352 @@ fn every_option_has_help_and_info_spells_the_backend_as_the_flag() {
     let line = text.lines().find(|l| l.starts_with("backend:")).unwrap_or_default();
     assert!(line.contains(" egl ") || line.contains(" osmesa "), "{line}");
 }
+
+/// The whole of a successful command's stdout as one JSON document (trailing text would fail
+/// the parse).
+fn json_stdout(out: &std::process::Output) -> serde_json::Value {
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!(
+            "stdout is not one JSON document ({e}): {}",
+            String::from_utf8_lossy(&out.stdout)
+        )
+    })
+}
+
+/// `list --json`: stdout is one JSON array of every preset, {name, description, pipeline,
+/// size}, the size as two numbers; the same names as `list` prints.
+#[test]
+fn list_json_gives_every_preset() {
+    let rows = json_stdout(&bin().args(["list", "--json"]).output().unwrap());
+    let rows = rows.as_array().unwrap();
+    let text = bin().arg("list").output().unwrap();
+    let names: Vec<&str> = std::str::from_utf8(&text.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| l.split_whitespace().next().unwrap())
+        .collect();
+    assert_eq!(
+        rows.iter().map(|r| r["name"].as_str().unwrap()).collect::<Vec<_>>(),
+        names
+    );
+    for r in rows {
+        assert!(!r["description"].as_str().unwrap().is_empty(), "{r}");
+        assert!(
+            ["surface", "sea_colour", "underwater", "surface_caustics"].contains(&r["pipeline"].as_str().unwrap()),
+            "{r}"
+        );
+        let size: Vec<u64> = r["size"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_u64().unwrap())
+            .collect();
+        assert!(size.len() == 2 && size.iter().all(|&n| n > 0), "{r}");
+    }
+    let fig3a = rows.iter().find(|r| r["name"] == "fig3a").unwrap();
+    assert_eq!(
+        (fig3a["pipeline"].as_str(), fig3a["size"][0].as_u64()),
+        (Some("sea_colour"), Some(640))
+    );
+}
+
+/// `info --json` (and `--json -`): stdout is the whole GL information as one JSON object, the
+/// limits as numbers, the backend as `--backend` spells it.
+#[test]
+fn info_json_gives_the_whole_gl_info() {
+    for flag in [&["--json"][..], &["--json", "-"]] {
+        let i = json_stdout(&bin().args(["info", "--backend", "egl"]).args(flag).output().unwrap());
+        assert_eq!(i["backend"], "egl", "{i}");
+        assert_eq!(i["profile"], "core33", "{i}");
+        assert!(i["renderer"].as_str().unwrap().len() > 3, "{i}");
+        assert!(i["max_texture_size"].as_u64().unwrap() >= 2048, "{i}");
+        assert!(i["max_viewport"][1].as_u64().unwrap() >= 2048, "{i}");
+        assert!(i["max_draw_buffers"].as_u64().unwrap() >= 4, "{i}");
+        assert!(i["khr_debug"].is_boolean() && i["extensions_needed"].is_array(), "{i}");
+    }
+}
+
+/// `info`'s values start in one column, whatever the keys' and the values' widths: on es30 too,
+/// whose needed extensions take a line each under their key.
+#[test]
+fn info_values_start_in_one_column() {
+    for profile in ["core33", "es30"] {
+        let out = bin()
+            .args(["info", "--backend", "egl", "--profile", profile])
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let text = String::from_utf8(out.stdout).unwrap();
+        let lines: Vec<Vec<char>> = text.lines().map(|l| l.chars().collect()).collect();
+        assert!(lines.len() >= 12, "{text}");
+        // The value's column: past the first line's key, its colon and the spaces after it.
+        let first = &lines[0];
+        let colon = first.iter().position(|&c| c == ':').unwrap();
+        let column = colon + 1 + first[colon + 1..].iter().take_while(|&&c| c == ' ').count();
+        for l in &lines {
+            assert!(
+                l.len() > column && l[column - 1] == ' ' && l[column] != ' ',
+                "{profile}: value not at column {column}: {:?}\n{text}",
+                l.iter().collect::<String>()
+            );
+        }
+        if profile == "es30" {
+            assert!(text.contains("GL_EXT_float_blend"), "{text}");
+        }
+    }
+}
+
+/// `render --json`: stdout is the statistics of `--stats` (numbers where numbers are due) and
+/// nothing else, the summary line stays on stderr; `--json FILE` writes them to the file;
+/// with `--frames`, one array, a row per frame.
+#[test]
+fn render_json_gives_the_stats() {
+    let d = tmp("render-json");
+    let out = bin()
+        .args(["render", "surface", "--size", "32x24", "--json", "-o"])
+        .arg(d.join("s.png"))
+        .output()
+        .unwrap();
+    let s = json_stdout(&out);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.starts_with("rendered ") && err.lines().count() == 1, "{err}");
+    assert_eq!(
+        (s["scene"].as_str(), s["width"].as_u64(), s["height"].as_u64()),
+        (Some("surface"), Some(32), Some(24))
+    );
+    for key in ["setup_ms", "render_ms", "total_ms"] {
+        assert!(s[key].as_f64().unwrap() > 0.0, "{key}: {s}");
+    }
+    assert!(
+        s["mean_rgb"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|v| v.as_f64().unwrap() > 0.0),
+        "{s}"
+    );
+    assert!(
+        s["passes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|p| p["ms"].as_f64().unwrap() > 0.0),
+        "{s}"
+    );
+    assert!(s.get("frame").is_none(), "a still has no frame number: {s}");
+    // To a file: stdout empty, the file the same document's keys.
+    let out = bin()
+        .args(["render", "surface", "--size", "32x24", "-o"])
+        .arg(d.join("t.png"))
+        .arg("--json")
+        .arg(d.join("t.json"))
+        .output()
+        .unwrap();
+    assert!(out.status.success() && out.stdout.is_empty(), "{out:?}");
+    let f: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.join("t.json")).unwrap()).unwrap();
+    let keys = |v: &serde_json::Value| v.as_object().unwrap().keys().cloned().collect::<Vec<_>>();
+    assert_eq!(keys(&f), keys(&s));
+    // Frames: a row per frame, in order.
+    let out = bin()
+        .args(["render", "fig8a", "--size", "16x12", "--frames", "0..2", "--json", "-o"])
+        .arg(d.join("f_{}.png"))
+        .output()
+        .unwrap();
+    let rows = json_stdout(&out);
+    let rows = rows.as_array().unwrap();
+    assert_eq!(
+        rows.iter().map(|r| r["frame"].as_u64().unwrap()).collect::<Vec<_>>(),
+        [0, 1]
+    );
+    assert!(
+        rows.iter()
+            .all(|r| r["render_ms"].as_f64().unwrap() > 0.0 && r["width"] == 16),
+        "{rows:?}"
+    );
+    assert!(d.join("f_0.png").exists() && d.join("f_1.png").exists());
+}
+
+/// `diff --json`: stdout is the figures as numbers, non-finite ones `null` (identical images:
+/// PSNR ∞); past `--threshold` the JSON is still printed and the command exits 1; `--json FILE`
+/// writes the file and prints the line as before.
+#[test]
+fn diff_json_gives_the_figures_as_numbers() {
+    let d = tmp("diff-json");
+    let mut a = waterlight::output::Image::new(4, 2);
+    a.set(1, 1, [1.0, 2.0, 3.0]);
+    let mut b = a.clone();
+    b.set(0, 0, [0.5, 0.5, 0.5]);
+    waterlight::output::write_exr(&d.join("a.exr"), &a).unwrap();
+    waterlight::output::write_exr(&d.join("b.exr"), &b).unwrap();
+    let diff = |x: &str, y: &str, extra: &[&str]| {
+        bin()
+            .arg("diff")
+            .arg(d.join(x))
+            .arg(d.join(y))
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let same = json_stdout(&diff("a.exr", "a.exr", &["--json"]));
+    assert_eq!(same["relative_rmse"].as_f64(), Some(0.0), "{same}");
+    assert!(same["psnr_db"].is_null(), "an infinite PSNR is null: {same}");
+    let apart = json_stdout(&diff("a.exr", "b.exr", &["--json"]));
+    assert!(apart["relative_rmse"].as_f64().unwrap() > 0.0, "{apart}");
+    assert!(apart["psnr_db"].as_f64().unwrap().is_finite(), "{apart}");
+    assert_eq!(apart["max_abs_error"].as_f64(), Some(0.5), "{apart}");
+    assert_eq!(apart["mean_b"].as_array().unwrap().len(), 3, "{apart}");
+    assert!(apart["b"].as_str().unwrap().ends_with("b.exr"), "{apart}");
+    // Past the threshold: the figures on stdout, the failure on stderr, exit 1.
+    let failed = diff("a.exr", "b.exr", &["--threshold", "0.01", "--json", "-"]);
+    assert_eq!(failed.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&failed.stdout).unwrap();
+    assert_eq!(v["relative_rmse"], apart["relative_rmse"]);
+    assert!(String::from_utf8_lossy(&failed.stderr).contains("exceeds --threshold"));
+    // To a file: the line on stdout as without --json.
+    let out = diff("a.exr", "b.exr", &["--json", d.join("d.json").to_str().unwrap()]);
+    assert!(out.status.success() && String::from_utf8_lossy(&out.stdout).contains("relative RMSE"));
+    let f: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.join("d.json")).unwrap()).unwrap();
+    assert_eq!(f["relative_rmse"], apart["relative_rmse"]);
+}
+
+/// `validate --json`: stdout is the difference's figures with the scene, size, backend and
+/// times, as numbers; the summary line goes to stderr.
+#[test]
+fn validate_json_gives_scene_times_and_figures() {
+    let out = bin()
+        .args(["validate", "surface", "--size", "16x12", "--json"])
+        .output()
+        .unwrap();
+    let v = json_stdout(&out);
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("surface: GPU "),
+        "{out:?}"
+    );
+    assert_eq!(
+        (v["scene"].as_str(), v["width"].as_u64(), v["height"].as_u64()),
+        (Some("surface"), Some(16), Some(12))
+    );
+    assert!(v["backend"] == "egl" || v["backend"] == "osmesa", "{v}");
+    for key in ["gpu_ms", "reference_ms", "relative_rmse", "max_abs_error", "psnr_db"] {
+        assert!(v[key].as_f64().unwrap() > 0.0, "{key}: {v}");
+    }
+    assert!(v["relative_rmse"].as_f64().unwrap() < 0.5, "{v}");
+}
+
+/// `bench --json`: stdout is the rows, the table goes to stderr with its pass columns aligned;
+/// the error figures are numbers (§4's breakdown of a small under-water scene).
+#[test]
+fn bench_json_gives_the_error_figures_as_numbers() {
+    let scene = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/underwater_flat_small.toml");
+    let out = bin()
+        .arg("bench")
+        .arg(&scene)
+        .args(["--runs", "1", "--reference-size", "16x12", "--json"])
+        .output()
+        .unwrap();
+    let rows = json_stdout(&out);
+    let r = &rows[0]["reference"];
+    assert_eq!(rows[0]["preset"], "flat");
+    assert!(r["relative_rmse"].as_f64().unwrap() < 0.1, "{r}");
+    let errors = r["errors"].as_array().unwrap();
+    let kinds: Vec<&str> = errors.iter().map(|e| e["figure"].as_str().unwrap()).collect();
+    assert_eq!(
+        kinds,
+        ["part", "part", "part", "caustics_box_filtered", "footprints_matched"]
+    );
+    for e in &errors[..4] {
+        let (share, of_part) = (e["share_of_image"].as_f64().unwrap(), e["of_part"].as_f64().unwrap());
+        assert!((0.0..0.1).contains(&share) && share <= of_part + 1e-12, "{e}");
+    }
+    assert!(errors[4]["relative_error"].as_f64().unwrap() < 0.1, "{}", errors[4]);
+    assert!(errors[3]["supersample"].as_u64().unwrap() > 1);
+    // The table on stderr: the figures' lines, and the pass rows' medians ending in one column.
+    let table = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        table.contains("caustics (point-sampled): ") && table.contains("GPU method: median"),
+        "{table}"
+    );
+    let ends: Vec<usize> = table
+        .lines()
+        .filter(|l| l.starts_with("    ") && !l.contains('%'))
+        .filter_map(|l| l.find(" ms").map(|at| l[..at].chars().count()))
+        .collect();
+    assert!(
+        ends.len() >= 10 && ends.iter().all(|&e| e == ends[0]),
+        "{ends:?}\n{table}"
+    );
+}
+
+/// `--json FILE` is an output like the others: it must end in .json, differ from every other
+/// output and have a folder, checked before any work; nothing is written and stdout stays empty.
+#[test]
+fn json_files_are_checked_like_outputs() {
+    let d = tmp("json-outputs");
+    let p = |n: &str| d.join(n).display().to_string();
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            vec![
+                "render".into(),
+                "surface".into(),
+                "-o".into(),
+                p("a.png"),
+                "--json".into(),
+                p("a.png"),
+            ],
+            "--json",
+        ),
+        (
+            vec![
+                "render".into(),
+                "surface".into(),
+                "-o".into(),
+                p("b.png"),
+                "--stats".into(),
+                p("b.json"),
+                "--json".into(),
+                p("b.json"),
+            ],
+            "two outputs",
+        ),
+        (vec!["list".into(), "--json".into(), p("l.txt")], ".json"),
+        (
+            vec!["info".into(), "--json".into(), p("nosuch/i.json")],
+            "does not exist",
+        ),
+        (
+            vec!["diff".into(), p("x.exr"), p("y.exr"), "--json".into(), p("x.png")],
+            "--json alone",
+        ),
+        (
+            vec!["validate".into(), "surface".into(), "--json".into(), p("v.exr")],
+            "--json",
+        ),
+        (
+            vec!["bench".into(), "fig3a".into(), "--json".into(), p("b.png")],
+            "--json",
+        ),
+        (
+            vec!["converge".into(), "fig3a".into(), "--json".into(), p("c.exr")],
+            "--json",
+        ),
+    ];
+    for (args, expect) in cases {
+        let out = bin().args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(expect), "{args:?}: {err}");
+        assert!(
+            out.stdout.is_empty(),
+            "{args:?}: {:?}",
+            String::from_utf8_lossy(&out.stdout)
+        );
+        let left: Vec<_> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name()).collect();
+        assert!(left.is_empty(), "{args:?} left {left:?}");
+    }
+    // A well-named file is written, the usual text still on stdout.
+    let out = bin().args(["list", "--json"]).arg(d.join("l.json")).output().unwrap();
+    assert!(out.status.success() && String::from_utf8_lossy(&out.stdout).starts_with("surface "));
+    let rows: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.join("l.json")).unwrap()).unwrap();
+    assert_eq!(rows[0]["name"], "surface");
+}

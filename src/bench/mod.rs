@@ -16,7 +16,7 @@ mod convergence;
 mod errors;
 
 pub use convergence::{convergence, ConvergenceRow};
-pub use errors::{comparison_times, error_breakdown};
+pub use errors::{comparison_times, error_breakdown, ErrorFigure, KindError};
 
 /// The thesis's reported time for a figure, seconds, and the machine it ran on.
 pub fn thesis_time(name: &str) -> Option<(f64, &'static str)> {
@@ -78,9 +78,50 @@ pub struct ReferenceRun {
     pub speedup: f64,
     /// GPU vs reference at the reference's size.
     pub relative_rmse: f64,
-    /// The error by part and against the matched comparisons ([`error_breakdown`]), one line
+    /// The error by part and against the matched comparisons ([`error_breakdown`]), a figure
     /// each.
-    pub error_lines: Vec<String>,
+    pub errors: Vec<ErrorFigure>,
+    /// §5: the reference at the matched comparison's settings, timed (none for the others).
+    pub comparison_reference: Option<ComparisonReferenceTime>,
+}
+
+/// §5's reference at the settings the matched comparison validates against, timed at the full
+/// size ([`ReferenceRun::comparison_reference`]).
+#[derive(Clone, Debug, Serialize)]
+pub struct ComparisonReferenceTime {
+    /// The image's width, pixels.
+    pub width: usize,
+    /// The image's height, pixels.
+    pub height: usize,
+    /// The whole reference, seconds.
+    pub seconds: f64,
+    /// Of which the objects' caustics, seconds.
+    pub objects_seconds: f64,
+    /// The objects' caustics' rays a square metre.
+    pub rays_per_m2: f32,
+    /// Their density-estimation radius, millimetres.
+    pub radius_mm: f32,
+    /// The image's rays a square metre.
+    pub image_rays_per_m2: f32,
+    /// Its time over the GPU's median.
+    pub speedup: f64,
+}
+
+impl std::fmt::Display for ComparisonReferenceTime {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "reference at the comparison's settings, {}×{}: {:.1} s ({:.1} s the objects' caustics at {:.1e} rays/m², r = {} mm; the image at {:.0e} rays/m²): GPU is {:.0}× faster",
+            self.width,
+            self.height,
+            self.seconds,
+            self.objects_seconds,
+            self.rays_per_m2,
+            self.radius_mm,
+            self.image_rays_per_m2,
+            self.speedup
+        )
+    }
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -235,17 +276,19 @@ fn reference_run(
     let ms_measured = t0.elapsed().as_secs_f64() * 1e3;
     let d = compare(&gpu_small.image, &reference)?;
     let scale = (scene.image.width * scene.image.height) as f64 / (reference_size.0 * reference_size.1) as f64;
-    let mut error_lines = error_breakdown(ctx, &small, &reference_spectral)?;
-    if scene.pipeline == PipelineKind::SurfaceCaustics {
-        error_lines.push(validation_reference_time(scene, gpu_median_ms)?);
-    }
+    let errors = error_breakdown(ctx, &small, &reference_spectral)?;
+    let comparison_reference = match scene.pipeline {
+        PipelineKind::SurfaceCaustics => Some(validation_reference_time(scene, gpu_median_ms)?),
+        _ => None,
+    };
     Ok(ReferenceRun {
         size: [reference_size.0, reference_size.1],
         ms_measured,
         ms_full: ms_measured * scale,
         speedup: ms_measured * scale / gpu_median_ms,
         relative_rmse: d.relative_rmse,
-        error_lines,
+        errors,
+        comparison_reference,
     })
 }
 
@@ -253,7 +296,7 @@ fn reference_run(
 /// ([`crate::reference::surface_caustics::MatchedSettings`]), timed at the full size — what a
 /// reference good to the 3% the GPU is held to costs, against the default reference's blur of
 /// 1.8 cm.
-fn validation_reference_time(scene: &Scene, gpu_median_ms: f64) -> Result<String, crate::Error> {
+fn validation_reference_time(scene: &Scene, gpu_median_ms: f64) -> Result<ComparisonReferenceTime, crate::Error> {
     use crate::reference::surface_caustics::{caustic_view, render_with, MatchedSettings};
     let set = MatchedSettings::default();
     let mut s = scene.clone();
@@ -263,15 +306,16 @@ fn validation_reference_time(scene: &Scene, gpu_median_ms: f64) -> Result<String
     let objects = t0.elapsed().as_secs_f64();
     render_with(&s, set.image_reference, false)?;
     let all = t0.elapsed().as_secs_f64();
-    Ok(format!(
-        "reference at the comparison's settings, {}×{}: {all:.1} s ({objects:.1} s the objects' caustics at {:.1e} rays/m², r = {} mm; the image at {:.0e} rays/m²): GPU is {:.0}× faster",
-        s.image.width,
-        s.image.height,
-        set.reference.rays_per_m2,
-        set.reference.radius() * 1e3,
-        set.image_reference.rays_per_m2,
-        all * 1e3 / gpu_median_ms
-    ))
+    Ok(ComparisonReferenceTime {
+        width: s.image.width,
+        height: s.image.height,
+        seconds: all,
+        objects_seconds: objects,
+        rays_per_m2: set.reference.rays_per_m2,
+        radius_mm: set.reference.radius() * 1e3,
+        image_rays_per_m2: set.image_reference.rays_per_m2,
+        speedup: all * 1e3 / gpu_median_ms,
+    })
 }
 
 impl std::fmt::Display for BenchRow {
@@ -300,19 +344,36 @@ impl std::fmt::Display for BenchRow {
             "  profiled (each pass waited for, CPU work in line): median {:.1} ms, by pass:",
             self.profiled_median_ms
         )?;
-        if self.passes.iter().any(|p| p.counts.is_some()) {
-            writeln!(
-                f,
-                "    {:<52} {:>12} {:>11} {:>13}",
-                "pass", "median", "primitives", "FS lanes"
-            )?;
-        }
-        for p in &self.passes {
-            write!(f, "    {:<52} {:9.1} ms", p.name, p.ms)?;
-            match p.counts {
-                Some(c) => writeln!(f, " {:>11} {:>13}", c.primitives, c.fragments)?,
-                None => writeln!(f)?,
-            }
+        // The pass table: each column as wide as its widest cell (the header's included).
+        let rows: Vec<[String; 4]> = self
+            .passes
+            .iter()
+            .map(|p| {
+                let (prims, lanes) = match p.counts {
+                    Some(c) => (c.primitives.to_string(), c.fragments.to_string()),
+                    None => (String::new(), String::new()),
+                };
+                [p.name.clone(), format!("{:.1} ms", p.ms), prims, lanes]
+            })
+            .collect();
+        let header = ["pass", "median", "primitives", "FS lanes"].map(String::from);
+        let counted = self.passes.iter().any(|p| p.counts.is_some());
+        let shown: Vec<&[String; 4]> = counted.then_some(&header).into_iter().chain(&rows).collect();
+        let width = |c: usize| shown.iter().map(|r| r[c].chars().count()).max().unwrap_or(0);
+        let w = [width(0), width(1), width(2), width(3)];
+        for r in &shown {
+            let line = format!(
+                "    {:<w0$}  {:>w1$}  {:>w2$}  {:>w3$}",
+                r[0],
+                r[1],
+                r[2],
+                r[3],
+                w0 = w[0],
+                w1 = w[1],
+                w2 = w[2],
+                w3 = w[3]
+            );
+            writeln!(f, "{}", line.trim_end())?;
         }
         if let Some(r) = &self.reference {
             if r.size == [self.width, self.height] {
@@ -344,8 +405,17 @@ impl std::fmt::Display for BenchRow {
                 r.size[1],
                 r.relative_rmse * 100.0
             )?;
-            for l in &r.error_lines {
-                writeln!(f, "    {l}")?;
+            // §5's figures at several times say which.
+            let mut times: Vec<f32> = r.errors.iter().filter_map(ErrorFigure::time_s).collect();
+            times.dedup();
+            for e in &r.errors {
+                match e.time_s() {
+                    Some(t) if times.len() > 1 => writeln!(f, "    t = {t:.1} s: {e}")?,
+                    _ => writeln!(f, "    {e}")?,
+                }
+            }
+            if let Some(c) = &r.comparison_reference {
+                writeln!(f, "    {c}")?;
             }
         }
         if let (Some(t), Some(m), Some(r)) = (self.thesis_s, self.thesis_machine, self.ratio_to_thesis) {

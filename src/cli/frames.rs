@@ -79,15 +79,26 @@ pub fn frame_path(pattern: &Path, k: usize) -> Result<PathBuf, Error> {
     Ok(PathBuf::from(format!("{}{}{}", &s[..start], num, &s[end + 1..])))
 }
 
+/// One frame's figures for `--stats`/`--json` (a [`super::Stats`] row each).
+struct FrameFigures {
+    frame: usize,
+    passes: Vec<crate::kit::PassTime>,
+    mean_rgb: [f32; 3],
+    setup_ms: f64,
+    render_ms: f64,
+    total_ms: f64,
+}
+
 /// `render --frames`: the shard's frames of an animated scene (`[animation]`), each written
-/// whole, by one pipeline given each frame's scene in turn (its programs compiled once).
+/// whole, by one pipeline given each frame's scene in turn (its programs compiled once). With
+/// `--stats` or `--json`, the statistics as an array with a row per frame, written after the
+/// last frame.
 pub(super) fn render_frames(
     scene: &Scene,
     (backend, profile): (crate::gl::BackendChoice, crate::gl::Profile),
-    range: std::ops::Range<usize>,
-    shard: (usize, usize),
-    output: &Path,
-    exr: Option<&Path>,
+    (range, shard): (std::ops::Range<usize>, (usize, usize)),
+    (output, exr): (&Path, Option<&Path>),
+    (stats, json): (Option<&Path>, Option<&super::JsonOut>),
 ) -> Result<(), Error> {
     if scene.animation.is_none() {
         return Err(Error::Usage(format!(
@@ -124,7 +135,11 @@ pub(super) fn render_frames(
     }
     Pipeline::check(scene)?;
     let mut anim = crate::surface_caustics::animate::Animation::new(scene)?;
+    let t_setup = Instant::now();
     let ctx = Context::new_with(backend, profile)?;
+    // The statistics' per-pass times need each pass timed to its end, as for a still.
+    let figures_wanted = stats.is_some() || json.is_some();
+    ctx.set_profiling(figures_wanted);
     let first = anim.scene_at(*list.first().unwrap_or(&0))?;
     // Built once from the first frame's scene and given each frame's scene after it, keeping
     // its compiled programs. §5's pipeline is built from the already animated scene, not
@@ -144,7 +159,10 @@ pub(super) fn render_frames(
     bar.set_message(format!("{} shard {}/{}", scene.name, shard.0, shard.1));
     let display = scene.image.display();
     let t0 = Instant::now();
+    let mut figures = Vec::new();
     for &k in &list {
+        // The first frame's setup is the context's and the pipeline's; the others' their scene's.
+        let t_frame = if k == list[0] { t_setup } else { Instant::now() };
         if k != list[0] {
             let s = anim.scene_at(k)?;
             match &mut pipeline {
@@ -152,14 +170,56 @@ pub(super) fn render_frames(
                 p => p.set_scene(&ctx, &s)?,
             }
         }
-        let image = pipeline.render(&ctx, &RenderOptions::default())?.image;
-        output::write_png(&frame_path(output, k)?, &image, &display)?;
+        let setup_ms = t_frame.elapsed().as_secs_f64() * 1e3;
+        let t_render = Instant::now();
+        let r = pipeline.render(&ctx, &RenderOptions::default())?;
+        let render_ms = t_render.elapsed().as_secs_f64() * 1e3;
+        output::write_png(&frame_path(output, k)?, &r.image, &display)?;
         if let Some(e) = exr {
-            output::write_exr(&frame_path(e, k)?, &image)?;
+            output::write_exr(&frame_path(e, k)?, &r.image)?;
+        }
+        if figures_wanted {
+            figures.push(FrameFigures {
+                frame: k,
+                mean_rgb: r.image.mean(),
+                passes: r.timings,
+                setup_ms,
+                render_ms,
+                total_ms: t_frame.elapsed().as_secs_f64() * 1e3,
+            });
         }
         bar.inc(1);
     }
     bar.finish_and_clear();
+    if figures_wanted {
+        let i = ctx.info();
+        let rows: Vec<super::Stats> = figures
+            .iter()
+            .map(|f| super::Stats {
+                frame: Some(f.frame),
+                scene: &scene.name,
+                width: scene.image.width,
+                height: scene.image.height,
+                bands: &scene.bands.centres,
+                backend: i.backend,
+                profile: i.profile,
+                display: &i.display,
+                renderer: &i.renderer,
+                gl_version: &i.version,
+                passes: &f.passes,
+                mean_rgb: f.mean_rgb,
+                setup_ms: f.setup_ms,
+                render_ms: f.render_ms,
+                total_ms: f.total_ms,
+            })
+            .collect();
+        if let Some(p) = stats {
+            output::write_json(p, &rows)?;
+        }
+        if let Some(j) = json {
+            j.write(&rows)?;
+        }
+    }
     eprintln!(
         "rendered {} frames of `{}` (shard {}/{}) on {} in {:.1} s → {}",
         list.len(),

@@ -6,6 +6,7 @@ use serde::Serialize;
 
 use crate::gl::{BackendChoice, Profile};
 use crate::kit::PassTime;
+use crate::output;
 use crate::scene::Scene;
 use crate::sea_colour::Scattering;
 use crate::Error;
@@ -42,7 +43,12 @@ pub struct SceneArgs {
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// List the presets.
-    List,
+    List {
+        /// The presets as a JSON array of {name, description, pipeline, size}: on stdout with
+        /// `--json` alone or `--json -` (stdout then holds nothing else), or to FILE (.json).
+        #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-", value_parser = parse_json_out)]
+        json: Option<JsonOut>,
+    },
     /// Show the GL backend, renderer, version and limits.
     Info {
         /// The headless backend: auto (EGL, then OSMesa), egl or osmesa.
@@ -51,6 +57,10 @@ pub enum Command {
         /// The OpenGL profile: core33 (desktop GL 3.3+ core) or es30 (OpenGL ES 3.0, EGL only).
         #[arg(long, value_enum, default_value_t = Profile::Core33)]
         profile: Profile,
+        /// All of it as one JSON object: on stdout with `--json` alone or `--json -` (stdout then
+        /// holds nothing else), or to FILE (.json).
+        #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-", value_parser = parse_json_out)]
+        json: Option<JsonOut>,
     },
     /// Render a scene with the GPU method.
     Render(RenderArgs),
@@ -94,9 +104,11 @@ pub enum Command {
         /// The OpenGL profile: core33 (desktop GL 3.3+ core) or es30 (OpenGL ES 3.0, EGL only).
         #[arg(long, value_enum, default_value_t = Profile::Core33)]
         profile: Profile,
-        /// Also write the rows as JSON.
-        #[arg(long)]
-        json: Option<PathBuf>,
+        /// The rows as a JSON array, the error figures as numbers: on stdout with `--json`
+        /// alone or `--json -` (the table then goes to stderr), or to FILE (.json) beside the
+        /// table on stdout.
+        #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-", value_parser = parse_json_out)]
+        json: Option<JsonOut>,
     },
     /// Render GPU and reference, print their difference, write GPU | reference | difference.
     Validate {
@@ -117,6 +129,11 @@ pub enum Command {
         /// The OpenGL profile: core33 (desktop GL 3.3+ core) or es30 (OpenGL ES 3.0, EGL only).
         #[arg(long, value_enum, default_value_t = Profile::Core33)]
         profile: Profile,
+        /// The difference's figures, scene, size, backend and times as one JSON object: on
+        /// stdout with `--json` alone or `--json -` (the summary line then goes to stderr), or
+        /// to FILE (.json).
+        #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-", value_parser = parse_json_out)]
+        json: Option<JsonOut>,
     },
     /// §3: GPU vs reference as sample planes, directions and the map grid are refined.
     Converge {
@@ -128,9 +145,10 @@ pub enum Command {
         /// The OpenGL profile: core33 (desktop GL 3.3+ core) or es30 (OpenGL ES 3.0, EGL only).
         #[arg(long, value_enum, default_value_t = Profile::Core33)]
         profile: Profile,
-        /// Also write the convergence rows as JSON.
-        #[arg(long)]
-        json: Option<PathBuf>,
+        /// The convergence rows as a JSON array: on stdout with `--json` alone or `--json -`
+        /// (the table then goes to stderr), or to FILE (.json) beside the table on stdout.
+        #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-", value_parser = parse_json_out)]
+        json: Option<JsonOut>,
     },
     /// Compare two EXR images: relative RMSE, max error, PSNR (b is the reference).
     Diff {
@@ -144,6 +162,10 @@ pub enum Command {
         /// Exit 1 when A's relative RMSE against B exceeds this.
         #[arg(long, value_name = "X", value_parser = parse_threshold)]
         threshold: Option<f64>,
+        /// The figures as one JSON object (numbers; non-finite ones null): on stdout with
+        /// `--json` alone or `--json -` (stdout then holds nothing else), or to FILE (.json).
+        #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-", value_parser = parse_json_out)]
+        json: Option<JsonOut>,
     },
 }
 
@@ -162,6 +184,10 @@ pub struct RenderArgs {
     /// JSON statistics: scene, size, backend, renderer, per-pass milliseconds, total.
     #[arg(long)]
     pub stats: Option<PathBuf>,
+    /// The statistics of --stats as JSON on stdout with `--json` alone or `--json -` (stdout
+    /// then holds nothing else), or to FILE (.json); with --frames an array, a row per frame.
+    #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-", value_parser = parse_json_out)]
+    pub json: Option<JsonOut>,
     /// The headless backend: auto (EGL, then OSMesa), egl or osmesa.
     #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
     pub backend: BackendChoice,
@@ -189,6 +215,65 @@ pub struct RenderArgs {
     /// the same files a single run would.
     #[arg(long, value_name = "i/n", value_parser = frames::parse_shard, requires = "frames")]
     pub shard: Option<(usize, usize)>,
+}
+
+/// Where `--json` sends its document.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum JsonOut {
+    /// stdout (`--json` alone, or `--json -`): one JSON document and nothing else there.
+    Stdout,
+    /// A file, written whole ([`output::write_json`]).
+    File(PathBuf),
+}
+
+fn parse_json_out(s: &str) -> Result<JsonOut, String> {
+    Ok(match s {
+        "-" => JsonOut::Stdout,
+        _ => JsonOut::File(PathBuf::from(s)),
+    })
+}
+
+impl JsonOut {
+    /// The file it writes, if it writes one (for the checks of the outputs' names and folders).
+    pub fn file(&self) -> Option<&PathBuf> {
+        match self {
+            JsonOut::Stdout => None,
+            JsonOut::File(p) => Some(p),
+        }
+    }
+
+    /// Whether the document goes to stdout (human-readable text then goes to stderr).
+    pub fn is_stdout(&self) -> bool {
+        *self == JsonOut::Stdout
+    }
+
+    /// Writes `value` where it goes: on stdout, or to the file atomically.
+    pub fn write<T: Serialize + ?Sized>(&self, value: &T) -> Result<(), Error> {
+        match self {
+            JsonOut::Stdout => output::print_json(value)?,
+            JsonOut::File(p) => output::write_json(p, value)?,
+        }
+        Ok(())
+    }
+}
+
+/// The file of an optional `--json`.
+fn json_file(json: Option<&JsonOut>) -> Option<&PathBuf> {
+    json.and_then(JsonOut::file)
+}
+
+/// Whether an optional `--json` goes to stdout.
+fn json_on_stdout(json: Option<&JsonOut>) -> bool {
+    json.is_some_and(JsonOut::is_stdout)
+}
+
+/// Prints a command's human-readable text: on stdout, or on stderr when `--json` has stdout.
+fn human(json: Option<&JsonOut>, text: &str) {
+    if json_on_stdout(json) {
+        eprintln!("{text}");
+    } else {
+        println!("{text}");
+    }
 }
 
 fn parse_threshold(s: &str) -> Result<f64, String> {
@@ -242,9 +327,12 @@ impl SceneArgs {
     }
 }
 
-/// The statistics written by `render --stats`.
+/// The statistics written by `render --stats` and `--json` (with `--frames`, one a frame).
 #[derive(Serialize)]
 pub struct Stats<'a> {
+    /// The frame's number (`--frames` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub frame: Option<usize>,
     pub scene: &'a str,
     pub width: usize,
     pub height: usize,
@@ -270,9 +358,10 @@ fn check_formats(outputs: &[(Option<&PathBuf>, &str, &str)]) -> Result<(), Error
         let Some(p) = p else { continue };
         let found = p.extension().and_then(|e| e.to_str()).unwrap_or("");
         if !found.eq_ignore_ascii_case(ext) {
-            let other = match *ext {
-                "png" => " (an EXR goes to --exr)",
-                "exr" => " (a PNG goes to -o/--output)",
+            let other = match (*ext, *flag) {
+                ("png", _) => " (an EXR goes to --exr)",
+                ("exr", _) => " (a PNG goes to -o/--output)",
+                ("json", "--json") => " (--json alone, or --json -, prints it on stdout)",
                 _ => "",
             };
             return Err(Error::Usage(format!(

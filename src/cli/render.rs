@@ -2,7 +2,7 @@
 //! [`super::frames::render_frames`]), with its EXR, statistics, pass trace and dumps.
 use std::time::Instant;
 
-use super::{check_formats, check_outputs, RenderArgs, Stats};
+use super::{check_formats, check_outputs, json_file, RenderArgs, Stats};
 use crate::gl::Context;
 use crate::output;
 use crate::pipeline::{Pipeline, RenderOptions};
@@ -15,6 +15,7 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
         output,
         exr,
         stats,
+        json,
         backend,
         profile,
         trace_passes,
@@ -29,19 +30,26 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
         (Some(&output), "png", "-o/--output"),
         (exr.as_ref(), "exr", "--exr"),
         (stats.as_ref(), "json", "--stats"),
+        (json_file(json.as_ref()), "json", "--json"),
         (trace_passes.as_ref(), "txt", "--trace-passes"),
     ])?;
     if let Some(range) = frames {
+        check_outputs(&[stats.as_ref(), json_file(json.as_ref())])?;
         return super::frames::render_frames(
             &scene,
             (backend, profile),
-            range,
-            shard.unwrap_or((0, 1)),
-            &output,
-            exr.as_deref(),
+            (range, shard.unwrap_or((0, 1))),
+            (&output, exr.as_deref()),
+            (stats.as_deref(), json.as_ref()),
         );
     }
-    check_outputs(&[Some(&output), exr.as_ref(), stats.as_ref(), trace_passes.as_ref()])?;
+    check_outputs(&[
+        Some(&output),
+        exr.as_ref(),
+        stats.as_ref(),
+        json_file(json.as_ref()),
+        trace_passes.as_ref(),
+    ])?;
     if let Some(d) = &dump_maps {
         if !d.is_dir() {
             return Err(Error::Usage(format!("--dump-maps {}: not a directory", d.display())));
@@ -65,7 +73,7 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
         ctx.enable_trace();
     }
     // The statistics' per-pass times need each pass timed to its end.
-    ctx.set_profiling(stats.is_some());
+    ctx.set_profiling(stats.is_some() || json.is_some());
     let pipeline = Pipeline::new(&ctx, &scene)?;
     let setup_ms = t0.elapsed().as_secs_f64() * 1e3;
     let t1 = Instant::now();
@@ -82,26 +90,28 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
         write_trace(&ctx, &scene, p)?;
     }
     let i = ctx.info();
+    let figures = Stats {
+        frame: None,
+        scene: &scene.name,
+        width: scene.image.width,
+        height: scene.image.height,
+        bands: &scene.bands.centres,
+        backend: i.backend,
+        profile: i.profile,
+        display: &i.display,
+        renderer: &i.renderer,
+        gl_version: &i.version,
+        passes: &r.timings,
+        mean_rgb: r.image.mean(),
+        setup_ms,
+        render_ms,
+        total_ms: t0.elapsed().as_secs_f64() * 1e3,
+    };
     if let Some(p) = &stats {
-        output::write_json(
-            p,
-            &Stats {
-                scene: &scene.name,
-                width: scene.image.width,
-                height: scene.image.height,
-                bands: &scene.bands.centres,
-                backend: i.backend,
-                profile: i.profile,
-                display: &i.display,
-                renderer: &i.renderer,
-                gl_version: &i.version,
-                passes: &r.timings,
-                mean_rgb: r.image.mean(),
-                setup_ms,
-                render_ms,
-                total_ms: t0.elapsed().as_secs_f64() * 1e3,
-            },
-        )?;
+        output::write_json(p, &figures)?;
+    }
+    if let Some(j) = &json {
+        j.write(&figures)?;
     }
     eprintln!(
         "rendered `{}` {}x{} on {} in {:.1} ms (setup {:.1} ms) → {}",

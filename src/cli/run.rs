@@ -9,18 +9,13 @@ use crate::Error;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use super::{check_formats, check_outputs, Cli, Command, SceneArgs};
+use super::{check_formats, check_outputs, json_file, json_on_stdout, Cli, Command, JsonOut, SceneArgs};
 
 /// Runs the command `cli` holds.
 pub fn run(cli: Cli) -> Result<(), Error> {
     match cli.command {
-        Command::List => {
-            for p in presets::PRESETS {
-                println!("{:<10} {}", p.name, presets::description(p));
-            }
-            Ok(())
-        }
-        Command::Info { backend, profile } => info(backend, profile),
+        Command::List { json } => list(json.as_ref()),
+        Command::Info { backend, profile, json } => info(backend, profile, json.as_ref()),
         Command::Render(args) => super::render::render(args),
         Command::Reference {
             scene,
@@ -37,7 +32,14 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             profile,
             scattering,
             threshold,
-        } => validate(&scene, scattering, output.as_ref(), (backend, profile), threshold),
+            json,
+        } => validate(
+            &scene,
+            scattering,
+            (output.as_ref(), json.as_ref()),
+            (backend, profile),
+            threshold,
+        ),
         Command::Bench {
             presets: names,
             runs,
@@ -64,38 +66,99 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             b,
             heatmap,
             threshold,
-        } => diff(&a, &b, heatmap.as_ref(), threshold),
+            json,
+        } => diff(&a, &b, (heatmap.as_ref(), json.as_ref()), threshold),
     }
 }
 
-/// `waterlight info`: the backend, renderer, version and limits.
-fn info(backend: BackendChoice, profile: Profile) -> Result<(), Error> {
+/// A preset as `list --json` gives it.
+#[derive(serde::Serialize)]
+struct PresetRow {
+    name: &'static str,
+    description: String,
+    pipeline: PipelineKind,
+    /// The image's width and height, pixels.
+    size: [usize; 2],
+}
+
+/// `waterlight list`: the presets, a line each or (`--json`) an array.
+fn list(json: Option<&JsonOut>) -> Result<(), Error> {
+    check_formats(&[(json_file(json), "json", "--json")])?;
+    check_outputs(&[json_file(json)])?;
+    if let Some(j) = json {
+        let rows = presets::PRESETS
+            .iter()
+            .map(|p| {
+                let scene = Scene::load(p.name)?;
+                Ok(PresetRow {
+                    name: p.name,
+                    description: presets::description(p),
+                    pipeline: scene.pipeline,
+                    size: [scene.image.width, scene.image.height],
+                })
+            })
+            .collect::<Result<Vec<_>, Error>>()?;
+        j.write(&rows)?;
+        if j.is_stdout() {
+            return Ok(());
+        }
+    }
+    for p in presets::PRESETS {
+        println!("{:<10} {}", p.name, presets::description(p));
+    }
+    Ok(())
+}
+
+/// `waterlight info`: the backend, renderer, version and limits, as aligned `key: value` lines
+/// or (`--json`) the whole [`crate::gl::GlInfo`].
+fn info(backend: BackendChoice, profile: Profile, json: Option<&JsonOut>) -> Result<(), Error> {
+    check_formats(&[(json_file(json), "json", "--json")])?;
+    check_outputs(&[json_file(json)])?;
     let ctx = Context::new_with(backend, profile)?;
     let i = ctx.info();
+    if let Some(j) = json {
+        j.write(i)?;
+        if j.is_stdout() {
+            return Ok(());
+        }
+    }
     // The backend as `--backend` spells it.
     let backend = serde_json::to_value(i.backend)
         .ok()
         .and_then(|v| v.as_str().map(str::to_string))
         .unwrap_or_else(|| format!("{:?}", i.backend));
-    println!("backend:          {backend} — {}", i.display);
-    println!("profile:          {}", i.profile.name());
-    println!("vendor:           {}", i.vendor);
-    println!("renderer:         {}", i.renderer);
-    println!("version:          {}", i.version);
-    println!("GLSL:             {}", i.glsl_version);
-    println!("max texture:      {}", i.max_texture_size);
-    println!("max renderbuffer: {}", i.max_renderbuffer_size);
-    println!("max viewport:     {}x{}", i.max_viewport[0], i.max_viewport[1]);
-    println!(
-        "colour attachments {} / draw buffers {}",
-        i.max_color_attachments, i.max_draw_buffers
-    );
-    println!("KHR_debug:        {}", i.khr_debug);
-    if !i.extensions_needed.is_empty() {
-        println!("extensions the passes need (all present):");
-        for (ext, why) in i.profile.required_extensions() {
-            println!("  {ext:<28} {why}");
-        }
+    let mut rows: Vec<(&str, String)> = vec![
+        ("backend", format!("{backend} — {}", i.display)),
+        ("profile", i.profile.name().to_string()),
+        ("vendor", i.vendor.clone()),
+        ("renderer", i.renderer.clone()),
+        ("version", i.version.clone()),
+        ("GLSL", i.glsl_version.clone()),
+        ("max texture", i.max_texture_size.to_string()),
+        ("max renderbuffer", i.max_renderbuffer_size.to_string()),
+        ("max viewport", format!("{}x{}", i.max_viewport[0], i.max_viewport[1])),
+        ("colour attachments", i.max_color_attachments.to_string()),
+        ("draw buffers", i.max_draw_buffers.to_string()),
+        ("KHR_debug", i.khr_debug.to_string()),
+        ("pipeline statistics", i.pipeline_statistics.to_string()),
+    ];
+    // The extensions the passes need (all present: the context checked them), a line each
+    // under the first one's key.
+    let needed = i.profile.required_extensions();
+    let ext_width = needed.iter().map(|(e, _)| e.chars().count()).max().unwrap_or(0);
+    for (k, (ext, why)) in needed.iter().enumerate() {
+        let key = if k == 0 { "extensions needed" } else { "" };
+        rows.push((key, format!("{ext:<ext_width$}  {why}")));
+    }
+    // The values start one column past the longest key and its colon.
+    let width = rows.iter().map(|(k, _)| k.chars().count()).max().unwrap_or(0) + 2;
+    for (key, value) in &rows {
+        let key = if key.is_empty() {
+            String::new()
+        } else {
+            format!("{key}:")
+        };
+        println!("{key:<width$}{value}");
     }
     Ok(())
 }
@@ -168,17 +231,32 @@ fn reference(
     Ok(())
 }
 
+/// What `validate --json` gives: the run and the difference's figures.
+#[derive(serde::Serialize)]
+struct ValidateJson<'a> {
+    scene: &'a str,
+    width: usize,
+    height: usize,
+    backend: crate::gl::BackendKind,
+    profile: Profile,
+    renderer: &'a str,
+    gpu_ms: f64,
+    reference_ms: f64,
+    #[serde(flatten)]
+    difference: output::DiffStats,
+}
+
 /// `waterlight validate`: GPU and reference, their difference, and GPU | reference | heat map.
 fn validate(
     scene: &SceneArgs,
     scattering: Scattering,
-    output: Option<&PathBuf>,
+    (output, json): (Option<&PathBuf>, Option<&JsonOut>),
     (backend, profile): (BackendChoice, Profile),
     threshold: Option<f64>,
 ) -> Result<(), Error> {
     let scene = scene.load()?;
-    check_formats(&[(output, "png", "-o/--output")])?;
-    check_outputs(&[output])?;
+    check_formats(&[(output, "png", "-o/--output"), (json_file(json), "json", "--json")])?;
+    check_outputs(&[output, json_file(json)])?;
     let ctx = Context::new_with(backend, profile)?;
     let opts = RenderOptions {
         scattering,
@@ -192,15 +270,32 @@ fn validate(
     let (reference, _) = crate::reference::render(&scene, scattering, true)?;
     let ref_ms = t1.elapsed().as_secs_f64() * 1e3;
     let d = output::compare(&gpu.image, &reference)?;
-    println!(
-        "{}: GPU {:.1} ms, reference {:.1} ms ({:.0}×): {d}",
-        scene.name,
-        gpu_ms,
-        ref_ms,
-        ref_ms / gpu_ms
+    super::human(
+        json,
+        &format!(
+            "{}: GPU {:.1} ms, reference {:.1} ms ({:.0}×): {d}",
+            scene.name,
+            gpu_ms,
+            ref_ms,
+            ref_ms / gpu_ms
+        ),
     );
     if let Some(p) = output {
         write_side_by_side(p, &gpu.image, &reference, &scene.image.display())?;
+    }
+    if let Some(j) = json {
+        let i = ctx.info();
+        j.write(&ValidateJson {
+            scene: &scene.name,
+            width: scene.image.width,
+            height: scene.image.height,
+            backend: i.backend,
+            profile: i.profile,
+            renderer: &i.renderer,
+            gpu_ms,
+            reference_ms: ref_ms,
+            difference: d,
+        })?;
     }
     super::check_threshold(
         &format!("`{}`: the GPU image against the reference", scene.name),
@@ -215,10 +310,10 @@ fn bench(
     runs: usize,
     reference_size: Option<(usize, usize)>,
     (backend, profile): (BackendChoice, Profile),
-    json: Option<&PathBuf>,
+    json: Option<&JsonOut>,
 ) -> Result<(), Error> {
-    check_formats(&[(json, "json", "--json")])?;
-    check_outputs(&[json])?;
+    check_formats(&[(json_file(json), "json", "--json")])?;
+    check_outputs(&[json_file(json)])?;
     let names: Vec<String> = if names.is_empty() {
         presets::names()
             .into_iter()
@@ -233,11 +328,11 @@ fn bench(
     for n in &names {
         let scene = Scene::load(n)?;
         let row = crate::bench::bench(&ctx, &scene, runs, reference_size)?;
-        println!("{row}");
+        super::human(json, &row.to_string());
         rows.push(row);
     }
-    if let Some(p) = json {
-        output::write_json(p, &rows)?;
+    if let Some(j) = json {
+        j.write(&rows)?;
     }
     Ok(())
 }
@@ -247,11 +342,11 @@ fn bench(
 fn converge(
     scene: &SceneArgs,
     (backend, profile): (BackendChoice, Profile),
-    json: Option<&PathBuf>,
+    json: Option<&JsonOut>,
 ) -> Result<(), Error> {
     let scene = scene.load()?;
-    check_formats(&[(json, "json", "--json")])?;
-    check_outputs(&[json])?;
+    check_formats(&[(json_file(json), "json", "--json")])?;
+    check_outputs(&[json_file(json)])?;
     if scene.pipeline != PipelineKind::SeaColour {
         return Err(Error::Usage("converge is for sea-colour (§3) scenes".into()));
     }
@@ -270,7 +365,7 @@ fn converge(
         (24, 4, 8, 4),
     ];
     let (rows, ref_ms) = crate::bench::convergence(&ctx, &scene, &settings)?;
-    println!(
+    let mut table = format!(
         "{} at {}x{}; reference {:.1} s\n{:>6} {:>8} {:>9} {:>6} {:>10} {:>12} {:>16}",
         scene.name,
         scene.image.width,
@@ -285,8 +380,8 @@ fn converge(
         "scattered RMSE"
     );
     for r in &rows {
-        println!(
-            "{:>6} {:>8.2} {:>9} {:>6} {:>10.1} {:>11.2}% {:>15.2}%",
+        table += &format!(
+            "\n{:>6} {:>8.2} {:>9} {:>6} {:>10.1} {:>11.2}% {:>15.2}%",
             r.planes,
             r.spacing,
             format!("{}x{}", r.n_theta, r.n_phi),
@@ -296,8 +391,9 @@ fn converge(
             r.scattered_relative_rmse * 100.0
         );
     }
-    if let Some(p) = json {
-        output::write_json(p, &rows)?;
+    super::human(json, &table);
+    if let Some(j) = json {
+        j.write(&rows)?;
     }
     Ok(())
 }
@@ -318,15 +414,34 @@ fn read_image(path: &Path) -> Result<Image, Error> {
     }
 }
 
+/// What `diff --json` gives: the images compared and the figures.
+#[derive(serde::Serialize)]
+struct DiffJson<'a> {
+    a: &'a Path,
+    b: &'a Path,
+    #[serde(flatten)]
+    difference: output::DiffStats,
+}
+
 /// `waterlight diff`: the error statistics of image `a` against image `b` (EXR or PNG), a heat
 /// map, and a failure past `threshold`.
-fn diff(a: &Path, b: &Path, heatmap: Option<&PathBuf>, threshold: Option<f64>) -> Result<(), Error> {
-    check_formats(&[(heatmap, "png", "--heatmap")])?;
-    check_outputs(&[heatmap])?;
+fn diff(
+    a: &Path,
+    b: &Path,
+    (heatmap, json): (Option<&PathBuf>, Option<&JsonOut>),
+    threshold: Option<f64>,
+) -> Result<(), Error> {
+    check_formats(&[(heatmap, "png", "--heatmap"), (json_file(json), "json", "--json")])?;
+    check_outputs(&[heatmap, json_file(json)])?;
     let ia = read_image(a)?;
     let ib = read_image(b)?;
     let d = output::compare(&ia, &ib)?;
-    println!("{d}");
+    if let Some(j) = json {
+        j.write(&DiffJson { a, b, difference: d })?;
+    }
+    if !json_on_stdout(json) {
+        println!("{d}");
+    }
     if let Some(p) = heatmap {
         let hm = output::heatmap(&ia, &ib)?;
         output::write_png(p, &hm, &Display::default())?;

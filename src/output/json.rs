@@ -20,6 +20,25 @@ pub fn write_json<T: serde::Serialize + ?Sized>(path: &Path, value: &T) -> Resul
     })
 }
 
+/// Prints `value` on stdout as pretty-printed JSON followed by a newline: serialised whole
+/// first, so that a value that fails to serialise prints nothing. Non-finite floats are `null`,
+/// as in [`write_json`].
+pub fn print_json<T: serde::Serialize + ?Sized>(value: &T) -> Result<(), OutputError> {
+    let stdout = Path::new("<stdout>");
+    let mut text = serde_json::to_vec_pretty(value).map_err(|source| OutputError::Json {
+        path: stdout.to_path_buf(),
+        source,
+    })?;
+    text.push(b'\n');
+    let mut out = std::io::stdout().lock();
+    out.write_all(&text)
+        .and_then(|()| out.flush())
+        .map_err(|source| OutputError::Io {
+            path: stdout.to_path_buf(),
+            source,
+        })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -6,7 +6,8 @@
 //! * [`write_png`] / [`to_srgb8`] — display mapping
 //!   `pixel = quantise8(srgb_oetf(tonemap(exposure · L)))`, see [`Display`].
 //! * [`write_exr`] / [`read_exr`] — lossless 32-bit float OpenEXR.
-//! * [`write_json`] — pretty-printed JSON (metadata, statistics).
+//! * [`write_json`] — pretty-printed JSON (metadata, statistics); [`print_json`] the same on
+//!   stdout.
 //! * [`diff`] — error statistics and heat maps against a reference image.
 //!
 //! Every writer goes through [`write_atomic`]: the data is written to a
@@ -27,7 +28,7 @@ pub use self::atomic::write_atomic;
 pub use self::diff::{compare, heatmap, heatmap_with_scale, DiffStats};
 pub use self::exr::{read_exr, write_exr};
 pub use self::image::{luminance, Image};
-pub use self::json::write_json;
+pub use self::json::{print_json, write_json};
 pub use self::png::{
     read_png_rgb8, srgb_eotf, srgb_oetf, to_srgb8, tonemap, write_png, write_png_rgb8, Display, ToneMap,
 };
