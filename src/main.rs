@@ -6,6 +6,7 @@ use clap::Parser;
 
 fn main() -> ExitCode {
     keep_freed_memory();
+    remove_temporaries_on_signals();
     let cli = waterlight::cli::Cli::parse();
     // Quiet by default: warnings and errors; the render's one summary line is printed apart.
     let filter = match cli.verbose {
@@ -41,6 +42,27 @@ fn message(e: &waterlight::Error) -> String {
         cause = c.source();
     }
     text
+}
+
+/// On SIGINT, SIGTERM or SIGHUP the temporaries of unfinished writes are removed, and the
+/// process then ends by the signal as it would have without a handler (a shell sees 130 for
+/// an interrupt, 143 for a termination). Outputs already renamed into place stay.
+fn remove_temporaries_on_signals() {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    let mut signals = match signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("warning: no signal handler ({e}): an interrupted write leaves its temporary file");
+            return;
+        }
+    };
+    std::thread::spawn(move || {
+        if let Some(signal) = signals.forever().next() {
+            waterlight::output::remove_temporaries();
+            let _ = signal_hook::low_level::emulate_default_handler(signal);
+            std::process::exit(128 + signal);
+        }
+    });
 }
 
 /// glibc returns freed blocks over 128 KiB (and a heap top over 128 KiB) to the kernel, and the

@@ -109,14 +109,14 @@ fn bad_scene_gives_one_line_error_and_no_output() {
         .unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("image.width"));
-    // An output named for the other format: a PNG is not written under .exr, nor an EXR under .png.
+    // An image output whose extension names no format it writes; an EXR not under .png.
     let out = bin()
         .args(["render", "surface", "-o"])
-        .arg(d.join("v.exr"))
+        .arg(d.join("v.tif"))
         .output()
         .unwrap();
-    assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("give a name ending in .png"));
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("give a name ending in .png (display-referred) or .exr"));
     let out = bin()
         .args(["render", "surface", "-o"])
         .arg(d.join("v.png"))

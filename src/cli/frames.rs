@@ -86,9 +86,14 @@ pub(super) fn render_frames(
     (backend, profile): (crate::gl::BackendChoice, crate::gl::Profile),
     range: std::ops::Range<usize>,
     shard: (usize, usize),
-    output: &Path,
+    output: Option<(&Path, super::ImageFormat)>,
     exr: Option<&Path>,
 ) -> Result<(), Error> {
+    // Each frame's images: the pattern and its format.
+    let patterns: Vec<(&Path, super::ImageFormat)> = output
+        .into_iter()
+        .chain(exr.map(|e| (e, super::ImageFormat::Exr)))
+        .collect();
     if scene.animation.is_none() {
         return Err(Error::Usage(format!(
             "--frames: scene `{}` is not an animation (it has no [animation] table)",
@@ -112,14 +117,13 @@ pub(super) fn render_frames(
     let list = shard_frames(range, shard);
     let mut seen = std::collections::HashSet::new();
     for &k in &list {
-        let png = frame_path(output, k)?;
-        let exr = exr.map(|e| frame_path(e, k)).transpose()?;
-        let folders = (
-            png.parent().map(Path::to_path_buf),
-            exr.as_ref().and_then(|e| e.parent().map(Path::to_path_buf)),
-        );
+        let paths = patterns
+            .iter()
+            .map(|(p, _)| frame_path(p, k))
+            .collect::<Result<Vec<_>, _>>()?;
+        let folders: Vec<Option<PathBuf>> = paths.iter().map(|p| p.parent().map(Path::to_path_buf)).collect();
         if seen.insert(folders) {
-            super::check_outputs(&[Some(&png), exr.as_ref()])?;
+            super::check_outputs(&paths.iter().map(Some).collect::<Vec<_>>())?;
         }
     }
     Pipeline::check(scene)?;
@@ -153,10 +157,12 @@ pub(super) fn render_frames(
             }
         }
         let image = pipeline.render(&ctx, &RenderOptions::default())?.image;
-        output::write_png(&frame_path(output, k)?, &image, &display)?;
-        if let Some(e) = exr {
-            output::write_exr(&frame_path(e, k)?, &image)?;
+        // A frame's images appear together.
+        let mut batch = output::Batch::new();
+        for (p, format) in &patterns {
+            format.stage(&mut batch, &frame_path(p, k)?, &image, &display)?;
         }
+        batch.commit()?;
         bar.inc(1);
     }
     bar.finish_and_clear();
@@ -168,7 +174,7 @@ pub(super) fn render_frames(
         shard.1,
         ctx.info().renderer,
         t0.elapsed().as_secs_f64(),
-        output.display()
+        patterns[0].0.display()
     );
     Ok(())
 }

@@ -61,7 +61,8 @@ pub enum Command {
         /// The reference image, scene-referred EXR (linear sRGB primaries).
         #[arg(long)]
         exr: PathBuf,
-        /// Also the reference as a display-referred PNG.
+        /// Also the reference as an image in the format its extension names (.png
+        /// display-referred, .exr scene-referred).
         #[arg(short, long)]
         output: Option<PathBuf>,
         /// §3: scattering orders in the water, as for `render`.
@@ -149,15 +150,17 @@ pub enum Command {
 
 /// `waterlight render`'s arguments.
 #[derive(clap::Args, Debug)]
+#[group(id = "image", required = true, multiple = true)]
 pub struct RenderArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
-    /// Display-referred PNG (sRGB, after the scene's exposure and tone map).
-    #[arg(short, long)]
-    pub output: PathBuf,
+    /// The image, in the format its extension names: .png display-referred (sRGB, after the
+    /// scene's exposure and tone map), .exr scene-referred (as --exr). -o or --exr is needed.
+    #[arg(short, long, group = "image")]
+    pub output: Option<PathBuf>,
     /// Scene-referred EXR: linear sRGB primaries, spectral radiance weighted by the CIE
     /// matching functions (W m⁻² sr⁻¹; Y = ∫ L ȳ dλ).
-    #[arg(long)]
+    #[arg(long, group = "image")]
     pub exr: Option<PathBuf>,
     /// JSON statistics: scene, size, backend, renderer, per-pass milliseconds, total.
     #[arg(long)]
@@ -262,6 +265,44 @@ pub struct Stats<'a> {
     pub total_ms: f64,
 }
 
+/// The format of an image output, from its name's extension (case-insensitive).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum ImageFormat {
+    /// Display-referred 8-bit sRGB.
+    Png,
+    /// Scene-referred 32-bit float, linear.
+    Exr,
+}
+
+impl ImageFormat {
+    /// The format `p` names; `flag` (the option that gave it) names it in the error.
+    fn of(p: &std::path::Path, flag: &str) -> Result<ImageFormat, Error> {
+        match p.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+            Some("png") => Ok(ImageFormat::Png),
+            Some("exr") => Ok(ImageFormat::Exr),
+            _ => Err(Error::Usage(format!(
+                "{flag} {}: the format comes from the extension; give a name ending in .png (display-referred) or .exr (scene-referred)",
+                p.display()
+            ))),
+        }
+    }
+
+    /// Writes `image` to `p` in this format, into `batch`.
+    fn stage(
+        self,
+        batch: &mut crate::output::Batch,
+        p: &std::path::Path,
+        image: &crate::output::Image,
+        display: &crate::output::Display,
+    ) -> Result<(), Error> {
+        match self {
+            ImageFormat::Png => batch.png(p, image, display)?,
+            ImageFormat::Exr => batch.exr(p, image)?,
+        }
+        Ok(())
+    }
+}
+
 /// Refuses outputs whose name does not end in the format written there (case-insensitive),
 /// before any work is done: a PNG is not written under `x.exr`, nor an EXR under `x.png`, nor
 /// JSON statistics over an image. Each output: (path, extension, the flag that gave it).
@@ -302,8 +343,8 @@ fn lexical(p: &std::path::Path) -> PathBuf {
     out
 }
 
-/// Refuses outputs whose directory does not exist, or one path given for two outputs, before
-/// any work is done.
+/// Refuses outputs whose directory does not exist, an output that is a directory, or one path
+/// given for two outputs, before any work is done.
 fn check_outputs(paths: &[Option<&PathBuf>]) -> Result<(), Error> {
     let given: Vec<&PathBuf> = paths.iter().flatten().copied().collect();
     for (i, a) in given.iter().enumerate() {
@@ -325,6 +366,12 @@ fn check_outputs(paths: &[Option<&PathBuf>]) -> Result<(), Error> {
                 "{}: directory {} does not exist",
                 p.display(),
                 dir.display()
+            )));
+        }
+        if p.is_dir() {
+            return Err(Error::Usage(format!(
+                "{}: is a directory; an output needs a file name",
+                p.display()
             )));
         }
     }

@@ -2,7 +2,7 @@
 //! [`super::frames::render_frames`]), with its EXR, statistics, pass trace and dumps.
 use std::time::Instant;
 
-use super::{check_formats, check_outputs, RenderArgs, Stats};
+use super::{check_formats, check_outputs, ImageFormat, RenderArgs, Stats};
 use crate::gl::Context;
 use crate::output;
 use crate::pipeline::{Pipeline, RenderOptions};
@@ -25,8 +25,9 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
         shard,
     } = args;
     let scene = scene.load()?;
+    // -o's format is its extension's; --exr is always EXR.
+    let output_format = output.as_deref().map(|p| ImageFormat::of(p, "-o/--output")).transpose()?;
     check_formats(&[
-        (Some(&output), "png", "-o/--output"),
         (exr.as_ref(), "exr", "--exr"),
         (stats.as_ref(), "json", "--stats"),
         (trace_passes.as_ref(), "txt", "--trace-passes"),
@@ -37,11 +38,11 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
             (backend, profile),
             range,
             shard.unwrap_or((0, 1)),
-            &output,
+            output.as_deref().zip(output_format),
             exr.as_deref(),
         );
     }
-    check_outputs(&[Some(&output), exr.as_ref(), stats.as_ref(), trace_passes.as_ref()])?;
+    check_outputs(&[output.as_ref(), exr.as_ref(), stats.as_ref(), trace_passes.as_ref()])?;
     if let Some(d) = &dump_maps {
         if !d.is_dir() {
             return Err(Error::Usage(format!("--dump-maps {}: not a directory", d.display())));
@@ -74,16 +75,20 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
     if let (Some(d), Pipeline::Underwater(p)) = (&dump_caustics, &pipeline) {
         p.dump_caustics(&ctx, d)?;
     }
-    output::write_png(&output, &r.image, &scene.image.display())?;
+    // Every output appears at the end, together, or none does.
+    let mut batch = output::Batch::new();
+    if let (Some(p), Some(f)) = (&output, output_format) {
+        f.stage(&mut batch, p, &r.image, &scene.image.display())?;
+    }
     if let Some(p) = &exr {
-        output::write_exr(p, &r.image)?;
+        batch.exr(p, &r.image)?;
     }
     if let Some(p) = &trace_passes {
-        write_trace(&ctx, &scene, p)?;
+        batch.text(p, &trace_text(&ctx, &scene))?;
     }
     let i = ctx.info();
     if let Some(p) = &stats {
-        output::write_json(
+        batch.json(
             p,
             &Stats {
                 scene: &scene.name,
@@ -103,6 +108,7 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
             },
         )?;
     }
+    batch.commit()?;
     eprintln!(
         "rendered `{}` {}x{} on {} in {:.1} ms (setup {:.1} ms) → {}",
         scene.name,
@@ -111,14 +117,14 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
         i.renderer,
         render_ms,
         setup_ms,
-        output.display()
+        output.as_ref().or(exr.as_ref()).map(|p| p.display().to_string()).unwrap_or_default()
     );
     Ok(())
 }
 
 /// `--trace-passes`: the trace of every pass the context recorded, as plain text.
-fn write_trace(ctx: &Context, scene: &crate::scene::Scene, p: &std::path::Path) -> Result<(), Error> {
-    let text = format!(
+fn trace_text(ctx: &Context, scene: &crate::scene::Scene) -> String {
+    format!(
         "# waterlight pass trace: scene `{}`, {}x{}, profile {}, {} ({})\n\n{}",
         scene.name,
         scene.image.width,
@@ -127,13 +133,5 @@ fn write_trace(ctx: &Context, scene: &crate::scene::Scene, p: &std::path::Path) 
         ctx.info().renderer,
         ctx.info().version,
         ctx.take_trace().join("\n")
-    );
-    output::write_atomic(p, |f| {
-        use std::io::Write;
-        f.write_all(text.as_bytes()).map_err(|source| output::OutputError::Io {
-            path: p.to_path_buf(),
-            source,
-        })
-    })?;
-    Ok(())
+    )
 }

@@ -9,7 +9,7 @@ use crate::Error;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use super::{check_formats, check_outputs, Cli, Command, SceneArgs};
+use super::{check_formats, check_outputs, Cli, Command, ImageFormat, SceneArgs};
 
 /// Runs the command `cli` holds.
 pub fn run(cli: Cli) -> Result<(), Error> {
@@ -110,11 +110,8 @@ fn reference(
     multiple: Option<(&PathBuf, usize)>,
 ) -> Result<(), Error> {
     let scene = scene.load()?;
-    check_formats(&[
-        (Some(exr), "exr", "--exr"),
-        (output, "png", "-o/--output"),
-        (multiple.map(|(m, _)| m), "exr", "--multiple"),
-    ])?;
+    let output_format = output.map(|p| ImageFormat::of(p, "-o/--output")).transpose()?;
+    check_formats(&[(Some(exr), "exr", "--exr"), (multiple.map(|(m, _)| m), "exr", "--multiple")])?;
     check_outputs(&[Some(exr), output, multiple.map(|(m, _)| m)])?;
     if let Some((_, n)) = multiple {
         // Refused before the reference renders (it can take minutes), not after.
@@ -133,15 +130,16 @@ fn reference(
     }
     let t0 = Instant::now();
     let (image, _) = crate::reference::render(&scene, scattering, true)?;
-    output::write_exr(exr, &image)?;
-    if let Some(p) = output {
-        output::write_png(p, &image, &scene.image.display())?;
+    // Every output appears at the end, together, or none does.
+    let mut batch = output::Batch::new();
+    batch.exr(exr, &image)?;
+    if let (Some(p), Some(f)) = (output, output_format) {
+        f.stage(&mut batch, p, &image, &scene.image.display())?;
     }
-    eprintln!(
-        "reference `{}` in {:.1} s → {}",
+    let mut summary = format!(
+        "reference `{}` in {:.1} s",
         scene.name,
-        t0.elapsed().as_secs_f64(),
-        exr.display()
+        t0.elapsed().as_secs_f64()
     );
     if let Some((m, n)) = multiple {
         let t1 = Instant::now();
@@ -158,13 +156,19 @@ fn reference(
         let total: Vec<f32> = mc.iter().zip(&r.reflected).map(|(a, b)| a + b).collect();
         let img = spectral_to_image(r.width, r.height, &scene.bands, &total);
         crate::kit::check_finite("the Monte Carlo reference image", &scene.name, &img)?;
-        output::write_exr(m, &img)?;
-        eprintln!(
-            "multiple scattering (MC, {n} paths a pixel) in {:.1} s → {}",
-            t1.elapsed().as_secs_f64(),
-            m.display()
+        batch.exr(m, &img)?;
+        summary += &format!(
+            ", multiple scattering (Monte Carlo, {n} paths a pixel) in {:.1} s",
+            t1.elapsed().as_secs_f64()
         );
     }
+    batch.commit()?;
+    let written: Vec<String> = [Some(exr), output, multiple.map(|(m, _)| m)]
+        .into_iter()
+        .flatten()
+        .map(|p| p.display().to_string())
+        .collect();
+    eprintln!("{summary} → {}", written.join(", "));
     Ok(())
 }
 

@@ -9,7 +9,9 @@ use ::exr::prelude::{
 };
 
 use super::image::Image;
-use super::{write_atomic, OutputError};
+use super::{Batch, OutputError};
+#[cfg(doc)]
+use super::write_atomic;
 
 fn exr_err(path: &Path, source: ::exr::error::Error) -> OutputError {
     OutputError::Exr {
@@ -23,22 +25,31 @@ fn exr_err(path: &Path, source: ::exr::error::Error) -> OutputError {
 /// lossless; row 0 at the top). Atomic: see [`write_atomic`].
 /// A 0-pixel image cannot be written (OpenEXR error).
 pub fn write_exr(path: &Path, image: &Image) -> Result<(), OutputError> {
-    let width = image.width;
-    let pixels = &image.pixels;
-    let channels = SpecificChannels::rgb(|pos: Vec2<usize>| {
-        let p = pixels[pos.y() * width + pos.x()];
-        (p[0], p[1], p[2])
-    });
-    let layer = Layer::new(
-        (image.width, image.height),
-        LayerAttributes::default(),
-        Encoding::SMALL_LOSSLESS,
-        channels,
-    );
-    let exr_image = ::exr::image::Image::from_layer(layer);
-    write_atomic(path, |w| {
-        exr_image.write().to_buffered(&mut *w).map_err(|e| exr_err(path, e))
-    })
+    let mut batch = Batch::new();
+    batch.exr(path, image)?;
+    batch.commit()
+}
+
+impl Batch {
+    /// [`write_exr`] into the batch.
+    pub fn exr(&mut self, path: &Path, image: &Image) -> Result<(), OutputError> {
+        let width = image.width;
+        let pixels = &image.pixels;
+        let channels = SpecificChannels::rgb(|pos: Vec2<usize>| {
+            let p = pixels[pos.y() * width + pos.x()];
+            (p[0], p[1], p[2])
+        });
+        let layer = Layer::new(
+            (image.width, image.height),
+            LayerAttributes::default(),
+            Encoding::SMALL_LOSSLESS,
+            channels,
+        );
+        let exr_image = ::exr::image::Image::from_layer(layer);
+        self.file(path, |w| {
+            exr_image.write().to_buffered(&mut *w).map_err(|e| exr_err(path, e))
+        })
+    }
 }
 
 /// Reads the `R`, `G`, `B` channels (f16, f32 or u32 samples, converted to

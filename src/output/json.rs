@@ -3,21 +3,42 @@
 use std::io::Write;
 use std::path::Path;
 
-use super::{write_atomic, OutputError};
+use super::{Batch, OutputError};
+#[cfg(doc)]
+use super::write_atomic;
 
 /// Writes `value` as pretty-printed JSON followed by a newline. Atomic: see
 /// [`write_atomic`]. Note that serde_json writes non-finite floats as `null`.
 pub fn write_json<T: serde::Serialize + ?Sized>(path: &Path, value: &T) -> Result<(), OutputError> {
-    write_atomic(path, |w| {
-        serde_json::to_writer_pretty(&mut *w, value).map_err(|source| OutputError::Json {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        w.write_all(b"\n").map_err(|source| OutputError::Io {
-            path: path.to_path_buf(),
-            source,
+    let mut batch = Batch::new();
+    batch.json(path, value)?;
+    batch.commit()
+}
+
+impl Batch {
+    /// [`write_json`] into the batch.
+    pub fn json<T: serde::Serialize + ?Sized>(&mut self, path: &Path, value: &T) -> Result<(), OutputError> {
+        self.file(path, |w| {
+            serde_json::to_writer_pretty(&mut *w, value).map_err(|source| OutputError::Json {
+                path: path.to_path_buf(),
+                source,
+            })?;
+            w.write_all(b"\n").map_err(|source| OutputError::Io {
+                path: path.to_path_buf(),
+                source,
+            })
         })
-    })
+    }
+
+    /// `text` as a UTF-8 file, into the batch.
+    pub fn text(&mut self, path: &Path, text: &str) -> Result<(), OutputError> {
+        self.file(path, |w| {
+            w.write_all(text.as_bytes()).map_err(|source| OutputError::Io {
+                path: path.to_path_buf(),
+                source,
+            })
+        })
+    }
 }
 
 #[cfg(test)]

@@ -11,7 +11,8 @@
 //!
 //! Every writer goes through [`write_atomic`]: the data is written to a
 //! temporary file in the destination directory and renamed into place, so a
-//! failed write never leaves a partial (or a half-updated) output file.
+//! failed write never leaves a partial (or a half-updated) output file. A
+//! [`Batch`] does the same for several files that must appear together.
 
 pub mod diff;
 pub mod exr;
@@ -23,7 +24,7 @@ mod atomic;
 
 use std::path::PathBuf;
 
-pub use self::atomic::write_atomic;
+pub use self::atomic::{remove_temporaries, write_atomic, Batch};
 pub use self::diff::{compare, heatmap, heatmap_with_scale, DiffStats};
 pub use self::exr::{read_exr, write_exr};
 pub use self::image::{luminance, Image};

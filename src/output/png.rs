@@ -21,7 +21,9 @@ use std::path::Path;
 use ::image::ImageEncoder;
 
 use super::image::{luminance, Image};
-use super::{write_atomic, OutputError};
+use super::{Batch, OutputError};
+#[cfg(doc)]
+use super::write_atomic;
 
 /// Tone-mapping operator, applied after exposure and before sRGB encoding.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -133,40 +135,56 @@ pub fn to_srgb8(image: &Image, display: &Display) -> Vec<u8> {
 /// Writes `image` as an 8-bit sRGB PNG through the display mapping
 /// ([`to_srgb8`]). Atomic: see [`write_atomic`].
 pub fn write_png(path: &Path, image: &Image, display: &Display) -> Result<(), OutputError> {
-    let rgb = to_srgb8(image, display);
-    write_png_rgb8(path, image.width, image.height, &rgb)
+    let mut batch = Batch::new();
+    batch.png(path, image, display)?;
+    batch.commit()
 }
 
 /// Writes already-encoded RGB8 data (row 0 at the top, `width · height · 3`
 /// bytes) as a PNG. Atomic: see [`write_atomic`].
 pub fn write_png_rgb8(path: &Path, width: usize, height: usize, rgb: &[u8]) -> Result<(), OutputError> {
-    let expected = width * height * 3;
-    if rgb.len() != expected {
-        return Err(OutputError::BufferLength {
-            path: path.to_path_buf(),
-            width,
-            height,
-            expected,
-            found: rgb.len(),
-        });
+    let mut batch = Batch::new();
+    batch.png_rgb8(path, width, height, rgb)?;
+    batch.commit()
+}
+
+impl Batch {
+    /// [`write_png`] into the batch.
+    pub fn png(&mut self, path: &Path, image: &Image, display: &Display) -> Result<(), OutputError> {
+        let rgb = to_srgb8(image, display);
+        self.png_rgb8(path, image.width, image.height, &rgb)
     }
-    let png_err = |source| OutputError::Png {
-        path: path.to_path_buf(),
-        source,
-    };
-    let (w, h) = match (u32::try_from(width), u32::try_from(height)) {
-        (Ok(w), Ok(h)) => (w, h),
-        _ => {
-            return Err(png_err(::image::ImageError::Limits(
-                ::image::error::LimitError::from_kind(::image::error::LimitErrorKind::DimensionError),
-            )))
+
+    /// [`write_png_rgb8`] into the batch.
+    pub fn png_rgb8(&mut self, path: &Path, width: usize, height: usize, rgb: &[u8]) -> Result<(), OutputError> {
+        let expected = width * height * 3;
+        if rgb.len() != expected {
+            return Err(OutputError::BufferLength {
+                path: path.to_path_buf(),
+                width,
+                height,
+                expected,
+                found: rgb.len(),
+            });
         }
-    };
-    write_atomic(path, |writer| {
-        ::image::codecs::png::PngEncoder::new(writer)
-            .write_image(rgb, w, h, ::image::ExtendedColorType::Rgb8)
-            .map_err(png_err)
-    })
+        let png_err = |source| OutputError::Png {
+            path: path.to_path_buf(),
+            source,
+        };
+        let (w, h) = match (u32::try_from(width), u32::try_from(height)) {
+            (Ok(w), Ok(h)) => (w, h),
+            _ => {
+                return Err(png_err(::image::ImageError::Limits(
+                    ::image::error::LimitError::from_kind(::image::error::LimitErrorKind::DimensionError),
+                )))
+            }
+        };
+        self.file(path, |writer| {
+            ::image::codecs::png::PngEncoder::new(writer)
+                .write_image(rgb, w, h, ::image::ExtendedColorType::Rgb8)
+                .map_err(png_err)
+        })
+    }
 }
 
 /// Reads a PNG as 8-bit RGB (converting other colour types; alpha dropped).
