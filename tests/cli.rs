@@ -355,7 +355,7 @@ fn usage_errors_exit_2_and_failures_1() {
     let d = tmp("exit-codes");
     let png = d.join("a.png");
     let cases: [(&[&str], i32, &str); 6] = [
-        (&["render", "fig3a", "-o", "a.exr"], 2, ".png"),
+        (&["render", "fig3a", "-o", "a.tif"], 2, ".png (display-referred) or .exr"),
         (&["render", "fig3a", "-o", "nodir/a.png"], 2, "does not exist"),
         (&["render", "fig3a", "--size", "0x0", "-o", "PNG"], 2, "1..=16384"),
         (&["render", "fig3a", "--size", "-5x120", "-o", "PNG"], 2, "1..=16384"),
