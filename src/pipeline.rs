@@ -23,9 +23,14 @@ impl Pipeline {
     /// nearest its `surface.time`).
     /// This and every method below run as a guest in the context ([`Context::as_guest`]):
     /// they leave the GL state that [`crate::gl::guest`] describes.
+    /// A size the GL limits allow and the driver cannot hold is refused first, before the
+    /// section's CPU work ([`crate::gl::FloatTarget::probe`]).
     pub fn new(ctx: &Context, scene: &crate::scene::Scene) -> Result<Pipeline, crate::Error> {
         Self::check(scene)?;
-        ctx.as_guest(|| Self::build(ctx, scene))
+        ctx.as_guest(|| {
+            crate::gl::FloatTarget::probe(ctx, scene.image.width, scene.image.height)?;
+            Self::build(ctx, scene)
+        })
     }
 
     fn build(ctx: &Context, scene: &crate::scene::Scene) -> Result<Pipeline, crate::Error> {

@@ -126,3 +126,27 @@ fn a_signal_removes_the_temporaries_and_changes_no_output() {
     assert_eq!(std::fs::read(d.join("r.exr")).unwrap(), b"old");
     std::fs::remove_dir_all(d).unwrap();
 }
+
+/// A size the scene format and GL_MAX_TEXTURE_SIZE allow (16384 per side) that the driver cannot
+/// hold is refused before any work, naming the limit: llvmpipe makes no 2 GiB RGBA32F texture,
+/// and a machine with less free memory than the estimate refuses it by the memory check first.
+#[test]
+fn a_size_the_driver_cannot_hold_is_refused_first_naming_the_limit() {
+    let d = tmp("too-large");
+    let t0 = std::time::Instant::now();
+    let out = bin()
+        .args(["render", "surface", "--size", "16384x8192", "-o"])
+        .arg(d.join("big.png"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    let probe = stderr.contains("16384x8192 RGBA32F render target (2.0 GiB")
+        && stderr.contains("GL_MAX_TEXTURE_SIZE (16384) allows the size");
+    let memory = stderr.contains("GiB of memory") && stderr.contains("available");
+    assert!(probe || memory, "the limit named: {stderr}");
+    assert!(!stderr.contains("incomplete: status"), "not the bare framebuffer status: {stderr}");
+    assert!(t0.elapsed().as_secs() < 30, "refused before any work: {:?}", t0.elapsed());
+    assert!(entries(&d).is_empty());
+    std::fs::remove_dir_all(d).unwrap();
+}

@@ -69,7 +69,10 @@ pub enum GlError {
         status: u32,
     },
     /// A texture, target or viewport larger than the driver allows (or empty).
-    #[error("{what} of {width}x{height} is out of range (1..={max} per side)")]
+    #[error(
+        "{what} of {width}x{height} is out of range: the driver's GL_MAX_TEXTURE_SIZE, \
+         GL_MAX_RENDERBUFFER_SIZE and GL_MAX_VIEWPORT_DIMS allow 1..={max} per side"
+    )]
     Size {
         /// What was asked for.
         what: String,
@@ -79,6 +82,27 @@ pub enum GlError {
         height: usize,
         /// The driver's limit per side, pixels.
         max: usize,
+    },
+    /// A render target of the image's size that the driver would not make, although its size
+    /// is within the GL limits (a driver's limit on one texture's bytes, or its memory).
+    #[error(
+        "a {width}x{height} RGBA32F render target ({gib:.1} GiB, and its depth-stencil buffer) \
+         cannot be made by {renderer}: {why}; GL_MAX_TEXTURE_SIZE ({max}) allows the size, the \
+         driver does not — lower image.width × image.height"
+    )]
+    TargetTooLarge {
+        /// Width, pixels.
+        width: usize,
+        /// Height, pixels.
+        height: usize,
+        /// The colour texture's bytes, GiB.
+        gib: f64,
+        /// GL_RENDERER.
+        renderer: String,
+        /// GL_MAX_TEXTURE_SIZE.
+        max: usize,
+        /// What the driver reported.
+        why: String,
     },
     /// A request the GL layer refuses (a data length that does not match the object), or a GL
     /// object the driver could not create; the message says what.

@@ -71,6 +71,36 @@ impl FloatTarget {
         )
     }
 
+    /// Makes and frees one RGBA32F target of `width` × `height` with its depth-stencil buffer:
+    /// the largest allocation a pipeline makes at the image's size, tried before any work so
+    /// that a size the GL limits allow and the driver cannot hold is refused first, naming the
+    /// size ([`GlError::TargetTooLarge`]).
+    pub fn probe(ctx: &Context, width: usize, height: usize) -> Result<(), GlError> {
+        let too_large = |why: String| GlError::TargetTooLarge {
+            width,
+            height,
+            gib: (width * height * 16) as f64 / (1u64 << 30) as f64,
+            renderer: ctx.info().renderer.clone(),
+            max: ctx.info().max_texture_size as usize,
+            why,
+        };
+        match FloatTarget::new(ctx, "size probe", width, height) {
+            Ok(_) => Ok(()),
+            Err(GlError::Framebuffer { status, .. }) => {
+                // The refused allocation may also have left GL_OUT_OF_MEMORY.
+                let reported = match ctx.check_errors("the size probe") {
+                    Err(GlError::Pass { errors, .. }) => format!("; {errors}"),
+                    _ => String::new(),
+                };
+                Err(too_large(format!(
+                    "its framebuffer is incomplete (status 0x{status:x}{reported})"
+                )))
+            }
+            Err(GlError::Pass { errors, .. }) => Err(too_large(errors)),
+            Err(e) => Err(e),
+        }
+    }
+
     fn build(
         ctx: &Context,
         name: &str,
