@@ -97,9 +97,14 @@ pub(super) fn render_frames(
     scene: &Scene,
     (backend, profile): (crate::gl::BackendChoice, crate::gl::Profile),
     (range, shard): (std::ops::Range<usize>, (usize, usize)),
-    (output, exr): (&Path, Option<&Path>),
+    (output, exr): (Option<(&Path, super::ImageFormat)>, Option<&Path>),
     (stats, json): (Option<&Path>, Option<&super::JsonOut>),
 ) -> Result<(), Error> {
+    // Each frame's images: the pattern and its format.
+    let patterns: Vec<(&Path, super::ImageFormat)> = output
+        .into_iter()
+        .chain(exr.map(|e| (e, super::ImageFormat::Exr)))
+        .collect();
     if scene.animation.is_none() {
         return Err(Error::Usage(format!(
             "--frames: scene `{}` is not an animation (it has no [animation] table)",
@@ -123,14 +128,13 @@ pub(super) fn render_frames(
     let list = shard_frames(range, shard);
     let mut seen = std::collections::HashSet::new();
     for &k in &list {
-        let png = frame_path(output, k)?;
-        let exr = exr.map(|e| frame_path(e, k)).transpose()?;
-        let folders = (
-            png.parent().map(Path::to_path_buf),
-            exr.as_ref().and_then(|e| e.parent().map(Path::to_path_buf)),
-        );
+        let paths = patterns
+            .iter()
+            .map(|(p, _)| frame_path(p, k))
+            .collect::<Result<Vec<_>, _>>()?;
+        let folders: Vec<Option<PathBuf>> = paths.iter().map(|p| p.parent().map(Path::to_path_buf)).collect();
         if seen.insert(folders) {
-            super::check_outputs(&[Some(&png), exr.as_ref()])?;
+            super::check_outputs(&paths.iter().map(Some).collect::<Vec<_>>())?;
         }
     }
     Pipeline::check(scene)?;
@@ -174,10 +178,12 @@ pub(super) fn render_frames(
         let t_render = Instant::now();
         let r = pipeline.render(&ctx, &RenderOptions::default())?;
         let render_ms = t_render.elapsed().as_secs_f64() * 1e3;
-        output::write_png(&frame_path(output, k)?, &r.image, &display)?;
-        if let Some(e) = exr {
-            output::write_exr(&frame_path(e, k)?, &r.image)?;
+        // A frame's images appear together.
+        let mut batch = output::Batch::new();
+        for (p, format) in &patterns {
+            format.stage(&mut batch, &frame_path(p, k)?, &r.image, &display)?;
         }
+        batch.commit()?;
         if figures_wanted {
             figures.push(FrameFigures {
                 frame: k,
@@ -228,7 +234,7 @@ pub(super) fn render_frames(
         shard.1,
         ctx.info().renderer,
         t0.elapsed().as_secs_f64(),
-        output.display()
+        patterns[0].0.display()
     );
     Ok(())
 }

@@ -2,7 +2,7 @@
 //! [`super::frames::render_frames`]), with its EXR, statistics, pass trace and dumps.
 use std::time::Instant;
 
-use super::{check_formats, check_outputs, json_file, RenderArgs, Stats};
+use super::{check_formats, check_outputs, json_file, ImageFormat, JsonOut, RenderArgs, Stats};
 use crate::gl::Context;
 use crate::output;
 use crate::pipeline::{Pipeline, RenderOptions};
@@ -26,8 +26,12 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
         shard,
     } = args;
     let scene = scene.load()?;
+    // -o's format is its extension's; --exr is always EXR.
+    let output_format = output
+        .as_deref()
+        .map(|p| ImageFormat::of(p, "-o/--output"))
+        .transpose()?;
     check_formats(&[
-        (Some(&output), "png", "-o/--output"),
         (exr.as_ref(), "exr", "--exr"),
         (stats.as_ref(), "json", "--stats"),
         (json_file(json.as_ref()), "json", "--json"),
@@ -39,12 +43,12 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
             &scene,
             (backend, profile),
             (range, shard.unwrap_or((0, 1))),
-            (&output, exr.as_deref()),
+            (output.as_deref().zip(output_format), exr.as_deref()),
             (stats.as_deref(), json.as_ref()),
         );
     }
     check_outputs(&[
-        Some(&output),
+        output.as_ref(),
         exr.as_ref(),
         stats.as_ref(),
         json_file(json.as_ref()),
@@ -82,12 +86,16 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
     if let (Some(d), Pipeline::Underwater(p)) = (&dump_caustics, &pipeline) {
         p.dump_caustics(&ctx, d)?;
     }
-    output::write_png(&output, &r.image, &scene.image.display())?;
+    // Every output appears at the end, together, or none does.
+    let mut batch = output::Batch::new();
+    if let (Some(p), Some(f)) = (&output, output_format) {
+        f.stage(&mut batch, p, &r.image, &scene.image.display())?;
+    }
     if let Some(p) = &exr {
-        output::write_exr(p, &r.image)?;
+        batch.exr(p, &r.image)?;
     }
     if let Some(p) = &trace_passes {
-        write_trace(&ctx, &scene, p)?;
+        batch.text(p, &trace_text(&ctx, &scene))?;
     }
     let i = ctx.info();
     let figures = Stats {
@@ -108,10 +116,14 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
         total_ms: t0.elapsed().as_secs_f64() * 1e3,
     };
     if let Some(p) = &stats {
-        output::write_json(p, &figures)?;
+        batch.json(p, &figures)?;
     }
-    if let Some(j) = &json {
-        j.write(&figures)?;
+    if let Some(JsonOut::File(p)) = &json {
+        batch.json(p, &figures)?;
+    }
+    batch.commit()?;
+    if json.as_ref().is_some_and(JsonOut::is_stdout) {
+        output::print_json(&figures)?;
     }
     eprintln!(
         "rendered `{}` {}x{} on {} in {:.1} ms (setup {:.1} ms) → {}",
@@ -121,14 +133,18 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
         i.renderer,
         render_ms,
         setup_ms,
-        output.display()
+        output
+            .as_ref()
+            .or(exr.as_ref())
+            .map(|p| p.display().to_string())
+            .unwrap_or_default()
     );
     Ok(())
 }
 
 /// `--trace-passes`: the trace of every pass the context recorded, as plain text.
-fn write_trace(ctx: &Context, scene: &crate::scene::Scene, p: &std::path::Path) -> Result<(), Error> {
-    let text = format!(
+fn trace_text(ctx: &Context, scene: &crate::scene::Scene) -> String {
+    format!(
         "# waterlight pass trace: scene `{}`, {}x{}, profile {}, {} ({})\n\n{}",
         scene.name,
         scene.image.width,
@@ -137,13 +153,5 @@ fn write_trace(ctx: &Context, scene: &crate::scene::Scene, p: &std::path::Path) 
         ctx.info().renderer,
         ctx.info().version,
         ctx.take_trace().join("\n")
-    );
-    output::write_atomic(p, |f| {
-        use std::io::Write;
-        f.write_all(text.as_bytes()).map_err(|source| output::OutputError::Io {
-            path: p.to_path_buf(),
-            source,
-        })
-    })?;
-    Ok(())
+    )
 }
