@@ -14,7 +14,10 @@ fn main() -> ExitCode {
         1 => "waterlight=info,warn",
         _ => "waterlight=debug,info",
     };
-    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or(filter)).init();
+    let logger = env_logger::Builder::from_env(env_logger::Env::default().default_filter_or(filter)).build();
+    log::set_max_level(logger.filter());
+    // A second logger cannot have been set: this is the only one, set once.
+    let _ = log::set_boxed_logger(Box::new(AboveTheBar(logger)));
     match waterlight::cli::run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
@@ -26,6 +29,23 @@ fn main() -> ExitCode {
             eprintln!("error: {}", message(&e));
             ExitCode::from(code)
         }
+    }
+}
+
+/// env_logger's lines printed above the progress bar, not through it.
+struct AboveTheBar(env_logger::Logger);
+
+impl log::Log for AboveTheBar {
+    fn enabled(&self, metadata: &log::Metadata) -> bool {
+        self.0.enabled(metadata)
+    }
+    fn log(&self, record: &log::Record) {
+        if self.0.matches(record) {
+            waterlight::kit::progress::suspend(|| self.0.log(record));
+        }
+    }
+    fn flush(&self) {
+        self.0.flush();
     }
 }
 

@@ -1,6 +1,6 @@
-//! The `waterlight` program's outputs, tier: the command line. `-o` writes the format its
-//! extension names; a command's outputs appear together or not at all; a signal removes the
-//! temporaries of unfinished writes.
+//! The `waterlight` program's outputs and streams, tier: the command line. `-o` writes the
+//! format its extension names; a command's outputs appear together or not at all; a signal
+//! removes the temporaries of unfinished writes; one progress bar, on a terminal only.
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -177,5 +177,46 @@ fn a_size_the_driver_cannot_hold_is_refused_first_naming_the_limit() {
         t0.elapsed()
     );
     assert!(entries(&d).is_empty());
+    std::fs::remove_dir_all(d).unwrap();
+}
+
+/// A reference's phases (its light tracing, then its rows) share one progress bar, redrawn in
+/// place on a terminal (stderr a pseudo-terminal, through util-linux's `script`), and none is
+/// drawn where stderr is not a terminal.
+#[test]
+fn one_progress_bar_on_a_terminal_and_none_elsewhere() {
+    let d = tmp("progress");
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/scenes/underwater_flat_small.toml");
+    let exr = d.join("r.exr");
+    let command = format!(
+        "{} reference {scene} --size 16x12 --exr {}",
+        env!("CARGO_BIN_EXE_waterlight"),
+        exr.display()
+    );
+    let out = Command::new("script")
+        .args(["-qec", &command, "/dev/null"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let tty = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        tty.contains("light tracing [") && tty.contains("reference ["),
+        "both phases drawn: {tty}"
+    );
+    assert_eq!(
+        tty.matches('\n').count(),
+        1,
+        "one line, the summary, below one bar: {tty:?}"
+    );
+    assert!(tty.trim_end().ends_with(&format!("→ {}", exr.display())), "{tty:?}");
+    let out = bin()
+        .args(["reference", scene, "--size", "16x12", "--exr"])
+        .arg(&exr)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains('\r') && !stderr.contains('['), "no bar: {stderr:?}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr:?}");
     std::fs::remove_dir_all(d).unwrap();
 }

@@ -155,12 +155,11 @@ pub(super) fn render_frames(
         }
         _ => Pipeline::new(&ctx, &first)?,
     };
-    let bar = indicatif::ProgressBar::new(list.len() as u64);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} frames, {eta} left")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    let bar = crate::kit::progress::Phase::start(
+        list.len(),
+        &format!("{} shard {}/{}", scene.name, shard.0, shard.1),
+        "frames",
     );
-    bar.set_message(format!("{} shard {}/{}", scene.name, shard.0, shard.1));
     let display = scene.image.display();
     let t0 = Instant::now();
     let mut figures = Vec::new();
@@ -196,7 +195,7 @@ pub(super) fn render_frames(
         }
         bar.inc(1);
     }
-    bar.finish_and_clear();
+    drop(bar);
     if figures_wanted {
         let i = ctx.info();
         let rows: Vec<super::Stats> = figures

@@ -270,13 +270,16 @@ fn json_on_stdout(json: Option<&JsonOut>) -> bool {
     json.is_some_and(JsonOut::is_stdout)
 }
 
-/// Prints a command's human-readable text: on stdout, or on stderr when `--json` has stdout.
+/// Prints a command's human-readable text: on stdout, or on stderr when `--json` has stdout;
+/// above the progress bar, if one is shown.
 fn human(json: Option<&JsonOut>, text: &str) {
-    if json_on_stdout(json) {
-        eprintln!("{text}");
-    } else {
-        println!("{text}");
-    }
+    crate::kit::progress::suspend(|| {
+        if json_on_stdout(json) {
+            eprintln!("{text}");
+        } else {
+            println!("{text}");
+        }
+    })
 }
 
 fn parse_threshold(s: &str) -> Result<f64, String> {

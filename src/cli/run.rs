@@ -328,12 +328,16 @@ fn bench(
     };
     let ctx = Context::new_with(backend, profile)?;
     let mut rows = Vec::new();
+    let bar = crate::kit::progress::Phase::start(names.len(), "bench", "presets");
     for n in &names {
+        bar.set_what(&format!("bench {n}"));
         let scene = Scene::load(n)?;
         let row = crate::bench::bench(&ctx, &scene, runs, reference_size)?;
         super::human(json, &row.to_string());
         rows.push(row);
+        bar.inc(1);
     }
+    drop(bar);
     if let Some(j) = json {
         j.write(&rows)?;
     }

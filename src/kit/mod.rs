@@ -14,6 +14,7 @@ mod bands;
 mod light;
 mod mesh;
 pub mod present;
+pub mod progress;
 mod scattering;
 mod section;
 

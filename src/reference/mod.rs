@@ -12,8 +12,6 @@ pub mod sea_colour;
 pub mod surface_caustics;
 pub mod underwater;
 
-use indicatif::{ProgressBar, ProgressStyle};
-
 use crate::kit::spectral_to_image;
 use crate::output::Image;
 use crate::scene::{PipelineKind, Scene};
@@ -55,17 +53,10 @@ fn render_unchecked(scene: &Scene, scattering: Scattering, progress: bool) -> Re
     }
 }
 
-/// A progress bar of `len` `unit`s (hidden where stderr is not a terminal), or none.
-pub(crate) fn progress_bar(show: bool, len: usize, what: &str, unit: &str) -> Option<ProgressBar> {
-    show.then(|| {
-        let b = ProgressBar::new(len as u64);
-        b.set_style(
-            ProgressStyle::with_template(&format!("{{msg}} [{{bar:40}}] {{pos}}/{{len}} {unit}, {{eta}} left"))
-                .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        );
-        b.set_message(what.to_string());
-        b
-    })
+/// A phase of `len` `unit`s on the command's one progress bar ([`crate::kit::progress`]),
+/// or none.
+pub(crate) fn progress_bar(show: bool, len: usize, what: &str, unit: &str) -> Option<crate::kit::progress::Phase> {
+    show.then(|| crate::kit::progress::Phase::start(len, what, unit))
 }
 
 /// Runs `row(y, out_row)` for every image row on all cores, with an optional progress bar.

@@ -360,7 +360,7 @@ impl<'a> Context<'a> {
         };
         // Its cost is the launch region's area × rays_per_m2, whatever the image's size.
         let bar = crate::reference::progress_bar(progress, tracer.grid.ny, "light tracing", "rows of rays");
-        let traced = tracer.run(&bins, threads, bar.as_ref());
+        let traced = tracer.run(&bins, threads, bar.as_deref());
         if let Some(b) = bar {
             b.finish_and_clear();
         }

@@ -191,7 +191,7 @@ pub(super) fn light_trace(
         let handles: Vec<_> = split_rows(&grid, threads, set.seed)
             .into_iter()
             .map(|sub| {
-                let (deposit, n_band, bar) = (&deposit, &n_band, bar.as_ref());
+                let (deposit, n_band, bar) = (&deposit, &n_band, bar.as_deref());
                 sc.spawn(move || {
                     let mut acc = vec![0.0f32; w * h * nb];
                     let mut rad = vec![0.0f32; w * h * nb];
