@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Installs the Debian packages waterlight needs at run time: EGL (glvnd + Mesa's EGL vendor),
 # the Mesa DRI drivers (llvmpipe, the software rasteriser) and OSMesa (the legacy backend),
-# and says in one line when the Rust toolchain is missing or too old to build it.
+# and GNU parallel, which ci/test.sh uses to render an animation in shards; and says in one
+# line when the Rust toolchain is missing or too old to build it.
 # Idempotent: does nothing when all are present. Output: a line per package set up.
 set -euo pipefail
-pkgs=(libegl1 libegl-mesa0 libgl1-mesa-dri libosmesa6)
+pkgs=(libegl1 libegl-mesa0 libgl1-mesa-dri libosmesa6 parallel)
 rust_min="1.85"
 
 # The toolchain: Debian 12's own rustc is 1.63, older than the crates need.

@@ -16,6 +16,8 @@ RUSTDOCFLAGS="-D warnings" cargo doc --no-deps
 echo "== examples"
 cargo run --release --example library -- target/examples/library.exr
 cargo run --release --example embed -- target/examples/embed.png
+echo "== an animation in shards through GNU parallel, byte-identical to one run"
+bash ci/shards.sh
 echo "== cargo test"
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
