@@ -13,6 +13,10 @@ echo "== cargo clippy (warnings denied)"
 cargo clippy --all-targets --release -- -D warnings
 echo "== cargo doc (warnings denied: every public item documented, no broken links)"
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps
+echo "== cargo package --list (no warnings: licence files, metadata)"
+pkg=$(cargo package --list --allow-dirty 2>&1)
+if grep -qi "warning" <<<"$pkg"; then grep -i -A3 "warning" <<<"$pkg" >&2; exit 1; fi
+grep -qx "LICENSE-MIT" <<<"$pkg" && grep -qx "LICENSE-APACHE" <<<"$pkg"
 echo "== examples"
 cargo run --release --example library -- target/examples/library.exr
 cargo run --release --example embed -- target/examples/embed.png
