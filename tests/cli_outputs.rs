@@ -220,3 +220,27 @@ fn one_progress_bar_on_a_terminal_and_none_elsewhere() {
     assert_eq!(stderr.lines().count(), 1, "{stderr:?}");
     std::fs::remove_dir_all(d).unwrap();
 }
+
+/// What a still writes beside its image (a pass trace, §3's maps, §4's caustics) is refused
+/// with `--frames`, not silently left out.
+#[test]
+fn frames_refuse_the_outputs_of_a_still() {
+    let d = tmp("frames-still");
+    for extra in [
+        vec!["--trace-passes".to_string(), d.join("t.txt").display().to_string()],
+        vec!["--dump-caustics".to_string(), d.display().to_string()],
+        vec!["--dump-maps".to_string(), d.display().to_string()],
+    ] {
+        let out = bin()
+            .args(["render", "fig8a", "--size", "32x24", "--frames", "0..2", "-o"])
+            .arg(d.join("f_{}.png"))
+            .args(&extra)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{extra:?}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains(&format!("{} is for a still", extra[0])), "{stderr}");
+    }
+    assert!(entries(&d).is_empty());
+    std::fs::remove_dir_all(d).unwrap();
+}

@@ -38,6 +38,19 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
         (trace_passes.as_ref(), "txt", "--trace-passes"),
     ])?;
     if let Some(range) = frames {
+        // What a still writes beside its image is not written for every frame: refused, not
+        // ignored.
+        for (given, flag) in [
+            (trace_passes.is_some(), "--trace-passes"),
+            (dump_maps.is_some(), "--dump-maps"),
+            (dump_caustics.is_some(), "--dump-caustics"),
+        ] {
+            if given {
+                return Err(Error::Usage(format!(
+                    "{flag} is for a still: with --frames, render the frame alone (its scene at that time) to get it"
+                )));
+            }
+        }
         check_outputs(&[stats.as_ref(), json_file(json.as_ref())])?;
         return super::frames::render_frames(
             &scene,
