@@ -77,7 +77,10 @@ pub mod water_light;
 
 pub use gl::{BackendChoice, Context};
 pub use kit::{Discard, GroupSink, ReadBack, Rendered, Section, Timer};
-pub use output::{compare, heatmap, read_exr, read_png_rgb8, write_exr, write_png, DiffStats, Display, Image, ToneMap};
+pub use output::{
+    compare, compare_displayed, heatmap, read_exr, read_png_rgb8, write_exr, write_png, DiffStats, Display, Image,
+    ToneMap,
+};
 pub use pipeline::{Pipeline, RenderOptions};
 pub use scene::presets::{Preset, PRESETS};
 pub use scene::{Scene, SceneError};

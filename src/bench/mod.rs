@@ -8,7 +8,7 @@ use std::time::Instant;
 use serde::Serialize;
 
 use crate::gl::Context;
-use crate::output::compare;
+use crate::output::compare_displayed;
 use crate::pipeline::{Pipeline, RenderOptions};
 use crate::scene::{PipelineKind, Scene};
 
@@ -76,8 +76,13 @@ pub struct ReferenceRun {
     /// Measured reference time scaled by pixel count to the full size.
     pub ms_full: f64,
     pub speedup: f64,
-    /// GPU vs reference at the reference's size.
+    /// GPU vs reference at the reference's size: the norm ratio over the whole image.
     pub relative_rmse: f64,
+    /// The same with the sun's glints clamped, RMSE over the reference's mean
+    /// ([`crate::output::DiffStats::glint_clamped_rmse_over_mean`]).
+    pub glint_clamped_rmse_over_mean: f64,
+    /// The mean ꟻLIP error of the display images ([`crate::output::DiffStats::flip_mean`]).
+    pub flip_mean: f64,
     /// The error by part and against the matched comparisons ([`error_breakdown`]), a figure
     /// each.
     pub errors: Vec<ErrorFigure>,
@@ -274,7 +279,7 @@ fn reference_run(
     let (reference, reference_spectral) =
         crate::reference::render(&small, crate::sea_colour::Scattering::Double, false)?;
     let ms_measured = t0.elapsed().as_secs_f64() * 1e3;
-    let d = compare(&gpu_small.image, &reference)?;
+    let d = compare_displayed(&gpu_small.image, &reference, &scene.image.display())?;
     let scale = (scene.image.width * scene.image.height) as f64 / (reference_size.0 * reference_size.1) as f64;
     let errors = error_breakdown(ctx, &small, &reference_spectral)?;
     let comparison_reference = match scene.pipeline {
@@ -287,6 +292,8 @@ fn reference_run(
         ms_full: ms_measured * scale,
         speedup: ms_measured * scale / gpu_median_ms,
         relative_rmse: d.relative_rmse,
+        glint_clamped_rmse_over_mean: d.glint_clamped_rmse_over_mean,
+        flip_mean: d.flip_mean,
         errors,
         comparison_reference,
     })
@@ -400,10 +407,12 @@ impl std::fmt::Display for BenchRow {
             }
             writeln!(
                 f,
-                "  GPU vs reference at {}×{}: relative RMSE {:.2}%",
+                "  GPU vs reference at {}×{}: relative RMSE {:.2}%, RMSE/mean with glints clamped {:.2}%, ꟻLIP {:.4}",
                 r.size[0],
                 r.size[1],
-                r.relative_rmse * 100.0
+                r.relative_rmse * 100.0,
+                r.glint_clamped_rmse_over_mean * 100.0,
+                r.flip_mean
             )?;
             // §5's figures at several times say which.
             let mut times: Vec<f32> = r.errors.iter().filter_map(ErrorFigure::time_s).collect();

@@ -272,7 +272,7 @@ fn validate(
     let t1 = Instant::now();
     let (reference, _) = crate::reference::render(&scene, scattering, true)?;
     let ref_ms = t1.elapsed().as_secs_f64() * 1e3;
-    let d = output::compare(&gpu.image, &reference)?;
+    let d = output::compare_displayed(&gpu.image, &reference, &scene.image.display())?;
     super::human(
         json,
         &format!(

@@ -1,7 +1,12 @@
 //! Error statistics and heat maps of an image against a reference.
+//!
+//! Three figures, each covering what the others miss: the norm ratio over the whole image
+//! (ruled by the brightest pixels, the sun's glints and the sky), the RMSE over the mean with
+//! the glints clamped (ruled by the water's own pixels), and the perceptual ꟻLIP error of the
+//! display images (what a viewer sees, after exposure and tone map).
 
-use super::image::Image;
-use super::png::srgb_eotf;
+use super::image::{luminance, Image};
+use super::png::{srgb_eotf, to_srgb8, Display};
 use super::OutputError;
 
 /// Floor of the denominator of relative errors, as a fraction of the
@@ -10,6 +15,10 @@ use super::OutputError;
 /// reference is all ≤ 0). This keeps near-black reference pixels from
 /// producing meaningless huge relative errors.
 pub const RELATIVE_ERROR_FLOOR: f64 = 1e-3;
+
+/// The clamp that takes the sun's glints out of [`DiffStats::glint_clamped_rmse_over_mean`],
+/// in multiples of the reference's median luminance.
+pub const GLINT_CLAMP: f64 = 10.0;
 
 /// Relative error shown as full-scale red by [`heatmap`]: 10 %.
 pub const HEATMAP_FULL_SCALE: f64 = 0.10;
@@ -35,6 +44,17 @@ pub struct DiffStats {
     pub mean_a: [f64; 3],
     /// Per-channel mean of the reference.
     pub mean_b: [f64; 3],
+    /// `sqrt(mean |a' − b'|²) / mean(b')` over every channel sample, where `x'` is `x` with
+    /// each channel clamped at [`DiffStats::glint_clamp`]: the error of the water, sky and
+    /// floor with the sun's glints (and anything as bright) taken out of both images.
+    pub glint_clamped_rmse_over_mean: f64,
+    /// The clamp: [`GLINT_CLAMP`] × the reference's median luminance.
+    pub glint_clamp: f64,
+    /// The share of the reference's pixels whose luminance exceeds the clamp.
+    pub glint_share: f64,
+    /// The mean ꟻLIP error (NVIDIA's LDR-ꟻLIP, 0 = identical, 1 = most different, at 67
+    /// pixels a degree) of the two images after the display mapping, as the PNGs show them.
+    pub flip_mean: f64,
 }
 
 fn check_sizes(a: &Image, reference: &Image) -> Result<(), OutputError> {
@@ -64,10 +84,17 @@ fn peak_and_floor(reference: &Image) -> (f64, f64) {
     (peak, floor)
 }
 
-/// Compares `a` with `reference`; see [`DiffStats`] for the definitions.
+/// [`compare_displayed`] with the identity display ([`Display::default`]: linear values in
+/// [0, 1] only sRGB-encoded, so a PNG decoded to linear is compared as it is shown).
+pub fn compare(a: &Image, reference: &Image) -> Result<DiffStats, OutputError> {
+    compare_displayed(a, reference, &Display::default())
+}
+
+/// Compares `a` with `reference`; see [`DiffStats`] for the definitions. `display` maps both
+/// to the display images whose ꟻLIP error is taken (a scene's exposure and tone map).
 /// Identical images give `relative_rmse = 0` and `psnr_db = ∞`.
 /// Errors with [`OutputError::SizeMismatch`] when the sizes differ.
-pub fn compare(a: &Image, reference: &Image) -> Result<DiffStats, OutputError> {
+pub fn compare_displayed(a: &Image, reference: &Image, display: &Display) -> Result<DiffStats, OutputError> {
     check_sizes(a, reference)?;
     let (peak, floor) = peak_and_floor(reference);
     let mut sum_d2 = 0.0f64;
@@ -113,6 +140,7 @@ pub fn compare(a: &Image, reference: &Image) -> Result<DiffStats, OutputError> {
             [0.0; 3]
         }
     };
+    let (glint_clamped_rmse_over_mean, glint_clamp, glint_share) = glint_clamped(a, reference);
     Ok(DiffStats {
         relative_rmse,
         max_abs_error: max_abs,
@@ -120,7 +148,58 @@ pub fn compare(a: &Image, reference: &Image) -> Result<DiffStats, OutputError> {
         psnr_db,
         mean_a: mean(sum_a),
         mean_b: mean(sum_b),
+        glint_clamped_rmse_over_mean,
+        glint_clamp,
+        glint_share,
+        flip_mean: flip_mean(a, reference, display),
     })
+}
+
+/// [`DiffStats::glint_clamped_rmse_over_mean`], the clamp and the share of pixels above it.
+fn glint_clamped(a: &Image, reference: &Image) -> (f64, f64, f64) {
+    let mut lum: Vec<f64> = reference
+        .pixels
+        .iter()
+        .map(|&p| f64::from(luminance(p)))
+        .filter(|v| v.is_finite())
+        .collect();
+    if lum.is_empty() {
+        return (f64::NAN, f64::NAN, f64::NAN);
+    }
+    let mid = lum.len() / 2;
+    let median = *lum.select_nth_unstable_by(mid, f64::total_cmp).1;
+    let clamp = GLINT_CLAMP * median;
+    let above = reference
+        .pixels
+        .iter()
+        .filter(|&&p| f64::from(luminance(p)) > clamp)
+        .count();
+    let (mut sum_d2, mut sum_b) = (0.0f64, 0.0f64);
+    for (pa, pb) in a.pixels.iter().zip(&reference.pixels) {
+        for c in 0..3 {
+            let (va, vb) = (f64::from(pa[c]).min(clamp), f64::from(pb[c]).min(clamp));
+            sum_d2 += (va - vb) * (va - vb);
+            sum_b += vb;
+        }
+    }
+    let n = 3.0 * reference.pixels.len() as f64;
+    let rmse = (sum_d2 / n).sqrt();
+    let ratio = if rmse == 0.0 { 0.0 } else { rmse / (sum_b / n) };
+    (ratio, clamp, above as f64 / reference.pixels.len() as f64)
+}
+
+/// [`DiffStats::flip_mean`].
+fn flip_mean(a: &Image, reference: &Image, display: &Display) -> f64 {
+    let (Ok(w), Ok(h)) = (u32::try_from(a.width), u32::try_from(a.height)) else {
+        return f64::NAN;
+    };
+    if w == 0 || h == 0 {
+        return f64::NAN;
+    }
+    let test = nv_flip::FlipImageRgb8::with_data(w, h, &to_srgb8(a, display));
+    let refr = nv_flip::FlipImageRgb8::with_data(w, h, &to_srgb8(reference, display));
+    let map = nv_flip::flip(refr, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE).to_vec();
+    map.iter().map(|&v| f64::from(v)).sum::<f64>() / map.len() as f64
 }
 
 /// Colour ramp black → blue → yellow → red over `t ∈ [0, 1]` (knots at 0,
@@ -193,9 +272,14 @@ impl std::fmt::Display for DiffStats {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "relative RMSE {} ({:.2}%), max abs error {}, max rel error {} ({:.2}%), PSNR {:.2} dB",
+            "relative RMSE {} ({:.2}%), RMSE/mean with glints clamped {:.2}% (clamp {} = {}× median luminance, {:.2}% of pixels above), ꟻLIP {:.4}, max abs error {}, max rel error {} ({:.2}%), PSNR {:.2} dB",
             num(self.relative_rmse),
             self.relative_rmse * 100.0,
+            self.glint_clamped_rmse_over_mean * 100.0,
+            num(self.glint_clamp),
+            GLINT_CLAMP,
+            self.glint_share * 100.0,
+            self.flip_mean,
             num(self.max_abs_error),
             num(self.max_relative_error),
             self.max_relative_error * 100.0,
@@ -210,6 +294,61 @@ mod tests {
 
     fn grey(w: usize, h: usize, v: f32) -> Image {
         Image::from_fn(w, h, |_, _| [v; 3])
+    }
+
+    /// A sea of 0.2 with one glint of 1000 that the GPU image misses by 10%, and the water off
+    /// by 5% everywhere: the norm ratio sees the glint, the clamped figure the water.
+    #[test]
+    fn the_glint_rules_the_norm_ratio_and_not_the_clamped_figure() {
+        let (w, h) = (32, 32);
+        let reference = Image::from_fn(w, h, |x, y| if (x, y) == (3, 3) { [1000.0; 3] } else { [0.2; 3] });
+        let gpu = Image::from_fn(w, h, |x, y| if (x, y) == (3, 3) { [900.0; 3] } else { [0.21; 3] });
+        let s = compare(&gpu, &reference).unwrap();
+        assert!((s.relative_rmse - 0.1).abs() < 1e-4, "{}", s.relative_rmse);
+        assert!(
+            (s.glint_clamp - 2.0).abs() < 1e-6,
+            "10 × the median luminance 0.2: {}",
+            s.glint_clamp
+        );
+        assert!((s.glint_share - 1.0 / 1024.0).abs() < 1e-12);
+        // Clamped at 2, the glint is 2 in both: only the water's 0.01 remains, over a mean of
+        // (1023 · 0.2 + 2) / 1024.
+        let mean = (1023.0 * 0.2 + 2.0) / 1024.0;
+        let expected = (0.01f64.powi(2) * 1023.0 / 1024.0).sqrt() / mean;
+        assert!(
+            (s.glint_clamped_rmse_over_mean - expected).abs() < 1e-6,
+            "{} vs {expected}",
+            s.glint_clamped_rmse_over_mean
+        );
+        // The display images differ (0.2 vs 0.21 after sRGB encoding): ꟻLIP sees it, a little.
+        assert!(s.flip_mean > 0.0 && s.flip_mean < 0.1, "{}", s.flip_mean);
+    }
+
+    /// ꟻLIP grows with what a viewer sees: nothing for identical images, more for a larger
+    /// difference, and a display mapping that saturates both images hides it.
+    #[test]
+    fn flip_follows_the_display_images() {
+        let reference = Image::from_fn(48, 48, |x, y| [0.1 + 0.01 * (x % 8) as f32, 0.3, 0.05 * (y % 4) as f32]);
+        let near = Image::from_fn(48, 48, |x, y| reference.get(x, y).map(|v| v * 1.05));
+        let far = Image::from_fn(48, 48, |x, y| reference.get(x, y).map(|v| v * 1.5));
+        let f = |a: &Image, d: &Display| compare_displayed(a, &reference, d).unwrap().flip_mean;
+        let id = Display::default();
+        assert_eq!(f(&reference, &id), 0.0);
+        assert!(
+            0.0 < f(&near, &id) && f(&near, &id) < f(&far, &id),
+            "{} {}",
+            f(&near, &id),
+            f(&far, &id)
+        );
+        let blinding = Display {
+            exposure: 1000.0,
+            ..Display::default()
+        };
+        assert!(
+            f(&far, &blinding) < 0.01 * f(&far, &id),
+            "both clamp to white: {}",
+            f(&far, &blinding)
+        );
     }
 
     #[test]
