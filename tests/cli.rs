@@ -655,3 +655,209 @@ fn every_option_has_help_and_info_spells_the_backend_as_the_flag() {
     let line = text.lines().find(|l| l.starts_with("backend:")).unwrap_or_default();
     assert!(line.contains(" egl ") || line.contains(" osmesa "), "{line}");
 }
+
+/// The files in folder `d`, sorted.
+fn files_in(d: &std::path::Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    names
+}
+
+/// `-D key=value` sets a scene key as the file would: the file's own value gives the same bytes,
+/// another value another image, and `--print-scene` shows it without rendering anything.
+#[test]
+fn defines_override_scene_keys() {
+    let d = tmp("defines");
+    let render = |name: &str, defines: &[&str]| {
+        let exr = d.join(format!("{name}.exr"));
+        let mut cmd = bin();
+        cmd.args(["render", "surface", "--size", "24x18", "-o"])
+            .arg(d.join(format!("{name}.png")))
+            .arg("--exr")
+            .arg(&exr);
+        for def in defines {
+            cmd.args(["-D", def]);
+        }
+        let out = cmd.output().unwrap();
+        assert!(
+            out.status.success(),
+            "{defines:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        std::fs::read(exr).unwrap()
+    };
+    // The preset's own sun, 35° from the zenith.
+    let plain = render("plain", &[]);
+    assert_eq!(render("same", &["sun.zenith_deg=35"]), plain);
+    let low = render("low", &["sun.zenith_deg=75", "sky.turbidity=6"]);
+    assert_ne!(low, plain);
+    let mean = |p: &str| waterlight::output::read_exr(&d.join(p)).unwrap().mean();
+    assert_ne!(mean("low.exr"), mean("plain.exr"));
+    // --print-scene: the scene as read, on stdout; no -o needed and nothing written.
+    let quiet = tmp("defines-print");
+    let out = bin()
+        .current_dir(&quiet)
+        .args([
+            "render",
+            "surface",
+            "-D",
+            "sun.zenith_deg=75",
+            "--size",
+            "24x18",
+            "--print-scene",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let printed: toml::Table = String::from_utf8_lossy(&out.stdout).parse().unwrap();
+    assert_eq!(printed["sun"]["zenith_deg"].as_float(), Some(75.0));
+    assert_eq!(printed["image"]["width"].as_integer(), Some(24));
+    assert!(
+        printed["sun"]["azimuth_deg"].as_float().is_some(),
+        "every default filled in"
+    );
+    assert!(files_in(&quiet).is_empty(), "{:?}", files_in(&quiet));
+}
+
+/// A bad `-D`: a value out of range or of the wrong type names the scene, the `-D` and the key
+/// on one line; an unknown key is refused; one without `=` or with an empty key is bad usage.
+/// All exit 2 and write nothing.
+#[test]
+fn bad_defines_are_refused_before_any_work() {
+    let d = tmp("bad-defines");
+    let png = d.join("a.png");
+    let cases: [(&[&str], &str); 6] = [
+        (
+            &["-D", "sun.zenith_deg=500"],
+            "error: preset `surface` (assets/scenes/surface.toml): -D sun.zenith_deg=500: key `sun.zenith_deg`: expected a number in [0, 90], found 500",
+        ),
+        (&["-D", "image.width=wide"], "-D image.width=wide: key `image.width`: invalid type"),
+        (&["-D", "sun.brightness=2"], "-D sun.brightness=2: key `sun.brightness`: unknown field"),
+        (&["-D", "sun"], "expected KEY=VALUE"),
+        (&["-D", "=3"], "an empty key"),
+        (&["-D", "sun..zenith_deg=3"], "an empty part"),
+    ];
+    for (define, expect) in cases {
+        let out = bin()
+            .args(["render", "surface", "-o"])
+            .arg(&png)
+            .args(define)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{define:?}: {err}");
+        assert!(err.contains(expect), "{define:?}: {err}");
+        assert!(files_in(&d).is_empty(), "{define:?} wrote {:?}", files_in(&d));
+    }
+    // bench sets the -D in each preset, all checked before any is timed.
+    let out = bin()
+        .args([
+            "bench",
+            "surface",
+            "--gpu-only",
+            "--runs",
+            "1",
+            "-D",
+            "sun.zenith_deg=500",
+        ])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "bench: {err}");
+    assert!(
+        err.contains("preset `surface`") && err.contains("-D sun.zenith_deg=500"),
+        "{err}"
+    );
+    assert!(out.stdout.is_empty(), "nothing benchmarked");
+}
+
+/// `--print-scene` of one scene of each method, saved in another folder and rendered from a
+/// third, gives the same EXR bytes as the scene itself (an OBJ path relative to the scene file
+/// still resolves).
+#[test]
+fn printed_scenes_render_the_same_bytes() {
+    let d = tmp("printed");
+    let elsewhere = tmp("printed-elsewhere");
+    let scenes = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes");
+    for (i, scene) in [
+        "surface".to_string(),
+        scenes.join("sea_colour_flat.toml").display().to_string(),
+        scenes.join("underwater_flat_small.toml").display().to_string(),
+        scenes.join("surface_caustics_plate.toml").display().to_string(),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let out = bin().args(["render", scene, "--print-scene"]).output().unwrap();
+        assert!(
+            out.status.success(),
+            "{scene}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let printed = d.join(format!("printed_{i}.toml"));
+        std::fs::write(&printed, &out.stdout).unwrap();
+        let exr = |from: &str, name: &str| {
+            let exr = d.join(format!("{name}_{i}.exr"));
+            let out = bin()
+                .current_dir(&elsewhere)
+                .args(["render", from, "--size", "24x18", "-o"])
+                .arg(d.join(format!("{name}_{i}.png")))
+                .arg("--exr")
+                .arg(&exr)
+                .output()
+                .unwrap();
+            assert!(out.status.success(), "{from}: {}", String::from_utf8_lossy(&out.stderr));
+            std::fs::read(exr).unwrap()
+        };
+        let original = exr(scene, "original");
+        assert!(
+            exr(&printed.display().to_string(), "printed") == original,
+            "{scene}: the printed scene renders other bytes"
+        );
+    }
+}
+
+/// A ripple `surface.time` whose simulation would take minutes (here hours: fig12a's grid to
+/// t = 1e6 s) is refused at once with the bound; the test fails rather than wait.
+#[test]
+fn a_ripple_time_of_minutes_is_refused_at_once() {
+    let d = tmp("ripple-time");
+    let mut child = bin()
+        .args(["render", "fig12a", "--size", "16x12", "-o"])
+        .arg(d.join("r.png"))
+        .args([
+            "-D",
+            "animation.frames=1000000",
+            "-D",
+            "animation.fps=1",
+            "-D",
+            "surface.time=1e6",
+        ])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let t0 = std::time::Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        if t0.elapsed().as_secs() > 30 {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("still simulating after 30 s");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    };
+    let mut err = String::new();
+    std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
+    assert_eq!(status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("-D surface.time=1e6: key `surface.time`: expected a time of at most"),
+        "{err}"
+    );
+    assert!(err.contains("sample updates a simulated second"), "{err}");
+    assert!(files_in(&d).is_empty());
+}

@@ -1,7 +1,7 @@
 //! Scene files, tier: closed forms (exact parsing). Exact test cases parse to the stated
 //! values; every error names the file, the key and what was expected. The scene texts stay
 //! inline: they are the inputs whose lines and columns the errors name.
-use waterlight::scene::{presets, Bottom, Projection, Scene, Sky};
+use waterlight::scene::{presets, Bottom, Override, Projection, Scene, SceneError, Sky};
 use waterlight::surface::HeightField;
 
 const BASE: &str = r#"
@@ -312,4 +312,261 @@ fn camera_under_the_floor_and_control_characters_in_names() {
     let named = format!("name = \"a\\u001b[31mred\\nline \\\"é\\\"\"\n{above}");
     let s = Scene::from_toml(&named, "t.toml").unwrap();
     assert_eq!(s.name, "a\\u{1b}[31mred\\nline \"é\"");
+}
+
+/// The scene files of `tests/scenes/`, by path.
+fn test_scene_files() -> Vec<std::path::PathBuf> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 5, "{files:?}");
+    files
+}
+
+/// A fresh folder under the system's temporary one.
+fn tmp_dir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("waterlight-scenes-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Every preset and every scene file of `tests/scenes/` printed with its defaults filled in
+/// loads back, from another folder, to the same scene, and prints the same text again.
+#[test]
+fn printed_scenes_load_back_to_the_same_scene() {
+    let elsewhere = tmp_dir("printed");
+    let mut names: Vec<String> = presets::names().into_iter().map(String::from).collect();
+    names.extend(test_scene_files().iter().map(|p| p.display().to_string()));
+    for name in &names {
+        let first = Scene::load_with(name, &[]).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let text = first.to_toml().unwrap();
+        let copy = elsewhere.join("printed.toml");
+        std::fs::write(&copy, &text).unwrap();
+        let again = Scene::load_with(&copy.display().to_string(), &[])
+            .unwrap_or_else(|e| panic!("{name} printed does not load: {e}\n{text}"));
+        assert!(
+            again.scene == first.scene,
+            "{name}: the scene printed loads to another:\n{text}"
+        );
+        assert_eq!(again.to_toml().unwrap(), text, "{name}: printed twice");
+    }
+}
+
+/// Every default is filled in: a scene of a camera alone prints every table's values.
+#[test]
+fn printed_scene_fills_in_the_defaults() {
+    let text = Scene::from_toml(BASE, "t.toml").map(|_| ()).and_then(|()| {
+        let file = tmp_dir("defaults").join("base.toml");
+        std::fs::write(&file, BASE).unwrap();
+        Scene::load_with(&file.display().to_string(), &[])?.to_toml()
+    });
+    let printed: toml::Table = text.unwrap().parse().unwrap();
+    assert_eq!(printed["pipeline"].as_str(), Some("surface"));
+    assert_eq!(printed["image"]["width"].as_integer(), Some(640));
+    assert_eq!(printed["camera"]["fov_deg"].as_float(), Some(45.0));
+    assert_eq!(printed["sun"]["zenith_deg"].as_float(), Some(30.0));
+    assert_eq!(printed["sky"]["turbidity"].as_float(), Some(2.5));
+    assert_eq!(printed["surface"]["cells"].as_array().map(Vec::len), Some(2));
+    assert_eq!(printed["spectrum"]["bands"].as_integer(), Some(3));
+    // Only the tables of the scene's own method: the others' would be refused.
+    for other in ["sea_colour", "underwater", "surface_caustics", "objects"] {
+        assert!(!printed.contains_key(other), "{other} printed for a surface scene");
+    }
+}
+
+/// A value that is not a short decimal, and an OBJ path relative to the scene file, print so
+/// that the scene loads back the same from another folder.
+#[test]
+fn printed_floats_and_paths_round_trip() {
+    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/surface_caustics_plate.toml");
+    let overrides = [
+        Override::parse("sun.zenith_deg=33.333333333333336").unwrap(),
+        Override::parse("image.exposure=0.1").unwrap(),
+        Override::parse("objects.0.rotation_deg=[1e-7, 359.99999, -0.1]").unwrap(),
+    ];
+    let first = Scene::load_with(&src.display().to_string(), &overrides).unwrap();
+    let text = first.to_toml().unwrap();
+    assert!(text.contains("zenith_deg = 33.333333333333336\n"), "{text}");
+    assert!(text.contains("exposure = 0.1\n"), "{text}");
+    let model = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/plate.obj");
+    assert!(
+        text.contains(&format!("model = {:?}", model.display().to_string())),
+        "{text}"
+    );
+    let copy = tmp_dir("floats").join("copy.toml");
+    std::fs::write(&copy, &text).unwrap();
+    let again = Scene::load_with(&copy.display().to_string(), &[]).unwrap();
+    assert!(again.scene == first.scene, "{text}");
+    // A height map beside its scene file.
+    let dir = tmp_dir("heightmap");
+    image::GrayImage::from_fn(4, 3, |x, y| image::Luma([(40 * x + 70 * y) as u8]))
+        .save(dir.join("reef.png"))
+        .unwrap();
+    let scene = dir.join("reef.toml");
+    std::fs::write(
+        &scene,
+        format!(
+            "pipeline = \"sea_colour\"\n{BASE}[bottom]\nkind = \"heightmap\"\nfile = \"reef.png\"\n\
+             min = [-20.0, -10.0]\nmax = [20.0, 30.0]\ndepth_black = 12.0\n"
+        ),
+    )
+    .unwrap();
+    let first = Scene::load_with(&scene.display().to_string(), &[]).unwrap();
+    let text = first.to_toml().unwrap();
+    assert!(
+        text.contains(&format!("file = {:?}", dir.join("reef.png").display().to_string())),
+        "{text}"
+    );
+    assert!(
+        text.contains("depth_white = 1.0\n") && !text.contains("depth ="),
+        "{text}"
+    );
+    std::fs::write(&copy, &text).unwrap();
+    let again = Scene::load_with(&copy.display().to_string(), &[]).unwrap();
+    assert!(
+        matches!(again.scene.bottom, Bottom::HeightMap { .. }) && again.scene == first.scene,
+        "{text}"
+    );
+}
+
+/// `-D key=value` sets a key of a preset or a file before validation, replacing or adding it.
+#[test]
+fn overrides_set_keys_before_validation() {
+    let d = |s: &str| Override::parse(s).unwrap_or_else(|e| panic!("{s}: {e}"));
+    let s = Scene::load_with(
+        "fig3a",
+        &[d("sun.zenith_deg=50"), d("surface.time=2"), d("image.width=40")],
+    )
+    .unwrap()
+    .scene;
+    assert_eq!(s.sun.zenith, 50f32.to_radians());
+    assert_eq!(s.surface.time, 2.0);
+    assert_eq!(s.image.width, 40);
+    let plain = Scene::load("fig3a").unwrap();
+    assert_eq!(
+        s.sun.azimuth, plain.sun.azimuth,
+        "the keys not overridden are the file's"
+    );
+    // A table the file lacks, an array element, a bare word taken as a string.
+    let s = Scene::load_with(
+        "fig8a",
+        &[d("objects.0.scale=2.5"), d("animation.fps=12"), d("sky.model=none")],
+    )
+    .unwrap()
+    .scene;
+    assert_eq!(s.objects[0].scale, 2.5);
+    assert_eq!(s.animation.map(|a| a.fps), Some(12.0));
+    assert_eq!(s.sky, Sky::None);
+    // The later of two overrides of a key wins.
+    let s = Scene::load_with("surface", &[d("sun.zenith_deg=10"), d("sun.zenith_deg=20")])
+        .unwrap()
+        .scene;
+    assert_eq!(s.sun.zenith, 20f32.to_radians());
+}
+
+/// A bad overridden value gets the file's message, naming the scene, the `-D` and the key; an
+/// unknown key is refused as in a file; an error of the file itself stays the file's.
+#[test]
+fn override_errors_name_the_override_and_the_key() {
+    let err = |name: &str, ds: &[&str]| {
+        let ds: Vec<Override> = ds.iter().map(|s| Override::parse(s).unwrap()).collect();
+        let e = Scene::load_with(name, &ds).expect_err(&format!("{name} {ds:?}"));
+        assert!(
+            matches!(e, SceneError::Override(_)),
+            "{name} {ds:?}: an override's error: {e:?}"
+        );
+        e.to_string()
+    };
+    let e = err("fig3a", &["sun.zenith_deg=500"]);
+    assert_eq!(
+        e,
+        "preset `fig3a` (assets/scenes/fig3a.toml): -D sun.zenith_deg=500: key `sun.zenith_deg`: \
+         expected a number in [0, 90], found 500"
+    );
+    let e = err("fig3a", &["sun.zenith_deg=high"]);
+    assert!(
+        e.contains("-D sun.zenith_deg=high: key `sun.zenith_deg`: invalid type"),
+        "{e}"
+    );
+    let e = err("fig3a", &["sun.brightness=3"]);
+    assert!(
+        e.contains("-D sun.brightness=3: key `sun.brightness`: unknown field `brightness`"),
+        "{e}"
+    );
+    let e = err("fig3a", &["lens.focus=3"]);
+    assert!(
+        e.contains("-D lens.focus=3") && e.contains("unknown field `lens`"),
+        "{e}"
+    );
+    let e = err("fig8a", &["objects.3.scale=2"]);
+    assert!(e.contains("-D objects.3.scale=2: `objects` has 1 element"), "{e}");
+    let e = err("fig8a", &["objects.0.position=[1, 2]"]);
+    assert!(
+        e.contains("-D objects.0.position=[1, 2]: key `objects.position`: invalid length 2"),
+        "{e}"
+    );
+    let e = err("fig3a", &["surface.cells.0=0"]);
+    assert!(
+        e.contains("-D surface.cells.0=0: key `surface.cells[0]`: expected an integer"),
+        "{e}"
+    );
+    // A table the scene's method does not use.
+    let e = err("fig3a", &["underwater.planes=4"]);
+    assert!(
+        e.contains("-D underwater.planes=4: key `underwater`") && e.contains("pipeline"),
+        "{e}"
+    );
+    // An error the file and an override make together names every override.
+    let e = err("fig3a", &["water.type=custom", "sun.zenith_deg=40"]);
+    assert!(
+        e.contains("with -D water.type=custom, -D sun.zenith_deg=40: key `water.jerlov`"),
+        "{e}"
+    );
+    // The file's own error is the file's, with its line, whatever is overridden.
+    let file = tmp_dir("own").join("bad.toml");
+    std::fs::write(&file, format!("{BASE}[sun]\nzenith_deg = \"high\"\n")).unwrap();
+    let path = file.display().to_string();
+    let e = Scene::load_with(&path, &[Override::parse("sun.azimuth_deg=10").unwrap()])
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        e,
+        format!("{path}: line 6, column 14: key `sun.zenith_deg`: invalid type: string \"high\", expected f64")
+    );
+    // …unless the override replaces it.
+    Scene::load_with(&path, &[Override::parse("sun.zenith_deg=10").unwrap()]).unwrap();
+}
+
+/// A ripple surface's `time` is simulated from t = 0: past the bound that keeps it to a few
+/// seconds it is refused at once, naming the key and the bound; within it, loading simulates
+/// nothing.
+#[test]
+fn a_ripple_time_that_would_take_minutes_is_refused() {
+    let text = |time: &str| {
+        format!(
+            "pipeline = \"surface\"\n{BASE}\n[surface]\nkind = \"ripples\"\nmin = [-50.0, -50.0]\nmax = [50.0, 50.0]\n\
+             time = {time}\n[animation]\nfps = 1.0\nframes = 1000000\n"
+        )
+    };
+    let t0 = std::time::Instant::now();
+    let e = Scene::from_toml(&text("1e6"), "r.toml").unwrap_err().to_string();
+    assert!(t0.elapsed().as_secs_f64() < 1.0, "refused in {:?}", t0.elapsed());
+    // The default grid, 128² cells over 100 m (Δx = 0.78 m) at c = 0.3 m/s: a substep of at most
+    // 0.5 Δx / (c √2) = 0.92 s (Courant 0.5), so two a frame at 1 fps, of 129² samples each.
+    let per_second = 2.0 * 129.0 * 129.0;
+    let bound = (waterlight::scene::MAX_RIPPLE_UPDATES / per_second).floor();
+    let shown = format!("at most {bound} s");
+    assert!(e.starts_with("r.toml: key `surface.time`: expected a time of"), "{e}");
+    assert!(
+        e.contains(&shown) && e.contains("33282 sample updates a simulated second"),
+        "{e}"
+    );
+    assert!(e.contains("found 1000000"), "{e}");
+    Scene::from_toml(&text(&format!("{}", bound - 1.0)), "r.toml").unwrap();
+    Scene::from_toml(&text(&format!("{}", bound + 1.0)), "r.toml").unwrap_err();
 }

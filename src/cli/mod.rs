@@ -6,7 +6,7 @@ use serde::Serialize;
 
 use crate::gl::{BackendChoice, Profile};
 use crate::kit::PassTime;
-use crate::scene::Scene;
+use crate::scene::{Override, Scene, SceneError};
 use crate::sea_colour::Scattering;
 use crate::Error;
 
@@ -37,6 +37,24 @@ pub struct SceneArgs {
     /// Override the image size, e.g. 320x240 (each side 1..=16384 pixels).
     #[arg(long, value_parser = parse_size, allow_hyphen_values = true)]
     pub size: Option<(usize, usize)>,
+    /// Set a scene key, as in the file and checked as the file's are (repeatable):
+    /// -D sun.zenith_deg=50 -D surface.time=2. Dotted keys name tables; array elements by
+    /// index (objects.0.position). The value is TOML (50, 2.5, true, "text", [1, 2, 3]); a
+    /// bare word that is not TOML is a string (-D water.type=custom).
+    #[arg(
+        short = 'D',
+        long = "define",
+        value_name = "KEY=VALUE",
+        value_parser = parse_define,
+        allow_hyphen_values = true
+    )]
+    pub defines: Vec<Override>,
+    /// Print the scene as this command would use it (-D and --size applied, every default
+    /// filled in) as TOML on stdout, and exit: nothing is rendered or written. It loads back to
+    /// the same scene; OBJ and height-map paths are printed absolute, so the file can be saved
+    /// anywhere.
+    #[arg(long)]
+    pub print_scene: bool,
 }
 
 #[derive(Subcommand, Debug)]
@@ -59,8 +77,8 @@ pub enum Command {
         #[command(flatten)]
         scene: SceneArgs,
         /// The reference image, scene-referred EXR (linear sRGB primaries).
-        #[arg(long)]
-        exr: PathBuf,
+        #[arg(long, required_unless_present = "print_scene")]
+        exr: Option<PathBuf>,
         /// Also the reference as a display-referred PNG.
         #[arg(short, long)]
         output: Option<PathBuf>,
@@ -97,6 +115,15 @@ pub enum Command {
         /// Also write the rows as JSON.
         #[arg(long)]
         json: Option<PathBuf>,
+        /// Set a scene key in every preset benchmarked, as `render -D` (repeatable).
+        #[arg(
+            short = 'D',
+            long = "define",
+            value_name = "KEY=VALUE",
+            value_parser = parse_define,
+            allow_hyphen_values = true
+        )]
+        defines: Vec<Override>,
     },
     /// Render GPU and reference, print their difference, write GPU | reference | difference.
     Validate {
@@ -153,8 +180,8 @@ pub struct RenderArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
     /// Display-referred PNG (sRGB, after the scene's exposure and tone map).
-    #[arg(short, long)]
-    pub output: PathBuf,
+    #[arg(short, long, required_unless_present = "print_scene")]
+    pub output: Option<PathBuf>,
     /// Scene-referred EXR: linear sRGB primaries, spectral radiance weighted by the CIE
     /// matching functions (W m⁻² sr⁻¹; Y = ∫ L ȳ dλ).
     #[arg(long)]
@@ -232,13 +259,54 @@ fn parse_size(s: &str) -> Result<(usize, usize), String> {
     Ok((p(w, "image.width")?, p(h, "image.height")?))
 }
 
+fn parse_define(s: &str) -> Result<Override, String> {
+    Override::parse(s)
+}
+
 impl SceneArgs {
+    /// The scene, with `--size` and the `-D` overrides set in its TOML before validation (an
+    /// error in an overridden value is a usage error: exit 2).
     pub fn load(&self) -> Result<Scene, Error> {
-        let mut scene = Scene::load(&self.scene)?;
+        Ok(self.load_with()?.scene)
+    }
+
+    /// `--print-scene`: the scene as [`SceneArgs::load`] reads it, as TOML on stdout.
+    pub fn print(&self) -> Result<(), Error> {
+        let loaded = self.load_with()?;
+        let text = loaded.to_toml()?;
+        print!(
+            "# The scene `{}` as waterlight reads it: every default filled in, paths absolute.\n{text}",
+            loaded.scene.name
+        );
+        Ok(())
+    }
+
+    fn load_with(&self) -> Result<crate::scene::Loaded, Error> {
+        let mut overrides = Vec::new();
         if let Some((w, h)) = self.size {
-            scene.set_size(w, h)?;
+            let shown = format!("--size {w}x{h}");
+            for (key, v) in [("image.width", w), ("image.height", h)] {
+                overrides.push(Override::new(&shown, key, v as i64).map_err(Error::Usage)?);
+            }
         }
-        Ok(scene)
+        overrides.extend(self.defines.iter().cloned());
+        Scene::load_with(&self.scene, &overrides).map_err(|e| match e {
+            SceneError::Override(_) => Error::Usage(e.to_string()),
+            e => e.into(),
+        })
+    }
+}
+
+impl Command {
+    /// The scene arguments of a command that loads one scene.
+    fn scene_args(&self) -> Option<&SceneArgs> {
+        match self {
+            Command::Render(r) => Some(&r.scene),
+            Command::Reference { scene, .. } | Command::Validate { scene, .. } | Command::Converge { scene, .. } => {
+                Some(scene)
+            }
+            _ => None,
+        }
     }
 }
 

@@ -24,6 +24,9 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
         frames,
         shard,
     } = args;
+    let Some(output) = output else {
+        return Err(Error::Usage("render: -o/--output is required".into()));
+    };
     let scene = scene.load()?;
     check_formats(&[
         (Some(&output), "png", "-o/--output"),

@@ -13,6 +13,9 @@ use super::{check_formats, check_outputs, Cli, Command, SceneArgs};
 
 /// Runs the command `cli` holds.
 pub fn run(cli: Cli) -> Result<(), Error> {
+    if let Some(scene) = cli.command.scene_args().filter(|s| s.print_scene) {
+        return scene.print();
+    }
     match cli.command {
         Command::List => {
             for p in presets::PRESETS {
@@ -29,7 +32,10 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             scattering,
             multiple,
             paths,
-        } => reference(&scene, scattering, &exr, output.as_ref(), multiple.as_ref().zip(paths)),
+        } => match exr {
+            Some(exr) => reference(&scene, scattering, &exr, output.as_ref(), multiple.as_ref().zip(paths)),
+            None => Err(Error::Usage("reference: --exr is required".into())),
+        },
         Command::Validate {
             scene,
             output,
@@ -46,12 +52,14 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             backend,
             profile,
             json,
+            defines,
         } => bench(
             names,
             runs,
             (!gpu_only).then_some(reference_size),
             (backend, profile),
             json.as_ref(),
+            &defines,
         ),
         Command::Converge {
             scene,
@@ -216,6 +224,7 @@ fn bench(
     reference_size: Option<(usize, usize)>,
     (backend, profile): (BackendChoice, Profile),
     json: Option<&PathBuf>,
+    defines: &[crate::scene::Override],
 ) -> Result<(), Error> {
     check_formats(&[(json, "json", "--json")])?;
     check_outputs(&[json])?;
@@ -228,11 +237,23 @@ fn bench(
     } else {
         names
     };
+    // Every preset is loaded (its overrides checked) before the first is timed.
+    let scenes = names
+        .iter()
+        .map(|n| {
+            SceneArgs {
+                scene: n.clone(),
+                size: None,
+                defines: defines.to_vec(),
+                print_scene: false,
+            }
+            .load()
+        })
+        .collect::<Result<Vec<Scene>, Error>>()?;
     let ctx = Context::new_with(backend, profile)?;
     let mut rows = Vec::new();
-    for n in &names {
-        let scene = Scene::load(n)?;
-        let row = crate::bench::bench(&ctx, &scene, runs, reference_size)?;
+    for scene in &scenes {
+        let row = crate::bench::bench(&ctx, scene, runs, reference_size)?;
         println!("{row}");
         rows.push(row);
     }

@@ -9,8 +9,15 @@ use super::raw::*;
 use super::*;
 
 /// Validates a raw scene table by table, in this order (the first error is the one reported).
-pub(super) fn build(raw: RawScene, file: &str, base_dir: Option<&std::path::Path>) -> Result<Scene, SceneError> {
+/// With the scene, the TOML of every value it was made from, as given or defaulted.
+pub(super) fn build(
+    raw: RawScene,
+    file: &str,
+    base_dir: Option<&std::path::Path>,
+) -> Result<(Scene, toml::Table), SceneError> {
     let c = Ctx::new(file);
+    c.record("name", raw.name.as_deref().unwrap_or("unnamed"));
+    c.record("description", raw.description.as_deref().unwrap_or_default());
     let pipeline = build_pipeline(&c, raw.pipeline.as_deref())?;
     let used = TablesGiven::of(&raw);
     let image = build_image(&c, raw.image)?;
@@ -30,7 +37,14 @@ pub(super) fn build(raw: RawScene, file: &str, base_dir: Option<&std::path::Path
     let bands = build_bands(&c, raw.spectrum)?;
     check_tables_used(&c, pipeline, used)?;
     check_camera_above_floor(&c, &camera, &bottom)?;
-    Ok(Scene {
+    // Each method's table is validated (and defaulted) in every scene; only the scene's own
+    // method's belongs in the scene as read.
+    for (table, users) in PIPELINE_TABLES {
+        if !users.contains(&pipeline) {
+            c.forget(table);
+        }
+    }
+    let scene = Scene {
         // Printed in messages: control characters escaped (`\n`, `\u{1b}`).
         name: raw.name.map_or_else(|| "unnamed".into(), |n| escape_controls(&n)),
         description: raw.description.unwrap_or_default(),
@@ -48,7 +62,8 @@ pub(super) fn build(raw: RawScene, file: &str, base_dir: Option<&std::path::Path
         surface_caustics,
         animation,
         objects,
-    })
+    };
+    Ok((scene, c.into_read()))
 }
 
 /// `pipeline = …`.
@@ -119,6 +134,14 @@ impl TablesGiven {
     }
 }
 
+/// The tables (and `[[objects]]`) that only some methods use, with those methods.
+const PIPELINE_TABLES: [(&str, &[PipelineKind]); 4] = [
+    ("sea_colour", &[PipelineKind::SeaColour]),
+    ("underwater", &[PipelineKind::Underwater]),
+    ("surface_caustics", &[PipelineKind::SurfaceCaustics]),
+    ("objects", &[PipelineKind::Underwater, PipelineKind::SurfaceCaustics]),
+];
+
 /// Tables and objects only one method uses are refused in a scene of another, naming the
 /// table and the scene's pipeline: nothing in a scene file is silently ignored. Checked after
 /// every table's values (an out-of-range value is reported as that first).
@@ -130,13 +153,13 @@ fn check_tables_used(c: &Ctx, pipeline: PipelineKind, given: TablesGiven) -> Res
         Underwater => "underwater",
         SurfaceCaustics => "surface_caustics",
     };
-    let tables: [(&str, bool, &[PipelineKind]); 4] = [
-        ("sea_colour", given.sea_colour, &[SeaColour]),
-        ("underwater", given.underwater, &[Underwater]),
-        ("surface_caustics", given.surface_caustics, &[SurfaceCaustics]),
-        ("objects", given.objects, &[Underwater, SurfaceCaustics]),
-    ];
-    for (table, present, users) in tables {
+    for (table, users) in PIPELINE_TABLES {
+        let present = match table {
+            "sea_colour" => given.sea_colour,
+            "underwater" => given.underwater,
+            "surface_caustics" => given.surface_caustics,
+            _ => given.objects,
+        };
         if present && !users.contains(&pipeline) {
             let users: Vec<String> = users.iter().map(|&p| format!("pipeline = \"{}\"", name(p))).collect();
             let shown = if table == "objects" {
@@ -350,12 +373,19 @@ fn build_animation(c: &Ctx, a: Option<RawAnimation>, n_objects: usize) -> Result
     }))
 }
 
-/// A ripple surface is simulated from rest to `surface.time`: its cost grows with the time, so
-/// the time is held to the animation's length (frames / fps).
+/// The most grid-sample updates (samples × substeps of the damped wave equation) that the
+/// simulation up to a still frame may take: about 2.5 s at the 0.8e9 updates a second measured
+/// on one core of the project's 2-core machine (fig12a's 129² grid). `time = 1e6` on the default
+/// grid would be 5e11 updates, ten minutes.
+pub const MAX_RIPPLE_UPDATES: f64 = 2e9;
+
+/// A ripple surface is simulated from rest to `surface.time`: the time is held to the
+/// animation's length (frames / fps), and to what the simulation does in a few seconds
+/// ([`MAX_RIPPLE_UPDATES`]: its cost grows with the time, the grid and the wave speed).
 fn check_ripple_time(c: &Ctx, surface: &SurfaceSpec, animation: Option<&AnimationSpec>) -> Result<(), SceneError> {
-    if surface.ripples.is_none() {
+    let Some(r) = surface.ripples else {
         return Ok(());
-    }
+    };
     let len = animation.map_or(0.0, |a| a.frames as f64 / f64::from(a.fps));
     let t = f64::from(surface.time);
     if !(0.0..=len).contains(&t) {
@@ -364,6 +394,33 @@ fn check_ripple_time(c: &Ctx, surface: &SurfaceSpec, animation: Option<&Animatio
             format!(
                 "a time in [0, {}] s for kind = \"ripples\": the animation's length, animation.frames / animation.fps (without an [animation] the water stays still)",
                 short(len)
+            ),
+            short(t),
+        ));
+    }
+    let params = crate::surface::RippleParams {
+        min: surface.min,
+        max: surface.max,
+        cells: surface.cells,
+        wave_speed: r.wave_speed,
+        damping: r.damping,
+    };
+    // The still frame is frame round(t · fps), reached frame by frame from t = 0.
+    let fps = f64::from(animation.map_or(30.0, |a| a.fps));
+    let per_frame = params.frame_updates(fps);
+    let last = (MAX_RIPPLE_UPDATES / per_frame).floor();
+    if (t * fps).round() > last {
+        return Err(c.err(
+            "surface.time",
+            format!(
+                "a time of at most {} s for kind = \"ripples\" on this grid: the water is simulated from t = 0 at {} sample updates a simulated second ({}x{} samples, wave speed {} m/s, {} fps), and over {} updates would take more than a few seconds",
+                short((last / fps * 1e3).floor() / 1e3),
+                short((per_frame * fps).round()),
+                surface.cells[0] + 1,
+                surface.cells[1] + 1,
+                r.wave_speed,
+                animation.map_or(30.0, |a| a.fps),
+                short(MAX_RIPPLE_UPDATES)
             ),
             short(t),
         ));
@@ -389,6 +446,10 @@ fn build_objects(
             ("teapot" | "lion", _) | (_, None) => o.model.clone(),
             (path, Some(dir)) => dir.join(path).display().to_string(),
         };
+        match model.as_str() {
+            "teapot" | "lion" => c.record(&k("model"), model.as_str()),
+            path => c.record_path(&k("model"), std::path::Path::new(path)),
+        }
         objects.push(ObjectSpec {
             model,
             position: c.vec3(&k("position"), o.position.unwrap_or([0.0; 3]))?,

@@ -63,7 +63,11 @@ pub(super) fn build_bottom(
             Ok(Bottom::Infinite)
         }
         _ => {
-            let depth = c.num("bottom.depth", b.depth, 5.0, 0.0, 1e4, true)?;
+            // A height map's depths are its image's: it has no `depth`.
+            let depth = match kind {
+                "heightmap" => 0.0,
+                _ => c.num("bottom.depth", b.depth, 5.0, 0.0, 1e4, true)?,
+            };
             let albedo = albedo(c, &b)?;
             let pattern = match c.choice("bottom.pattern", b.pattern.as_deref(), "none", &["none", "ripples"])? {
                 "ripples" => BottomPattern::Ripples,
@@ -137,6 +141,7 @@ fn slope(c: &Ctx, b: &RawBottom, depth: f32, albedo: Albedo, pattern: BottomPatt
     if origin.iter().any(|v| !v.is_finite() || v.abs() > 1e6) {
         return Err(c.err("bottom.origin", "two finite numbers (metres)", format!("{origin:?}")));
     }
+    c.record("bottom.origin", origin.to_vec());
     let min_depth = c.num("bottom.min_depth", b.min_depth, 0.5, 0.0, 1e4, true)?;
     let max_depth = c.num("bottom.max_depth", b.max_depth, 30.0, min_depth as f64, 1e4, false)?;
     Ok(Bottom::Slope {
@@ -183,6 +188,7 @@ fn height_map(c: &Ctx, b: &RawBottom, base_dir: Option<&std::path::Path>) -> Res
             format!("{nx}x{ny}"),
         ));
     }
+    c.record_path("bottom.file", &path);
     let corner = |k: &str, v: Option<[f64; 2]>| -> Result<Vec2, SceneError> {
         let v = v.ok_or_else(|| {
             c.err(
@@ -194,6 +200,7 @@ fn height_map(c: &Ctx, b: &RawBottom, base_dir: Option<&std::path::Path>) -> Res
         if v.iter().any(|x| !x.is_finite() || x.abs() > 1e6) {
             return Err(c.err(&format!("bottom.{k}"), "two finite numbers (metres)", format!("{v:?}")));
         }
+        c.record(&format!("bottom.{k}"), v.to_vec());
         Ok(Vec2::new(v[0] as f32, v[1] as f32))
     };
     let (min, max) = (corner("min", b.min)?, corner("max", b.max)?);

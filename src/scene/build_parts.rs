@@ -92,6 +92,7 @@ pub(super) fn build_water(c: &Ctx, w: Option<RawWater>) -> Result<Water, SceneEr
                     format!("\"{name}\""),
                 )
             })?;
+            c.record("water.jerlov", name);
             WaterModel::Jerlov(t)
         }
     };
@@ -156,6 +157,7 @@ fn surface_grid(c: &Ctx, s: &RawSurface) -> Result<(Vec2, Vec2, [usize; 2]), Sce
         if v.iter().any(|x| !x.is_finite() || x.abs() > 1e6) {
             return Err(c.err(k, "two finite numbers (metres)", format!("{v:?}")));
         }
+        c.record(k, v.to_vec());
     }
     let cells = s.cells.unwrap_or([128, 128]);
     let cells = [

@@ -1,18 +1,49 @@
 //! The range checks of scene values: raw numbers, integers, vectors and names, each error
-//! naming the file, the key and what was expected.
+//! naming the file, the key and what was expected. Every value checked is also recorded, as
+//! given or defaulted: the scene as validation read it, which `--print-scene` prints.
+use std::cell::RefCell;
+
 use glam::Vec3;
 
 use super::SceneError;
 
-/// Range checks of one scene file's values, each error naming the file and the key.
+/// Range checks of one scene file's values, each error naming the file and the key, and the
+/// record of every value they passed.
 pub(super) struct Ctx<'a> {
     file: &'a str,
+    read: RefCell<toml::Table>,
 }
 
 impl<'a> Ctx<'a> {
     /// Checks for the values of `file` (named in the errors).
     pub(super) fn new(file: &'a str) -> Ctx<'a> {
-        Ctx { file }
+        Ctx {
+            file,
+            read: RefCell::new(toml::Table::new()),
+        }
+    }
+
+    /// Records `value` as the one used for `key` (`objects[0].position`, as errors spell keys).
+    pub(super) fn record(&self, key: &str, value: impl Into<toml::Value>) {
+        let r = super::overrides::record(&mut self.read.borrow_mut(), key, value.into());
+        debug_assert!(r.is_ok(), "recording `{key}`: {r:?}");
+    }
+
+    /// Records the file `path` (a model, a height map) for `key`, made absolute against the
+    /// working folder: the scene as read then finds it from any folder.
+    pub(super) fn record_path(&self, key: &str, path: &std::path::Path) {
+        let abs = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+        self.record(key, abs.display().to_string());
+    }
+
+    /// Forgets the recorded table `key` (one the scene's pipeline does not use).
+    pub(super) fn forget(&self, key: &str) {
+        self.read.borrow_mut().remove(key);
+    }
+
+    /// Every value recorded, as a TOML table.
+    pub(super) fn into_read(self) -> toml::Table {
+        self.read.into_inner()
     }
 
     /// The error for `key`: what it takes and what it was given.
@@ -60,6 +91,7 @@ impl<'a> Ctx<'a> {
                 short(x),
             ));
         }
+        self.record(key, x);
         Ok(y)
     }
 
@@ -69,6 +101,7 @@ impl<'a> Ctx<'a> {
         if x < lo || x > hi {
             return Err(self.err(key, format!("an integer in {lo}..={hi}"), x));
         }
+        self.record(key, x);
         Ok(x as usize)
     }
 
@@ -77,6 +110,7 @@ impl<'a> Ctx<'a> {
         if v.iter().any(|x| !x.is_finite() || x.abs() > 1e6) {
             return Err(self.err(key, "three finite numbers (metres, |x| ≤ 1e6)", format!("{v:?}")));
         }
+        self.record(key, v.to_vec());
         Ok(Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32))
     }
 
@@ -103,6 +137,7 @@ impl<'a> Ctx<'a> {
                 format!("\"{s}\""),
             ));
         }
+        self.record(key, s);
         Ok(s)
     }
 }

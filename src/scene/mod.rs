@@ -12,7 +12,9 @@ pub mod camera;
 mod check;
 pub mod geometry;
 pub mod lighting;
+mod load;
 pub mod models;
+mod overrides;
 pub mod presets;
 mod raw;
 
@@ -27,7 +29,10 @@ use crate::output::ToneMap;
 use crate::surface::HeightField;
 
 pub use bottom::{Albedo, Bottom, BottomPattern, DepthGrid};
+pub use build::MAX_RIPPLE_UPDATES;
 pub use camera::{Camera, Projection};
+pub use load::Loaded;
+pub use overrides::Override;
 
 /// Why a scene was refused: each variant names the file (or `--size`, or the preset).
 #[derive(Debug, Error)]
@@ -64,6 +69,10 @@ pub enum SceneError {
     /// (comma-separated).
     #[error("no preset or scene file named `{0}`; presets: {1}")]
     NotFound(String, String),
+    /// The error of a value set from the command line (`-D key=value`): the message the value
+    /// would get in the file, its `file` naming the scene and the override.
+    #[error(transparent)]
+    Override(Box<SceneError>),
 }
 
 /// Output image settings (`[image]`).
@@ -143,7 +152,7 @@ impl Water {
 }
 
 /// The surface: a height field sampled on a grid mesh over [min, max] at time `time`.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct SurfaceSpec {
     /// The height field: flat, sum of sines, FFT ocean or simulated ripples.
     pub field: HeightField,
@@ -238,7 +247,7 @@ pub enum PipelineKind {
 /// A validated scene: every number in range, in the units its field names (metres, radians,
 /// nm, W m⁻² nm⁻¹, W m⁻² sr⁻¹ nm⁻¹). Made by [`Scene::load`], [`Scene::from_file`] or
 /// [`Scene::from_toml`].
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Scene {
     /// The scene's name (`name = …`; a preset's file stem).
     pub name: String,
@@ -349,22 +358,52 @@ pub const MAX_IMAGE_SIDE: usize = 16384;
 /// 32-bit floats (its facets' areas and the illumination volumes' sizes vanish).
 pub const MIN_SURFACE_CELL: f32 = 1e-3;
 
-/// TOML text → the raw scene, with errors as `file: line L, column C: message`.
-fn parse(text: &str, file: &str) -> Result<raw::RawScene, SceneError> {
+/// Where and why TOML text did not parse into a scene.
+struct ParseFailure {
+    /// Line and column (1-based) of the error's start, if known.
+    at: Option<(usize, usize)>,
+    /// The dotted key assigned on that line ([`key_at`]).
+    key: Option<String>,
+    /// What is wrong.
+    message: String,
+}
+
+impl ParseFailure {
+    /// `line L, column C: key `k`: message`, without the line and column unless `lines`.
+    fn describe(&self, lines: bool) -> String {
+        let mut s = String::new();
+        if let (true, Some((line, col))) = (lines, self.at) {
+            s.push_str(&format!("line {line}, column {col}: "));
+        }
+        if let Some(key) = &self.key {
+            s.push_str(&format!("key `{key}`: "));
+        }
+        s + &self.message
+    }
+}
+
+/// TOML text → `T` (the raw scene, or a plain table), with where it fails.
+fn parse_text<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, ParseFailure> {
     toml::from_str(text).map_err(|e| {
         let at = e.span().map(|s| {
             let before = &text[..s.start.min(text.len())];
             let line = before.matches('\n').count() + 1;
             let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
-            match key_at(text, line) {
-                Some(key) => format!("line {line}, column {col}: key `{key}`: "),
-                None => format!("line {line}, column {col}: "),
-            }
+            (line, col)
         });
-        SceneError::Parse {
-            file: file.to_string(),
-            message: format!("{}{}", at.unwrap_or_default(), e.message().trim()),
+        ParseFailure {
+            at,
+            key: at.and_then(|(line, _)| key_at(text, line)),
+            message: e.message().trim().to_string(),
         }
+    })
+}
+
+/// TOML text → `T`, with errors as `file: line L, column C: key `k`: message`.
+fn parse<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Result<T, SceneError> {
+    parse_text(text).map_err(|f| SceneError::Parse {
+        file: file.to_string(),
+        message: f.describe(true),
     })
 }
 
@@ -398,29 +437,29 @@ fn key_at(text: &str, line: usize) -> Option<String> {
 impl Scene {
     /// Parses and validates TOML text; `file` names it in errors.
     pub fn from_toml(text: &str, file: &str) -> Result<Scene, SceneError> {
-        let raw = parse(text, file)?;
-        build::build(raw, file, None)
+        Ok(load::read(text, file, None, &[])?.scene)
     }
 
     /// Reads a scene file; OBJ paths in it are relative to its folder.
     pub fn from_file(path: &Path) -> Result<Scene, SceneError> {
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
-            file: file.clone(),
-            source,
-        })?;
-        let raw: raw::RawScene = parse(&text, &file)?;
-        build::build(raw, &file, path.parent())
+        Ok(load::read_file(path, &[])?.scene)
     }
 
     /// A preset name (see `waterlight list`) or a path to a scene file.
     pub fn load(name_or_path: &str) -> Result<Scene, SceneError> {
+        Ok(Scene::load_with(name_or_path, &[])?.scene)
+    }
+
+    /// A preset name or a scene file, with `overrides` (`-D key=value`) set in its TOML before
+    /// validation, in their order; with the scene, the TOML it was read as ([`Loaded`]).
+    pub fn load_with(name_or_path: &str, overrides: &[Override]) -> Result<Loaded, SceneError> {
         if let Some(p) = presets::find(name_or_path) {
-            return Scene::from_toml(p.toml, &format!("preset `{}` (assets/scenes/{}.toml)", p.name, p.name));
+            let file = format!("preset `{}` (assets/scenes/{}.toml)", p.name, p.name);
+            return load::read(p.toml, &file, None, overrides);
         }
         let path = Path::new(name_or_path);
         if path.exists() {
-            return Scene::from_file(path);
+            return load::read_file(path, overrides);
         }
         Err(SceneError::NotFound(
             name_or_path.to_string(),

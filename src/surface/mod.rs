@@ -106,7 +106,7 @@ pub(crate) fn check_param(name: &'static str, value: f32, positive: bool) -> Res
 
 /// The height of the water surface above the mean plane z = 0 as a function of
 /// horizontal position (x, y) and time t.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum HeightField {
     /// Still water: h = 0 everywhere.
     Flat,

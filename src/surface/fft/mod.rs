@@ -139,6 +139,14 @@ pub struct FftOcean {
     cache: Mutex<Option<Arc<FftFrame>>>,
 }
 
+/// Two oceans are equal when their parameters are: the realisation (h̃₀, k, ω) is a function of
+/// them, the seed included; the cache of the last frame is not compared.
+impl PartialEq for FftOcean {
+    fn eq(&self, other: &Self) -> bool {
+        self.params == other.params
+    }
+}
+
 impl Clone for FftOcean {
     fn clone(&self) -> Self {
         FftOcean {

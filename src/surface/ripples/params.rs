@@ -71,6 +71,14 @@ impl RippleParams {
         (self.max - self.min) / Vec2::new(self.cells[0] as f32, self.cells[1] as f32)
     }
 
+    /// Sample updates of one frame at `fps` frames a second, as [`super::RippleAnimation`]
+    /// steps it: (cells + 1)² samples times the substeps of 1/fps ([`super::RippleSim::substeps`]).
+    pub fn frame_updates(&self, fps: f64) -> f64 {
+        let substeps = (1.0 / fps / self.max_substep()).ceil().max(1.0);
+        let samples = (self.cells[0] + 1) as f64 * (self.cells[1] + 1) as f64;
+        substeps * samples
+    }
+
     /// The largest stable substep: Δt with Courant number [`COURANT`], seconds.
     pub fn max_substep(&self) -> f64 {
         let d = self.spacing().as_dvec2();

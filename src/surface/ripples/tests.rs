@@ -327,3 +327,24 @@ fn frame_interpolates_clamps_and_has_central_gradient() {
     };
     assert!(HeightField::Ripples(Arc::new(short)).validate().is_err());
 }
+
+/// The cost model of scene validation: the samples times the substeps a frame is stepped in.
+#[test]
+fn frame_updates_are_the_samples_times_the_substeps_of_a_frame() {
+    // Δx = 2/64 m at c = 1 m/s: substeps of at most 0.5 Δx / (c √2) = 11.05 ms, so a frame of
+    // 1/30 s takes 4 and one of 1 ms takes 1 (at least one a frame).
+    let p = tank(64, 1.0, 0.5);
+    assert_eq!(p.frame_updates(30.0), 4.0 * 65.0 * 65.0);
+    assert_eq!(p.frame_updates(1000.0), 65.0 * 65.0);
+    for (cells, c, fps) in [(16, 0.3, 24.0), (128, 0.35, 30.0), (200, 2.0, 7.5), (31, 0.01, 60.0)] {
+        let p = tank(cells, c, 0.1);
+        let sim = RippleSim::new(&p).unwrap();
+        let (m, _) = sim.substeps(1.0 / fps).unwrap();
+        let samples = ((cells + 1) * (cells + 1)) as f64;
+        assert_eq!(
+            p.frame_updates(fps),
+            m as f64 * samples,
+            "{cells} cells, c = {c}, {fps} fps"
+        );
+    }
+}
