@@ -25,6 +25,11 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
         frames,
         shard,
     } = args;
+    if output.is_none() && exr.is_none() {
+        return Err(Error::Usage(
+            "render needs an image to write: -o/--output out.png|out.exr, or --exr out.exr".into(),
+        ));
+    }
     let scene = scene.load()?;
     // -o's format is its extension's; --exr is always EXR.
     let output_format = output

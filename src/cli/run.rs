@@ -13,6 +13,9 @@ use super::{check_formats, check_outputs, json_file, json_on_stdout, Cli, Comman
 
 /// Runs the command `cli` holds.
 pub fn run(cli: Cli) -> Result<(), Error> {
+    if let Some(scene) = cli.command.scene_args().filter(|s| s.print_scene) {
+        return scene.print();
+    }
     match cli.command {
         Command::List { json } => list(json.as_ref()),
         Command::Info { backend, profile, json } => info(backend, profile, json.as_ref()),
@@ -24,7 +27,10 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             scattering,
             multiple,
             paths,
-        } => reference(&scene, scattering, &exr, output.as_ref(), multiple.as_ref().zip(paths)),
+        } => match exr {
+            Some(exr) => reference(&scene, scattering, &exr, output.as_ref(), multiple.as_ref().zip(paths)),
+            None => Err(Error::Usage("reference: --exr is required".into())),
+        },
         Command::Validate {
             scene,
             output,
@@ -48,12 +54,14 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             backend,
             profile,
             json,
+            defines,
         } => bench(
             names,
             runs,
             (!gpu_only).then_some(reference_size),
             (backend, profile),
             json.as_ref(),
+            &defines,
         ),
         Command::Converge {
             scene,
@@ -314,6 +322,7 @@ fn bench(
     reference_size: Option<(usize, usize)>,
     (backend, profile): (BackendChoice, Profile),
     json: Option<&JsonOut>,
+    defines: &[crate::scene::Override],
 ) -> Result<(), Error> {
     check_formats(&[(json_file(json), "json", "--json")])?;
     check_outputs(&[json_file(json)])?;
@@ -326,13 +335,25 @@ fn bench(
     } else {
         names
     };
+    // Every preset is loaded (its overrides checked) before the first is timed.
+    let scenes = names
+        .iter()
+        .map(|n| {
+            SceneArgs {
+                scene: n.clone(),
+                size: None,
+                defines: defines.to_vec(),
+                print_scene: false,
+            }
+            .load()
+        })
+        .collect::<Result<Vec<Scene>, Error>>()?;
     let ctx = Context::new_with(backend, profile)?;
     let mut rows = Vec::new();
-    let bar = crate::kit::progress::Phase::start(names.len(), "bench", "presets");
-    for n in &names {
-        bar.set_what(&format!("bench {n}"));
-        let scene = Scene::load(n)?;
-        let row = crate::bench::bench(&ctx, &scene, runs, reference_size)?;
+    let bar = crate::kit::progress::Phase::start(scenes.len(), "bench", "presets");
+    for scene in &scenes {
+        bar.set_what(&format!("bench {}", scene.name));
+        let row = crate::bench::bench(&ctx, scene, runs, reference_size)?;
         super::human(json, &row.to_string());
         rows.push(row);
         bar.inc(1);
