@@ -7,8 +7,8 @@
 //! (Tessendorf 2001, "Simulating Ocean Water", deep-water dispersion).
 //!
 //! * [`waves`]: individual sine waves ([`Wave`]).
-//! * [`fft`]: the statistical FFT ocean ([`FftOcean`], [`FftFrame`]), its own
-//!   radix-2 complex FFT and a seeded random number generator.
+//! * [`fft`]: the statistical FFT ocean ([`FftOcean`], [`FftFrame`]), its 2D
+//!   FFT on `rustfft` and a seeded random number generator.
 //! * [`ripples`]: the damped wave equation h_tt = c² ∇²h − γ h_t on a grid
 //!   ([`RippleSim`]), excited by a body dropped into the water ([`DropParams`],
 //!   [`RippleAnimation`]; the thesis's figure 12(a)), one [`RippleFrame`] per frame.

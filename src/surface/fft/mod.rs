@@ -35,7 +35,7 @@ mod rng;
 mod transform;
 
 pub use rng::SplitMix64;
-use transform::{fft_2d, Complex};
+use transform::{Complex, Fft2d};
 
 use super::{check_param, SurfaceError, GRAVITY};
 use glam::Vec2;
@@ -136,6 +136,8 @@ pub struct FftOcean {
     h0_neg_conj: Vec<Complex>,
     k: Vec<Vec2>,
     omega: Vec<f32>,
+    /// The inverse 2D FFT of the grid, planned once.
+    synthesis: Fft2d,
     cache: Mutex<Option<Arc<FftFrame>>>,
 }
 
@@ -147,6 +149,7 @@ impl Clone for FftOcean {
             h0_neg_conj: self.h0_neg_conj.clone(),
             k: self.k.clone(),
             omega: self.omega.clone(),
+            synthesis: self.synthesis.clone(),
             cache: Mutex::new(self.cached()),
         }
     }
@@ -197,6 +200,7 @@ impl FftOcean {
             h0_neg_conj,
             k,
             omega,
+            synthesis: Fft2d::new(n, true)?,
             cache: Mutex::new(None),
         })
     }
@@ -211,7 +215,7 @@ impl FftOcean {
     pub(crate) fn spectrum(&self, t: f32) -> Vec<Complex> {
         (0..self.h0.len())
             .map(|idx| {
-                let e = Complex::from_angle(self.omega[idx] * t);
+                let e = Complex::cis(self.omega[idx] * t);
                 self.h0[idx] * e + self.h0_neg_conj[idx] * e.conj()
             })
             .collect()
@@ -231,9 +235,9 @@ impl FftOcean {
             a.push(*h + Complex::I * sx); // both h and ∂h/∂x are real fields
             b.push(sy);
         }
-        // Lengths are n*n with n a power of two (validated in new()).
-        fft_2d(&mut a, n, true).expect("validated power-of-two grid");
-        fft_2d(&mut b, n, true).expect("validated power-of-two grid");
+        // Both grids are n × n, the size `synthesis` was planned for in new().
+        self.synthesis.process(&mut a).expect("an n × n grid");
+        self.synthesis.process(&mut b).expect("an n × n grid");
         FftFrame {
             time: t,
             tile_size: self.params.tile_size,

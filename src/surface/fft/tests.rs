@@ -100,7 +100,7 @@ fn spectrum_is_hermitian_and_inverse_fft_is_real() {
             .collect(),
     ];
     for mut f in fields {
-        fft_2d(&mut f, n, true).unwrap();
+        ocean.synthesis.process(&mut f).unwrap();
         let rms_re = (f.iter().map(|c| c.re * c.re).sum::<f32>() / f.len() as f32).sqrt();
         let max_im = f.iter().map(|c| c.im.abs()).fold(0.0, f32::max);
         assert!(rms_re > 0.0);
