@@ -23,8 +23,6 @@ use crate::illumination::enter_water;
 use crate::surface::{SplitMix64, SurfaceMesh};
 use glam::{Vec2, Vec3};
 use std::ops::Range;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
 
 /// The launch grid: `nx × ny` strata over `[min, max]` on the plane z = 0, one jittered ray
 /// each, seeded by `seed`.
@@ -159,44 +157,30 @@ pub fn caustics_on_plane(
     // Fixed chunks of strata rows, summed in chunk order: deterministic for any thread count.
     let chunks = rays.ny.clamp(1, 32);
     let rows_per = rays.ny.div_ceil(chunks);
-    let results: Vec<Mutex<Vec<f32>>> = (0..chunks).map(|_| Mutex::new(Vec::new())).collect();
-    let next = AtomicUsize::new(0);
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(chunks);
-    std::thread::scope(|scope| {
-        for _ in 0..threads {
-            scope.spawn(|| loop {
-                let k = next.fetch_add(1, Ordering::Relaxed);
-                if k >= chunks {
-                    break;
-                }
-                let mut grid = vec![0.0f32; nb * nx * ny];
-                let rows = (k * rows_per).min(rays.ny)..((k + 1) * rows_per).min(rays.ny);
-                let mut splat = |o: Vec3, d: Vec3, t: &[f32]| {
-                    let l = (-depth - o.z) / d.z; // path length to z = −depth (|d| = 1)
-                    if l.is_nan() || l < 0.0 {
-                        return; // hit below the receiving plane, or NaN
-                    }
-                    let q = (o + l * d).truncate();
-                    let c = ((q - grid_min) / cell).floor();
-                    if c.x < 0.0 || c.y < 0.0 || c.x >= nx as f32 || c.y >= ny as f32 {
-                        return;
-                    }
-                    let idx = c.y as usize * nx + c.x as usize;
-                    for b in 0..nb {
-                        // Φ_ray T e^{−c l} (Fresnel, Beer–Lambert).
-                        grid[b * nx * ny + idx] += flux[b] * t[b] * (-c_band[b] * l).exp();
-                    }
-                };
-                trace_rows(mesh, sun_dir, n_geom, n_band, &rays, rows, &mut splat, None);
-                if let Ok(mut slot) = results[k].lock() {
-                    *slot = grid;
-                }
-            });
-        }
+    let grids = crate::parallel::map_each(chunks, |k| {
+        let mut grid = vec![0.0f32; nb * nx * ny];
+        let rows = (k * rows_per).min(rays.ny)..((k + 1) * rows_per).min(rays.ny);
+        let mut splat = |o: Vec3, d: Vec3, t: &[f32]| {
+            let l = (-depth - o.z) / d.z; // path length to z = −depth (|d| = 1)
+            if l.is_nan() || l < 0.0 {
+                return; // hit below the receiving plane, or NaN
+            }
+            let q = (o + l * d).truncate();
+            let c = ((q - grid_min) / cell).floor();
+            if c.x < 0.0 || c.y < 0.0 || c.x >= nx as f32 || c.y >= ny as f32 {
+                return;
+            }
+            let idx = c.y as usize * nx + c.x as usize;
+            for b in 0..nb {
+                // Φ_ray T e^{−c l} (Fresnel, Beer–Lambert).
+                grid[b * nx * ny + idx] += flux[b] * t[b] * (-c_band[b] * l).exp();
+            }
+        };
+        trace_rows(mesh, sun_dir, n_geom, n_band, &rays, rows, &mut splat, None);
+        grid
     });
     let mut out = vec![vec![0.0f32; nx * ny]; nb];
-    for slot in results {
-        let grid = slot.into_inner().unwrap_or_default();
+    for grid in grids {
         for (b, band) in out.iter_mut().enumerate() {
             for (o, g) in band.iter_mut().zip(grid.iter().skip(b * nx * ny)) {
                 *o += g / cell_area; // irradiance = flux per cell area

@@ -68,7 +68,8 @@ pub(crate) fn progress_bar(show: bool, len: usize, what: &str, unit: &str) -> Op
     })
 }
 
-/// Runs `row(y, out_row)` for every image row on all cores, with an optional progress bar.
+/// Runs `row(y, out_row)` for every image row on all cores (rayon's pool, a row a task: rows
+/// cost unevenly), with an optional progress bar.
 pub(crate) fn parallel_rows(
     width: usize,
     height: usize,
@@ -76,34 +77,20 @@ pub(crate) fn parallel_rows(
     progress: bool,
     row: impl Fn(usize, &mut [f32]) + Sync,
 ) -> Vec<f32> {
+    use rayon::prelude::*;
     let mut out = vec![0f32; width * height * per_pixel];
-    let threads = std::thread::available_parallelism()
-        .map(|n| n.get())
-        .unwrap_or(1)
-        .min(height.max(1));
     let bar = progress_bar(progress, height, "reference", "rows");
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let rows: Vec<std::sync::Mutex<&mut [f32]>> =
-        out.chunks_mut(width * per_pixel).map(std::sync::Mutex::new).collect();
-    std::thread::scope(|s| {
-        for _ in 0..threads {
-            s.spawn(|| loop {
-                let y = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                if y >= height {
-                    break;
-                }
-                if let Ok(mut r) = rows[y].lock() {
-                    row(y, &mut r);
-                }
-                if let Some(b) = &bar {
-                    b.inc(1);
-                }
-            });
-        }
-    });
+    out.par_chunks_mut((width * per_pixel).max(1))
+        .enumerate()
+        .with_max_len(1)
+        .for_each(|(y, r)| {
+            row(y, r);
+            if let Some(b) = &bar {
+                b.inc(1);
+            }
+        });
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    drop(rows);
     out
 }

@@ -175,7 +175,7 @@ pub fn render_with(scene: &Scene, set: Settings, progress: bool) -> Result<Outpu
         .map(|c| Vec2::new(c[0], c[1]))
         .filter(|p| p.is_finite())
         .collect();
-    let est = ctx.estimate_in(set, None, &floor_pts, threads(), progress);
+    let est = ctx.estimate_in(set, None, &floor_pts, progress);
     let per = 3 * nb + 1;
     let packed = crate::reference::parallel_rows(w, h, per, progress, |y, row| {
         for x in 0..w {
@@ -221,7 +221,7 @@ pub fn caustic_irradiance(
         .filter(|(p, n)| on_floor(*p, *n))
         .map(|(p, _)| p.truncate())
         .collect();
-    let est = ctx.estimate(set, &floor_pts, threads());
+    let est = ctx.estimate(set, &floor_pts);
     Ok(points
         .iter()
         .map(|&(p, n)| {
@@ -243,10 +243,6 @@ const KINDS: [PixelKind; 5] = [
     PixelKind::Floor,
     PixelKind::Deep,
 ];
-
-fn threads() -> usize {
-    std::thread::available_parallelism().map_or(1, |n| n.get())
-}
 
 /// What a viewing ray meets.
 enum Seen {
@@ -306,8 +302,8 @@ impl<'a> Context<'a> {
     }
 
     /// Light tracing with `set`, floor bins over the bounding box of `floor_pts`.
-    fn estimate(&self, set: Settings, floor_pts: &[Vec2], threads: usize) -> Estimates {
-        self.estimate_in(set, None, floor_pts, threads, false)
+    fn estimate(&self, set: Settings, floor_pts: &[Vec2]) -> Estimates {
+        self.estimate_in(set, None, floor_pts, false)
     }
 
     /// [`Context::estimate`] with the launch grid over `region` (min, max on z = 0, clipped to
@@ -317,7 +313,6 @@ impl<'a> Context<'a> {
         set: Settings,
         region: Option<(Vec2, Vec2)>,
         floor_pts: &[Vec2],
-        threads: usize,
         progress: bool,
     ) -> Estimates {
         let mut grid = RayGrid::over_mesh(&self.mesh, set.rays_per_m2, set.seed);
@@ -360,7 +355,7 @@ impl<'a> Context<'a> {
         };
         // Its cost is the launch region's area × rays_per_m2, whatever the image's size.
         let bar = crate::reference::progress_bar(progress, tracer.grid.ny, "light tracing", "rows of rays");
-        let traced = tracer.run(&bins, threads, bar.as_ref());
+        let traced = tracer.run(&bins, bar.as_ref());
         if let Some(b) = bar {
             b.finish_and_clear();
         }

@@ -3,6 +3,7 @@
 //! the distance table |P_k Q_P| from points of each sample plane to the floor along each
 //! sample direction (figure 2).
 use glam::{Vec2, Vec3};
+use rayon::prelude::*;
 
 use super::directions::Directions;
 use super::model::{l1_path_integral, Bathymetry, WaterLight};
@@ -70,32 +71,22 @@ pub(super) fn cell_vsf_table(dirs: &Directions, iops: &[Iop; 4], nv: usize) -> V
     let nd = dirs.len();
     let mut out = vec![0f32; nd * nv * nv * 4];
     let points: Vec<(usize, usize)> = (0..nv).flat_map(|j| (0..nv).map(move |i| (i, j))).collect();
-    let results: Vec<Vec<[f32; 4]>> = std::thread::scope(|s| {
-        let chunks: Vec<_> = points
-            .chunks(points.len().div_ceil(2))
-            .map(|chunk| {
-                s.spawn(move || {
-                    chunk
-                        .iter()
-                        .map(|&(i, j)| {
-                            let f = |k: usize| -V_RADIUS + 2.0 * V_RADIUS * k as f32 / (nv - 1) as f32;
-                            let mut xy = Vec2::new(f(i), f(j));
-                            if xy.length() > 0.95 {
-                                xy = xy.normalize() * 0.95;
-                            }
-                            let v = Vec3::new(xy.x, xy.y, (1.0 - xy.length_squared()).sqrt());
-                            let per_band: Vec<Vec<f32>> = iops
-                                .iter()
-                                .map(|iop| dirs.cell_quadrature(iop, v, 8, PEAK_CONE))
-                                .collect();
-                            (0..nd).map(|m| [0, 1, 2, 3].map(|b| per_band[b][m])).collect()
-                        })
-                        .collect::<Vec<Vec<[f32; 4]>>>()
-                })
-            })
-            .collect();
-        chunks.into_iter().flat_map(|h| h.join().unwrap_or_default()).collect()
-    });
+    let results: Vec<Vec<[f32; 4]>> = points
+        .par_iter()
+        .map(|&(i, j)| {
+            let f = |k: usize| -V_RADIUS + 2.0 * V_RADIUS * k as f32 / (nv - 1) as f32;
+            let mut xy = Vec2::new(f(i), f(j));
+            if xy.length() > 0.95 {
+                xy = xy.normalize() * 0.95;
+            }
+            let v = Vec3::new(xy.x, xy.y, (1.0 - xy.length_squared()).sqrt());
+            let per_band: Vec<Vec<f32>> = iops
+                .iter()
+                .map(|iop| dirs.cell_quadrature(iop, v, 8, PEAK_CONE))
+                .collect();
+            (0..nd).map(|m| [0, 1, 2, 3].map(|b| per_band[b][m])).collect()
+        })
+        .collect();
     for (p, &(i, j)) in points.iter().enumerate() {
         for m in 0..nd {
             out[((m * nv + j) * nv + i) * 4..][..4].copy_from_slice(&results[p][m]);
@@ -206,7 +197,7 @@ pub(super) struct FloorTable {
 }
 
 /// The distance table of `bathy` for `dirs` on the planes at `depths` (metres), on a `g` × `g`
-/// grid over [`min`, `max`] (two threads).
+/// grid over [`min`, `max`] (on the pool's threads).
 pub(super) fn floor_table(
     bathy: &Bathymetry,
     dirs: &Directions,
@@ -241,21 +232,8 @@ pub(super) fn floor_table(
             }
         }
     };
-    std::thread::scope(|s| {
-        let chunks: Vec<(usize, &mut [f32])> = data.chunks_mut(g * g).enumerate().collect();
-        let half = chunks.len().div_ceil(2);
-        let mut it = chunks.into_iter();
-        let a: Vec<_> = it.by_ref().take(half).collect();
-        let b: Vec<_> = it.collect();
-        for part in [a, b] {
-            let rows = &rows;
-            let fill = &fill;
-            s.spawn(move || {
-                for (i, out) in part {
-                    fill(rows[i], out);
-                }
-            });
-        }
-    });
+    data.par_chunks_mut(g * g)
+        .enumerate()
+        .for_each(|(i, out)| fill(rows[i], out));
     FloorTable { g, min, max, data }
 }

@@ -153,7 +153,7 @@ fn floor_receives_the_transmitted_flux() {
     let sc = scene(1.0, 64, waves, &floor(0.6), CLEAR, 30.0, "");
     let ctx = Context::new(&sc).unwrap();
     let (lo, hi) = (Vec2::splat(-2.0), Vec2::splat(2.0));
-    let est = ctx.estimate(set(20_000.0), &[lo, hi], 2);
+    let est = ctx.estimate(set(20_000.0), &[lo, hi]);
     let h = est.bins.h / 2.0;
     let n = ((hi - lo) / h).ceil();
     let mut total = [0.0f64; 3];
@@ -225,7 +225,7 @@ fn wall_receives_the_reflected_sun() {
     );
     let sc = scene(2.0, 8, FLAT, "kind = \"infinite\"", ISOTROPIC, 45.0, &wall);
     let ctx = Context::new(&sc).unwrap();
-    let est = ctx.estimate(set(40_000.0), &[], 2);
+    let est = ctx.estimate(set(40_000.0), &[]);
     let s = ctx.light.sun_dir;
     let r = Vec3::new(-s.x, -s.y, s.z);
     let cos_a = -r.dot(Vec3::X);
@@ -306,10 +306,11 @@ fn deterministic_across_threads() {
     let sc = scene(1.0, 32, waves, &floor(0.5), ISOTROPIC, 30.0, obj);
     let ctx = Context::new(&sc).unwrap();
     let pts = [Vec2::splat(-1.5), Vec2::splat(1.5)];
-    let (a, b) = (
-        ctx.estimate(set(10_000.0), &pts, 1),
-        ctx.estimate(set(10_000.0), &pts, 3),
-    );
+    let on = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| ctx.estimate(set(10_000.0), &pts))
+    };
+    let (a, b) = (on(1), on(3));
     assert!(a.under.len() > 100, "deposits on the teapot: {}", a.under.len());
     assert_eq!(a.under.len(), b.under.len());
     assert_eq!(a.bins.total(), b.bins.total());
@@ -339,7 +340,7 @@ fn reflection_matches_above_water_reference() {
     let waves = "kind = \"waves\"\nslope_variance = 0.01\n[[surface.waves]]\namplitude = 0.05\nwavelength = 1.3\ndirection_deg = 10.0";
     let sc = scene(2.0, 64, waves, "kind = \"infinite\"", ISOTROPIC, 40.0, "");
     let ctx = Context::new(&sc).unwrap();
-    let est = ctx.estimate(set(100.0), &[], 1);
+    let est = ctx.estimate(set(100.0), &[]);
     let aw = crate::above_water::physics::BandOptics::all(&sc, &ctx.light);
     let (mut l, mut e, mut er) = (vec![0.0; 3], vec![0.0; 3], vec![0.0; 3]);
     for k in 0..20 {

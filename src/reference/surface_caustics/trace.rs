@@ -22,8 +22,6 @@
 //! Work is split into fixed chunks of strata rows whose object deposits are concatenated in
 //! chunk order and whose floor flux is summed in fixed point: the result does not depend on
 //! the number of threads.
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
 
 use glam::{Vec2, Vec3};
 
@@ -69,33 +67,22 @@ struct Chunk {
 }
 
 impl Tracer<'_> {
-    /// Traces every ray on `threads` threads, adding the floor's flux to `bins`.
-    /// `bar` advances a row of the launch grid at a time.
-    pub(crate) fn run(&self, bins: &FloorBins, threads: usize, bar: Option<&indicatif::ProgressBar>) -> Traced {
+    /// Traces every ray on the pool's threads (64 chunks of launch rows at most, merged in
+    /// chunk order: the same bits on any number of threads), adding the floor's flux to
+    /// `bins`. `bar` advances a row of the launch grid at a time.
+    pub(crate) fn run(&self, bins: &FloorBins, bar: Option<&indicatif::ProgressBar>) -> Traced {
         let nb = self.ray_flux.len();
         let ny = self.grid.ny;
         let chunks = ny.clamp(1, 64);
         let per = ny.div_ceil(chunks);
-        let slots: Vec<Mutex<Option<Chunk>>> = (0..chunks).map(|_| Mutex::new(None)).collect();
-        let next = AtomicUsize::new(0);
-        std::thread::scope(|s| {
-            for _ in 0..threads.clamp(1, chunks) {
-                s.spawn(|| loop {
-                    let k = next.fetch_add(1, Ordering::Relaxed);
-                    if k >= chunks {
-                        break;
-                    }
-                    let rows = (k * per).min(ny)..((k + 1) * per).min(ny);
-                    let n = rows.len() as u64;
-                    let c = self.rows(rows, bins);
-                    if let Some(b) = bar {
-                        b.inc(n);
-                    }
-                    if let Ok(mut slot) = slots[k].lock() {
-                        *slot = Some(c);
-                    }
-                });
+        let parts = crate::parallel::map_each(chunks, |k| {
+            let rows = (k * per).min(ny)..((k + 1) * per).min(ny);
+            let n = rows.len() as u64;
+            let c = self.rows(rows, bins);
+            if let Some(b) = bar {
+                b.inc(n);
             }
+            c
         });
         let mut out = Traced {
             under: Deposits::new(nb),
@@ -103,10 +90,7 @@ impl Tracer<'_> {
             transmitted: vec![0.0; nb],
             blocked: vec![0.0; nb],
         };
-        for slot in slots {
-            let Some(c) = slot.into_inner().ok().flatten() else {
-                continue;
-            };
+        for c in parts {
             out.under.append(&c.under);
             out.reflected.append(&c.reflected);
             for b in 0..nb {

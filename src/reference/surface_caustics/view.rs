@@ -4,7 +4,7 @@
 //! mapping's sliced lookup picks on exact geometry ([`Lookup`]).
 use glam::{Vec2, Vec3};
 
-use super::{threads, Below, Context, PixelKind, Seen, Settings, KINDS};
+use super::{Below, Context, PixelKind, Seen, Settings, KINDS};
 use crate::above_water::physics::glitter;
 use crate::optics::interface::{reflect, refract};
 use crate::scene::Scene;
@@ -136,7 +136,7 @@ pub fn caustic_view_with(
     let region = region
         .or_else(|| under_region(&ctx, r))
         .unwrap_or((ctx.mesh.min, ctx.mesh.min));
-    let est = ctx.estimate_in(set, Some(region), &[], threads(), false);
+    let est = ctx.estimate_in(set, Some(region), &[], false);
     let cos_glint = (ctx.light.sun_cos_radius().acos() + 0.5f32.to_radians()).cos();
     let sigma2 = scene.surface.slope_variance;
     let p = &scene.surface_caustics;
