@@ -126,6 +126,22 @@ pub fn trace_refracted(
     trace_rows(mesh, sun_dir, n_geom, n_band, rays, 0..rays.ny, &mut f, bar);
 }
 
+/// [`trace_refracted`] over the strata rows `rows` of `rays` only (each row's jitter is its
+/// own: the rows traced apart give the same rays as the whole grid).
+#[allow(clippy::too_many_arguments)]
+pub fn trace_refracted_rows(
+    mesh: &SurfaceMesh,
+    sun_dir: Vec3,
+    n_geom: f32,
+    n_band: &[f32],
+    rays: &RayGrid,
+    rows: Range<usize>,
+    mut f: impl FnMut(Vec3, Vec3, &[f32]),
+    bar: Option<&indicatif::ProgressBar>,
+) {
+    trace_rows(mesh, sun_dir, n_geom, n_band, rays, rows, &mut f, bar);
+}
+
 /// Caustic irradiance per band on the horizontal plane z = −`depth`, on the `nx × ny` grid over
 /// `[grid_min, grid_max]` (row-major, `j * nx + i`), by light tracing with about
 /// `rays_per_cell` rays per receiving cell launched over the whole mesh extent (seed `seed`).

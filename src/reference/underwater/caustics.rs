@@ -1,11 +1,14 @@
 //! The caustics of the §4 reference by light tracing (the parent module's docs): sun rays
 //! through the exact surface mesh to the objects and the floor, each hit's radiance averaged
 //! over its pixel.
-use glam::{Vec2, Vec3};
+use glam::Vec3;
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+use std::sync::Mutex;
 
 use super::bvh::Bvh;
 use super::Visible;
-use crate::reference::light_trace::{trace_refracted, RayGrid};
+use crate::reference::light_trace::{trace_refracted_rows, RayGrid};
 use crate::scene::geometry;
 use crate::scene::lighting::Lighting;
 use crate::scene::Scene;
@@ -111,23 +114,33 @@ impl Deposit<'_> {
     }
 }
 
-/// The strata rows of `grid` split among `threads` (each its own sub-grid and seed: still
-/// stratified).
-fn split_rows(grid: &RayGrid, threads: usize, seed: u64) -> Vec<RayGrid> {
-    let per = grid.ny.div_ceil(threads);
-    let cell_y = (grid.max.y - grid.min.y) / grid.ny as f32;
-    (0..threads)
-        .map(|k| {
-            let (j0, j1) = ((k * per).min(grid.ny), ((k + 1) * per).min(grid.ny));
-            RayGrid {
-                min: Vec2::new(grid.min.x, grid.min.y + j0 as f32 * cell_y),
-                max: Vec2::new(grid.max.x, grid.min.y + j1 as f32 * cell_y),
-                nx: grid.nx,
-                ny: j1 - j0,
-                seed: seed.wrapping_add(k as u64 * 7919),
+/// Strips of launch rows the light tracing is cut into (at most; fewer when the grid has fewer
+/// rows): the most threads it keeps busy.
+const STRIPS: usize = 16;
+
+/// The light traced so far: the strips before `next` summed in order, the later ones that
+/// are done waiting their turn.
+struct Total {
+    next: usize,
+    pending: BTreeMap<usize, (Vec<f32>, Vec<f32>)>,
+    irradiance: Vec<f32>,
+    radiance: Vec<f32>,
+}
+
+impl Total {
+    /// Strip `k`'s irradiance and radiance: added now if its turn, else kept until it is.
+    fn add(&mut self, k: usize, irradiance: Vec<f32>, radiance: Vec<f32>) {
+        self.pending.insert(k, (irradiance, radiance));
+        while let Some((e, l)) = self.pending.remove(&self.next) {
+            for (o, v) in self.irradiance.iter_mut().zip(&e) {
+                *o += v;
             }
-        })
-        .collect()
+            for (o, v) in self.radiance.iter_mut().zip(&l) {
+                *o += v;
+            }
+            self.next += 1;
+        }
+    }
 }
 
 /// The irradiance summed in each pixel divided by the pixel's footprint on the surface its
@@ -184,47 +197,40 @@ pub(super) fn light_trace(
     };
     // Its cost is the mesh's area × rays_per_m2, whatever the image's size.
     let bar = crate::reference::progress_bar(progress, grid.ny, "light tracing", "rows of rays");
-    let threads = std::thread::available_parallelism()
-        .map_or(1, |n| n.get())
-        .min(grid.ny.max(1));
-    let parts: Vec<(Vec<f32>, Vec<f32>)> = std::thread::scope(|sc| {
-        let handles: Vec<_> = split_rows(&grid, threads, set.seed)
-            .into_iter()
-            .map(|sub| {
-                let (deposit, n_band, bar) = (&deposit, &n_band, bar.as_ref());
-                sc.spawn(move || {
-                    let mut acc = vec![0.0f32; w * h * nb];
-                    let mut rad = vec![0.0f32; w * h * nb];
-                    if sub.ny == 0 {
-                        return (acc, rad);
-                    }
-                    trace_refracted(
-                        mesh,
-                        light.sun_dir,
-                        n_path,
-                        n_band,
-                        &sub,
-                        |o, d, t| deposit.ray(o, d, t, &mut acc, &mut rad),
-                        bar,
-                    );
-                    (acc, rad)
-                })
-            })
-            .collect();
-        handles.into_iter().map(|hd| hd.join().unwrap_or_default()).collect()
+    // Fixed strips of launch rows, each traced into its own buffers and added to the total in
+    // strip order (a strip waits in `pending` until those before it are in): the same bits on
+    // any number of threads. Threads take the strips in order, so few wait at once.
+    let strips = grid.ny.clamp(1, STRIPS);
+    let per = grid.ny.div_ceil(strips);
+    let total = Mutex::new(Total {
+        next: 0,
+        pending: BTreeMap::new(),
+        irradiance: vec![0.0f32; w * h * nb],
+        radiance: vec![0.0f32; w * h * nb],
     });
+    (0..strips).par_bridge().for_each(|k| {
+        let rows = (k * per).min(grid.ny)..((k + 1) * per).min(grid.ny);
+        let mut acc = vec![0.0f32; w * h * nb];
+        let mut rad = vec![0.0f32; w * h * nb];
+        trace_refracted_rows(
+            mesh,
+            light.sun_dir,
+            n_path,
+            &n_band,
+            &grid,
+            rows,
+            |o, d, t| deposit.ray(o, d, t, &mut acc, &mut rad),
+            bar.as_ref(),
+        );
+        total.lock().unwrap_or_else(|e| e.into_inner()).add(k, acc, rad);
+    });
+    let Total {
+        irradiance: mut out,
+        radiance,
+        ..
+    } = total.into_inner().unwrap_or_else(|e| e.into_inner());
     if let Some(b) = bar {
         b.finish_and_clear();
-    }
-    let mut out = vec![0.0f32; w * h * nb];
-    let mut radiance = vec![0.0f32; w * h * nb];
-    for (p, r) in &parts {
-        for (o, v) in out.iter_mut().zip(p) {
-            *o += v;
-        }
-        for (o, v) in radiance.iter_mut().zip(r) {
-            *o += v;
-        }
     }
     per_footprint(&mut out, &deposit);
     (out, radiance)
