@@ -361,3 +361,99 @@ fn dumped_plane_flux_equals_the_transmitted_flux() {
         "the waves should focus (a cross-section halved) without the clamp"
     );
 }
+
+/// `tests/scenes/underwater_three_sines.toml` (three sines repeating every 8 m, one period seen
+/// straight down at 512 × 512) with the floor `depth` metres down and the waves translated by
+/// `shift` (metres): h = A sin(k·(x − shift)), so each wave's phase is −k·shift.
+fn three_sines(depth: f32, shift: [f32; 2]) -> Scene {
+    // Wave vectors (2π/8 m)·n: the file's wavelengths 2, 1.6 and 8/√8 m along 0°, 90°, 45°.
+    let waves = [
+        ([4.0, 0.0], "2.0", "0.0"),
+        ([0.0, 5.0], "1.6", "90.0"),
+        ([2.0, 2.0], "2.8284271", "45.0"),
+    ];
+    let mut surface =
+        String::from("[surface]\nkind = \"waves\"\nmin = [-8.0, -8.0]\nmax = [8.0, 8.0]\ncells = [128, 128]\n");
+    for (n, wavelength, direction) in waves {
+        let phase = (-360.0f32 / 8.0 * (n[0] * shift[0] + n[1] * shift[1])).rem_euclid(360.0);
+        surface += &format!(
+            "[[surface.waves]]\namplitude = 0.04\nwavelength = {wavelength}\ndirection_deg = {direction}\nphase_deg = {phase}\n"
+        );
+    }
+    let bottom = format!("[bottom]\nkind = \"constant\"\ndepth = {depth}\nalbedo = 0.5\n");
+    scene_with("underwater_three_sines", &format!("{surface}{bottom}"))
+}
+
+/// The flux the surface mesh transmits per unit horizontal area: Σ E0 max(0, ω·n) T(θ) A over
+/// its facets (ω toward the sun, n the facet's unit normal, cos θ = ω·n, A its area), over the
+/// mesh's horizontal area; one band.
+fn transmitted_flux_per_area(scene: &Scene) -> f64 {
+    let light = waterlight::scene::lighting::Lighting::new(scene);
+    let bands = BandOptics::all(scene, &light);
+    let (mesh, _) = waterlight::underwater::volumes(scene, &bands, &light).unwrap();
+    let mut flux = 0.0f64;
+    for t in mesh.indices.chunks_exact(3) {
+        let [a, b, c] = [0, 1, 2].map(|i| mesh.positions[t[i] as usize]);
+        let an = 0.5 * (b - a).cross(c - a);
+        let cos = (an / an.length()).dot(light.sun_dir);
+        if cos > 0.0 {
+            let tr = 1.0 - fresnel_reflectance(cos, 1.0, bands[0].n);
+            flux += (bands[0].e_sun * cos * tr * an.length()) as f64;
+        }
+    }
+    let extent = mesh.max - mesh.min;
+    flux / (extent.x * extent.y) as f64
+}
+
+/// Flux at any depth (issue #18): with no absorption or scattering the floor's mean caustic
+/// irradiance over a period of the waves is the flux the surface transmits per unit horizontal
+/// area ([`transmitted_flux_per_area`]), whether the floor lies on a sample plane (5.0 m) or
+/// between two (4.75 and 5.25 m), on [`three_sines`]: waves that focus the sun into a caustic
+/// network near 4–5 m. The mean is over four translations of the waves: the point samples of
+/// the sharp lines scatter one translation's mean by up to 0.8%. Within 1%; measured 1.0016,
+/// 0.9998, 0.9985. And point for point at 4.75 m the stencil passes deliver the volume model
+/// (`reference::underwater::volume_caustics`, the model evaluated exactly at each pixel's floor
+/// point): relative RMSE under 1%, means within 0.1% (measured 8e-8 and 1.00000). Both fail
+/// when the stencil passes draw a sub-volume's own 8 triangles instead of the convex hull of
+/// its corners (`water_light::caustics`, "Stencil surface"): the points in the slivers between
+/// those triangles and the sub-volume's ruled sides, and in the wrongly wound part of a slab
+/// holding a focus, got no light — 0.955, 0.978, 0.948 of the flux, and against the model
+/// relative RMSE 0.53, means 0.959 at 4.75 m, the loss in the bright lines.
+#[test]
+fn floor_between_planes_gets_the_transmitted_flux() {
+    let c = ctx();
+    let shifts = [[0.0, 0.0], [2.5, 1.3], [5.1, 6.2], [0.7, 3.9]];
+    let mean = |v: &[f32]| v.iter().map(|&x| x as f64).sum::<f64>() / v.len() as f64;
+    for depth in [4.75, 5.0, 5.25] {
+        let mut ratio = 0.0;
+        for (i, &shift) in shifts.iter().enumerate() {
+            let scene = three_sines(depth, shift);
+            let (_, e) = Underwater::new(&c, &scene).unwrap().render_parts(&c, CAUSTICS).unwrap();
+            ratio += mean(&e) / transmitted_flux_per_area(&scene) / shifts.len() as f64;
+            if depth == 4.75 && i == 0 {
+                let want = waterlight::reference::underwater::volume_caustics(&scene).unwrap();
+                let (err, means) = (rel_rmse(&e, &want), mean(&e) / mean(&want));
+                eprintln!("floor at {depth} m: against the volume model relative RMSE {err:.2e}, means {means:.5}");
+                let test = "floor_between_planes_gets_the_transmitted_flux";
+                let images = || spectra(&scene, &e, &want);
+                assert_images!(
+                    test,
+                    images(),
+                    err < 0.01,
+                    "relative RMSE {err} against the volume model"
+                );
+                assert_images!(
+                    test,
+                    images(),
+                    (means - 1.0).abs() < 1e-3,
+                    "means {means} against the volume model"
+                );
+            }
+        }
+        eprintln!("floor at {depth} m: mean irradiance / transmitted flux {ratio:.4}");
+        assert!(
+            (ratio - 1.0).abs() < 0.01,
+            "floor at {depth} m: {ratio} of the transmitted flux"
+        );
+    }
+}

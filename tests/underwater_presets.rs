@@ -343,12 +343,11 @@ fn preset_scene(name: &str, planes_scale: usize) -> Scene {
 /// (the light-traced reference averages over it), nor its noise, nor the volume model's own
 /// error (against light tracing: [`volume_model_floor_caustics_match_light_tracing`]) enters.
 /// The front-face shader evaluates the same model at P (`water_light::caustics`, "Shading at
-/// P"), so most pixels agree to float rounding; what is left is which pixels a sub-volume
-/// lights: the shadow map against the shadow rays (at the teapot's contact shadow), and P in
-/// the slivers between a sub-volume's triangulated side faces and the exact (ruled) volume
-/// boundary or in the wrongly wound part of a slab holding a focus (an hourglass), which no
-/// sub-volume's faces find: single pixels. Asserted on fig8a and fig8b at 64×48 with the
-/// preset planes (the floor on plane 12): relative RMSE < 0.03, means within 2%.
+/// P"), so most pixels agree to float rounding; what is left is the shadow map against the
+/// shadow rays (at the objects' contact shadows; a floor between the planes:
+/// `underwater_closed_forms::floor_between_planes_gets_the_transmitted_flux`). Asserted on
+/// fig8a and fig8b at 64×48 with the preset planes (the floor on plane 12): relative RMSE <
+/// 0.03, means within 2% (measured 0.0199 and 0.0157, 0.9948 and 1.0022).
 #[test]
 fn preset_caustics_match_the_volume_model() {
     let c = ctx();

@@ -1,6 +1,7 @@
 #version 330 core
 // Sub-volume faces for the stencil caustics of §4.2 (figure 7), §4 and §5.2 alike (refracted
-// and reflected volumes). Per corner: its position, ray and interpolated E_perp (world, ray,
+// and reflected volumes): the convex hull of each sub-volume's six corners
+// (src/water_light/hull.rs). Per corner: its position, ray and interpolated E_perp (world, ray,
 // e: the face's own values, the thesis's form). caustic.frag evaluates the volume model at the
 // object point P instead, from its volume's terms that every corner of a sub-volume carries
 // alike and that pass on flat (src/water_light/caustics.rs, SlabTerms): per corner v of the

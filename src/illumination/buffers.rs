@@ -1,6 +1,7 @@
 //! Flat buffers of the sub-volumes for the GL passes of §4.1 (tetrahedra, front faces
-//! accumulated) and §4.2 / §5.1 (closed outward surfaces for the stencil test, sample planes);
-//! Iwasaki et al., CGF 21(4) 2002 and CGF 22(3) 2003.
+//! accumulated), §4.2 (the corners whose convex hulls the stencil test draws,
+//! `water_light::caustics`) and §5.1 (sample planes); Iwasaki et al., CGF 21(4) 2002 and CGF
+//! 22(3) 2003.
 //!
 //! Vertex `(volume * levels + level) * 3 + corner` is corner `corner` of volume `volume`'s
 //! cross-section at `level` (0: the surface triangle). Slab s of a volume uses its levels s
@@ -101,7 +102,8 @@ impl IlluminationVolumes {
 
     /// The closed triangle surface of every sub-volume, 8 triangles (24 indices) per slab in
     /// slab order (`volume * planes + slab`), CCW seen from outside (positive signed volume,
-    /// also after focusing flipped the cross-section; see the module docs).
+    /// also after focusing flipped the cross-section; see the module docs): the outer faces of
+    /// its tetrahedra.
     pub fn slab_faces(&self) -> Vec<u32> {
         let mut out = Vec::with_capacity(24 * self.slab_count());
         for t in 0..self.tris.len() {
@@ -129,17 +131,6 @@ impl IlluminationVolumes {
         }
         out
     }
-}
-
-/// Vertex arrays and closed outward faces of a chosen set of sub-volumes (§5: only those near
-/// the objects are drawn), 6 vertices per slab (top corners, then bottom), faces as
-/// [`IlluminationVolumes::slab_faces`] gives them, indexing these vertices.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SlabSubset {
-    /// The chosen slabs' vertices.
-    pub vertices: SlabVertices,
-    /// Triangle indices of their closed outward faces.
-    pub faces: Vec<u32>,
 }
 
 impl IlluminationVolumes {
@@ -184,20 +175,16 @@ impl IlluminationVolumes {
         out
     }
 
-    /// The slabs `slabs` (as (volume, slab) pairs) with their outward faces.
-    pub fn slab_subset(&self, slabs: &[(usize, usize)]) -> SlabSubset {
+    /// The vertices of the slabs `slabs` (as (volume, slab) pairs; §5 draws only those near
+    /// the objects), 6 a slab: its top corners, then its bottom ones.
+    pub fn slab_subset(&self, slabs: &[(usize, usize)]) -> SlabVertices {
         let mut vertices = self.empty_vertices(6 * slabs.len());
-        let mut faces = Vec::with_capacity(24 * slabs.len());
         for &(t, s) in slabs {
-            let base = vertices.count as u32;
             for corner in 0..6 {
                 self.push_vertex(&mut vertices, t, s + corner / 3, corner % 3);
             }
-            for f in oriented_faces(self.tris[t], self.slab_orientation(t, s)) {
-                faces.extend(f.map(|i| base + i as u32));
-            }
         }
-        SlabSubset { vertices, faces }
+        vertices
     }
 
     /// Lets no light in at the surface vertices marked `true` (their transmittance, or

@@ -26,15 +26,18 @@
 //!
 //! **Sub-volumes (§4.1, §4.2).** Each volume is cut by the sample planes (depths d₁ < d₂ < …)
 //! into slabs; the top of the first slab is the surface triangle itself. Level k = 0 is the
-//! surface, level k ≥ 1 the plane d_k. A slab is a prism with a top and a bottom triangle. For
-//! the stencil test of §4.2 each slab's closed surface is wound outward (CCW seen from outside):
+//! surface, level k ≥ 1 the plane d_k. A slab is a prism with a top and a bottom triangle. Each
+//! slab's closed surface and tetrahedra are wound outward (CCW seen from outside):
 //! the canonical winding (top as the mesh's CCW triangle, bottom reversed, sides outward for a
 //! CCW cross-section) is reversed for slabs whose signed volume is negative, i.e. after a focus
 //! has flipped the cross-section. A slab that contains the focus itself (an hourglass) keeps
 //! the winding of its larger part. Each slab is split into 3 tetrahedra (the §4.1 fast
 //! version) with the diagonal of every side quad chosen by global surface-vertex index
 //! (Dompierre et al. 1999, "How to subdivide pyramids, prisms and hexahedra into tetrahedra"),
-//! so neighbouring slabs split their shared quad the same way (see `topology`).
+//! so neighbouring slabs split their shared quad the same way (see `topology`). The stencil
+//! test of §4.2 draws a slab's convex hull instead of these faces (`water_light::caustics`,
+//! "Stencil surface"): where rays converge the side quads are twisted, and two triangles
+//! bound the slab's cross-sections on one side of the twist only.
 //!
 //! Vertices of a plane above a vertex (a sample plane higher than a wave trough) lie on the
 //! ray's backward extension, with path length clamped to 0; callers should place the sample
@@ -47,7 +50,7 @@ mod topology;
 #[cfg(test)]
 mod tests;
 
-pub use buffers::{SlabSubset, SlabVertices, BAND_GROUP};
+pub use buffers::{SlabVertices, BAND_GROUP};
 
 use crate::optics::interface::{fresnel_reflectance, refract};
 use crate::surface::SurfaceMesh;

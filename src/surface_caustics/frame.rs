@@ -6,7 +6,7 @@ use glam::{Mat4, Vec2, Vec3};
 use super::masks::PlaneMasks;
 use super::model::{self, refracted_sun, Band};
 use super::slices::Stack;
-use crate::illumination::{IlluminationVolumes, SlabSubset, SlabVertices};
+use crate::illumination::{IlluminationVolumes, SlabVertices};
 use crate::scene::camera::CameraFrame;
 use crate::scene::geometry::SceneGeometry;
 use crate::scene::models::{ModelCache, TriangleMesh};
@@ -49,7 +49,7 @@ impl FrameStats {
             slab_cross_sections: vols.slabs.iter().map(|s| s.count / 3).sum(),
             floor_cross_sections: vols.floor.as_ref().map_or(0, |f| f.count / 3),
             splatted_cross_sections: vols.splatted,
-            reflected_sub_volumes: vols.reflected.vertices.count / 6,
+            reflected_sub_volumes: vols.reflected.count / 6,
             reflected_batches: batches,
             under_slabs: fr.under.count,
             above_slabs: fr.above.count,
@@ -117,7 +117,7 @@ pub(super) struct Volumes {
     /// Cross-sections splatted into one texel (`splat`), planes and floor.
     pub splatted: usize,
     /// The reflected sub-volumes near the objects above the water.
-    pub reflected: SlabSubset,
+    pub reflected: SlabVertices,
     /// The reflected volumes the subset was cut from, and per sub-volume of the subset its
     /// (volume, slab): the terms of the shading at the object point
     /// (`water_light::caustics::slab_terms`).
@@ -136,7 +136,7 @@ struct Refracted {
 
 /// The reflected sub-volumes the passes draw (see [`Volumes`]): the subset, its keys and the
 /// volumes it was cut from.
-type Reflected = (SlabSubset, Vec<(usize, usize)>, IlluminationVolumes);
+type Reflected = (SlabVertices, Vec<(usize, usize)>, IlluminationVolumes);
 
 impl Frame {
     /// The frame of `scene` (its surface at `surface.time`, its objects placed from `models`),

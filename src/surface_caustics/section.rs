@@ -193,7 +193,7 @@ impl SurfaceCaustics {
             "illumination volumes, culling, batching (CPU)",
             || {
                 let vols = fr.volumes(sc, bands, n_path, &blocked);
-                let corners = reflective::corners(&vols.reflected.vertices.positions);
+                let corners = reflective::corners(&vols.reflected.positions);
                 let batches = match (&gbuffer, corners.is_empty()) {
                     (Some(g), false) => {
                         let depth = DepthTiles::from_gbuffer(g, w, h, &cf);
@@ -215,7 +215,7 @@ impl SurfaceCaustics {
             let (rv, keys) = (&vols.reflected_volumes, &vols.reflected_keys);
             let terms = |i: usize| slab_terms(rv, keys[i].0, keys[i].1, gi);
             let r = &vols.reflected;
-            let arrays = || batched_arrays(&r.vertices, &r.faces, &batches, |i| 6 * i, gi, Some(&terms), &facing);
+            let arrays = || batched_arrays(r, &batches, |i| 6 * i, gi, &terms, &facing);
             self.draw_group(ctx, timer, (&fr, &objects, &surface), &vols, gi, arrays)?;
             sink.take(ctx, timer, gi, &self.shading.radiance)?;
         }

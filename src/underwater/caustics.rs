@@ -61,11 +61,10 @@ impl Caustics {
         };
         batched_arrays(
             &ill.verts,
-            &ill.faces,
             batches,
             |slab| (slab / planes * levels + slab % planes) * 3,
             group,
-            Some(&|slab| slab_terms(vols, slab / planes, slab % planes, group)),
+            &|slab| slab_terms(vols, slab / planes, slab % planes, group),
             &facing,
         )
         .map(|a| a.upload(ctx, "sub-volume faces"))

@@ -124,8 +124,6 @@ pub(super) struct Illumination {
     pub(super) vols: IlluminationVolumes,
     /// Every sub-volume vertex ([`IlluminationVolumes::slab_vertices`]).
     pub(super) verts: SlabVertices,
-    /// Every sub-volume's 8 outward triangles ([`IlluminationVolumes::slab_faces`]).
-    pub(super) faces: Vec<u32>,
     /// The surface mesh as GL geometry, for the surface seen from below.
     pub(super) surface: Geometry,
 }
@@ -144,7 +142,6 @@ impl Illumination {
         )?;
         Ok(Illumination {
             verts: vols.slab_vertices(),
-            faces: vols.slab_faces(),
             vols,
             surface,
             mesh,

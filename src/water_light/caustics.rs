@@ -19,7 +19,7 @@
 //! again — unless the near plane clipped a front face: the stencil is cleared after a batch
 //! with a corner nearer than the near plane ([`Batch::near`]).
 //!
-//! **Shading at P.** The stencil decides *which* pixels a sub-volume lights; the value added
+//! **Shading at P.** The stencil decides *which* pixels a sub-volume may light; the value added
 //! is the volume model (`illumination`, flux conservation) at the pixel's object point P, as
 //! `reference::underwater::volume_caustics` evaluates it, not at the front face where the ray
 //! enters (another beam, another cross-section). Every corner carries its slab's
@@ -29,11 +29,20 @@
 //!     E_⊥(P) = Σ λ_v K_v e^{−c l_v} / max(|A(z)|, A_min),   K_v = Φ T_v / |r_v.z|,
 //! times max(0, −r·n) (r = Σ λ_v r_v) and the shadow-map visibility V. Each P belongs to the
 //! one slab whose (top, bottom] height range holds z; so that a surface lying *on* a sample
-//! plane is found although it z-fights with the faces there, the faces on a sample plane are
+//! plane is found although it z-fights with the faces there, the corners on a sample plane are
 //! moved out of their slab by [`OVERLAP`] along the rays (both slabs' stencils cover it, the
-//! height test gives it to one). Where one of the two slabs at a plane holds a focus (an
-//! hourglass, wound as its larger part) and is wound wrongly at the plane, the boundary moves
-//! [`OVERLAP`] / 2 into it, so that points on the plane go to the slab whose faces find them.
+//! height test gives it to one).
+//!
+//! **Stencil surface.** The faces a sub-volume draws must enclose every point the shading at P
+//! gives its light to: its cross-sections between its two planes. Its rays are straight but
+//! not parallel, so its sides are ruled patches, not planes, and its own 8 triangles (the
+//! tetrahedra's outer faces) enclose another solid: slivers of its cross-sections outside
+//! them, slivers of its neighbours' inside, and a slab holding a focus (an hourglass) wound
+//! inward on one side of the focus; points in those slivers would get no sub-volume's light.
+//! The stencil passes draw instead the convex hull of the six corners (`hull`), which holds
+//! every cross-section, is closed and outward, and lies in the footprint the batching bounds;
+//! where the hulls of neighbours overlap, the shading at P gives each point each volume's
+//! light once.
 //!
 //! **One pass.** All batches go into one uploaded geometry and one GL pass
 //! ([`StencilCaustics::run`]): per batch, steps 2 and 3 are two ranged draws with the render
@@ -45,6 +54,7 @@ use crate::gl::{Context, Geometry, GlError, Primitive};
 use crate::illumination::{clamp_area, IlluminationVolumes, SlabVertices, BAND_GROUP};
 
 pub use super::batch::{Batch, TILE};
+use super::hull::convex_hull;
 pub use super::stencil::{Batched, CausticUniforms, StencilCaustics, StencilUniforms, BACK_FACES, FRONT_FACES};
 
 /// What `glsl/water_light/caustic.frag` needs to evaluate the volume model at an object point
@@ -77,26 +87,6 @@ pub const OVERLAP: f32 = 2e-4;
 /// |z| of [`SlabTerms::levels`]' top when the slab's top is the surface, not a plane.
 pub const NO_PLANE: f32 = 1e30;
 
-/// The distance from the surface of the boundary between slabs `k` − 1 and `k` of volume `t`
-/// in [`SlabTerms::levels`]: the sample plane d_k, unless one of the two slabs is an hourglass
-/// (a focus inside it) whose winding is wrong at the plane while the other's is right; then
-/// [`OVERLAP`] / 2 into the hourglass, so that an object point on the plane goes to the slab
-/// whose faces find it (module docs, "Shading at P").
-fn boundary(vols: &IlluminationVolumes, t: usize, k: usize) -> f32 {
-    let d = vols.planes()[k - 1];
-    if k == vols.planes().len() {
-        return d;
-    }
-    let sign = if vols.signed_area(t, k) < 0.0 { -1 } else { 1 };
-    let above = vols.slab_orientation(t, k - 1) == sign;
-    let below = vols.slab_orientation(t, k) == sign;
-    match (above, below) {
-        (false, true) => d - 0.5 * OVERLAP,
-        (true, false) => d + 0.5 * OVERLAP,
-        _ => d,
-    }
-}
-
 /// The [`SlabTerms`] of slab `s` of volume `t` of `vols` for band group `group` (bands
 /// 4 g .. 4 g + 4, 0 past the last band).
 pub fn slab_terms(vols: &IlluminationVolumes, t: usize, s: usize, group: usize) -> SlabTerms {
@@ -113,18 +103,15 @@ pub fn slab_terms(vols: &IlluminationVolumes, t: usize, s: usize, group: usize) 
     }
     // Refracted rays go down to z = −d, reflected ones up to z = +d.
     let side = if vols.ray_direction(v[0]).z < 0.0 { -1.0 } else { 1.0 };
-    let top = if s == 0 {
-        -side * NO_PLANE
-    } else {
-        side * boundary(vols, t, s)
-    };
+    let planes = vols.planes();
+    let top = if s == 0 { -side * NO_PLANE } else { side * planes[s - 1] };
     SlabTerms {
         origin: v.map(|i| vols.level_position(i, 0)),
         ray: v.map(|i| vols.ray_direction(i)),
         flux,
         // clamp_area(A, A_top) = max(|A|, AREA_CLAMP |A_top|, MIN_POSITIVE).
         area_min: clamp_area(0.0, vols.signed_area(t, 0)),
-        levels: [top, side * boundary(vols, t, s + 1)],
+        levels: [top, side * planes[s]],
     }
 }
 
@@ -168,41 +155,36 @@ pub struct BatchedArrays {
     pos: Vec<f32>,
     dir: Vec<f32>,
     e: Vec<f32>,
-    /// Per corner: o_v (3 × vec3), r_v (3 × vec3), K_v (3 × vec4), A_min, the slab's levels
-    /// (empty without terms).
+    /// Per corner: o_v (3 × vec3), r_v (3 × vec3), K_v (3 × vec4), A_min, the slab's levels.
     origin: [Vec<f32>; 3],
     ray: [Vec<f32>; 3],
     flux: [Vec<f32>; 3],
     area_min: Vec<f32>,
     levels: Vec<f32>,
-    terms: bool,
     idx: Vec<u32>,
     ranges: Vec<[(usize, usize); 2]>,
     near: Vec<bool>,
     scissors: Vec<Option<[usize; 4]>>,
 }
 
-/// The closed outward surfaces of the batches' sub-volumes for band group `group`: per
-/// sub-volume its 6 corners (position, ray direction, E_⊥ of 4 bands) and 8 triangles, each
-/// batch's triangles split by how they face the camera on screen (`facing`): those facing away
-/// for step 2 and those facing it for step 3 (the undecided ones in both), so each draw sends
-/// the rasteriser only the triangles its face culling keeps — the same fragments as all 8 in
-/// both draws, half the primitives. `first`
-/// gives a sub-volume's first vertex in `verts` and `faces` its 24 indices (into `verts`);
-/// None when no batch holds a sub-volume. With `terms` (sub-volume index → its
-/// [`SlabTerms`]) every corner also carries its slab's terms, the same on all six (flat
-/// attributes 3..=13 of `caustic.vert`, for the shading at P), and the corners on a sample
-/// plane are moved out of the slab by [`OVERLAP`] along their rays (module docs); without,
-/// those attributes are left unset (a shader shading with the interpolated E_⊥)
-/// and the corners stay. Built on the CPU (any thread); [`BatchedArrays::upload`] makes the
-/// geometry.
+/// The stencil surfaces of the batches' sub-volumes for band group `group`: per sub-volume
+/// its 6 corners (position, ray direction, E_⊥ of 4 bands, and its slab's [`SlabTerms`]
+/// from `terms` (sub-volume index → terms), the same on all six: flat attributes 3..=13 of
+/// `caustic.vert`, for the shading at P), the corners on a sample plane moved out of the slab
+/// by [`OVERLAP`] along their rays (module docs, "Shading at P"), and the convex hull of those
+/// corners (module docs, "Stencil surface"). Each batch's triangles are split by how they
+/// face the camera on screen (`facing`): those facing away for step 2 and those facing it for
+/// step 3 (the undecided ones in both), so each draw sends the rasteriser only the triangles
+/// its face culling keeps — the same fragments as all of them in both draws, half the
+/// primitives. `first` gives a sub-volume's first vertex in `verts` (its top corners, then
+/// the bottom ones); None when no batch holds a sub-volume. Built on the CPU (any thread);
+/// [`BatchedArrays::upload`] makes the geometry.
 pub fn batched_arrays(
     verts: &SlabVertices,
-    faces: &[u32],
     batches: &[Batch],
     first: impl Fn(usize) -> usize,
     group: usize,
-    terms: Option<&dyn Fn(usize) -> SlabTerms>,
+    terms: &dyn Fn(usize) -> SlabTerms,
     facing: &ScreenFacing,
 ) -> Option<BatchedArrays> {
     let n: usize = batches.iter().map(|b| b.slabs.len()).sum();
@@ -214,7 +196,7 @@ pub fn batched_arrays(
         Vec::with_capacity(18 * n),
         Vec::with_capacity(24 * n),
     );
-    let m = if terms.is_some() { 6 * n } else { 0 };
+    let m = 6 * n;
     let mut origin: [Vec<f32>; 3] = std::array::from_fn(|_| Vec::with_capacity(3 * m));
     let mut ray: [Vec<f32>; 3] = std::array::from_fn(|_| Vec::with_capacity(3 * m));
     let mut flux: [Vec<f32>; 3] = std::array::from_fn(|_| Vec::with_capacity(4 * m));
@@ -223,45 +205,48 @@ pub fn batched_arrays(
     let mut idx = Vec::with_capacity(24 * n);
     let mut ranges = Vec::with_capacity(batches.len());
     let mut k = 0u32;
-    let mut front = Vec::new();
+    let (mut front, mut hull) = (Vec::new(), Vec::with_capacity(20));
     for b in batches {
         let start = idx.len();
         front.clear();
         for &slab in &b.slabs {
             let f = first(slab);
-            let vt = terms.map(|terms| terms(slab));
-            for v in f..f + 6 {
+            let vt = terms(slab);
+            let mut corners = [Vec3::ZERO; 6];
+            for (c, v) in (f..f + 6).enumerate() {
                 let mut p = Vec3::from_slice(&verts.positions[3 * v..3 * v + 3]);
                 let r = Vec3::from_slice(&verts.directions[3 * v..3 * v + 3]);
-                if let Some(vt) = &vt {
-                    // Out of the slab along the ray: back up at the top, on at the bottom
-                    // (the first slab's top is the surface itself).
-                    if v >= f + 3 {
-                        p += OVERLAP * r;
-                    } else if vt.levels[0].abs() < NO_PLANE {
-                        p -= OVERLAP * r;
-                    }
+                // Out of the slab along the ray: back up at the top, on at the bottom
+                // (the first slab's top is the surface itself).
+                if c >= 3 {
+                    p += OVERLAP * r;
+                } else if vt.levels[0].abs() < NO_PLANE {
+                    p -= OVERLAP * r;
                 }
+                corners[c] = p;
                 pos.extend(p.to_array());
                 dir.extend(r.to_array());
                 let at = (v * verts.band_groups + group) * 4;
                 e.extend_from_slice(&verts.e_perp[at..at + 4]);
             }
-            if let Some(vt) = vt {
-                for _ in 0..6 {
-                    for c in 0..3 {
-                        origin[c].extend(vt.origin[c].to_array());
-                        ray[c].extend(vt.ray[c].to_array());
-                        flux[c].extend(vt.flux[c]);
-                    }
-                    area_min.push(vt.area_min);
-                    levels.extend(vt.levels);
+            for _ in 0..6 {
+                for c in 0..3 {
+                    origin[c].extend(vt.origin[c].to_array());
+                    ray[c].extend(vt.ray[c].to_array());
+                    flux[c].extend(vt.flux[c]);
                 }
+                area_min.push(vt.area_min);
+                levels.extend(vt.levels);
             }
-            for t in faces[24 * slab..24 * slab + 24].chunks_exact(3) {
-                let tri = [0, 1, 2].map(|i| t[i] - f as u32 + 6 * k);
-                let at = |i: u32| Vec3::from_slice(&pos[3 * i as usize..3 * i as usize + 3]);
-                let side = facing.of(at(tri[0]), at(tri[1]), at(tri[2]));
+            hull.clear();
+            convex_hull(&corners, &mut hull);
+            for face in &hull {
+                let side = facing.of(
+                    corners[face[0] as usize],
+                    corners[face[1] as usize],
+                    corners[face[2] as usize],
+                );
+                let tri = face.map(|i| i + 6 * k);
                 if side <= 0 {
                     idx.extend(tri);
                 }
@@ -284,7 +269,6 @@ pub fn batched_arrays(
         flux,
         area_min,
         levels,
-        terms: terms.is_some(),
         idx,
         ranges,
         near: batches.iter().map(|b| b.near).collect(),
@@ -296,15 +280,13 @@ impl BatchedArrays {
     /// Uploads the arrays as one geometry (`name` for errors and the trace).
     pub fn upload(self, ctx: &Context, name: &str) -> Result<Batched, GlError> {
         let mut attributes: Vec<(u32, i32, &[f32])> = vec![(0, 3, &self.pos), (1, 3, &self.dir), (2, 4, &self.e)];
-        if self.terms {
-            for c in 0..3 {
-                attributes.push((3 + c as u32, 3, &self.origin[c]));
-                attributes.push((6 + c as u32, 3, &self.ray[c]));
-                attributes.push((9 + c as u32, 4, &self.flux[c]));
-            }
-            attributes.push((12, 1, &self.area_min));
-            attributes.push((13, 2, &self.levels));
+        for c in 0..3 {
+            attributes.push((3 + c as u32, 3, &self.origin[c]));
+            attributes.push((6 + c as u32, 3, &self.ray[c]));
+            attributes.push((9 + c as u32, 4, &self.flux[c]));
         }
+        attributes.push((12, 1, &self.area_min));
+        attributes.push((13, 2, &self.levels));
         let geometry = Geometry::new(ctx, name, Primitive::Triangles, &attributes, Some(&self.idx))?;
         Ok(Batched {
             geometry,

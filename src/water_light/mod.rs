@@ -37,6 +37,7 @@ use crate::scene::Scene;
 mod batch;
 pub mod caustics;
 pub mod cull;
+mod hull;
 mod shadow;
 mod stencil;
 

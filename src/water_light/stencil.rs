@@ -50,7 +50,8 @@ pub struct StencilCaustics {
 }
 
 /// Figure 7 step 2: back faces, no colour or depth writes, stencil := 1 where they fail LESS
-/// (behind the object surface in the Z-buffer).
+/// (behind the object surface in the Z-buffer, or at its depth: a face the depth buffer cannot
+/// tell from the surface counts as behind it).
 pub const BACK_FACES: RenderState = RenderState {
     stencil: Some(StencilState {
         func: CompareFunc::Always,
@@ -65,8 +66,13 @@ pub const BACK_FACES: RenderState = RenderState {
     ..RenderState::plain(None, Some(CompareFunc::Less), false, false)
 };
 
-/// Figure 7 step 3: front faces where stencil = 1 and they pass LESS (in front of the object
-/// surface) add (ONE, ONE); the stencil is reset on pass and on depth fail.
+/// Figure 7 step 3: front faces where stencil = 1 and they pass LEQUAL (in front of the object
+/// surface, or at its depth) add (ONE, ONE); the stencil is reset on pass and on depth fail.
+/// Ties count as inside in both steps: a face that the depth buffer rounds onto the object
+/// point (within its resolution, ~5·10⁻⁴ m at 20 m from a camera with a 5 cm near plane; a
+/// hull side face passing next to the point) would otherwise leave the point unlit, and a
+/// point wrongly taken inside gets no light from the shading at P (`caustics`' docs), which
+/// tests the sub-volume's cross-section at the point's own depth.
 pub const FRONT_FACES: RenderState = RenderState {
     stencil: Some(StencilState {
         func: CompareFunc::Equal,
@@ -78,7 +84,7 @@ pub const FRONT_FACES: RenderState = RenderState {
         write_mask: 0xff,
     }),
     cull: Some(CullFace::Back),
-    ..RenderState::plain(Some(Blend::ADD), Some(CompareFunc::Less), false, true)
+    ..RenderState::plain(Some(Blend::ADD), Some(CompareFunc::LessEqual), false, true)
 };
 
 /// Every batch's sub-volume faces in one uploaded geometry, batch after batch, and each
