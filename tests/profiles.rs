@@ -123,8 +123,16 @@ fn info_with_es30_prints_the_es_context_and_the_extensions_the_passes_need() {
     let out = bin().args(["info", "--profile", "es30"]).output().unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert!(stdout.contains("profile:          es30"), "{stdout}");
-    assert!(stdout.contains("version:          OpenGL ES 3."), "{stdout}");
+    // The value of a `key: value` line, whatever the column it is aligned to.
+    let value = |key: &str| {
+        stdout
+            .lines()
+            .find_map(|l| l.strip_prefix(key).map(str::trim))
+            .unwrap_or_default()
+            .to_string()
+    };
+    assert_eq!(value("profile:"), "es30", "{stdout}");
+    assert!(value("version:").starts_with("OpenGL ES 3."), "{stdout}");
     assert!(stdout.contains("renderer:"), "{stdout}");
     for ext in [
         "GL_EXT_color_buffer_float",
