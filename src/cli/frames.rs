@@ -200,22 +200,14 @@ pub(super) fn render_frames(
         let i = ctx.info();
         let rows: Vec<super::Stats> = figures
             .iter()
-            .map(|f| super::Stats {
-                frame: Some(f.frame),
-                scene: &scene.name,
-                width: scene.image.width,
-                height: scene.image.height,
-                bands: &scene.bands.centres,
-                backend: i.backend,
-                profile: i.profile,
-                display: &i.display,
-                renderer: &i.renderer,
-                gl_version: &i.version,
-                passes: &f.passes,
-                mean_rgb: f.mean_rgb,
-                setup_ms: f.setup_ms,
-                render_ms: f.render_ms,
-                total_ms: f.total_ms,
+            .map(|f| {
+                super::Stats::new(
+                    scene,
+                    i,
+                    Some(f.frame),
+                    (&f.passes, f.mean_rgb),
+                    (f.setup_ms, f.render_ms, f.total_ms),
+                )
             })
             .collect();
         if let Some(p) = stats {

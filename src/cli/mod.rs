@@ -424,6 +424,36 @@ pub struct Stats<'a> {
     pub total_ms: f64,
 }
 
+impl<'a> Stats<'a> {
+    /// The statistics of one image of `scene` rendered on the context `info` describes: its
+    /// passes' times, its mean radiance and (setup, render, total) milliseconds.
+    fn new(
+        scene: &'a Scene,
+        info: &'a crate::gl::GlInfo,
+        frame: Option<usize>,
+        (passes, mean_rgb): (&'a [PassTime], [f32; 3]),
+        (setup_ms, render_ms, total_ms): (f64, f64, f64),
+    ) -> Stats<'a> {
+        Stats {
+            frame,
+            scene: &scene.name,
+            width: scene.image.width,
+            height: scene.image.height,
+            bands: &scene.bands.centres,
+            backend: info.backend,
+            profile: info.profile,
+            display: &info.display,
+            renderer: &info.renderer,
+            gl_version: &info.version,
+            passes,
+            mean_rgb,
+            setup_ms,
+            render_ms,
+            total_ms,
+        }
+    }
+}
+
 /// The format of an image output, from its name's extension (case-insensitive).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum ImageFormat {

@@ -116,23 +116,13 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
         batch.text(p, &trace_text(&ctx, &scene))?;
     }
     let i = ctx.info();
-    let figures = Stats {
-        frame: None,
-        scene: &scene.name,
-        width: scene.image.width,
-        height: scene.image.height,
-        bands: &scene.bands.centres,
-        backend: i.backend,
-        profile: i.profile,
-        display: &i.display,
-        renderer: &i.renderer,
-        gl_version: &i.version,
-        passes: &r.timings,
-        mean_rgb: r.image.mean(),
-        setup_ms,
-        render_ms,
-        total_ms: t0.elapsed().as_secs_f64() * 1e3,
-    };
+    let figures = Stats::new(
+        &scene,
+        i,
+        None,
+        (&r.timings, r.image.mean()),
+        (setup_ms, render_ms, t0.elapsed().as_secs_f64() * 1e3),
+    );
     if let Some(p) = &stats {
         batch.json(p, &figures)?;
     }
