@@ -7,6 +7,14 @@
 //! (`integrate.rs`) at the fragment's place on the surface grid, and the floor hit by the
 //! fragment's own refracted ray at distance s_floor (metres), lit by the beams (E_floor).
 //! First the flat sea beyond the mesh and the sky (a full-screen pass), then the mesh.
+//!
+//! **Reading S** ([`MapReading`]). The map holds S at every `map_stride`-th grid vertex, where
+//! the thesis computes the sample points; between them the image reads it bilinearly, as
+//! graphics hardware reads per-vertex values (the default), or by Catmull-Rom interpolation.
+//! The bilinear read is continuous but its slope jumps on every grid line of the map, and on a
+//! sea as smooth as figure 3(a) the jumps show as straight seams: streaks along the lines of
+//! constant x and rectangular blocks one map cell in size. Catmull-Rom passes through the same
+//! values with a continuous slope (`tests/sea_colour_seams.rs`; README §3).
 use super::data::{Group, SceneData};
 use super::floor::FloorUniforms;
 use super::kept::Kept;
@@ -14,6 +22,18 @@ use super::maps::{self, BeamUniforms};
 use crate::gl::{Clear, Context, FloatTarget, Geometry, GlError, Pass, PassDesc, Program, RenderState, Texture2d};
 use crate::kit::{Camera, SurfaceLight, SurfaceLightUniforms};
 use crate::scene::{BottomPattern, Scene};
+
+/// How the image reads the integrated scattering map between the grid vertices that hold it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum MapReading {
+    /// Bilinear between the four vertices around the fragment: the thesis's per-vertex values
+    /// as graphics hardware interpolates them; seams on every grid line of the map.
+    #[default]
+    Bilinear,
+    /// Catmull-Rom over the 4 × 4 vertices around the fragment: the same values at the
+    /// vertices, the slope continuous across the grid lines (no seams).
+    CatmullRom,
+}
 
 crate::uniforms! {
     /// The uniforms of `glsl/sea_colour/image.vert` + `image.frag`.
@@ -56,27 +76,36 @@ const BEYOND: RenderState = RenderState::OVERWRITE;
 /// The mesh over it, nearest facet first.
 const MESH: RenderState = RenderState::OPAQUE_DEPTH;
 
-/// Step 5b: its program, the full-screen quad, and the radiance target (image size).
+/// Step 5b: its program (the map read as its [`MapReading`] says, `CATMULL_ROM_READ`), the
+/// full-screen quad, and the radiance target (image size).
 pub(super) struct ImagePass {
-    program: Kept<(), Program<ImageUniforms<'static>>>,
+    program: Kept<MapReading, Program<ImageUniforms<'static>>>,
     quad: Kept<(), Geometry>,
     image: Kept<[usize; 2], FloatTarget>,
 }
 
 impl ImagePass {
-    /// The pass for an image of `size` pixels, keeping what `old` has.
-    pub(super) fn new(ctx: &Context, size: [usize; 2], old: Option<&ImagePass>) -> Result<ImagePass, GlError> {
+    /// The pass for an image of `size` pixels reading the map as `reading` says, keeping what
+    /// `old` has.
+    pub(super) fn new(
+        ctx: &Context,
+        size: [usize; 2],
+        reading: MapReading,
+        old: Option<&ImagePass>,
+    ) -> Result<ImagePass, GlError> {
         let libraries = [
             crate::glsl!("common/camera.glsl"),
             crate::glsl!("common/surface_light.glsl"),
             crate::glsl!("sea_colour/floor.glsl"),
         ];
         Ok(ImagePass {
-            program: Kept::reuse(old.map(|o| &o.program), (), |_| {
+            program: Kept::reuse(old.map(|o| &o.program), reading, |&r| {
                 Program::new(
                     ctx,
                     crate::glsl!("sea_colour/image.vert"),
-                    crate::glsl!("sea_colour/image.frag").with_libraries(&libraries),
+                    crate::glsl!("sea_colour/image.frag")
+                        .with_libraries(&libraries)
+                        .define("CATMULL_ROM_READ", (r == MapReading::CatmullRom) as i32),
                 )
             })?,
             quad: Kept::reuse(old.map(|o| &o.quad), (), |_| Geometry::fullscreen_quad(ctx))?,

@@ -34,7 +34,8 @@
 //! 4. `attenuation.rs` — the attenuation maps G(z_k) over each plane's slab, and both
 //!    scattering atlases multiplied by them by blending (DST_COLOR, ZERO).
 //! 5. `integrate.rs` — the planes' maps summed into one map on the surface grid; `image.rs` —
-//!    the surface mesh: reflection, the integrated scattering, the floor.
+//!    the surface mesh: reflection, the integrated scattering (read between the vertices as
+//!    [`MapReading`] says), the floor.
 //!
 //! `pipeline.rs` runs them ([`SeaColour`]); `data.rs` builds the scene's tables, `kept.rs`
 //! keeps what a new scene leaves unchanged; `dump.rs` writes the maps (`--dump-maps`).
@@ -56,4 +57,5 @@ mod single;
 mod tables;
 
 pub use crate::kit::Scattering;
+pub use image::MapReading;
 pub use pipeline::{check_scene, SeaColour};

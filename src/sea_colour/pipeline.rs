@@ -6,7 +6,7 @@ use std::time::Instant;
 use super::attenuation::AttenuationMaps;
 use super::data::{Group, SceneData};
 use super::dump;
-use super::image::ImagePass;
+use super::image::{ImagePass, MapReading};
 use super::integrate::Integration;
 use super::peak::ForwardPeak;
 use super::samples::SamplePoints;
@@ -55,9 +55,15 @@ struct Passes {
 }
 
 impl Passes {
-    /// The passes for `scene`'s sizes, sharing with `old` every program and target of the same
-    /// `#define`s and size.
-    fn new(ctx: &Context, scene: &Scene, data: &SceneData, old: Option<&Passes>) -> Result<Passes, GlError> {
+    /// The passes for `scene`'s sizes, the map read as `reading` says, sharing with `old` every
+    /// program and target of the same `#define`s and size.
+    fn new(
+        ctx: &Context,
+        scene: &Scene,
+        data: &SceneData,
+        reading: MapReading,
+        old: Option<&Passes>,
+    ) -> Result<Passes, GlError> {
         let layout = &data.model.layout;
         let atlas = layout.atlas_size();
         let image = [scene.image.width, scene.image.height];
@@ -67,7 +73,7 @@ impl Passes {
             peak: ForwardPeak::new(ctx, old.map(|o| &o.peak))?,
             attenuation: AttenuationMaps::new(ctx, atlas, old.map(|o| &o.attenuation))?,
             integrate: Integration::new(ctx, layout.grid, old.map(|o| &o.integrate))?,
-            image: ImagePass::new(ctx, image, old.map(|o| &o.image))?,
+            image: ImagePass::new(ctx, image, reading, old.map(|o| &o.image))?,
         })
     }
 }
@@ -81,6 +87,8 @@ pub struct SeaColour {
     /// CPU time the last [`SeaColour::new`] or [`Section::set_scene`] spent on the scene's
     /// data and tables, ms.
     pub(crate) precompute_ms: f64,
+    /// How the image reads the integrated scattering map between its vertices.
+    map_reading: MapReading,
 }
 
 impl SeaColour {
@@ -95,13 +103,31 @@ impl SeaColour {
         check_scene(scene)?;
         let data = SceneData::build(ctx, scene, old.map(|o| &o.data))?;
         let precompute_ms = t0.elapsed().as_secs_f64() * 1e3;
-        let passes = Passes::new(ctx, scene, &data, old.map(|o| &o.passes))?;
+        let map_reading = old.map_or_else(MapReading::default, |o| o.map_reading);
+        let passes = Passes::new(ctx, scene, &data, map_reading, old.map(|o| &o.passes))?;
         Ok(SeaColour {
             scene: scene.clone(),
             data,
             passes,
             precompute_ms,
+            map_reading,
         })
+    }
+
+    /// How the image reads the integrated scattering map between the grid vertices that hold
+    /// it: [`MapReading::Bilinear`] (the thesis's, the default) or [`MapReading::CatmullRom`]
+    /// (no seams on the map's grid lines). Compiles the image program for it; kept across
+    /// [`Section::set_scene`].
+    pub fn set_map_reading(&mut self, ctx: &Context, reading: MapReading) -> Result<(), crate::Error> {
+        let size = [self.scene.image.width, self.scene.image.height];
+        self.passes.image = ImagePass::new(ctx, size, reading, Some(&self.passes.image))?;
+        self.map_reading = reading;
+        Ok(())
+    }
+
+    /// The map reading in use ([`SeaColour::set_map_reading`]).
+    pub fn map_reading(&self) -> MapReading {
+        self.map_reading
     }
 
     /// The scene this pipeline renders.
