@@ -36,6 +36,8 @@ pub fn thesis_time(name: &str) -> Option<(f64, &'static str)> {
 #[derive(Clone, Debug, Serialize)]
 pub struct BenchRow {
     pub preset: String,
+    /// The thesis's method as published, or the corrected one.
+    pub method: crate::scene::Method,
     pub width: usize,
     pub height: usize,
     pub parameters: String,
@@ -229,6 +231,7 @@ pub fn bench(
     let thesis = thesis_time(&scene.name);
     Ok(BenchRow {
         preset: scene.name.clone(),
+        method: scene.method,
         width: scene.image.width,
         height: scene.image.height,
         parameters: parameters(scene),
@@ -329,8 +332,8 @@ impl std::fmt::Display for BenchRow {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         writeln!(
             f,
-            "{} — {}×{}: {}",
-            self.preset, self.width, self.height, self.parameters
+            "{} ({} method) — {}×{}: {}",
+            self.preset, self.method, self.width, self.height, self.parameters
         )?;
         writeln!(
             f,

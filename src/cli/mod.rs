@@ -50,6 +50,10 @@ pub struct SceneArgs {
         allow_hyphen_values = true
     )]
     pub defines: Vec<Override>,
+    /// The GPU method: `thesis` (each step as published) or `corrected` (every departure
+    /// that brings it to the reference); as -D method=…, over the scene file's `method`.
+    #[arg(long, value_enum)]
+    pub method: Option<crate::scene::Method>,
     /// Print the scene as this command would use it (-D and --size applied, every default
     /// filled in) as TOML on stdout, and exit: nothing is rendered or written. It loads back to
     /// the same scene; OBJ and height-map paths are printed absolute, so the file can be saved
@@ -137,6 +141,10 @@ pub enum Command {
             allow_hyphen_values = true
         )]
         defines: Vec<Override>,
+        /// The methods benchmarked, a row each per preset: thesis, corrected, or both
+        /// (`--method thesis,corrected`); without it, each preset's own.
+        #[arg(long, value_enum, value_delimiter = ',')]
+        method: Vec<crate::scene::Method>,
     },
     /// Render GPU and reference, print their difference, write GPU | reference | difference.
     Validate {
@@ -380,6 +388,9 @@ impl SceneArgs {
                 overrides.push(Override::new(&shown, key, v as i64).map_err(Error::Usage)?);
             }
         }
+        if let Some(m) = self.method {
+            overrides.push(Override::new(format!("--method {m}"), "method", m.name()).map_err(Error::Usage)?);
+        }
         overrides.extend(self.defines.iter().cloned());
         Scene::load_with(&self.scene, &overrides).map_err(|e| match e {
             SceneError::Override(_) => Error::Usage(e.to_string()),
@@ -408,6 +419,7 @@ pub struct Stats<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub frame: Option<usize>,
     pub scene: &'a str,
+    pub method: crate::scene::Method,
     pub width: usize,
     pub height: usize,
     pub bands: &'a [f32],
@@ -437,6 +449,7 @@ impl<'a> Stats<'a> {
         Stats {
             frame,
             scene: &scene.name,
+            method: scene.method,
             width: scene.image.width,
             height: scene.image.height,
             bands: &scene.bands.centres,

@@ -153,8 +153,9 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
 /// `--trace-passes`: the trace of every pass the context recorded, as plain text.
 fn trace_text(ctx: &Context, scene: &crate::scene::Scene) -> String {
     format!(
-        "# waterlight pass trace: scene `{}`, {}x{}, profile {}, {} ({})\n\n{}",
+        "# waterlight pass trace: scene `{}`, method {}, {}x{}, profile {}, {} ({})\n\n{}",
         scene.name,
+        scene.method,
         scene.image.width,
         scene.image.height,
         ctx.profile().name(),

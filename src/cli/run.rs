@@ -28,6 +28,9 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             multiple,
             paths,
         } => match exr {
+            _ if scene.method.is_some() => Err(Error::Usage(
+                "reference: --method chooses the GPU's method; the reference has one, the physics".into(),
+            )),
             Some(exr) => reference(&scene, scattering, &exr, output.as_ref(), multiple.as_ref().zip(paths)),
             None => Err(Error::Usage("reference: --exr is required".into())),
         },
@@ -55,13 +58,14 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             profile,
             json,
             defines,
+            method,
         } => bench(
             names,
             runs,
             (!gpu_only).then_some(reference_size),
             (backend, profile),
             json.as_ref(),
-            &defines,
+            (&defines, &method),
         ),
         Command::Converge {
             scene,
@@ -246,6 +250,7 @@ fn reference(
 #[derive(serde::Serialize)]
 struct ValidateJson<'a> {
     scene: &'a str,
+    method: crate::scene::Method,
     width: usize,
     height: usize,
     backend: crate::gl::BackendKind,
@@ -284,8 +289,9 @@ fn validate(
     super::human(
         json,
         &format!(
-            "{}: GPU {:.1} ms, reference {:.1} ms ({:.0}×): {d}",
+            "{} ({} method): GPU {:.1} ms, reference {:.1} ms ({:.0}×): {d}",
             scene.name,
+            scene.method,
             gpu_ms,
             ref_ms,
             ref_ms / gpu_ms
@@ -298,6 +304,7 @@ fn validate(
         let i = ctx.info();
         j.write(&ValidateJson {
             scene: &scene.name,
+            method: scene.method,
             width: scene.image.width,
             height: scene.image.height,
             backend: i.backend,
@@ -322,7 +329,7 @@ fn bench(
     reference_size: Option<(usize, usize)>,
     (backend, profile): (BackendChoice, Profile),
     json: Option<&JsonOut>,
-    defines: &[crate::scene::Override],
+    (defines, methods): (&[crate::scene::Override], &[crate::scene::Method]),
 ) -> Result<(), Error> {
     check_formats(&[(json_file(json), "json", "--json")])?;
     check_outputs(&[json_file(json)])?;
@@ -336,13 +343,19 @@ fn bench(
         names
     };
     // Every preset is loaded (its overrides checked) before the first is timed.
+    let methods: Vec<Option<crate::scene::Method>> = match methods {
+        [] => vec![None],
+        m => m.iter().copied().map(Some).collect(),
+    };
     let scenes = names
         .iter()
-        .map(|n| {
+        .flat_map(|n| methods.iter().map(move |&method| (n, method)))
+        .map(|(n, method)| {
             SceneArgs {
                 scene: n.clone(),
                 size: None,
                 defines: defines.to_vec(),
+                method,
                 print_scene: false,
             }
             .load()

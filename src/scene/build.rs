@@ -19,6 +19,7 @@ pub(super) fn build(
     c.record("name", raw.name.as_deref().unwrap_or("unnamed"));
     c.record("description", raw.description.as_deref().unwrap_or_default());
     let pipeline = build_pipeline(&c, raw.pipeline.as_deref())?;
+    let method = build_method(&c, raw.method.as_deref())?;
     let used = TablesGiven::of(&raw);
     let image = build_image(&c, raw.image)?;
     let camera = build_camera(&c, raw.camera)?;
@@ -27,7 +28,7 @@ pub(super) fn build(
     let water = build_water(&c, raw.water)?;
     let surface = build_surface(&c, raw.surface)?;
     let bottom = build_bottom(&c, raw.bottom, base_dir)?;
-    let underwater = build_underwater(&c, raw.underwater.unwrap_or_default())?;
+    let underwater = build_underwater(&c, raw.underwater.unwrap_or_default(), method)?;
     let surface_caustics = build_surface_caustics(&c, raw.surface_caustics.unwrap_or_default())?;
     let n_objects = raw.objects.as_ref().map_or(0, |o| o.len());
     let animation = build_animation(&c, raw.animation, n_objects)?;
@@ -49,6 +50,7 @@ pub(super) fn build(
         name: raw.name.map_or_else(|| "unnamed".into(), |n| escape_controls(&n)),
         description: raw.description.unwrap_or_default(),
         pipeline,
+        method,
         image,
         camera,
         sun,
@@ -81,6 +83,26 @@ fn build_pipeline(c: &Ctx, pipeline: Option<&str>) -> Result<PipelineKind, Scene
             _ => PipelineKind::Surface,
         },
     )
+}
+
+/// `method = …`.
+fn build_method(c: &Ctx, method: Option<&str>) -> Result<Method, SceneError> {
+    Ok(match c.choice("method", method, "thesis", &["thesis", "corrected"])? {
+        "corrected" => Method::Corrected,
+        _ => Method::Thesis,
+    })
+}
+
+/// A finer switch set against the scene's method: the render is then neither method, which a
+/// warning says (the value is used).
+fn warn_against_method(c: &Ctx, key: &str, given: Option<&str>, method: Method, methods_value: &str) {
+    if let Some(v) = given.filter(|&v| v != methods_value) {
+        log::warn!(
+            "{}: `{key} = \"{v}\"` departs from method = \"{method}\" (which takes \"{methods_value}\"): \
+             the image is neither the thesis's method nor the corrected one",
+            c.file()
+        );
+    }
 }
 
 /// `text` with its control characters escaped (`\n`, `\u{1b}`), the rest as it is.
@@ -313,7 +335,12 @@ fn build_sky(c: &Ctx, sky: Option<RawSky>) -> Result<Sky, SceneError> {
 }
 
 /// `[underwater]` (§4).
-fn build_underwater(c: &Ctx, uw: RawUnderwater) -> Result<UnderwaterParams, SceneError> {
+fn build_underwater(c: &Ctx, uw: RawUnderwater, method: Method) -> Result<UnderwaterParams, SceneError> {
+    let phase_at = match method {
+        Method::Thesis => "vertex",
+        Method::Corrected => "fragment",
+    };
+    warn_against_method(c, "underwater.phase_at", uw.phase_at.as_deref(), method, phase_at);
     Ok(UnderwaterParams {
         planes: c.int("underwater.planes", uw.planes, 24, 1, 256)?,
         spacing: c.num("underwater.spacing", uw.spacing, 0.5, 0.0, 1e3, true)?,
@@ -321,7 +348,7 @@ fn build_underwater(c: &Ctx, uw: RawUnderwater) -> Result<UnderwaterParams, Scen
         phase_at: match c.choice(
             "underwater.phase_at",
             uw.phase_at.as_deref(),
-            "fragment",
+            phase_at,
             &["fragment", "vertex"],
         )? {
             "vertex" => PhaseAt::Vertex,

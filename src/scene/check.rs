@@ -15,6 +15,11 @@ pub(super) struct Ctx<'a> {
 }
 
 impl<'a> Ctx<'a> {
+    /// The scene file (or the preset and its file) messages name.
+    pub(super) fn file(&self) -> &str {
+        self.file
+    }
+
     /// Checks for the values of `file` (named in the errors).
     pub(super) fn new(file: &'a str) -> Ctx<'a> {
         Ctx {

@@ -255,6 +255,8 @@ pub struct Scene {
     pub description: String,
     /// Which method renders it (`pipeline = …`).
     pub pipeline: PipelineKind,
+    /// The method as the thesis publishes it, or corrected (`method = …`).
+    pub method: Method,
     /// Image size and display mapping (`[image]`).
     pub image: ImageSettings,
     /// The camera (`[camera]`), above or below the water.
@@ -283,6 +285,41 @@ pub struct Scene {
     pub objects: Vec<ObjectSpec>,
 }
 
+/// Which form of the section's method renders a scene (`method = …`, `--method`).
+///
+/// Every pass runs in both; `Corrected` changes only the steps where the published method
+/// departs from the physics (README, "The thesis and the corrected method"). A finer switch
+/// (`underwater.phase_at`) defaults to its method's choice; set against it, the scene loads with
+/// a warning that it is neither method.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// Every step as the thesis publishes it (default).
+    #[default]
+    Thesis,
+    /// The thesis's passes with every departure that brings them to the reference.
+    Corrected,
+}
+
+impl Method {
+    /// Both, thesis first.
+    pub const ALL: [Method; 2] = [Method::Thesis, Method::Corrected];
+
+    /// The name a scene file and `--method` use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Thesis => "thesis",
+            Method::Corrected => "corrected",
+        }
+    }
+}
+
+impl std::fmt::Display for Method {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// Parameters of §4 (`[underwater]`), with their defaults.
 #[derive(Clone, Debug, PartialEq)]
 pub struct UnderwaterParams {
@@ -292,7 +329,8 @@ pub struct UnderwaterParams {
     pub spacing: f32,
     /// Shadow-map resolution (default 1024).
     pub shadow_map: usize,
-    /// §4.1: where the shafts' phase function β(α) is evaluated (default per fragment).
+    /// §4.1: where the shafts' phase function β(α) is evaluated (default: at the vertices in
+    /// the thesis method, per fragment in the corrected one).
     pub phase_at: PhaseAt,
 }
 
@@ -300,7 +338,8 @@ pub struct UnderwaterParams {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PhaseAt {
     /// Per pixel from its viewing direction and the volume's mean beam direction, times the
-    /// interpolated E_⊥ e^{−c l} V (exact along a chord for the mean direction; default).
+    /// interpolated E_⊥ e^{−c l} V (exact along a chord for the mean direction; the corrected
+    /// method's).
     Fragment,
     /// At the tetrahedron vertices, interpolated with the rest: the thesis's §4.1 as published
     /// (too bright near the forward peak of a strongly peaked β).

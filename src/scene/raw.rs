@@ -46,6 +46,7 @@ pub(crate) struct RawScene {
     pub(crate) name: Option<String>,
     pub(crate) description: Option<String>,
     pub(crate) pipeline: Option<String>,
+    pub(crate) method: Option<String>,
     pub(crate) image: Option<RawImage>,
     pub(crate) camera: RawCamera,
     pub(crate) sun: Option<RawSun>,
