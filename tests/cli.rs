@@ -1214,3 +1214,70 @@ fn a_ripple_time_of_minutes_is_refused_at_once() {
     assert!(err.contains("sample updates a simulated second"), "{err}");
     assert!(files_in(&d).is_empty());
 }
+
+/// `--method` sets the scene's method as `-D method=…` does: the trace and the JSON name it,
+/// a switch set against it warns, and `reference` (which has no method) refuses it.
+#[test]
+fn the_method_is_chosen_named_and_checked() {
+    let d = tmp("method");
+    let trace = d.join("trace.txt");
+    let out = bin()
+        .args([
+            "render",
+            "fig12a",
+            "--size",
+            "40x30",
+            "--method",
+            "corrected",
+            "--json",
+            "-",
+        ])
+        .args(["-o", &d.join("a.exr").display().to_string(), "--trace-passes"])
+        .arg(&trace)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(json_stdout(&out)["method"], "corrected");
+    let text = std::fs::read_to_string(&trace).unwrap();
+    assert!(text.lines().next().unwrap().contains("method corrected"), "{text}");
+    let out = bin()
+        .args(["render", "fig8a", "--print-scene", "-D", "underwater.phase_at=fragment"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(
+        err.contains("`underwater.phase_at = \"fragment\"` departs from method = \"thesis\""),
+        "{err}"
+    );
+    let quiet = bin()
+        .args([
+            "render",
+            "fig8a",
+            "--print-scene",
+            "--method",
+            "corrected",
+            "-D",
+            "underwater.phase_at=fragment",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        quiet.status.success() && quiet.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&quiet.stderr)
+    );
+    let out = bin()
+        .args(["reference", "fig3a", "--method", "thesis", "--exr"])
+        .arg(d.join("r.exr"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--method"));
+    assert!(!d.join("r.exr").exists());
+    let out = bin()
+        .args(["render", "fig3a", "--method", "exact", "--print-scene"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}

@@ -570,3 +570,39 @@ fn a_ripple_time_that_would_take_minutes_is_refused() {
     Scene::from_toml(&text(&format!("{}", bound - 1.0)), "r.toml").unwrap();
     Scene::from_toml(&text(&format!("{}", bound + 1.0)), "r.toml").unwrap_err();
 }
+
+/// `method = …` picks the thesis's method (default) or the corrected one; the finer switch
+/// `underwater.phase_at` defaults to its method's choice, and is used as given when set against it.
+#[test]
+fn the_method_key_and_the_switches_that_follow_it() {
+    use waterlight::scene::{Method, PhaseAt};
+    let d = |s: &str| Override::parse(s).unwrap_or_else(|e| panic!("{s}: {e}"));
+    let thesis = Scene::load("fig8a").unwrap();
+    assert_eq!(thesis.method, Method::Thesis);
+    assert_eq!(thesis.underwater.phase_at, PhaseAt::Vertex);
+    let corrected = Scene::load_with("fig8a", &[d("method=corrected")]).unwrap().scene;
+    assert_eq!(corrected.method, Method::Corrected);
+    assert_eq!(corrected.underwater.phase_at, PhaseAt::Fragment);
+    let mixed = Scene::load_with("fig8a", &[d("method=corrected"), d("underwater.phase_at=vertex")])
+        .unwrap()
+        .scene;
+    assert_eq!(
+        (mixed.method, mixed.underwater.phase_at),
+        (Method::Corrected, PhaseAt::Vertex)
+    );
+    let bad = Scene::from_toml(&format!("method = \"exact\"\n{BASE}"), "test.toml")
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+    assert!(
+        bad.contains("key `method`: expected one of \"thesis\", \"corrected\", found \"exact\""),
+        "{bad}"
+    );
+    // The printed scene names its method and loads back to it.
+    let text = Scene::load_with("fig8a", &[d("method=corrected")])
+        .unwrap()
+        .to_toml()
+        .unwrap();
+    assert!(text.contains("method = \"corrected\""), "{text}");
+    assert_eq!(Scene::from_toml(&text, "printed.toml").unwrap(), corrected);
+}
