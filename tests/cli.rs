@@ -878,7 +878,7 @@ fn validate_json_gives_scene_times_and_figures() {
         .unwrap();
     let v = json_stdout(&out);
     assert!(
-        String::from_utf8_lossy(&out.stderr).contains("surface: GPU "),
+        String::from_utf8_lossy(&out.stderr).contains("surface (thesis method): GPU "),
         "{out:?}"
     );
     assert_eq!(

@@ -52,8 +52,9 @@ pub struct SceneArgs {
     pub defines: Vec<Override>,
     /// The GPU method: `thesis` (each step as published) or `corrected` (every departure
     /// that brings it to the reference); as -D method=…, over the scene file's `method`.
-    #[arg(long, value_enum)]
-    pub method: Option<crate::scene::Method>,
+    /// `validate` takes both (`--method thesis,corrected`), against one reference.
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub method: Vec<crate::scene::Method>,
     /// Print the scene as this command would use it (-D and --size applied, every default
     /// filled in) as TOML on stdout, and exit: nothing is rendered or written. It loads back to
     /// the same scene; OBJ and height-map paths are printed absolute, so the file can be saved
@@ -366,12 +367,30 @@ impl SceneArgs {
     /// The scene, with `--size` and the `-D` overrides set in its TOML before validation (an
     /// error in an overridden value is a usage error: exit 2).
     pub fn load(&self) -> Result<Scene, Error> {
-        Ok(self.load_with()?.scene)
+        Ok(self.load_one()?.scene)
+    }
+
+    fn load_one(&self) -> Result<crate::scene::Loaded, Error> {
+        if self.method.len() > 1 {
+            return Err(Error::Usage(
+                "--method takes one method here (validate and bench take several)".into(),
+            ));
+        }
+        self.load_with(self.method.first().copied())
+    }
+
+    /// The scene once for each `--method` given, in their order (the file's own without one).
+    pub fn load_each(&self) -> Result<Vec<Scene>, Error> {
+        let methods: Vec<Option<crate::scene::Method>> = match &self.method[..] {
+            [] => vec![None],
+            m => m.iter().copied().map(Some).collect(),
+        };
+        methods.into_iter().map(|m| Ok(self.load_with(m)?.scene)).collect()
     }
 
     /// `--print-scene`: the scene as [`SceneArgs::load`] reads it, as TOML on stdout.
     pub fn print(&self) -> Result<(), Error> {
-        let loaded = self.load_with()?;
+        let loaded = self.load_one()?;
         let text = loaded.to_toml()?;
         print!(
             "# The scene `{}` as waterlight reads it: every default filled in, paths absolute.\n{text}",
@@ -380,7 +399,7 @@ impl SceneArgs {
         Ok(())
     }
 
-    fn load_with(&self) -> Result<crate::scene::Loaded, Error> {
+    fn load_with(&self, method: Option<crate::scene::Method>) -> Result<crate::scene::Loaded, Error> {
         let mut overrides = Vec::new();
         if let Some((w, h)) = self.size {
             let shown = format!("--size {w}x{h}");
@@ -388,7 +407,7 @@ impl SceneArgs {
                 overrides.push(Override::new(&shown, key, v as i64).map_err(Error::Usage)?);
             }
         }
-        if let Some(m) = self.method {
+        if let Some(m) = method {
             overrides.push(Override::new(format!("--method {m}"), "method", m.name()).map_err(Error::Usage)?);
         }
         overrides.extend(self.defines.iter().cloned());

@@ -28,7 +28,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             multiple,
             paths,
         } => match exr {
-            _ if scene.method.is_some() => Err(Error::Usage(
+            _ if !scene.method.is_empty() => Err(Error::Usage(
                 "reference: --method chooses the GPU's method; the reference has one, the physics".into(),
             )),
             Some(exr) => reference(&scene, scattering, &exr, output.as_ref(), multiple.as_ref().zip(paths)),
@@ -262,47 +262,55 @@ struct ValidateJson<'a> {
     difference: output::DiffStats,
 }
 
-/// `waterlight validate`: GPU and reference, their difference, and GPU | reference | heat map.
+/// `waterlight validate`: GPU and reference, their difference, and GPU | reference | heat map;
+/// with several `--method`s, a row (and a JSON object) each against the one reference.
 fn validate(
-    scene: &SceneArgs,
+    args: &SceneArgs,
     scattering: Scattering,
     (output, json): (Option<&PathBuf>, Option<&JsonOut>),
     (backend, profile): (BackendChoice, Profile),
     threshold: Option<f64>,
 ) -> Result<(), Error> {
-    let scene = scene.load()?;
+    let scenes = args.load_each()?;
     check_formats(&[(output, "png", "-o/--output"), (json_file(json), "json", "--json")])?;
     check_outputs(&[output, json_file(json)])?;
+    if output.is_some() && scenes.len() > 1 {
+        return Err(Error::Usage(
+            "validate -o: one --method (the image shows one GPU render)".into(),
+        ));
+    }
     let ctx = Context::new_with(backend, profile)?;
     let opts = RenderOptions {
         scattering,
         dump_maps: None,
     };
-    let pipeline = Pipeline::new(&ctx, &scene)?;
-    let t0 = Instant::now();
-    let gpu = pipeline.render(&ctx, &opts)?;
-    let gpu_ms = t0.elapsed().as_secs_f64() * 1e3;
+    // The reference has no method: the first scene's serves every method's.
     let t1 = Instant::now();
-    let (reference, _) = crate::reference::render(&scene, scattering, true)?;
+    let (reference, _) = crate::reference::render(&scenes[0], scattering, true)?;
     let ref_ms = t1.elapsed().as_secs_f64() * 1e3;
-    let d = output::compare_displayed(&gpu.image, &reference, &scene.image.display())?;
-    super::human(
-        json,
-        &format!(
-            "{} ({} method): GPU {:.1} ms, reference {:.1} ms ({:.0}×): {d}",
-            scene.name,
-            scene.method,
-            gpu_ms,
-            ref_ms,
-            ref_ms / gpu_ms
-        ),
-    );
-    if let Some(p) = output {
-        write_side_by_side(p, &gpu.image, &reference, &scene.image.display())?;
-    }
-    if let Some(j) = json {
-        let i = ctx.info();
-        j.write(&ValidateJson {
+    let i = ctx.info();
+    let mut rows = Vec::new();
+    for scene in &scenes {
+        let pipeline = Pipeline::new(&ctx, scene)?;
+        let t0 = Instant::now();
+        let gpu = pipeline.render(&ctx, &opts)?;
+        let gpu_ms = t0.elapsed().as_secs_f64() * 1e3;
+        let d = output::compare_displayed(&gpu.image, &reference, &scene.image.display())?;
+        super::human(
+            json,
+            &format!(
+                "{} ({} method): GPU {:.1} ms, reference {:.1} ms ({:.0}×): {d}",
+                scene.name,
+                scene.method,
+                gpu_ms,
+                ref_ms,
+                ref_ms / gpu_ms
+            ),
+        );
+        if let Some(p) = output {
+            write_side_by_side(p, &gpu.image, &reference, &scene.image.display())?;
+        }
+        rows.push(ValidateJson {
             scene: &scene.name,
             method: scene.method,
             width: scene.image.width,
@@ -313,13 +321,25 @@ fn validate(
             gpu_ms,
             reference_ms: ref_ms,
             difference: d,
-        })?;
+        });
     }
-    super::check_threshold(
-        &format!("`{}`: the GPU image against the reference", scene.name),
-        d.relative_rmse,
-        threshold,
-    )
+    if let Some(j) = json {
+        match &rows[..] {
+            [one] => j.write(one)?,
+            all => j.write(&all)?,
+        }
+    }
+    for row in &rows {
+        super::check_threshold(
+            &format!(
+                "`{}` ({} method): the GPU image against the reference",
+                row.scene, row.method
+            ),
+            row.difference.relative_rmse,
+            threshold,
+        )?;
+    }
+    Ok(())
 }
 
 /// `waterlight bench`: a row per preset (every thesis figure's when `names` is empty).
@@ -355,7 +375,7 @@ fn bench(
                 scene: n.clone(),
                 size: None,
                 defines: defines.to_vec(),
-                method,
+                method: method.into_iter().collect(),
                 print_scene: false,
             }
             .load()
