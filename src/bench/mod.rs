@@ -14,9 +14,11 @@ use crate::scene::{PipelineKind, Scene};
 
 mod convergence;
 mod errors;
+mod limits;
 
 pub use convergence::{convergence, ConvergenceRow};
 pub use errors::{comparison_times, error_breakdown, ErrorFigure, KindError};
+pub use limits::{machine_limits, MachineLimits};
 
 /// The thesis's reported time for a figure, seconds, and the machine it ran on.
 pub fn thesis_time(name: &str) -> Option<(f64, &'static str)> {
@@ -49,8 +51,11 @@ pub struct BenchRow {
     pub profiled_median_ms: f64,
     pub gpu_min_ms: f64,
     pub gpu_max_ms: f64,
-    /// Per pass its median time and what the GL pipeline did in it.
+    /// Per pass its median time, what the GL pipeline did in it and the share of the
+    /// machine's limits that is.
     pub passes: Vec<BenchPass>,
+    /// The machine's limits, measured in this run ([`machine_limits`]).
+    pub limits: MachineLimits,
     /// The CPU reference's run (none with `--gpu-only`).
     pub reference: Option<ReferenceRun>,
     pub thesis_s: Option<f64>,
@@ -68,6 +73,29 @@ pub struct BenchPass {
     pub name: String,
     pub ms: f64,
     pub counts: Option<crate::gl::PipelineCounts>,
+    /// Its fragments a second over the machine's blended-fill limit
+    /// ([`MachineLimits::fill_fragments_per_s`]): 1 is a pass bound by the blending alone.
+    pub fill_share: Option<f64>,
+    /// Its primitives a second over the machine's small-triangle limit
+    /// ([`MachineLimits::triangles_per_s`]). The limit's triangles are all drawn; a pass's
+    /// primitives count before clipping and culling, so a share above 1 says most of them
+    /// never reach the rasteriser.
+    pub triangle_share: Option<f64>,
+}
+
+impl BenchPass {
+    /// A pass's row: its shares of `limits` from its counts and time.
+    fn new(name: String, ms: f64, counts: Option<crate::gl::PipelineCounts>, limits: &MachineLimits) -> BenchPass {
+        let rate = |n: u64| n as f64 / (ms / 1e3);
+        let share = |n: u64, limit: f64| (ms > 0.0).then(|| rate(n) / limit);
+        BenchPass {
+            fill_share: counts.and_then(|c| share(c.fragments, limits.fill_fragments_per_s)),
+            triangle_share: counts.and_then(|c| share(c.primitives, limits.triangles_per_s)),
+            name,
+            ms,
+            counts,
+        }
+    }
 }
 
 /// The reference's time and the GPU's error against it, in a [`BenchRow`].
@@ -185,6 +213,7 @@ pub fn bench(
     reference_size: Option<(usize, usize)>,
 ) -> Result<BenchRow, crate::Error> {
     let opts = RenderOptions::default();
+    let limits = machine_limits(ctx)?;
     let pipeline = Pipeline::new(ctx, scene)?;
     // The warm-up frame counts what the GL pipeline does per pass; the others run without
     // the queries (llvmpipe is slower with them active). The frame times are of frames
@@ -243,12 +272,12 @@ pub fn bench(
         gpu_max_ms: times.iter().cloned().fold(0.0, f64::max),
         passes: per_pass
             .into_iter()
-            .map(|(name, mut v)| BenchPass {
-                counts: counted.iter().find(|p| p.name == name).and_then(|p| p.counts),
-                name,
-                ms: median(&mut v),
+            .map(|(name, mut v)| {
+                let counts = counted.iter().find(|p| p.name == name).and_then(|p| p.counts);
+                BenchPass::new(name, median(&mut v), counts, &limits)
             })
             .collect(),
+        limits,
         reference,
         thesis_s: thesis.map(|t| t.0),
         thesis_machine: thesis.map(|t| t.1),
@@ -354,8 +383,10 @@ impl std::fmt::Display for BenchRow {
             "  profiled (each pass waited for, CPU work in line): median {:.1} ms, by pass:",
             self.profiled_median_ms
         )?;
-        // The pass table: each column as wide as its widest cell (the header's included).
-        let rows: Vec<[String; 4]> = self
+        // The pass table: each column as wide as its widest cell (the header's included);
+        // the shares in per cent of the machine's limits (the figures alone, no sign).
+        let percent = |s: Option<f64>| s.map_or(String::new(), |s| format!("{:.1}", s * 100.0));
+        let rows: Vec<[String; 6]> = self
             .passes
             .iter()
             .map(|p| {
@@ -363,28 +394,37 @@ impl std::fmt::Display for BenchRow {
                     Some(c) => (c.primitives.to_string(), c.fragments.to_string()),
                     None => (String::new(), String::new()),
                 };
-                [p.name.clone(), format!("{:.1} ms", p.ms), prims, lanes]
+                [
+                    p.name.clone(),
+                    format!("{:.1} ms", p.ms),
+                    prims,
+                    lanes,
+                    percent(p.fill_share),
+                    percent(p.triangle_share),
+                ]
             })
             .collect();
-        let header = ["pass", "median", "primitives", "FS lanes"].map(String::from);
+        let header = [
+            "pass",
+            "median",
+            "primitives",
+            "FS lanes",
+            "% of fill",
+            "% of triangles",
+        ]
+        .map(String::from);
         let counted = self.passes.iter().any(|p| p.counts.is_some());
-        let shown: Vec<&[String; 4]> = counted.then_some(&header).into_iter().chain(&rows).collect();
+        let shown: Vec<&[String; 6]> = counted.then_some(&header).into_iter().chain(&rows).collect();
         let width = |c: usize| shown.iter().map(|r| r[c].chars().count()).max().unwrap_or(0);
-        let w = [width(0), width(1), width(2), width(3)];
+        let w: [usize; 6] = std::array::from_fn(width);
         for r in &shown {
-            let line = format!(
-                "    {:<w0$}  {:>w1$}  {:>w2$}  {:>w3$}",
-                r[0],
-                r[1],
-                r[2],
-                r[3],
-                w0 = w[0],
-                w1 = w[1],
-                w2 = w[2],
-                w3 = w[3]
-            );
+            let mut line = format!("    {:<w0$}", r[0], w0 = w[0]);
+            for c in 1..6 {
+                line += &format!("  {:>w$}", r[c], w = w[c]);
+            }
             writeln!(f, "{}", line.trim_end())?;
         }
+        writeln!(f, "  machine limits (measured in this run): {}", self.limits)?;
         if let Some(r) = &self.reference {
             if r.size == [self.width, self.height] {
                 writeln!(

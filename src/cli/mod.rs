@@ -145,6 +145,11 @@ pub enum Command {
         /// (`--method thesis,corrected`); without it, each preset's own.
         #[arg(long, value_enum, value_delimiter = ',')]
         method: Vec<crate::scene::Method>,
+        /// Measure this machine's limits alone (blended RGBA32F fill, small triangles, a draw
+        /// call, RGBA32F read-back; a few seconds), no preset. Every bench row carries them too,
+        /// with each pass's share of them.
+        #[arg(long, conflicts_with_all = ["presets", "method", "defines"])]
+        limits: bool,
     },
     /// Render GPU and reference, print their difference, write GPU | reference | difference.
     Validate {

@@ -50,6 +50,13 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             threshold,
         ),
         Command::Bench {
+            backend,
+            profile,
+            json,
+            limits: true,
+            ..
+        } => bench_limits((backend, profile), json.as_ref()),
+        Command::Bench {
             presets: names,
             runs,
             reference_size,
@@ -59,6 +66,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             json,
             defines,
             method,
+            limits: false,
         } => bench(
             names,
             runs,
@@ -374,6 +382,19 @@ fn bench(
     drop(bar);
     if let Some(j) = json {
         j.write(&rows)?;
+    }
+    Ok(())
+}
+
+/// `waterlight bench --limits`: the machine's limits alone.
+fn bench_limits((backend, profile): (BackendChoice, Profile), json: Option<&JsonOut>) -> Result<(), Error> {
+    check_formats(&[(json_file(json), "json", "--json")])?;
+    check_outputs(&[json_file(json)])?;
+    let ctx = Context::new_with(backend, profile)?;
+    let limits = crate::bench::machine_limits(&ctx)?;
+    super::human(json, &format!("machine limits: {limits}"));
+    if let Some(j) = json {
+        j.write(&limits)?;
     }
     Ok(())
 }

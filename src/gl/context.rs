@@ -584,6 +584,11 @@ impl Context {
         self.counting.set(on);
     }
 
+    /// Whether [`Context::pipeline_counts`] counts ([`Context::set_counting`]).
+    pub fn counting(&self) -> bool {
+        self.counting.get()
+    }
+
     /// Whether frames are profiled pass by pass (off by default): each pass timed to its end
     /// (glFinish after it) and CPU work run in line between the GL passes, so that the times
     /// add up to the frame. Off, a frame waits for the GL only where it reads a result back,
