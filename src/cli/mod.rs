@@ -250,6 +250,14 @@ pub struct RenderArgs {
     /// the objects as seen (objects.exr, with world positions) as EXR into DIR.
     #[arg(long, value_name = "DIR")]
     pub dump_caustics: Option<PathBuf>,
+    /// §4, with --dump-caustics: also the area-averaged maps (area_plane_NN.exr, area_floor.exr
+    /// on a flat floor's own plane when no sample plane lies on it, area.json): each texel the
+    /// flux through it over its area, as a photon tracer's film records it.
+    #[arg(long, requires = "dump_caustics")]
+    pub dump_area: bool,
+    /// The area-averaged maps' texel, metres (default: a quarter of a surface cell).
+    #[arg(long, value_name = "METRES", requires = "dump_area", value_parser = parse_texel, allow_hyphen_values = true)]
+    pub dump_texel: Option<f32>,
     /// §5 animations: render frames A..B (or A..=B) of the scene's `[animation]` table; -o then
     /// needs a frame-number placeholder, e.g. out/frame_{:04}.png (--exr likewise).
     #[arg(long, value_name = "A..B", value_parser = frames::parse_frames)]
@@ -320,6 +328,13 @@ fn human(json: Option<&JsonOut>, text: &str) {
             println!("{text}");
         }
     })
+}
+
+fn parse_texel(s: &str) -> Result<f32, String> {
+    match s.parse::<f32>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(format!("`{s}`: a texel is a number of metres > 0")),
+    }
 }
 
 fn parse_threshold(s: &str) -> Result<f64, String> {

@@ -22,6 +22,8 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
         scattering,
         dump_maps,
         dump_caustics,
+        dump_area,
+        dump_texel,
         frames,
         shard,
     } = args;
@@ -103,6 +105,9 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
     let render_ms = t1.elapsed().as_secs_f64() * 1e3;
     if let (Some(d), Pipeline::Underwater(p)) = (&dump_caustics, &pipeline) {
         p.dump_caustics(&ctx, d)?;
+        if dump_area {
+            p.dump_area_average(d, dump_texel)?;
+        }
     }
     // Every output appears at the end, together, or none does.
     let mut batch = output::Batch::new();
