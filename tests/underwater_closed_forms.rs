@@ -7,7 +7,7 @@ use glam::Vec3;
 use waterlight::optics::interface::fresnel_reflectance;
 use waterlight::reference::underwater::{render_with, Settings};
 use waterlight::scene::models;
-use waterlight::scene::Scene;
+use waterlight::scene::{Method, Scene};
 use waterlight::underwater::Underwater;
 use waterlight::water_light::BandOptics;
 
@@ -364,8 +364,9 @@ fn dumped_plane_flux_equals_the_transmitted_flux() {
 
 /// `tests/scenes/underwater_three_sines.toml` (three sines repeating every 8 m, one period seen
 /// straight down at 512 × 512) with the floor `depth` metres down and the waves translated by
-/// `shift` (metres): h = A sin(k·(x − shift)), so each wave's phase is −k·shift.
-fn three_sines(depth: f32, shift: [f32; 2]) -> Scene {
+/// `shift` (metres): h = A sin(k·(x − shift)), so each wave's phase is −k·shift; rendered by
+/// `method`.
+fn three_sines(depth: f32, shift: [f32; 2], method: Method) -> Scene {
     // Wave vectors (2π/8 m)·n: the file's wavelengths 2, 1.6 and 8/√8 m along 0°, 90°, 45°.
     let waves = [
         ([4.0, 0.0], "2.0", "0.0"),
@@ -381,7 +382,10 @@ fn three_sines(depth: f32, shift: [f32; 2]) -> Scene {
         );
     }
     let bottom = format!("[bottom]\nkind = \"constant\"\ndepth = {depth}\nalbedo = 0.5\n");
-    scene_with("underwater_three_sines", &format!("{surface}{bottom}"))
+    scene_with(
+        "underwater_three_sines",
+        &format!("method = \"{method}\"\n{surface}{bottom}"),
+    )
 }
 
 /// The flux the surface mesh transmits per unit horizontal area: Σ E0 max(0, ω·n) T(θ) A over
@@ -405,7 +409,8 @@ fn transmitted_flux_per_area(scene: &Scene) -> f64 {
     flux / (extent.x * extent.y) as f64
 }
 
-/// Flux at any depth (issue #18): with no absorption or scattering the floor's mean caustic
+/// Flux at any depth (issue #18), the corrected method (the cross-section at each point's
+/// depth, `water_light::caustics`, "Shading at P"): with no absorption or scattering the floor's mean caustic
 /// irradiance over a period of the waves is the flux the surface transmits per unit horizontal
 /// area ([`transmitted_flux_per_area`]), whether the floor lies on a sample plane (5.0 m) or
 /// between two (4.75 and 5.25 m), on [`three_sines`]: waves that focus the sun into a caustic
@@ -424,10 +429,10 @@ fn floor_between_planes_gets_the_transmitted_flux() {
     let c = ctx();
     let shifts = [[0.0, 0.0], [2.5, 1.3], [5.1, 6.2], [0.7, 3.9]];
     let mean = |v: &[f32]| v.iter().map(|&x| x as f64).sum::<f64>() / v.len() as f64;
-    for depth in [4.75, 5.0, 5.25] {
+    for depth in [4.25, 4.75, 5.0, 5.25] {
         let mut ratio = 0.0;
         for (i, &shift) in shifts.iter().enumerate() {
-            let scene = three_sines(depth, shift);
+            let scene = three_sines(depth, shift, Method::Corrected);
             let (_, e) = Underwater::new(&c, &scene).unwrap().render_parts(&c, CAUSTICS).unwrap();
             ratio += mean(&e) / transmitted_flux_per_area(&scene) / shifts.len() as f64;
             if depth == 4.75 && i == 0 {
@@ -454,6 +459,81 @@ fn floor_between_planes_gets_the_transmitted_flux() {
         assert!(
             (ratio - 1.0).abs() < 0.01,
             "floor at {depth} m: {ratio} of the transmitted flux"
+        );
+    }
+}
+
+/// The flux that the thesis's interpolation of the corner intensities through each sub-volume
+/// (`water_light::caustics`, "Shading at P") delivers to a horizontal floor at `depth` on
+/// `scene`, per unit horizontal area: Σ over the volumes of the slab holding the depth of
+/// `SlabTerms::flux_through` (the interpolant integrated over the cross-section), over the
+/// mesh's horizontal area; one band. The waves repeat twice over the mesh each way, so this is
+/// the mean over one period too.
+fn interpolated_flux_per_area(scene: &Scene, depth: f32, exact: bool) -> f64 {
+    let light = waterlight::scene::lighting::Lighting::new(scene);
+    let bands = BandOptics::all(scene, &light);
+    let (mesh, vols) = waterlight::underwater::volumes(scene, &bands, &light).unwrap();
+    let s = vols
+        .planes()
+        .iter()
+        .position(|&d| d >= depth)
+        .expect("a plane under the floor");
+    let flux: f64 = (0..vols.volume_count())
+        .map(|t| {
+            let terms = waterlight::water_light::caustics::slab_terms(&vols, t, s, 0);
+            terms.flux_through(-depth, [0.0; 4], exact)[0] as f64
+        })
+        .sum();
+    let extent = mesh.max - mesh.min;
+    flux / (extent.x * extent.y) as f64
+}
+
+/// The thesis method's flux at depth (issue #18 §1, #23): it interpolates the corners'
+/// intensities linearly in depth through a sub-volume, where the cross-section's area — and so
+/// 1/E — is quadratic, so on [`three_sines`] the floor between the sample planes gets more or
+/// less than the surface transmits, most near the foci (4–5 m); on a plane (5.0 m) both methods
+/// agree. Asserted: at each depth the GPU's mean over the four translations is within 1% of
+/// what the interpolant delivers by the CPU's closed form ([`interpolated_flux_per_area`]), and
+/// the corrected method's closed form gives the transmitted flux within 0.2% (an independent
+/// check of the closed form: measured 0.9991–0.9997); the thesis's levels, measured (GPU /
+/// transmitted; the CPU's interpolant 1.0513, 1.1062, 0.9994, 1.1552): 4.25 m 1.0511, 4.75 m
+/// 1.1096, 5.0 m 0.9998, 5.25 m 1.1578 — pinned within ±0.01 of those, the method's own error
+/// between the planes (the light gained where the cross-section shrinks toward a focus).
+#[test]
+fn thesis_floor_between_planes_gets_the_interpolated_flux() {
+    let c = ctx();
+    let shifts = [[0.0, 0.0], [2.5, 1.3], [5.1, 6.2], [0.7, 3.9]];
+    let mean = |v: &[f32]| v.iter().map(|&x| x as f64).sum::<f64>() / v.len() as f64;
+    let mut measured = Vec::new();
+    for (depth, level) in [(4.25, 1.0511), (4.75, 1.1096), (5.0, 0.9998), (5.25, 1.1578)] {
+        let (mut gpu, mut cpu, mut exact) = (0.0, 0.0, 0.0);
+        for &shift in &shifts {
+            let scene = three_sines(depth, shift, Method::Thesis);
+            let (_, e) = Underwater::new(&c, &scene).unwrap().render_parts(&c, CAUSTICS).unwrap();
+            let transmitted = transmitted_flux_per_area(&scene);
+            let k = shifts.len() as f64 * transmitted;
+            gpu += mean(&e) / k;
+            cpu += interpolated_flux_per_area(&scene, depth, false) / k;
+            exact += interpolated_flux_per_area(&scene, depth, true) / k;
+        }
+        eprintln!(
+            "thesis method, floor at {depth} m: GPU {gpu:.4}, the interpolant (CPU) {cpu:.4}, \
+             the cross-section (CPU) {exact:.4} of the transmitted flux"
+        );
+        assert!(
+            (exact - 1.0).abs() < 2e-3,
+            "floor at {depth} m: the exact closed form {exact}"
+        );
+        assert!(
+            (gpu / cpu - 1.0).abs() < 0.01,
+            "floor at {depth} m: GPU {gpu} vs the interpolant {cpu}"
+        );
+        measured.push((depth, gpu, level));
+    }
+    for (depth, gpu, level) in measured {
+        assert!(
+            (gpu - level).abs() < 0.01,
+            "floor at {depth} m: {gpu} of the transmitted flux, the thesis method's level {level}"
         );
     }
 }

@@ -12,6 +12,7 @@ use super::objects::SlicedObjects;
 use super::shadow_maps::DepthUniforms;
 use crate::gl::{Clear, CompareFunc, Context, FloatTarget, GlError, Pass, PassDesc, Program, RenderState, Texture2d};
 use crate::kit::Camera;
+use crate::scene::Method;
 use crate::water_light::caustics::{BatchedArrays, CausticUniforms, StencilCaustics};
 use crate::water_light::ShadowFrame;
 
@@ -126,13 +127,15 @@ impl ReflectiveCaustics {
     /// Figure 7 steps 2 and 3: the batched reflected sub-volumes `arrays` (None: nothing to
     /// add) added into the irradiance target, whose Z-buffer holds the objects
     /// ([`Self::depth`]); the object point P from the G-buffer, shadowed by the reflection
-    /// shadow map `shadow_map` of frame `shadow`.
+    /// shadow map `shadow_map` of frame `shadow`; the irradiance inside a sub-volume by
+    /// `method` (`water_light::caustics`, "Shading at P").
     pub(super) fn caustics(
         &self,
         ctx: &Context,
         arrays: Option<BatchedArrays>,
         (camera, view_projection): (Camera, Mat4),
         (shadow_map, shadow): (&Texture2d, &ShadowFrame),
+        method: Method,
     ) -> Result<(), GlError> {
         let Some(arrays) = arrays else {
             return Ok(()); // nothing above the water to light: the target stays clear
@@ -146,6 +149,7 @@ impl ReflectiveCaustics {
             light_dir: shadow.dir,
             shadow_bias: shadow.bias,
             attenuation: [0.0; 4], // no attenuation in air
+            exact_section: (method == Method::Corrected) as i32,
         };
         let batched = arrays.upload(ctx, "reflected sub-volume faces")?;
         self.stencil.run(

@@ -272,6 +272,7 @@ impl SurfaceCaustics {
                 arrays,
                 (Camera::new(&fr.camera, w, h), fr.view_projection),
                 (self.shadows.reflection_map.color(), &fr.refl_frame),
+                self.scene.method,
             )
         })?;
         self.view(ctx, timer, (fr, objects, surface), g)

@@ -3,10 +3,13 @@
 //! with its slab's terms, drawn by [`StencilCaustics`] into the irradiance target, whose
 //! Z-buffer holds the objects (step 1, `objects`). Per pixel it adds
 //!     E = E_⊥(P) max(0, −r·n) V(P)   (W m⁻² nm⁻¹)
-//! for the sub-volume holding the pixel's object point P, V the shadow-map visibility.
+//! for the sub-volume holding the pixel's object point P, V the shadow-map visibility; E_⊥(P)
+//! the sub-volume's corner intensities interpolated in the thesis method, the cross-section at
+//! P's depth in the corrected one (`water_light::caustics`, "Shading at P").
 use super::data::Illumination;
 use super::view::View;
 use crate::gl::{Context, FloatTarget, GlError, Texture2d};
+use crate::scene::Method;
 use crate::water_light::caustics::{
     batched_arrays, slab_terms, Batch, Batched, CausticUniforms, ScreenFacing, StencilCaustics,
 };
@@ -28,6 +31,8 @@ pub(super) struct CausticInputs<'a> {
     pub(super) shadow: &'a ShadowFrame,
     /// Beam attenuation c per band of the group, m⁻¹.
     pub(super) attenuation: [f32; 4],
+    /// The scene's method (the irradiance inside a sub-volume, `water_light::caustics`).
+    pub(super) method: Method,
 }
 
 /// Figure 7 steps 2 and 3 (`water_light::caustics::StencilCaustics`'s two programs).
@@ -90,6 +95,7 @@ impl Caustics {
             light_dir: inputs.shadow.dir,
             shadow_bias: inputs.shadow.bias,
             attenuation: inputs.attenuation,
+            exact_section: (inputs.method == Method::Corrected) as i32,
         };
         self.stencil.run(ctx, NAMES, target, batched, &u)
     }

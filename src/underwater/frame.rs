@@ -218,6 +218,7 @@ impl Underwater {
             shadow_map: t.shadow.color(),
             shadow: &self.data.shadow_frame,
             attenuation: g.c,
+            method: self.scene.method,
         };
         timer.time(ctx, "caustics", || match &batched {
             Some(b) => p.caustics.run(ctx, &t.irradiance, b, v, &inputs),

@@ -26,8 +26,22 @@
 //! [`SlabTerms`] as flat attributes; `glsl/water_light/caustic.frag` reads P from the
 //! G-buffer and at P's height z forms the cross-section x_v = o_v + r_v (z − o_v.z) / r_v.z,
 //! P's barycentric weights λ_v in it (P outside: no light) and
-//!     E_⊥(P) = Σ λ_v K_v e^{−c l_v} / max(|A(z)|, A_min),   K_v = Φ T_v / |r_v.z|,
-//! times max(0, −r·n) (r = Σ λ_v r_v) and the shadow-map visibility V. Each P belongs to the
+//!     E_⊥(P) = Σ λ_v K_v e^{−c l_v} / max(|A(z)|, A_min),   K_v = Φ T_v / |r_v.z|
+//! in the corrected method: the exact irradiance of the prism, whose cross-section's area A(z)
+//! is quadratic in depth (its corners move linearly), so the cross-section delivers the flux
+//! that entered the volume at any depth. The thesis computes the intensity "at the
+//! sub-volume's vertices and interpolated" (§4.2): its figure-7 pass draws the front faces with
+//! the corners' intensities and lets the hardware interpolate them. Read here as the linear
+//! interpolant of the six corner intensities through the sub-volume, evaluated at P (the
+//! face's interpolation is that interpolant where the view ray enters the sub-volume, not at
+//! the object point the stencil found; at P both methods light the same pixels):
+//!     E_⊥(P) = Σ λ_v [(1 − t_v) E_⊥,v(top) + t_v E_⊥,v(bottom)],
+//!     E_⊥,v(level) = K_v e^{−c l_v(level)} / max(|A(level)|, A_min),
+//! t_v the fraction of corner v's edge above P's depth. On the sample planes the two agree;
+//! between them 1/A is interpolated linearly where it is 1/quadratic, which loses or gains
+//! flux where the cross-section changes fast (near a focus). Both then take
+//! max(0, −r·n) (r = Σ λ_v r_v) and the shadow-map visibility V ([`SlabTerms::irradiance_at`]
+//! is the CPU form; `glsl/water_light/caustic.frag` the GPU's). Each P belongs to the
 //! one slab whose (top, bottom] height range holds z; so that a surface lying *on* a sample
 //! plane is found although it z-fights with the faces there, the corners on a sample plane are
 //! moved out of their slab by [`OVERLAP`] along the rays (both slabs' stencils cover it, the
@@ -51,7 +65,7 @@
 use glam::{Mat4, Vec2, Vec3};
 
 use crate::gl::{Context, Geometry, GlError, Primitive};
-use crate::illumination::{clamp_area, IlluminationVolumes, SlabVertices, BAND_GROUP};
+use crate::illumination::{clamp_area, signed_area_xy, IlluminationVolumes, SlabVertices, BAND_GROUP};
 
 pub use super::batch::{Batch, TILE};
 use super::hull::convex_hull;
@@ -77,6 +91,111 @@ pub struct SlabTerms {
     pub area_min: f32,
     /// Heights z of the slab's top and bottom boundaries, metres ([`NO_PLANE`] for the surface).
     pub levels: [f32; 2],
+}
+
+impl SlabTerms {
+    /// E_⊥ at the object point `p` inside this slab's volume (4 bands; beam attenuation
+    /// `attenuation` per band, m⁻¹) with the interpolated ray direction Σ λ_v r_v (not
+    /// normalised), or None when `p` lies outside the cross-section at its depth or outside
+    /// the slab's height range (module docs, "Shading at P"): the cross-section at `p`'s depth
+    /// when `exact_section` (the corrected method), else the six corner intensities
+    /// interpolated (the thesis's). `glsl/water_light/caustic.frag` evaluates the same.
+    pub fn irradiance_at(&self, p: Vec3, attenuation: [f32; 4], exact_section: bool) -> Option<([f32; 4], Vec3)> {
+        let [top, bottom] = self.levels;
+        let side = (bottom - top).signum();
+        if !(side * p.z > side * top && side * p.z <= side * bottom) {
+            return None;
+        }
+        let (x, l) = self.section(p.z, false);
+        let a = signed_area_xy(x[0], x[1], x[2]);
+        if a == 0.0 {
+            return None;
+        }
+        let lam = [(1, 2), (2, 0), (0, 1)].map(|(j, k)| signed_area_xy(p, x[j], x[k]) / a);
+        if lam.iter().any(|&w| w < 0.0) {
+            return None;
+        }
+        let r = (0..3).map(|v| lam[v] * self.ray[v]).sum::<Vec3>();
+        let mut e = [0.0f32; 4];
+        if exact_section {
+            let area = a.abs().max(self.area_min);
+            for (b, e) in e.iter_mut().enumerate() {
+                *e = (0..3)
+                    .map(|v| lam[v] * self.flux[v][b] * (-attenuation[b] * l[v]).exp())
+                    .sum::<f32>()
+                    / area;
+            }
+        } else {
+            let (e_top, z_top) = self.level_e_perp(top, top.abs() >= NO_PLANE, attenuation);
+            let (e_bottom, z_bottom) = self.level_e_perp(bottom, false, attenuation);
+            for v in 0..3 {
+                let t = ((p.z - z_top[v]) / (z_bottom[v] - z_top[v])).clamp(0.0, 1.0);
+                for (b, e) in e.iter_mut().enumerate() {
+                    *e += lam[v] * ((1.0 - t) * e_top[v][b] + t * e_bottom[v][b]);
+                }
+            }
+        }
+        Some((e, r))
+    }
+
+    /// The flux through the cross-section at height `z` (within the slab) per unit of E_h ×
+    /// m² (4 bands): ∫ E_⊥ |r_z| dA over it, with E_⊥ as [`Self::irradiance_at`] gives it and
+    /// |r_z| taken linear across the section (the rays of one volume differ by a few
+    /// degrees): |A(z)| / 3 Σ_v X_v |r_v.z| for the interpolant λ-weighted values X_v. The
+    /// corrected method's gives Φ mean_v(T_v e^{−c l_v}) at any depth (unless clamped).
+    pub fn flux_through(&self, z: f32, attenuation: [f32; 4], exact_section: bool) -> [f32; 4] {
+        let (x, l) = self.section(z, false);
+        let a = signed_area_xy(x[0], x[1], x[2]).abs();
+        let mut out = [0.0f32; 4];
+        if exact_section {
+            let area = a.max(self.area_min);
+            for (b, o) in out.iter_mut().enumerate() {
+                *o = (0..3)
+                    .map(|v| self.flux[v][b] * (-attenuation[b] * l[v]).exp() * self.ray[v].z.abs())
+                    .sum::<f32>()
+                    * a
+                    / (3.0 * area);
+            }
+        } else {
+            let [top, bottom] = self.levels;
+            let (e_top, z_top) = self.level_e_perp(top, top.abs() >= NO_PLANE, attenuation);
+            let (e_bottom, z_bottom) = self.level_e_perp(bottom, false, attenuation);
+            for v in 0..3 {
+                let t = ((z - z_top[v]) / (z_bottom[v] - z_top[v])).clamp(0.0, 1.0);
+                for (b, o) in out.iter_mut().enumerate() {
+                    *o += ((1.0 - t) * e_top[v][b] + t * e_bottom[v][b]) * self.ray[v].z.abs() * a / 3.0;
+                }
+            }
+        }
+        out
+    }
+
+    /// The corners of the cross-section at height `z` (the surface triangle itself when
+    /// `surface`) and their path lengths from the surface, metres.
+    fn section(&self, z: f32, surface: bool) -> ([Vec3; 3], [f32; 3]) {
+        let mut x = [Vec3::ZERO; 3];
+        let mut l = [0.0; 3];
+        for v in 0..3 {
+            let s = if surface {
+                0.0
+            } else {
+                (z - self.origin[v].z) / self.ray[v].z
+            };
+            x[v] = self.origin[v] + self.ray[v] * s;
+            l[v] = s.max(0.0);
+        }
+        (x, l)
+    }
+
+    /// The thesis's corner intensities on a level of the slab at height `z` (the surface when
+    /// `surface`): E_⊥,v = K_v e^{−c l_v} / max(|A|, A_min) per band, and each corner's height.
+    fn level_e_perp(&self, z: f32, surface: bool, attenuation: [f32; 4]) -> ([[f32; 4]; 3], [f32; 3]) {
+        let (x, l) = self.section(z, surface);
+        let area = signed_area_xy(x[0], x[1], x[2]).abs().max(self.area_min);
+        let e =
+            std::array::from_fn(|v| std::array::from_fn(|b| self.flux[v][b] * (-attenuation[b] * l[v]).exp() / area));
+        (e, x.map(|p| p.z))
+    }
 }
 
 /// How far the faces of a sub-volume on a sample plane are moved out along the rays (metres)
@@ -300,6 +419,90 @@ impl BatchedArrays {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A slab between planes at z = −1 and −2 of a volume whose rays converge from a
+    /// surface triangle at z = 0 toward a focus near z = −2.5 (the cross-section's area falls
+    /// 8× over the slab), with the same flux term K on every corner and c = 0: the flux
+    /// through the cross-section at height z, ∫ E_⊥ dA over a fine grid of points.
+    fn focusing_slab() -> SlabTerms {
+        let origin = [
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(0.0, 1.0, 0.0),
+        ];
+        let focus = Vec3::new(0.3, 0.3, -2.5);
+        SlabTerms {
+            origin,
+            ray: origin.map(|o| (focus - o).normalize()),
+            flux: [[1.0; 4]; 3],
+            area_min: 1e-3 * 0.5,
+            levels: [-1.0, -2.0],
+        }
+    }
+
+    /// Midpoint sums over a grid of 800² points on the cross-section's bounding box.
+    fn flux_through(slab: &SlabTerms, z: f32, exact: bool) -> f64 {
+        let (x, _) = slab.section(z, false);
+        let lo = x[0].min(x[1]).min(x[2]);
+        let size = x[0].max(x[1]).max(x[2]) - lo;
+        let n = 800;
+        let mut sum = 0.0f64;
+        for j in 0..n {
+            for i in 0..n {
+                let f = Vec3::new((i as f32 + 0.5) / n as f32, (j as f32 + 0.5) / n as f32, 0.0);
+                let p = Vec3::new(lo.x + f.x * size.x, lo.y + f.y * size.y, z);
+                if let Some((e, _)) = slab.irradiance_at(p, [0.0; 4], exact) {
+                    sum += e[0] as f64;
+                }
+            }
+        }
+        sum * (size.x * size.y) as f64 / (n * n) as f64
+    }
+
+    /// The corrected method's irradiance (the cross-section at the point's depth) delivers the
+    /// volume's flux K through every cross-section between the planes; the thesis's (the
+    /// corners' intensities interpolated in depth) only on the planes, and between them
+    /// K A(z) ((1 − t)/A_top + t/A_bottom) — here 2.2× at mid-slab, where the
+    /// cross-section shrinks toward the focus.
+    #[test]
+    fn corrected_section_conserves_flux_between_planes_and_thesis_interpolation_does_not() {
+        let slab = focusing_slab();
+        let area = |z: f32| {
+            let (x, _) = slab.section(z, false);
+            signed_area_xy(x[0], x[1], x[2]).abs() as f64
+        };
+        let (a_top, a_bottom) = (area(-1.0), area(-2.0));
+        assert!(a_top / a_bottom > 5.0, "the slab should focus: {a_top} → {a_bottom}");
+        for z in [-1.001f32, -1.25, -1.5, -1.75, -2.0] {
+            let exact = flux_through(&slab, z, true);
+            assert!((exact - 1.0).abs() < 5e-3, "corrected at z = {z}: flux {exact}");
+            let t = ((-1.0 - z) / 1.0) as f64;
+            let want = area(z) * ((1.0 - t) / a_top + t / a_bottom);
+            let thesis = flux_through(&slab, z, false);
+            assert!(
+                (thesis / want - 1.0).abs() < 5e-3,
+                "thesis at z = {z}: flux {thesis}, its interpolant's closed form {want}"
+            );
+        }
+        // flux_through's closed form, with |r_z| ≈ 0.93–0.98 here (K = 1 on every corner).
+        let rz = slab.ray.map(|r| r.z.abs() as f64).iter().sum::<f64>() / 3.0;
+        for exact in [true, false] {
+            let closed = slab.flux_through(-1.5, [0.0; 4], exact)[0] as f64;
+            let numeric = flux_through(&slab, -1.5, exact) * rz;
+            assert!(
+                (closed / numeric - 1.0).abs() < 5e-3,
+                "flux_through {closed} vs {numeric}"
+            );
+        }
+        let mid = flux_through(&slab, -1.5, false);
+        assert!(
+            mid > 1.3,
+            "thesis mid-slab flux {mid}: the interpolation should gain light here"
+        );
+        // Outside the slab's height range, or outside the cross-section: nothing.
+        assert!(slab.irradiance_at(Vec3::new(0.3, 0.3, -0.5), [0.0; 4], true).is_none());
+        assert!(slab.irradiance_at(Vec3::new(5.0, 5.0, -1.5), [0.0; 4], false).is_none());
+    }
 
     /// A camera at z = 5 looking down −z over a 100 × 100 viewport: a triangle counter-clockwise
     /// seen from it faces it, clockwise faces away; edge-on, a sliver under the snapping

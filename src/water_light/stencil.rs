@@ -36,6 +36,10 @@ crate::uniforms! {
         pub shadow_bias: f32,
         /// Beam attenuation c per band, m⁻¹ (0 in air).
         pub attenuation: [f32; 4],
+        /// 1: the irradiance of the cross-section at P's depth (the corrected method); 0: the
+        /// sub-volume's corner intensities interpolated (the thesis's;
+        /// [`super::caustics::SlabTerms::irradiance_at`]).
+        pub exact_section: i32,
     }
 }
 
