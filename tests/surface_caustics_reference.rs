@@ -6,7 +6,7 @@ mod common;
 
 use waterlight::output::Image;
 use waterlight::reference::surface_caustics as rsc;
-use waterlight::scene::Scene;
+use waterlight::scene::{Method, Override, Scene};
 use waterlight::surface_caustics::SurfaceCaustics;
 
 /// `tests/scenes/surface_caustics_wavy.toml` (the teapot on the floor 0.4 m deep under two
@@ -542,14 +542,41 @@ fn fig12b_submerged_statue_caustics_match_the_reference() {
 
 /// fig12b's statue where the camera sees it directly above the water, against ray + light
 /// tracing: direct sun (shadow map), sky, and the reflective caustics (§5.2: the reflected
-/// volumes with §4.2's stencil passes, the volume model evaluated at the object point as in §4;
+/// volumes with §4.2's stencil passes and its irradiance inside a sub-volume, by the method;
 /// the reference traces the reflected sun rays and estimates their density on the statue).
 /// Over the pixels that see the statue above the water (over 1000, at 160 × 120, 10⁶ rays per
-/// m²): per-pixel relative RMSE of the band sums < 0.16, means within 2.5%.
+/// m²): by the corrected method (the cross-section at the point's height) per-pixel relative
+/// RMSE of the band sums < 0.16, means within 2.5%; by the thesis's (the corner intensities
+/// interpolated through the reflected sub-volumes, 5 × 0.3 m) held at its measured level
+/// ([`THESIS_ABOVE_WATER`]).
 #[test]
 fn fig12b_statue_above_water_matches_the_reference() {
-    let test = "fig12b_statue_above_water_matches_the_reference";
-    let mut scene = Scene::load("fig12b").unwrap();
+    let (rmse, bias) = statue_above_water(
+        "fig12b_statue_above_water_matches_the_reference",
+        Method::Corrected,
+        (0.16, 0.025),
+    );
+    eprintln!("corrected: relative RMSE {rmse}, bias {bias}");
+    let (rmse, bias) = statue_above_water(
+        "fig12b_statue_above_water_matches_the_reference/thesis",
+        Method::Thesis,
+        THESIS_ABOVE_WATER,
+    );
+    eprintln!("thesis: relative RMSE {rmse}, bias {bias}");
+}
+
+/// The thesis method's (per-pixel relative RMSE, |mean bias|) limits on fig12b's statue above
+/// the water, its measured level: 0.781 and +0.053 (the corrected method 0.130, −0.001). Where
+/// the reflected light focuses inside a 0.3 m slab, one level's cross-section is tiny (its
+/// intensity up to the clamp's 1000×) and the interpolation spreads that over the slab's depth:
+/// bright specks on the chest.
+const THESIS_ABOVE_WATER: (f32, f32) = (0.80, 0.06);
+
+/// fig12b's statue above the water by `method` ([`fig12b_statue_above_water_matches_the_reference`]):
+/// (per-pixel relative RMSE of the band sums, mean bias), asserted under `limits`.
+fn statue_above_water(test: &str, method: Method, limits: (f32, f32)) -> (f32, f32) {
+    let set = Override::parse(&format!("method={method}")).unwrap();
+    let mut scene = Scene::load_with("fig12b", &[set]).unwrap().scene;
     scene.set_size(160, 120).unwrap();
     let c = common::ctx();
     let gpu = SurfaceCaustics::new(&c, &scene).unwrap().render(&c).unwrap();
@@ -565,13 +592,14 @@ fn fig12b_statue_above_water_matches_the_reference() {
     let (g, rr) = (keep(&gpu.spectral), keep(&r.spectral));
     let (rmse, bias) = band_sum_rel_rmse(&g, &rr, nb);
     eprintln!(
-        "fig12b statue above water: {} px, per-pixel relative RMSE {rmse}, mean bias {bias}",
+        "fig12b statue above water ({method}): {} px, per-pixel relative RMSE {rmse}, mean bias {bias}",
         g.len() / nb
     );
     let images = || common::spectra(&scene, &gpu.spectral, &r.spectral);
     assert!(g.len() / nb > 1000, "{} pixels", g.len() / nb);
-    common::assert_images!(test, images(), bias.abs() < 0.025, "mean differs by {bias}");
-    common::assert_images!(test, images(), rmse < 0.16, "per-pixel relative RMSE {rmse}");
+    common::assert_images!(test, images(), bias.abs() < limits.1, "mean differs by {bias}");
+    common::assert_images!(test, images(), rmse < limits.0, "per-pixel relative RMSE {rmse}");
+    (rmse, bias)
 }
 
 /// A vertical plate (`tests/scenes/vertical_plate.obj`, 0.6 m wide) standing in fig12b's

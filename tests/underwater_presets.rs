@@ -208,7 +208,8 @@ fn preset_shafts(name: &str, method: Method) -> Shafts {
 /// means); the thesis's (β at the tetrahedron vertices, interpolated) makes the shafts clearly
 /// too bright, the forward peak interpolated over the tetrahedra (the ratio of the means 0.05
 /// or more above the corrected one), and is held at its measured level: means GPU / reference
-/// fig8a 1.19xx, fig8b 1.1xxx, asserted under [`THESIS_SHAFTS`].
+/// 1.1923 on both (relative RMSE 0.217; the corrected method 1.0012 and 1.0013, 0.0082),
+/// asserted under [`THESIS_SHAFTS`].
 #[test]
 fn preset_shafts_with_petzold_water_match_the_reference() {
     let test = "preset_shafts_with_petzold_water_match_the_reference";
@@ -240,8 +241,8 @@ fn preset_shafts_with_petzold_water_match_the_reference() {
 }
 
 /// The thesis method's shaft means GPU / reference on fig8a and fig8b at 64×48 (measured
-/// 1.19xx, 1.1xxx; [`preset_shafts_with_petzold_water_match_the_reference`]).
-const THESIS_SHAFTS: [f32; 2] = [1.30, 1.30];
+/// 1.1923 on both; [`preset_shafts_with_petzold_water_match_the_reference`]).
+const THESIS_SHAFTS: [f32; 2] = [1.21, 1.21];
 
 /// fig8a's surface and water depth seen along the beams: the eye 1 m above the sand (no
 /// objects), 21° up with a 76° field of view, the sun at zenith 45° ahead, isotropic custom water
@@ -665,13 +666,16 @@ const LIMIT_8A: (f32, f32, f32, f32) = (0.01, 0.20, 0.07, 0.03);
 /// fig8b's limits, as [`LIMIT_8A`].
 const LIMIT_8B: (f32, f32, f32, f32) = (0.01, 0.19, 0.05, 0.02);
 
-/// The thesis method's levels on fig8a, as [`LIMIT_8A`] (measured: whole image matched 0.0xx,
-/// point-sampled 0.xx, caustics 0.0xx, means 1.0xx).
-const THESIS_LIMIT_8A: (f32, f32, f32, f32) = (0.5, 0.5, 0.5, 0.5);
+/// The thesis method's levels on fig8a, as [`LIMIT_8A`] (measured: whole image matched 0.0971,
+/// point-sampled 0.2094, caustics 0.0451, means 0.9915; the corrected method 0.0053, 0.1852,
+/// 0.0479, 0.9905). The whole image is the shafts' +19% (the caustics, the teapot's between
+/// the planes, lose nothing by the interpolation at this size).
+const THESIS_LIMIT_8A: (f32, f32, f32, f32) = (0.105, 0.22, 0.05, 0.015);
 
-/// The thesis method's levels on fig8b, as [`LIMIT_8A`] (measured: whole image matched 0.0xx,
-/// point-sampled 0.xx, caustics 0.0xx, means 1.0xx).
-const THESIS_LIMIT_8B: (f32, f32, f32, f32) = (0.5, 0.5, 0.5, 0.5);
+/// The thesis method's levels on fig8b, as [`LIMIT_8A`] (measured: whole image matched 0.0973,
+/// point-sampled 0.2095, caustics 0.0315, means 1.0030; the corrected method 0.0045, 0.1852,
+/// 0.0315, 1.0029).
+const THESIS_LIMIT_8B: (f32, f32, f32, f32) = (0.105, 0.22, 0.035, 0.01);
 
 /// The shafts' "under the floor" cull (`water_light::cull`): fig8a's last slab (6.0–6.5 m) lies
 /// under its flat floor at 6 m and is left out; the same floor given as a slope of 0° (which
