@@ -4,7 +4,7 @@
 mod common;
 
 use waterlight::optics::interface::fresnel_reflectance;
-use waterlight::scene::Scene;
+use waterlight::scene::{Bottom, Method, Scene};
 use waterlight::surface_caustics::model::Band;
 use waterlight::surface_caustics::SurfaceCaustics;
 
@@ -177,4 +177,46 @@ fn atlases_past_the_texture_limit_are_refused() {
     scene.surface_caustics.reflection_planes = max / 4096 + 1;
     let err = SurfaceCaustics::new(&ctx, &scene).err().expect("refused").to_string();
     assert!(err.contains("reflection_planes × slice_size"), "{err}");
+}
+
+/// §5's flux at depth on an object between the sample planes (issue #18 §1): the plate of
+/// [`plate`] `depth` deep, against the floor at the same depth with the same albedo and no
+/// plate. Both are seen through the same waves by the same refracted rays; the floor's caustic
+/// is the volumes cut at its own depth (the cross-section's flux exact at any depth), the
+/// plate's the sliced object image's, its slab's two sample planes interpolated in depth. The
+/// mean radiance of the plate over the floor's is then what the sliced images keep of the flux
+/// at that depth. Both methods run the same sliced images (the corrected method does not yet
+/// change them): measured 0.9922 on the plane at 0.25 m (black until the slabs' seams,
+/// `slices::SEAM`; the plane's caustic read at the plate's texels against the floor's own
+/// target) and 1.0049, 0.9828, 1.0191 a quarter, a half and three quarters of the way
+/// to the next plane — the linear interpolation in depth of the two planes' E_h, where the
+/// cross-section's 1/E is quadratic; asserted within ±0.005 of those levels.
+#[test]
+fn sliced_plate_against_the_floor_at_its_depth() {
+    let ctx = common::ctx();
+    let mean = |v: &[f32]| v.iter().map(|&x| x as f64).sum::<f64>() / v.len() as f64;
+    let mut measured = Vec::new();
+    for method in Method::ALL {
+        for (depth, level) in [(0.25f32, 0.9922), (0.2625, 1.0049), (0.275, 0.9828), (0.2875, 1.0191)] {
+            let mut with_plate = plate(depth);
+            with_plate.method = method;
+            let mut floor = with_plate.clone();
+            floor.objects.clear();
+            // The file's floor has the plate's albedo, 0.5.
+            let Bottom::Constant { depth: d, .. } = &mut floor.bottom else {
+                panic!("the plate's scene has a flat floor");
+            };
+            *d = depth;
+            let render = |s: &Scene| SurfaceCaustics::new(&ctx, s).unwrap().render(&ctx).unwrap().spectral;
+            let ratio = mean(&render(&with_plate)) / mean(&render(&floor));
+            eprintln!("{method}: plate / floor at {depth} m: {ratio:.4}");
+            measured.push((method, depth, ratio, level));
+        }
+    }
+    for (method, depth, ratio, level) in measured {
+        assert!(
+            (ratio - level).abs() < 0.005,
+            "{method}: plate / floor at {depth} m: {ratio}, measured level {level}"
+        );
+    }
 }

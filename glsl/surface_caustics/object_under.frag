@@ -19,6 +19,7 @@ uniform vec3 frame_u;
 uniform vec3 frame_v;
 uniform vec3 proj_dir;
 uniform vec2 slab;
+uniform float seam;          // metres past the slab's planes still taken as in it (slices.rs SEAM)
 uniform vec3 flat_dir;
 uniform vec2 rect_min;
 uniform vec2 rect_size;
@@ -55,7 +56,7 @@ vec4 plane_caustic(int plane, float plane_depth, vec3 n) {
 void main() {
     if (outside_tile(tile)) discard;
     float depth = -world.z;
-    if (depth < slab.x || depth >= slab.y) discard;
+    if (depth < slab.x - seam || depth >= slab.y + seam) discard;
     vec3 n = normalize(attr_n);
     if (dot(n, proj_dir) > 0.0) n = -n; // two-sided: the side seen along the projection
     // water_shadow_bias = 2 texels + 1 mm (ShadowFrame::new): offset by the 2 texels.

@@ -33,6 +33,13 @@ use crate::scene::SurfaceCausticsParams;
 /// Margin around the objects' rectangle, in texels.
 const MARGIN_TEXELS: f32 = 2.0;
 
+/// How far past its two planes a slab's image still takes object surface, metres: a surface
+/// lying on a sample plane is clipped by one slab's far plane and dropped by the other's
+/// fragment test when rounding puts its interpolated offset a hair on the wrong side of the
+/// plane in both (a horizontal plate exactly on a plane was black); within the seam both
+/// slabs hold it, and both give it the same light (the plane's own caustic, `object_under.frag`).
+pub(super) const SEAM: f32 = 1e-5;
+
 /// One stack of slabs and its images (module docs).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct Stack {
@@ -267,10 +274,11 @@ impl Stack {
     }
 
     /// As [`Stack::slice_uniforms`] for drawing the objects of slab `tile` only: the slab's
-    /// offsets map to the depth range and geometry outside it is clipped by the near and far
-    /// planes (no fragment shaded outside the slab).
+    /// offsets grown by [`SEAM`] map to the depth range and geometry outside it is clipped by
+    /// the near and far planes (no fragment shaded outside the slab and its seams).
     pub(super) fn slab_uniforms(&self, tile: usize, tiles: usize) -> SliceUniforms {
-        self.uniforms(tile, tiles, self.slab(tile), true)
+        let (lo, hi) = self.slab(tile);
+        self.uniforms(tile, tiles, (lo - SEAM, hi + SEAM), true)
     }
 
     fn uniforms(&self, tile: usize, tiles: usize, (near, far): (f32, f32), clip: bool) -> SliceUniforms {

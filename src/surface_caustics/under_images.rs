@@ -24,6 +24,9 @@ crate::uniforms! {
         pub tile_px: i32,
         /// The slab's depths, metres.
         pub slab: [f32; 2],
+        /// How far past the slab's depths an object point still counts as in it, metres
+        /// ([`super::slices::SEAM`]).
+        pub seam: f32,
         /// The flat-water refracted sun (unit, going down).
         pub flat_dir: Vec3,
         /// The direction the images are projected along ([`Stack::proj`]).
@@ -106,6 +109,7 @@ impl UnderImages {
                 slice: stack.slab_uniforms(k, tiles),
                 tile_px: stack.size as i32,
                 slab: [lo, hi],
+                seam: super::slices::SEAM,
                 flat_dir,
                 proj_dir: stack.proj,
                 caustic_e: caustics.color_at(0),
