@@ -501,43 +501,51 @@ fn waves_and_the_sea_beyond_the_mesh_match_the_reference() {
 
 /// fig12b's statue under the water (its legs and base, 0.6 m down, seen through the waves in
 /// front of it): the caustic irradiance under the matched comparison at 160 × 120 (8 × 8
-/// sub-pixels; over 60 pixels) within 7% (bias 3%), the radiance within 6%. Nearly every one of
-/// those pixels also reflects the statue's upper part: the second render dims only the part
-/// under the water (`dimmed_below_water`), so that the reflection stays the same in both and is
-/// not read as caustic light.
+/// sub-pixels; over 60 pixels) within 7% (bias 3%) by both methods (the owner's accepted level
+/// of the thesis method, issue #18 §2: measured 5.06%, bias +0.9%, the same in both: the
+/// methods differ in §5 only in the reflective caustics); the radiance within 6% by the
+/// corrected method, and by the thesis's at its measured level, 0.234 (held under 0.25): nearly
+/// every one of those pixels also reflects the statue's upper part, whose reflective caustics
+/// the thesis's interpolation through the reflected sub-volumes makes speckled
+/// ([`THESIS_ABOVE_WATER`]). The second render dims only the part under the water
+/// (`dimmed_below_water`), so that the reflection stays the same in both and is not read as
+/// caustic light.
 #[test]
 fn fig12b_submerged_statue_caustics_match_the_reference() {
-    let test = "fig12b_submerged_statue_caustics_match_the_reference";
-    let mut scene = Scene::load("fig12b").expect("preset");
-    scene.set_size(160, 120).expect("size");
-    let run = MatchedRun::new(&scene);
-    let m = &run.m;
-    eprintln!(
-        "fig12b submerged: caustic {:.4} (bias {:.4}, {} px), radiance without glints {:.4}",
-        m.caustic.nrmse, m.caustic.bias, m.caustic.pixels, m.image_nrmse_no_glints
-    );
-    assert!(m.caustic.pixels > 60, "{} pixels", m.caustic.pixels);
-    common::assert_images!(
-        format!("{test}/caustic"),
-        run.caustic_images(),
-        m.caustic.nrmse < 0.07,
-        "caustic irradiance: {}",
-        m.caustic.nrmse
-    );
-    common::assert_images!(
-        format!("{test}/caustic"),
-        run.caustic_images(),
-        m.caustic.bias.abs() < 0.03,
-        "caustic bias: {}",
-        m.caustic.bias
-    );
-    common::assert_images!(
-        format!("{test}/radiance"),
-        run.radiance_images(),
-        m.image_nrmse_no_glints < 0.06,
-        "radiance: {}",
-        m.image_nrmse_no_glints
-    );
+    for (method, radiance_limit) in [(Method::Corrected, 0.06), (Method::Thesis, 0.25)] {
+        let test = format!("fig12b_submerged_statue_caustics_match_the_reference/{method}");
+        let set = Override::parse(&format!("method={method}")).unwrap();
+        let mut scene = Scene::load_with("fig12b", &[set]).unwrap().scene;
+        scene.set_size(160, 120).expect("size");
+        let run = MatchedRun::new(&scene);
+        let m = &run.m;
+        eprintln!(
+            "fig12b submerged ({method}): caustic {:.4} (bias {:.4}, {} px), radiance without glints {:.4}",
+            m.caustic.nrmse, m.caustic.bias, m.caustic.pixels, m.image_nrmse_no_glints
+        );
+        assert!(m.caustic.pixels > 60, "{} pixels", m.caustic.pixels);
+        common::assert_images!(
+            format!("{test}/caustic"),
+            run.caustic_images(),
+            m.caustic.nrmse < 0.07,
+            "caustic irradiance: {}",
+            m.caustic.nrmse
+        );
+        common::assert_images!(
+            format!("{test}/caustic"),
+            run.caustic_images(),
+            m.caustic.bias.abs() < 0.03,
+            "caustic bias: {}",
+            m.caustic.bias
+        );
+        common::assert_images!(
+            format!("{test}/radiance"),
+            run.radiance_images(),
+            m.image_nrmse_no_glints < radiance_limit,
+            "radiance: {}",
+            m.image_nrmse_no_glints
+        );
+    }
 }
 
 /// fig12b's statue where the camera sees it directly above the water, against ray + light
