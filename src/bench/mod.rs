@@ -184,7 +184,7 @@ pub fn bench(
     runs: usize,
     reference_size: Option<(usize, usize)>,
 ) -> Result<BenchRow, crate::Error> {
-    let opts = RenderOptions::default();
+    let opts = RenderOptions::for_method(scene.method);
     let pipeline = Pipeline::new(ctx, scene)?;
     // The warm-up frame counts what the GL pipeline does per pass; the others run without
     // the queries (llvmpipe is slower with them active). The frame times are of frames
@@ -264,6 +264,7 @@ fn reference_run(
     reference_size: (usize, usize),
     gpu_median_ms: f64,
 ) -> Result<ReferenceRun, crate::Error> {
+    // Orders 1 and 2, as the reference it is compared with.
     let opts = RenderOptions::default();
     // Scaling by pixel count estimates the reference at the full size with the noise a pixel it
     // has at the reduced size: §3's cost is all per pixel; §4's is mostly its light tracing

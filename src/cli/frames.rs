@@ -175,7 +175,7 @@ pub(super) fn render_frames(
         }
         let setup_ms = t_frame.elapsed().as_secs_f64() * 1e3;
         let t_render = Instant::now();
-        let r = pipeline.render(&ctx, &RenderOptions::default())?;
+        let r = pipeline.render(&ctx, &RenderOptions::for_method(scene.method))?;
         let render_ms = t_render.elapsed().as_secs_f64() * 1e3;
         // A frame's images appear together.
         let mut batch = output::Batch::new();

@@ -90,23 +90,30 @@ pub enum Command {
     Reference {
         #[command(flatten)]
         scene: SceneArgs,
-        /// The reference image, scene-referred EXR (linear sRGB primaries).
-        #[arg(long, required_unless_present = "print_scene")]
+        /// The reference image, scene-referred EXR (linear sRGB primaries). Optional with
+        /// --multiple: without it the deterministic reference is not computed at all.
+        #[arg(long, required_unless_present_any = ["print_scene", "multiple"])]
         exr: Option<PathBuf>,
         /// Also the reference as an image in the format its extension names (.png
         /// display-referred, .exr scene-referred).
-        #[arg(short, long)]
+        #[arg(short, long, requires = "exr")]
         output: Option<PathBuf>,
-        /// §3: scattering orders in the water, as for `render`.
+        /// §3: scattering orders in the water, as for `render` (not all: that is --multiple).
         #[arg(long, value_enum, default_value_t = Scattering::Double)]
         scattering: Scattering,
         /// §3: also run the Monte Carlo multiple-scattering reference with N paths a pixel and
-        /// write it (all orders, plus the surface reflection) to this EXR.
+        /// write it to this EXR: RGB all orders plus the surface reflection, and each part as
+        /// its own layer (`reflected.R`…, `single.*` order 1, `second.*` order 2, `higher.*`
+        /// orders 3 and beyond; the four layers sum to RGB).
         #[arg(long, value_name = "EXR", requires = "paths")]
         multiple: Option<PathBuf>,
         /// Monte Carlo paths a pixel for --multiple (at least 1).
         #[arg(long, value_name = "N")]
         paths: Option<usize>,
+        /// Seed of --multiple's random streams: the same seed gives the same bytes, whatever
+        /// the number of threads.
+        #[arg(long, value_name = "N", default_value_t = 1, requires = "multiple")]
+        seed: u64,
     },
     /// Benchmark presets: GPU median time and per-pass breakdown, reference time, thesis time.
     Bench {
@@ -150,7 +157,8 @@ pub enum Command {
     Validate {
         #[command(flatten)]
         scene: SceneArgs,
-        /// §3: scattering orders in the water, for both.
+        /// §3: scattering orders in the water, for both (not all: the reference it compares
+        /// with has orders 1 and 2; compare all orders with `reference --multiple` and `diff`).
         #[arg(long, value_enum, default_value_t = Scattering::Double)]
         scattering: Scattering,
         /// Side-by-side PNG: GPU, reference, relative-error heat map (0–10%).
@@ -235,9 +243,11 @@ pub struct RenderArgs {
     /// Write a plain-text log of every pass: thesis step, target, full render state, draws.
     #[arg(long)]
     pub trace_passes: Option<PathBuf>,
-    /// §3: scattering in the water — none, single, second (order alone), double (both).
-    #[arg(long, value_enum, default_value_t = Scattering::Double)]
-    pub scattering: Scattering,
+    /// §3: scattering in the water — none, single, second (order alone), double (both), all
+    /// (every order: the corrected method's default; refused in the thesis method, whose
+    /// default is double).
+    #[arg(long, value_enum)]
+    pub scattering: Option<Scattering>,
     /// §3: write the luminance, VSF, attenuation and scattering maps as EXR into DIR.
     #[arg(long, value_name = "DIR")]
     pub dump_maps: Option<PathBuf>,

@@ -88,6 +88,7 @@ pub(super) fn render(args: RenderArgs) -> Result<(), Error> {
             )));
         }
     }
+    let scattering = crate::kit::Scattering::for_method(scattering, scene.method)?;
     let opts = RenderOptions { scattering, dump_maps };
     let t0 = Instant::now();
     let ctx = Context::new_with(backend, profile)?;

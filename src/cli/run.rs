@@ -1,6 +1,5 @@
 //! Running the commands parsed into [`Cli`]: one function per command.
 use crate::gl::{BackendChoice, Context, Profile};
-use crate::kit::spectral_to_image;
 use crate::output::{self, Display, Image};
 use crate::pipeline::{Pipeline, RenderOptions};
 use crate::scene::{presets, PipelineKind, Scene};
@@ -27,12 +26,18 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             scattering,
             multiple,
             paths,
-        } => match exr {
+            seed,
+        } => match (exr, multiple.as_ref().zip(paths)) {
             _ if scene.method.is_some() => Err(Error::Usage(
                 "reference: --method chooses the GPU's method; the reference has one, the physics".into(),
             )),
-            Some(exr) => reference(&scene, scattering, &exr, output.as_ref(), multiple.as_ref().zip(paths)),
-            None => Err(Error::Usage("reference: --exr is required".into())),
+            (None, None) => Err(Error::Usage("reference: --exr (or --multiple) is required".into())),
+            (exr, multiple) => reference(
+                &scene,
+                scattering,
+                (exr.as_ref(), output.as_ref()),
+                multiple.map(|(m, n)| (m, n, seed)),
+            ),
         },
         Command::Validate {
             scene,
@@ -176,22 +181,25 @@ fn info(backend: BackendChoice, profile: Profile, json: Option<&JsonOut>) -> Res
 }
 
 /// `waterlight reference`: the CPU reference to `exr` (and `output`), and with `multiple`
-/// (EXR, paths a pixel) §3's Monte Carlo of all orders.
+/// (EXR, paths a pixel, seed) §3's Monte Carlo of all orders, each order its own layer. The
+/// Monte Carlo run computes the reflection and the paths only, not the deterministic terms.
 fn reference(
     scene: &SceneArgs,
     scattering: Scattering,
-    exr: &PathBuf,
-    output: Option<&PathBuf>,
-    multiple: Option<(&PathBuf, usize)>,
+    (exr, output): (Option<&PathBuf>, Option<&PathBuf>),
+    multiple: Option<(&PathBuf, usize, u64)>,
 ) -> Result<(), Error> {
     let scene = scene.load()?;
     let output_format = output.map(|p| ImageFormat::of(p, "-o/--output")).transpose()?;
-    check_formats(&[
-        (Some(exr), "exr", "--exr"),
-        (multiple.map(|(m, _)| m), "exr", "--multiple"),
-    ])?;
-    check_outputs(&[Some(exr), output, multiple.map(|(m, _)| m)])?;
-    if let Some((_, n)) = multiple {
+    let mc_path = multiple.map(|(m, _, _)| m);
+    check_formats(&[(exr, "exr", "--exr"), (mc_path, "exr", "--multiple")])?;
+    check_outputs(&[exr, output, mc_path])?;
+    if scattering.higher() {
+        return Err(Error::Usage(
+            "reference: --scattering all: the deterministic reference computes the single and second orders; all orders are --multiple's Monte Carlo".into(),
+        ));
+    }
+    if let Some((_, n, _)) = multiple {
         // Refused before the reference renders (it can take minutes), not after.
         if scene.pipeline != PipelineKind::SeaColour {
             return Err(Error::Usage(format!(
@@ -206,43 +214,40 @@ fn reference(
             ));
         }
     }
-    let t0 = Instant::now();
-    let (image, _) = crate::reference::render(&scene, scattering, true)?;
     // Every output appears at the end, together, or none does.
     let mut batch = output::Batch::new();
-    batch.exr(exr, &image)?;
-    if let (Some(p), Some(f)) = (output, output_format) {
-        f.stage(&mut batch, p, &image, &scene.image.display())?;
+    let mut summary = Vec::new();
+    if let Some(exr) = exr {
+        let t0 = Instant::now();
+        let (image, _) = crate::reference::render(&scene, scattering, true)?;
+        batch.exr(exr, &image)?;
+        if let (Some(p), Some(f)) = (output, output_format) {
+            f.stage(&mut batch, p, &image, &scene.image.display())?;
+        }
+        summary.push(format!(
+            "reference `{}` in {:.1} s",
+            scene.name,
+            t0.elapsed().as_secs_f64()
+        ));
     }
-    let mut summary = format!("reference `{}` in {:.1} s", scene.name, t0.elapsed().as_secs_f64());
-    if let Some((m, n)) = multiple {
+    if let Some((m, n, seed)) = multiple {
         let t1 = Instant::now();
-        let opts = crate::reference::sea_colour::ReferenceOptions {
-            mc_paths: n,
-            progress: true,
-            ..Default::default()
-        };
-        let r = crate::reference::sea_colour::render(&scene, &opts)?;
-        let mc = r
-            .multiple
-            .as_ref()
-            .expect("mc_paths > 0 gives the multiple-scattering image");
-        let total: Vec<f32> = mc.iter().zip(&r.reflected).map(|(a, b)| a + b).collect();
-        let img = spectral_to_image(r.width, r.height, &scene.bands, &total);
-        crate::kit::check_finite("the Monte Carlo reference image", &scene.name, &img)?;
-        batch.exr(m, &img)?;
-        summary += &format!(
-            ", multiple scattering (Monte Carlo, {n} paths a pixel) in {:.1} s",
+        let layers = crate::reference::sea_colour::multiple_layers(&scene, n, seed, true)?;
+        let named: Vec<(&str, &Image)> = layers.parts.iter().map(|(k, i)| (*k, i)).collect();
+        batch.exr_with_layers(m, &layers.total, &named)?;
+        summary.push(format!(
+            "`{}` multiple scattering (Monte Carlo, {n} paths a pixel, seed {seed}) in {:.1} s",
+            scene.name,
             t1.elapsed().as_secs_f64()
-        );
+        ));
     }
     batch.commit()?;
-    let written: Vec<String> = [Some(exr), output, multiple.map(|(m, _)| m)]
+    let written: Vec<String> = [exr, output, mc_path]
         .into_iter()
         .flatten()
         .map(|p| p.display().to_string())
         .collect();
-    eprintln!("{summary} → {}", written.join(", "));
+    eprintln!("{} → {}", summary.join(", "), written.join(", "));
     Ok(())
 }
 
@@ -271,6 +276,11 @@ fn validate(
     threshold: Option<f64>,
 ) -> Result<(), Error> {
     let scene = scene.load()?;
+    if scattering.higher() {
+        return Err(Error::Usage(
+            "validate: --scattering all: the reference validate compares with has orders 1 and 2; compare all orders with `reference --multiple` and `diff`".into(),
+        ));
+    }
     check_formats(&[(output, "png", "-o/--output"), (json_file(json), "json", "--json")])?;
     check_outputs(&[output, json_file(json)])?;
     let ctx = Context::new_with(backend, profile)?;

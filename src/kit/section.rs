@@ -16,6 +16,17 @@ pub struct RenderOptions {
     pub dump_maps: Option<std::path::PathBuf>,
 }
 
+impl RenderOptions {
+    /// The options of a plain render under `method`: its default scattering orders
+    /// ([`super::Scattering::for_method`]), no dumps.
+    pub fn for_method(method: crate::scene::Method) -> RenderOptions {
+        RenderOptions {
+            scattering: super::Scattering::default_for(method),
+            dump_maps: None,
+        }
+    }
+}
+
 /// Where a section's frame goes, one band group at a time: the section draws a group (four
 /// wavelengths, [`super::band_groups`]) into its own RGBA32F target, then hands the target to
 /// the sink before it draws the next group into the same target.

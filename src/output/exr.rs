@@ -5,7 +5,8 @@ use std::io::BufReader;
 use std::path::Path;
 
 use ::exr::prelude::{
-    read, Encoding, Layer, LayerAttributes, ReadChannels, ReadLayers, SpecificChannels, Vec2, WritableImage,
+    read, AnyChannel, AnyChannels, Encoding, FlatSamples, Layer, LayerAttributes, ReadChannels, ReadLayers, SmallVec,
+    SpecificChannels, Text, Vec2, WritableImage,
 };
 
 use super::image::Image;
@@ -50,6 +51,85 @@ impl Batch {
             exr_image.write().to_buffered(&mut *w).map_err(|e| exr_err(path, e))
         })
     }
+}
+
+impl Batch {
+    /// `image` as the main `R`, `G`, `B` channels and each of `layers` as its own named
+    /// layer, channels `NAME.R`, `NAME.G`, `NAME.B` (OpenEXR's layer naming), in one part
+    /// (32-bit float, ZIP, lossless). [`read_exr`] reads the main channels; [`read_exr_layer`]
+    /// a layer. Every layer must have the image's size.
+    pub fn exr_with_layers(
+        &mut self,
+        path: &Path,
+        image: &Image,
+        layers: &[(&str, &Image)],
+    ) -> Result<(), OutputError> {
+        let mut channels: SmallVec<[AnyChannel<FlatSamples>; 4]> = SmallVec::new();
+        for (prefix, img) in std::iter::once(("", image)).chain(layers.iter().copied()) {
+            assert_eq!(
+                (img.width, img.height),
+                (image.width, image.height),
+                "EXR layer `{prefix}`: every layer has the image's size"
+            );
+            for (c, name) in ["R", "G", "B"].into_iter().enumerate() {
+                let full = if prefix.is_empty() {
+                    name.to_string()
+                } else {
+                    format!("{prefix}.{name}")
+                };
+                let samples = img.pixels.iter().map(|p| p[c]).collect();
+                channels.push(AnyChannel::new(Text::from(full.as_str()), FlatSamples::F32(samples)));
+            }
+        }
+        let layer = Layer::new(
+            (image.width, image.height),
+            LayerAttributes::default(),
+            Encoding::SMALL_LOSSLESS,
+            AnyChannels::sort(channels),
+        );
+        let exr_image = ::exr::image::Image::from_layer(layer);
+        self.file(path, |w| {
+            exr_image.write().to_buffered(&mut *w).map_err(|e| exr_err(path, e))
+        })
+    }
+}
+
+/// Reads the layer `name` (channels `name.R`, `name.G`, `name.B`, as
+/// [`Batch::exr_with_layers`] writes them) of the first part, as f32. Row 0 at the top.
+pub fn read_exr_layer(path: &Path, name: &str) -> Result<Image, OutputError> {
+    let file = File::open(path).map_err(|source| OutputError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let result = read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .all_channels()
+        .first_valid_layer()
+        .all_attributes()
+        .from_buffered(BufReader::new(file))
+        .map_err(|e| exr_err(path, e))?;
+    let layer = &result.layer_data;
+    let (w, h) = (layer.size.width(), layer.size.height());
+    let mut img = Image::new(w, h);
+    for (c, channel) in ["R", "G", "B"].into_iter().enumerate() {
+        let full = format!("{name}.{channel}");
+        let found = layer
+            .channel_data
+            .list
+            .iter()
+            .find(|ch| ch.name == Text::from(full.as_str()))
+            .ok_or_else(|| {
+                exr_err(
+                    path,
+                    ::exr::error::Error::Invalid(format!("no channel `{full}` (layer `{name}`)").into()),
+                )
+            })?;
+        for i in 0..w * h {
+            img.pixels[i][c] = found.sample_data.value_by_flat_index(i).to_f32();
+        }
+    }
+    Ok(img)
 }
 
 /// Reads the `R`, `G`, `B` channels (f16, f32 or u32 samples, converted to

@@ -27,7 +27,7 @@ use std::path::PathBuf;
 
 pub use self::atomic::{remove_temporaries, write_atomic, Batch};
 pub use self::diff::{compare, compare_displayed, heatmap, heatmap_with_scale, DiffStats, GLINT_CLAMP};
-pub use self::exr::{read_exr, write_exr};
+pub use self::exr::{read_exr, read_exr_layer, write_exr};
 pub use self::image::{luminance, Image};
 pub use self::json::{print_json, write_json};
 pub use self::png::{

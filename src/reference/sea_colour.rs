@@ -47,7 +47,9 @@ mod view;
 use glam::Vec3;
 
 use crate::above_water::physics::{path_index, BandOptics};
+use crate::kit::spectral_to_image;
 use crate::optics::interface::{fresnel_reflectance, refract};
+use crate::output::Image;
 use crate::scene::lighting::Lighting;
 use crate::scene::Scene;
 use crate::sea_colour::model::{water_lights, Bathymetry, WaterLight};
@@ -70,6 +72,9 @@ pub struct ReferenceOptions {
     pub mc_paths: usize,
     /// Seed of the Monte Carlo's random streams ([`mc::pixel_seed`]).
     pub seed: u64,
+    /// Compute the deterministic single, double and floor terms (false: they are 0, and only
+    /// the reflection and the Monte Carlo are computed — `reference --multiple` without `--exr`).
+    pub deterministic: bool,
     /// Show a progress bar on a terminal.
     pub progress: bool,
 }
@@ -84,6 +89,7 @@ impl Default for ReferenceOptions {
             sky_phi: 16,
             mc_paths: 0,
             seed: 1,
+            deterministic: true,
             progress: false,
         }
     }
@@ -240,7 +246,8 @@ pub struct RayTerms {
 }
 
 /// The reference at one camera ray (origin `o`, unit direction `d`): the reflected, single,
-/// double and floor terms per band (in air). The MC, if wanted, is [`mc::trace`] on `view`.
+/// double and floor terms per band (in air; the water's terms 0 unless
+/// `ReferenceOptions::deterministic`). The MC, if wanted, is [`mc::trace`] on `view`.
 pub fn shade_ray(setup: &Setup, o: Vec3, d: Vec3) -> RayTerms {
     let nb = setup.bands.len();
     let mut out = RayTerms {
@@ -275,7 +282,9 @@ pub fn shade_ray(setup: &Setup, o: Vec3, d: Vec3) -> RayTerms {
     for (f, b) in out.to_air.iter_mut().zip(&setup.bands) {
         *f = (1.0 - fresnel_reflectance(cos_i, 1.0, b.n)) / (b.n * b.n);
     }
-    water_terms(setup, &ray, &mut out);
+    if setup.opts.deterministic {
+        water_terms(setup, &ray, &mut out);
+    }
     out.view = Some(ray);
     out
 }
@@ -397,5 +406,50 @@ pub fn render(scene: &Scene, opts: &ReferenceOptions) -> Result<SeaReference, cr
         floor: term(3),
         multiple,
         multiple_by_order: by_order,
+    })
+}
+
+/// `reference --multiple`'s image: the Monte Carlo of all orders plus the surface's reflection
+/// (`total`), and its parts as linear sRGB images: `reflected`, `single` (order 1), `second`
+/// (order 2), `higher` (orders 3 and beyond), which sum to `total`.
+pub struct MultipleLayers {
+    /// Reflection + every order, the image `diff` reads.
+    pub total: Image,
+    /// The parts by name, in the order above.
+    pub parts: [(&'static str, Image); 4],
+}
+
+/// The layer names of [`MultipleLayers::parts`].
+pub const MULTIPLE_LAYERS: [&str; 4] = ["reflected", "single", "second", "higher"];
+
+/// [`render`] with `paths` Monte Carlo paths a pixel and `seed`, the deterministic terms not
+/// computed, as [`MultipleLayers`].
+pub fn multiple_layers(scene: &Scene, paths: usize, seed: u64, progress: bool) -> Result<MultipleLayers, crate::Error> {
+    let opts = ReferenceOptions {
+        mc_paths: paths.max(1),
+        seed,
+        deterministic: false,
+        progress,
+        ..Default::default()
+    };
+    let r = render(scene, &opts)?;
+    let [o1, o2, o3] = r.multiple_by_order.expect("mc_paths > 0 gives the orders");
+    let image = |v: &[f32]| spectral_to_image(r.width, r.height, &scene.bands, v);
+    let parts = [&r.reflected, &o1, &o2, &o3].map(|v| image(v));
+    // The total from the parts' images, so that the layers sum to it up to rounding.
+    let mut total = Image::new(r.width, r.height);
+    for (i, p) in total.pixels.iter_mut().enumerate() {
+        for part in &parts {
+            for c in 0..3 {
+                p[c] += part.pixels[i][c];
+            }
+        }
+    }
+    crate::kit::check_finite("the Monte Carlo reference image", &scene.name, &total)?;
+    let [a, b, c, d] = parts;
+    let [na, nb, nc, nd] = MULTIPLE_LAYERS;
+    Ok(MultipleLayers {
+        total,
+        parts: [(na, a), (nb, b), (nc, c), (nd, d)],
     })
 }
