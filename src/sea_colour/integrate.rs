@@ -63,6 +63,11 @@ impl Integration {
         self.integrated.color()
     }
 
+    /// The target holding S (`higher.rs` adds the orders beyond the second into it).
+    pub(super) fn target(&self) -> &FloatTarget {
+        &self.integrated
+    }
+
     /// Step 5a: S from the two plane atlases (of `layout`), the target cleared first.
     pub(super) fn run(
         &self,

@@ -33,7 +33,8 @@
 //!    `peak.rs` adds the forward peak of β around the way to the eye.
 //! 4. `attenuation.rs` — the attenuation maps G(z_k) over each plane's slab, and both
 //!    scattering atlases multiplied by them by blending (DST_COLOR, ZERO).
-//! 5. `integrate.rs` — the planes' maps summed into one map on the surface grid; `image.rs` —
+//! 5. `integrate.rs` — the planes' maps summed into one map on the surface grid (corrected
+//!    method, `--scattering all`: `higher.rs` adds the orders beyond the second); `image.rs` —
 //!    the surface mesh: reflection, the integrated scattering (read between the vertices as
 //!    [`MapReading`] says), the floor.
 //!
@@ -44,6 +45,7 @@ mod data;
 mod directions;
 mod dump;
 mod floor;
+mod higher;
 mod image;
 mod integrate;
 mod kept;

@@ -6,13 +6,14 @@ use std::time::Instant;
 use super::attenuation::AttenuationMaps;
 use super::data::{Group, SceneData};
 use super::dump;
+use super::higher::HigherOrders;
 use super::image::{ImagePass, MapReading};
 use super::integrate::Integration;
 use super::peak::ForwardPeak;
 use super::samples::SamplePoints;
 use super::second::ScatteringMaps;
 use super::single::SingleMaps;
-use crate::gl::{Context, GlError};
+use crate::gl::Context;
 use crate::kit::Scattering;
 use crate::kit::{GroupSink, RenderOptions, Rendered, Section, Timer};
 use crate::scene::Scene;
@@ -51,6 +52,7 @@ struct Passes {
     peak: ForwardPeak,
     attenuation: AttenuationMaps,
     integrate: Integration,
+    higher: HigherOrders,
     image: ImagePass,
 }
 
@@ -63,7 +65,7 @@ impl Passes {
         data: &SceneData,
         reading: MapReading,
         old: Option<&Passes>,
-    ) -> Result<Passes, GlError> {
+    ) -> Result<Passes, crate::Error> {
         let layout = &data.model.layout;
         let atlas = layout.atlas_size();
         let image = [scene.image.width, scene.image.height];
@@ -73,6 +75,7 @@ impl Passes {
             peak: ForwardPeak::new(ctx, old.map(|o| &o.peak))?,
             attenuation: AttenuationMaps::new(ctx, atlas, old.map(|o| &o.attenuation))?,
             integrate: Integration::new(ctx, layout.grid, old.map(|o| &o.integrate))?,
+            higher: HigherOrders::new(ctx, scene, old.map(|o| &o.higher))?,
             image: ImagePass::new(ctx, image, reading, old.map(|o| &o.image))?,
         })
     }
@@ -195,6 +198,13 @@ impl SeaColour {
         timer.time(ctx, "integrate maps along the view ray", || {
             p.integrate.run(ctx, &d.model.layout, (single, double), scattering)
         })?;
+        if scattering.higher() {
+            let table = p.higher.table()?;
+            timer.time(ctx, "orders beyond the second (corrected method)", || {
+                p.higher
+                    .run(ctx, (table, gi), &d.model.layout, samples, p.integrate.target())
+            })?;
+        }
         timer.time(ctx, "image: surface, reflection, scattering, floor", || {
             p.image.run(ctx, &self.scene, d, g, p.integrate.map())
         })?;
