@@ -235,10 +235,19 @@ fn reference(
         let layers = crate::reference::sea_colour::multiple_layers(&scene, n, seed, true)?;
         let named: Vec<(&str, &Image)> = layers.parts.iter().map(|(k, i)| (*k, i)).collect();
         batch.exr_with_layers(m, &layers.total, &named)?;
+        let means: Vec<String> = layers
+            .parts
+            .iter()
+            .map(|(k, i)| {
+                let m = i.mean();
+                format!("{k} [{:.4e}, {:.4e}, {:.4e}]", m[0], m[1], m[2])
+            })
+            .collect();
         summary.push(format!(
-            "`{}` multiple scattering (Monte Carlo, {n} paths a pixel, seed {seed}) in {:.1} s",
+            "`{}` multiple scattering (Monte Carlo, {n} paths a pixel, seed {seed}) in {:.1} s (layer means, linear RGB: {})",
             scene.name,
-            t1.elapsed().as_secs_f64()
+            t1.elapsed().as_secs_f64(),
+            means.join(", ")
         ));
     }
     batch.commit()?;

@@ -13,10 +13,9 @@
 //! holds the attenuation along the view ray (it is the integral of the ≥ 3 source along it).
 //! Per scene it is tallied by the CPU reference's own Monte Carlo (`reference::sea_colour::mc`,
 //! the full RTE, orders by interaction count) from the surface at `THETA_NODES` θ from 0 to
-//! `THETA_MAX` × `PHI_BINS` φ, `PATHS` paths per node and band, at the GPU's sky split
-//! (`sea_colour.sky_theta × sky_phi` beams: the higher orders of a diffuse sky do not resolve
-//! a finer split). It is kept across `set_scene` while the water, the light and the bands are
-//! the same (an animation reuses it). Cost: see [`PATHS`].
+//! `THETA_MAX` × `PHI_BINS` φ, `PATHS` paths per node and band, the sky split into at most
+//! `SKY_SPLIT` beams (the GPU's `sea_colour.sky_theta × sky_phi` where coarser). It is kept across `set_scene` while the water, the light and the bands are
+//! the same (an animation reuses it).
 //!
 //! **Applied** per map texel with its refracted viewing ray t (`samples.rs`): the table read
 //! bilinearly at −t (azimuth wrapping), times 1 (the attenuation is in it). Over a floor the
@@ -38,17 +37,18 @@ use crate::reference::sea_colour::{mc, ReferenceOptions, Setup, ViewRay};
 use crate::scene::{Method, Scene};
 use crate::sea_colour::model::Bathymetry;
 
-/// θ nodes of the table, from the zenith to [`THETA_MAX`].
+/// θ nodes of the table, from the zenith to [`THETA_MAX`] (7.5° apart).
 pub(super) const THETA_NODES: usize = 9;
 /// The last θ node, radians (60°: refracted rays reach 48.6° from the vertical under a flat
 /// surface, more under a tilted facet; beyond 60° the last row is used).
 pub(super) const THETA_MAX: f32 = std::f32::consts::FRAC_PI_3;
-/// φ bins of the table over 2π, centred at (j + ½) 2π / `PHI_BINS`.
+/// φ bins of the table over 2π (22.5° apart), centred at (j + ½) 2π / `PHI_BINS`.
 pub(super) const PHI_BINS: usize = 16;
-/// Monte Carlo paths per node and band. 144 nodes × 4096 paths: about 0.4 s a band on one
-/// core for albedo 0.8 with the sun alone (measured in `notes/orders.md`); the relative
-/// standard error of a node's L₃₊ about 1.5%, of the bilinear read less.
-pub(super) const PATHS: usize = 4096;
+/// Monte Carlo paths per node and band (the cost: `notes/orders.md`).
+pub(super) const PATHS: usize = 2048;
+/// The table's sky split at most (θ × φ beams): the orders ≥ 3 of a diffuse sky do not
+/// resolve a finer one, and the Monte Carlo's cost is proportional to the beams.
+pub(super) const SKY_SPLIT: (usize, usize) = (3, 8);
 /// Seed of the table's Monte Carlo streams (node i: `mc::pixel_seed(SEED, i)`).
 const SEED: u64 = 0x5EA_C0_10E;
 
@@ -96,18 +96,21 @@ pub(super) fn node_direction(i: usize, j: usize) -> glam::Vec3 {
 }
 
 /// L₃₊ of `scene`'s water under a flat surface over deep water at every node, per band: node
-/// (i θ, j φ) at `(i · PHI_BINS + j) · bands + b`, W m⁻² sr⁻¹ nm⁻¹ in the water.
-pub(super) fn table_values(scene: &Scene) -> Result<Vec<f32>, crate::Error> {
+/// (i θ, j φ) at `(i · PHI_BINS + j) · bands + b`, W m⁻² sr⁻¹ nm⁻¹ in the water — the
+/// least-squares fit ([`fit`]) of the nodes' Monte Carlo tallies, and the tallies' relative
+/// standard error and the fit's relative RMS residual (over the nodes and bands).
+pub(super) fn table_values(scene: &Scene) -> Result<(Vec<f32>, f64, f64), crate::Error> {
     let p = &scene.sea_colour;
     let opts = ReferenceOptions {
-        sky_theta: p.sky_theta,
-        sky_phi: p.sky_phi,
+        sky_theta: p.sky_theta.min(SKY_SPLIT.0),
+        sky_phi: p.sky_phi.min(SKY_SPLIT.1),
         ..Default::default()
     };
     let mut setup = Setup::new(scene, &opts)?;
     setup.bathy = Bathymetry::Infinite;
     let nodes = THETA_NODES * PHI_BINS;
-    let per_node: Vec<Vec<f32>> = (0..nodes)
+    let nb = scene.bands.len();
+    let tallies: Vec<mc::Tally> = (0..nodes)
         .into_par_iter()
         .map(|k| {
             let ray = ViewRay {
@@ -116,21 +119,92 @@ pub(super) fn table_values(scene: &Scene) -> Result<Vec<f32>, crate::Error> {
                 end: f32::INFINITY,
                 floor: None,
             };
-            mc::trace(&setup, &ray, PATHS, mc::pixel_seed(SEED, k as u64)).mean[2].clone()
+            mc::trace(&setup, &ray, PATHS, mc::pixel_seed(SEED, k as u64))
         })
         .collect();
-    Ok(per_node.concat())
+    let basis: Vec<[f64; BASIS]> = (0..nodes)
+        .map(|k| basis_at(node_direction(k / PHI_BINS, k % PHI_BINS), scene.sun.azimuth))
+        .collect();
+    let mut out = vec![0f32; nodes * nb];
+    let (mut se2, mut res2, mut m2) = (0f64, 0f64, 0f64);
+    for b in 0..nb {
+        let y: Vec<f64> = tallies.iter().map(|t| f64::from(t.mean[2][b])).collect();
+        let coef = fit(&basis, &y);
+        for k in 0..nodes {
+            let v: f64 = basis[k].iter().zip(&coef).map(|(a, c)| a * c).sum();
+            out[k * nb + b] = v.max(0.0) as f32;
+            res2 += (v - y[k]).powi(2);
+            se2 += f64::from(tallies[k].stderr[2][b]).powi(2);
+            m2 += y[k].powi(2);
+        }
+    }
+    Ok((out, (se2 / m2.max(1e-30)).sqrt(), (res2 / m2.max(1e-30)).sqrt()))
+}
+
+/// Terms of the fit: 1, μ, μ², x, xμ, x², y, y² of the way up (x toward the sun's azimuth,
+/// y across, μ up).
+const BASIS: usize = 8;
+
+fn basis_at(up: glam::Vec3, sun_azimuth: f32) -> [f64; BASIS] {
+    let (s, c) = sun_azimuth.sin_cos();
+    let x = f64::from(up.x * c + up.y * s);
+    let y = f64::from(-up.x * s + up.y * c);
+    let m = f64::from(up.z);
+    [1.0, m, m * m, x, x * m, x * x, y, y * y]
+}
+
+/// The least-squares coefficients of `y` on `basis` (the normal equations by Gaussian
+/// elimination with partial pivoting). The Monte Carlo's tallies of orders ≥ 3 with
+/// forward-peaked water are heavy-tailed (a path that meets a beam along the peak of β), and
+/// the field is smooth in direction: the fit pools every node's paths into each value.
+fn fit(basis: &[[f64; BASIS]], y: &[f64]) -> [f64; BASIS] {
+    let mut a = [[0f64; BASIS + 1]; BASIS];
+    for (row, &v) in basis.iter().zip(y) {
+        for i in 0..BASIS {
+            for j in 0..BASIS {
+                a[i][j] += row[i] * row[j];
+            }
+            a[i][BASIS] += row[i] * v;
+        }
+    }
+    for col in 0..BASIS {
+        let piv = (col..BASIS)
+            .max_by(|&p, &q| a[p][col].abs().total_cmp(&a[q][col].abs()))
+            .unwrap_or(col);
+        a.swap(col, piv);
+        let d = a[col][col];
+        if d.abs() < 1e-300 {
+            continue;
+        }
+        for r in 0..BASIS {
+            if r != col {
+                let f = a[r][col] / d;
+                for k in col..=BASIS {
+                    a[r][k] -= f * a[col][k];
+                }
+            }
+        }
+    }
+    std::array::from_fn(|i| {
+        if a[i][i].abs() < 1e-300 {
+            0.0
+        } else {
+            a[i][BASIS] / a[i][i]
+        }
+    })
 }
 
 impl HigherTable {
     fn new(ctx: &Context, scene: &Scene) -> Result<HigherTable, crate::Error> {
         let t0 = Instant::now();
-        let values = table_values(scene)?;
+        let (values, se, residual) = table_values(scene)?;
         log::info!(
-            "§3 corrected: orders ≥ 3 table of `{}` ({THETA_NODES} × {PHI_BINS} directions × {PATHS} paths × {} bands) in {:.0} ms",
+            "§3 corrected: orders ≥ 3 table of `{}` ({THETA_NODES} × {PHI_BINS} directions × {PATHS} paths × {} bands) in {:.0} ms; the nodes' relative standard error {:.1}%, the fit's residual {:.1}%",
             scene.name,
             scene.bands.len(),
-            t0.elapsed().as_secs_f64() * 1e3
+            t0.elapsed().as_secs_f64() * 1e3,
+            100.0 * se,
+            100.0 * residual
         );
         let nb = scene.bands.len();
         let sampling = Sampling {
