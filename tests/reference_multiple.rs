@@ -65,14 +65,13 @@ fn multiple_seed_and_layers() {
     s.set_size(4, 3).unwrap();
     let expect = multiple_layers(&s, 200, 5, false).unwrap();
     for (i, p) in total.pixels.iter().enumerate() {
-        for ch in 0..3 {
+        for (ch, &v) in p.iter().enumerate() {
             let sum: f32 = layers.iter().map(|l| l.pixels[i][ch]).sum();
             assert!(
-                (sum - p[ch]).abs() <= 1e-6 * p[ch].abs(),
-                "pixel {i} channel {ch}: {sum} vs {}",
-                p[ch]
+                (sum - v).abs() <= 1e-6 * v.abs(),
+                "pixel {i} channel {ch}: {sum} vs {v}"
             );
-            assert_eq!(p[ch].to_bits(), expect.total.pixels[i][ch].to_bits());
+            assert_eq!(v.to_bits(), expect.total.pixels[i][ch].to_bits());
         }
     }
     for (layer, (name, img)) in layers.iter().zip(&expect.parts) {

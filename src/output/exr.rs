@@ -118,7 +118,7 @@ pub fn read_exr_layer(path: &Path, name: &str) -> Result<Image, OutputError> {
             .channel_data
             .list
             .iter()
-            .find(|ch| ch.name == Text::from(full.as_str()))
+            .find(|ch| ch.name == *full.as_str())
             .ok_or_else(|| {
                 exr_err(
                     path,

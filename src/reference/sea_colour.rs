@@ -440,8 +440,8 @@ pub fn multiple_layers(scene: &Scene, paths: usize, seed: u64, progress: bool) -
     let mut total = Image::new(r.width, r.height);
     for (i, p) in total.pixels.iter_mut().enumerate() {
         for part in &parts {
-            for c in 0..3 {
-                p[c] += part.pixels[i][c];
+            for (v, q) in p.iter_mut().zip(part.pixels[i]) {
+                *v += q;
             }
         }
     }

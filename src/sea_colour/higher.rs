@@ -50,7 +50,7 @@ pub(super) const PATHS: usize = 2048;
 /// resolve a finer one, and the Monte Carlo's cost is proportional to the beams.
 pub(super) const SKY_SPLIT: (usize, usize) = (3, 8);
 /// Seed of the table's Monte Carlo streams (node i: `mc::pixel_seed(SEED, i)`).
-const SEED: u64 = 0x5EA_C0_10E;
+const SEED: u64 = 0x5EAC_010E;
 
 crate::uniforms! {
     /// The uniforms of `glsl/sea_colour/higher.frag` and `atlas.vert`.
@@ -141,16 +141,16 @@ pub(super) fn table_values(scene: &Scene) -> Result<(Vec<f32>, f64, f64), crate:
     Ok((out, (se2 / m2.max(1e-30)).sqrt(), (res2 / m2.max(1e-30)).sqrt()))
 }
 
-/// Terms of the fit: 1, μ, μ², x, xμ, x², y, y² of the way up (x toward the sun's azimuth,
-/// y across, μ up).
-const BASIS: usize = 8;
+/// Terms of the fit: 1, μ, μ², x, xμ, x², y of the way up (x toward the sun's azimuth, y
+/// across, μ up; y² = 1 − μ² − x² is in their span).
+const BASIS: usize = 7;
 
 fn basis_at(up: glam::Vec3, sun_azimuth: f32) -> [f64; BASIS] {
     let (s, c) = sun_azimuth.sin_cos();
     let x = f64::from(up.x * c + up.y * s);
     let y = f64::from(-up.x * s + up.y * c);
     let m = f64::from(up.z);
-    [1.0, m, m * m, x, x * m, x * x, y, y * y]
+    [1.0, m, m * m, x, x * m, x * x, y]
 }
 
 /// The least-squares coefficients of `y` on `basis` (the normal equations by Gaussian
@@ -176,11 +176,12 @@ fn fit(basis: &[[f64; BASIS]], y: &[f64]) -> [f64; BASIS] {
         if d.abs() < 1e-300 {
             continue;
         }
-        for r in 0..BASIS {
+        let pivot = a[col];
+        for (r, row) in a.iter_mut().enumerate() {
             if r != col {
-                let f = a[r][col] / d;
-                for k in col..=BASIS {
-                    a[r][k] -= f * a[col][k];
+                let f = row[col] / d;
+                for (v, p) in row.iter_mut().zip(&pivot).skip(col) {
+                    *v -= f * p;
                 }
             }
         }
@@ -233,6 +234,8 @@ pub(super) struct HigherOrders {
     program: Kept<(), Program<HigherUniforms<'static>>>,
     quad: Kept<(), Geometry>,
     table: Option<Kept<TableInputs, HigherTable>>,
+    /// CPU time [`HigherOrders::new`] spent on the table, ms (0 where it was kept).
+    pub(super) table_ms: f64,
 }
 
 impl HigherOrders {
@@ -246,12 +249,14 @@ impl HigherOrders {
             sky: scene.sky.clone(),
             sky_split: (scene.sea_colour.sky_theta, scene.sea_colour.sky_phi),
         };
+        let t0 = Instant::now();
         let table = match scene.method {
             Method::Corrected => Some(Kept::reuse(old.and_then(|o| o.table.as_ref()), inputs, |_| {
                 HigherTable::new(ctx, scene)
             })?),
             Method::Thesis => None,
         };
+        let table_ms = t0.elapsed().as_secs_f64() * 1e3;
         Ok(HigherOrders {
             program: Kept::reuse(old.map(|o| &o.program), (), |_| {
                 Program::new(
@@ -262,6 +267,7 @@ impl HigherOrders {
             })?,
             quad: Kept::reuse(old.map(|o| &o.quad), (), |_| maps::tile_quad(ctx))?,
             table,
+            table_ms,
         })
     }
 
@@ -303,5 +309,27 @@ impl HigherOrders {
         )?;
         pass.draw(&self.program, &self.quad, &uniforms, 1)?;
         pass.end()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fit recovers a field of its own terms exactly from the table's nodes.
+    #[test]
+    fn fit_recovers_its_terms() {
+        let coef = [0.7, -0.2, 0.05, 0.3, -0.1, 0.02, 0.04];
+        let basis: Vec<[f64; BASIS]> = (0..THETA_NODES * PHI_BINS)
+            .map(|k| basis_at(node_direction(k / PHI_BINS, k % PHI_BINS), 1.1))
+            .collect();
+        let y: Vec<f64> = basis
+            .iter()
+            .map(|b| b.iter().zip(&coef).map(|(a, c)| a * c).sum())
+            .collect();
+        let got = fit(&basis, &y);
+        for (g, c) in got.iter().zip(&coef) {
+            assert!((g - c).abs() < 1e-9, "{got:?} vs {coef:?}");
+        }
     }
 }

@@ -108,6 +108,8 @@ impl SeaColour {
         let precompute_ms = t0.elapsed().as_secs_f64() * 1e3;
         let map_reading = old.map_or_else(MapReading::default, |o| o.map_reading);
         let passes = Passes::new(ctx, scene, &data, map_reading, old.map(|o| &o.passes))?;
+        // The corrected method's table of the orders beyond the second is precomputation too.
+        let precompute_ms = precompute_ms + passes.higher.table_ms;
         Ok(SeaColour {
             scene: scene.clone(),
             data,
