@@ -33,3 +33,14 @@ vec4 vsf(float cos_angle) {
     float u = sqrt(clamp(0.5 - 0.5 * cos_angle, 0.0, 1.0));
     return texture(vsf_table, vec2((u * (vsf_size.x - 1.0) + 0.5) / vsf_size.x, 0.5));
 }
+
+// The path integral of single scattering arriving at depth z0 along a direction of travel with
+// z-component w, from a beam of cos theta' = mu, over a path of length len (1e30: infinite):
+//   integral_0^len exp(-c (z0 + l w) / mu) exp(-c l) dl      (model::l1_path_integral)
+float path_integral(float c, float z0, float mu, float w, float len) {
+    float kappa = c * (1.0 + w / mu);
+    float head = exp(-c * z0 / mu);
+    if (abs(kappa) < 1e-7) return head * len;
+    if (len >= 1e29) return kappa > 0.0 ? head / kappa : 0.0;
+    return head * (1.0 - exp(-kappa * len)) / kappa;
+}

@@ -14,19 +14,6 @@ uniform vec4 attenuation;
 uniform vec4 peak_b;             // B_cone per band
 out vec4 result;
 
-vec4 path_integral(vec4 c, float z0, float mu, float w, float len) {
-    vec4 kappa = c * (1.0 + w / mu);
-    vec4 head = exp(-c * z0 / mu);
-    vec4 r;
-    for (int i = 0; i < 4; ++i) {
-        float k = kappa[i];
-        if (abs(k) < 1e-7) r[i] = head[i] * len;
-        else if (len >= 1e29) r[i] = k > 0.0 ? head[i] / k : 0.0;
-        else r[i] = head[i] * (1.0 - exp(-k * len)) / k;
-    }
-    return r;
-}
-
 void main() {
     ivec2 texel = ivec2(gl_FragCoord.xy) - ivec2(tile % tiles.x, tile / tiles.x) * grid;
     vec3 p; vec3 t; float s;
@@ -38,7 +25,9 @@ void main() {
     for (int j = 0; j < beam_count; ++j) {
         vec4 b = texelFetch(beams, ivec2(j, 0), 0);
         vec4 e = texelFetch(beams, ivec2(j, 1), 0);
-        l1 += vsf(dot(b.xyz, v)) * e * path_integral(attenuation, z, b.w, v.z, len);
+        vec4 f = vec4(path_integral(attenuation.x, z, b.w, v.z, len), path_integral(attenuation.y, z, b.w, v.z, len),
+                      path_integral(attenuation.z, z, b.w, v.z, len), path_integral(attenuation.w, z, b.w, v.z, len));
+        l1 += vsf(dot(b.xyz, v)) * e * f;
     }
     result = peak_b * l1;
 }

@@ -11,14 +11,14 @@ use super::kept::Kept;
 use super::maps::{rgba, BeamUniforms, Layout, VsfUniforms};
 use super::model::{water_lights, Bathymetry, WaterLight};
 use super::tables::{
-    beam_texture, cap_radius, cell_vsf_table, floor_table, l1_table, vsf_table, PEAK_CONE, VSF_ENTRIES,
+    beam_texture, cap_radius, cell_vsf_table, floor_table, l1_table, sun_cell_table, vsf_table, PEAK_CONE, VSF_ENTRIES,
 };
 use crate::gl::objects::Sampling;
 use crate::gl::{Context, Geometry, GlError, Primitive, Texture2d, TextureFormat};
 use crate::kit::{band_groups, pack};
 use crate::optics::water::{Iop, WaterModel};
 use crate::scene::lighting::Lighting;
-use crate::scene::{Scene, Sky, Sun};
+use crate::scene::{Method, Scene, Sky, Sun};
 use crate::surface::SurfaceMesh;
 
 /// View directions per side of the grid over which the VSF map's cell integrals are tabulated.
@@ -46,7 +46,8 @@ pub(super) struct Model {
     pub(super) beams: Vec<WaterLight>,
     /// The sea floor.
     pub(super) bathy: Bathymetry,
-    /// The n_d directions ω_m of Eq. (1), about the sun's refracted beam.
+    /// The n_d directions ω_m of Eq. (1): the thesis's (θ, φ) grid, or (corrected) about the
+    /// sun's refracted beam.
     pub(super) dirs: Directions,
     /// Per direction m: ω_m (xyz) and the angular radius of the cap of its cell's solid angle
     /// (w, radians): `second.vert`'s `directions`.
@@ -78,7 +79,10 @@ impl Model {
         let beams = water_lights(scene, &lighting, n_path, p.sky_theta, p.sky_phi);
         let axis = beams.iter().find(|b| b.is_sun).map_or(Vec3::NEG_Z, |b| b.dir);
         let mid = scene.bands.centres[scene.bands.len() / 2];
-        let dirs = Directions::new(axis, &scene.water.model.iop(mid), p.n_theta, p.n_phi);
+        let dirs = match scene.method {
+            Method::Thesis => Directions::published(p.n_theta, p.n_phi),
+            Method::Corrected => Directions::new(axis, &scene.water.model.iop(mid), p.n_theta, p.n_phi),
+        };
         let directions = dirs
             .dirs
             .iter()
@@ -113,6 +117,22 @@ impl GroupWater {
     }
 }
 
+/// The VSF map's tables: none in the thesis method (`second.frag` evaluates β(α′) ΔΩ_m at
+/// each sample point); in the corrected method the cell integrals of β toward the eye
+/// (`tables::cell_vsf_table`) and of the sun's light with it (`tables::sun_cell_table`), both
+/// over a [`CELL_VSF_GRID`]² grid of directions to the eye.
+pub(super) enum VsfTables {
+    /// β at the directions themselves.
+    Published,
+    /// Cell integrals.
+    Cells {
+        /// ∫_cell β(ω·v) dω per band.
+        cell_vsf: Kept<(Directions, GroupWater), Texture2d>,
+        /// ∫_cell β(axis·ω) β(ω·v) dω and the mean ω.z, per band.
+        sun_cells: Kept<(Directions, GroupWater), Texture2d>,
+    },
+}
+
 /// What the luminance table is built from: directions, beams, water, group, plane depths
 /// (metres), columns, length scale (metres).
 type L1Inputs = (Directions, Vec<WaterLight>, GroupWater, usize, Vec<f32>, usize, f32);
@@ -123,9 +143,8 @@ pub(super) struct Group {
     pub(super) sky: Kept<(Sun, Sky, [f32; 4]), Texture2d>,
     /// β by angle (`tables::vsf_table`).
     pub(super) vsf: Kept<GroupWater, Texture2d>,
-    /// The VSF map's table: ∫_cell β per direction cell and view direction
-    /// (`tables::cell_vsf_table`, [`CELL_VSF_GRID`]²).
-    pub(super) cell_vsf: Kept<(Directions, GroupWater), Texture2d>,
+    /// The VSF map's tables ([`VsfTables`]).
+    pub(super) vsf_tables: VsfTables,
     /// The beams (`tables::beam_texture`), from the beams, the group and the band count.
     pub(super) beams: Kept<(Vec<WaterLight>, usize, usize), Texture2d>,
     /// The luminance table L1(z_k, ω_m, L) (`tables::l1_table`).
@@ -140,6 +159,9 @@ pub(super) struct Group {
     pub(super) sun_radiance: [f32; 4],
     /// Solar irradiance per band, W m⁻² nm⁻¹.
     pub(super) sun_irradiance: [f32; 4],
+    /// The sun's beam just below the surface: perpendicular irradiance per band
+    /// (W m⁻² nm⁻¹, 0 without a sun) and its cos θ′.
+    pub(super) sun_beam: ([f32; 4], f32),
     /// Floor albedo per band (0 without a floor).
     pub(super) albedo: [f32; 4],
     /// Beams in [`Group::beams`].
@@ -179,10 +201,25 @@ impl Group {
             vsf: Kept::reuse(old.map(|o| &o.vsf), water.clone(), |w| {
                 rgba(ctx, VSF_ENTRIES, 1, true, &vsf_table(&w.iops()))
             })?,
-            cell_vsf: Kept::reuse(old.map(|o| &o.cell_vsf), (dirs.clone(), water.clone()), |(d, w)| {
-                let table = cell_vsf_table(d, &w.iops(), CELL_VSF_GRID);
-                rgba(ctx, CELL_VSF_GRID, CELL_VSF_GRID * nd, true, &table)
-            })?,
+            vsf_tables: if dirs.published {
+                VsfTables::Published
+            } else {
+                let (old_cells, old_sun) = match old.map(|o| &o.vsf_tables) {
+                    Some(VsfTables::Cells { cell_vsf, sun_cells }) => (Some(cell_vsf), Some(sun_cells)),
+                    _ => (None, None),
+                };
+                let inputs = (dirs.clone(), water.clone());
+                VsfTables::Cells {
+                    cell_vsf: Kept::reuse(old_cells, inputs.clone(), |(d, w)| {
+                        let table = cell_vsf_table(d, &w.iops(), CELL_VSF_GRID);
+                        rgba(ctx, CELL_VSF_GRID, CELL_VSF_GRID * nd, true, &table)
+                    })?,
+                    sun_cells: Kept::reuse(old_sun, inputs, |(d, w)| {
+                        let table = sun_cell_table(d, &w.iops(), CELL_VSF_GRID);
+                        rgba(ctx, 2 * CELL_VSF_GRID, CELL_VSF_GRID * nd, true, &table)
+                    })?,
+                }
+            },
             beams: Kept::reuse(
                 old.map(|o| &o.beams),
                 (beams.clone(), g, scene.bands.len()),
@@ -197,6 +234,10 @@ impl Group {
             c: pack(&model.optics, g, |o| o.c),
             sun_radiance: pack(&model.optics, g, |o| o.sun_radiance),
             sun_irradiance: pack(&model.optics, g, |o| o.sun_irradiance),
+            sun_beam: beams.iter().find(|b| b.is_sun).map_or(([0.0; 4], 1.0), |b| {
+                let nb = b.e.len();
+                ([0, 1, 2, 3].map(|k| b.e[(g * 4 + k).min(nb - 1)]), b.mu)
+            }),
             albedo: match scene.bottom.material() {
                 Some((a, _)) => lambdas.map(|l| a.at(l)),
                 None => [0.0; 4],

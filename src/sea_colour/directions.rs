@@ -1,20 +1,32 @@
-//! The n_d = n_θ × n_φ sample directions of Eq. (1) and their weights.
+//! The n_d = n_θ × n_φ sample directions of Eq. (1) and their weights, in the two methods
+//! ([`crate::scene::Method`]).
 //!
 //! **The weight.** The in-scattering term of the radiative transfer equation is
 //! ∫_{4π} β(ω·ω_o) L(ω) dω, and in any spherical coordinates (θ, φ) about an axis,
 //! dω = sin θ dθ dφ — so a (θ, φ) grid is weighted by sin θ_m Δθ Δφ, θ being the grid's polar
 //! angle. The summary's sin α′ (α′ the scattering angle toward the eye) is the same weight
 //! exactly when the grid's polar axis is the reversed viewing direction, so that θ = α′; for a
-//! grid about any other axis sin α′ would be wrong. We use the cell's exact solid angle
-//! ΔΩ_m = (cos θ_i − cos θ_{i+1}) Δφ (the integral of sin θ dθ dφ over the cell).
+//! grid about any other axis (the paper's θ, φ are about the vertical) sin α′ would weight the
+//! directions by how far they scatter, not by their solid angle, and the sum would not be the
+//! integral. Both methods therefore weight by sin θ: the thesis method by the midpoint rule,
+//! sin θ_m Δθ Δφ; the corrected method by the cell's exact solid angle
+//! ΔΩ_m = (cos θ_i − cos θ_{i+1}) Δφ.
 //!
-//! **The grid.** Its polar axis is the sun's refracted beam (straight down without a sun):
-//! the first scattering of the beam, β(ω_sun·ω), is sharply forward peaked (Petzold: two thirds
-//! within 10°), and about this axis it depends on θ only, so each ring's share of it can be
-//! integrated exactly ([`Directions::sun_weight`]). The ring edges split the cumulative
-//! distribution C(θ) = ½ C_β(θ) + ½ C_iso(θ) in equal steps: half the rings resolve the forward
-//! peak, half cover the sphere evenly (C_β: the fraction of scattering within θ; C_iso: of solid
-//! angle).
+//! **The thesis method's grid** ([`Directions::published`]): the paper's (θ, φ), θ the polar
+//! angle from the zenith of the direction the light arrives from, in n_θ equal steps over
+//! [0, π] and φ in n_φ equal steps, each direction at its cell's centre. Eq. (1) then samples
+//! L1 and β at the n_d centres.
+//!
+//! **The corrected method's grid** ([`Directions::new`]). Its polar axis is the sun's refracted
+//! beam (straight down without a sun): the first scattering of the beam, β(ω_sun·ω), is sharply
+//! forward peaked (Petzold: two thirds within 10°), and about this axis it depends on θ only,
+//! so each ring's share of it can be integrated exactly ([`Directions::sun_weight`]). The ring
+//! edges split the cumulative distribution C(θ) = ½ C_β(θ) + ½ C_iso(θ) in equal steps: half
+//! the rings resolve the forward peak, half cover the sphere evenly (C_β: the fraction of
+//! scattering within θ; C_iso: of solid angle). The sun's light is integrated with the VSF
+//! toward the eye over each cell as one product ([`Directions::sun_quadrature`]): the two
+//! peaks, the sun's beam scattered once and β toward the eye, lie in different cells, and the
+//! product of their cell averages misses where in a wide cell the VSF puts its weight.
 use glam::Vec3;
 
 use crate::optics::water::Iop;
@@ -30,9 +42,20 @@ pub(super) struct Directions {
     pub(super) edges: Vec<f32>,
     /// Unit directions (of travel of the light L1 carries), ring-major: m = i·n_φ + j.
     pub(super) dirs: Vec<Vec3>,
-    /// Exact solid angle of each cell, sr.
+    /// The solid-angle weight of each cell, sr: exact (corrected), sin θ_m Δθ Δφ (published).
     pub(super) solid_angle: Vec<f32>,
+    /// The thesis's (θ, φ) grid about the vertical, sampled at the centres.
+    pub(super) published: bool,
     axis: Vec3,
+}
+
+/// A sub-cell of [`Directions::axis_samples`]: its centre and β(axis·ω) dω over it (m⁻¹).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct AxisSample {
+    /// Unit direction of travel.
+    pub(super) dir: Vec3,
+    /// β(axis·ω) dω, m⁻¹.
+    pub(super) weight: f32,
 }
 
 /// Cumulative fraction of scattering within θ of the forward direction, on a fine table.
@@ -137,7 +160,38 @@ impl Directions {
             edges,
             dirs,
             solid_angle,
+            published: false,
             axis,
+        }
+    }
+
+    /// The thesis method's grid: θ_i = (i + ½) π / n_θ from the zenith (the direction the
+    /// light comes from; ω_m is its direction of travel), φ_j = (j + ½) 2π / n_φ, weighted by
+    /// sin θ_i Δθ Δφ (the midpoint rule of dω = sin θ dθ dφ).
+    pub(super) fn published(n_theta: usize, n_phi: usize) -> Directions {
+        let (dth, dphi) = (
+            std::f32::consts::PI / n_theta as f32,
+            std::f32::consts::TAU / n_phi as f32,
+        );
+        let mut dirs = Vec::with_capacity(n_theta * n_phi);
+        let mut solid_angle = Vec::with_capacity(n_theta * n_phi);
+        for i in 0..n_theta {
+            let th = (i as f32 + 0.5) * dth;
+            for j in 0..n_phi {
+                let ph = (j as f32 + 0.5) * dphi;
+                let from = Vec3::new(th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos());
+                dirs.push(-from);
+                solid_angle.push(th.sin() * dth * dphi);
+            }
+        }
+        Directions {
+            n_theta,
+            n_phi,
+            edges: (0..=n_theta).map(|i| i as f32 * dth).collect(),
+            dirs,
+            solid_angle,
+            published: true,
+            axis: Vec3::Z,
         }
     }
 
@@ -206,6 +260,83 @@ impl Directions {
                         }
                     }
                     out[i * self.n_phi + j] += sum * d_omega;
+                }
+            }
+        }
+        out
+    }
+
+    /// The sun's light scattered toward the eye, cell by cell: for a beam along the grid's axis
+    /// and a direction v to the eye, per cell m
+    ///   W_m = ∫_cell β(axis·ω) β(ω·v) dω            (m⁻² sr⁻¹)
+    /// and the W-weighted mean of ω.z over the cell, w̄_m, where the path integral of the
+    /// beam's light toward the sample point (smooth in ω) is evaluated; the cone of half-angle
+    /// `cone` about v is left out (the peak pass integrates it). Sub-cells: `sub_theta` steps
+    /// in θ (logarithmic in the ring about the axis, where β(axis·ω) peaks) × `sub_phi` in φ,
+    /// `samples` the first factor on the sub-cells ([`Directions::axis_samples`]).
+    pub(super) fn sun_quadrature(&self, iop: &Iop, samples: &[AxisSample], v: Vec3, cone: f32) -> Vec<[f32; 2]> {
+        let cos_cone = cone.cos();
+        let per_cell = samples.len() / self.len();
+        samples
+            .chunks(per_cell)
+            .map(|cell| {
+                let (mut w, mut wz) = (0.0f64, 0.0f64);
+                for s in cell {
+                    let c = s.dir.dot(v);
+                    if c <= cos_cone {
+                        let x = (s.weight * iop.vsf(c)) as f64;
+                        w += x;
+                        wz += x * s.dir.z as f64;
+                    }
+                }
+                let mean = if w > 0.0 { (wz / w) as f32 } else { 0.0 };
+                [w as f32, mean]
+            })
+            .collect()
+    }
+
+    /// The sub-cells of [`Directions::sun_quadrature`], cell-major: each sub-cell's centre
+    /// direction and β(axis·ω) dω there (m⁻¹), scaled so that each cell's sub-cells sum to its
+    /// exact share of the beam's scattering ([`Directions::sun_weight`]).
+    pub(super) fn axis_samples(&self, iop: &Iop, sub_theta: usize, sub_phi: usize) -> Vec<AxisSample> {
+        let (u, w) = frame(self.axis);
+        let dphi = std::f32::consts::TAU / self.n_phi as f32;
+        let mut out = Vec::with_capacity(self.len() * sub_theta * sub_phi);
+        for i in 0..self.n_theta {
+            let (a, b) = (self.edges[i] as f64, self.edges[i + 1] as f64);
+            let edge = |k: usize| {
+                let f = k as f64 / sub_theta as f64;
+                if a < 1e-6 {
+                    if k == 0 {
+                        0.0
+                    } else {
+                        1e-4 * (b / 1e-4).powf(f)
+                    }
+                } else {
+                    a + (b - a) * f
+                }
+            };
+            for j in 0..self.n_phi {
+                let start = out.len();
+                for s in 0..sub_theta {
+                    let (t0, t1) = (edge(s), edge(s + 1));
+                    let tm = 0.5 * (t0 + t1);
+                    let d_omega = (t0.cos() - t1.cos()) * dphi as f64 / sub_phi as f64;
+                    let beta = iop.vsf(tm.cos() as f32) as f64 * d_omega;
+                    let (st, ct) = (tm.sin() as f32, tm.cos() as f32);
+                    for k in 0..sub_phi {
+                        let ph = (j as f32 + (k as f32 + 0.5) / sub_phi as f32) * dphi;
+                        let dir = self.axis * ct + (u * ph.cos() + w * ph.sin()) * st;
+                        out.push(AxisSample {
+                            dir,
+                            weight: beta as f32,
+                        });
+                    }
+                }
+                let sum: f32 = out[start..].iter().map(|s| s.weight).sum();
+                let exact = self.sun_weight(i * self.n_phi + j, iop);
+                if sum > 0.0 {
+                    out[start..].iter_mut().for_each(|s| s.weight *= exact / sum);
                 }
             }
         }

@@ -10,7 +10,8 @@
 //!
 //! **Reading S** ([`MapReading`]). The map holds S at every `map_stride`-th grid vertex, where
 //! the thesis computes the sample points; between them the image reads it bilinearly, as
-//! graphics hardware reads per-vertex values (the default), or by Catmull-Rom interpolation.
+//! graphics hardware reads per-vertex values (the thesis method), or by Catmull-Rom
+//! interpolation (the corrected method).
 //! The bilinear read is continuous but its slope jumps on every grid line of the map, and on a
 //! sea as smooth as figure 3(a) the jumps show as straight seams: streaks along the lines of
 //! constant x and rectangular blocks one map cell in size. Catmull-Rom passes through the same
@@ -21,18 +22,27 @@ use super::kept::Kept;
 use super::maps::{self, BeamUniforms};
 use crate::gl::{Clear, Context, FloatTarget, Geometry, GlError, Pass, PassDesc, Program, RenderState, Texture2d};
 use crate::kit::{Camera, SurfaceLight, SurfaceLightUniforms};
-use crate::scene::{BottomPattern, Scene};
+use crate::scene::{BottomPattern, Method, Scene};
 
 /// How the image reads the integrated scattering map between the grid vertices that hold it.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MapReading {
     /// Bilinear between the four vertices around the fragment: the thesis's per-vertex values
     /// as graphics hardware interpolates them; seams on every grid line of the map.
-    #[default]
     Bilinear,
     /// Catmull-Rom over the 4 × 4 vertices around the fragment: the same values at the
     /// vertices, the slope continuous across the grid lines (no seams).
     CatmullRom,
+}
+
+impl MapReading {
+    /// The method's reading: bilinear (thesis), Catmull-Rom (corrected).
+    pub fn of(method: Method) -> MapReading {
+        match method {
+            Method::Thesis => MapReading::Bilinear,
+            Method::Corrected => MapReading::CatmullRom,
+        }
+    }
 }
 
 crate::uniforms! {

@@ -69,7 +69,12 @@ impl Passes {
         let image = [scene.image.width, scene.image.height];
         Ok(Passes {
             single: SingleMaps::new(ctx, atlas, old.map(|o| &o.single))?,
-            second: ScatteringMaps::new(ctx, data.model.dirs.len(), atlas, old.map(|o| &o.second))?,
+            second: ScatteringMaps::new(
+                ctx,
+                (data.model.dirs.len(), data.model.dirs.published),
+                atlas,
+                old.map(|o| &o.second),
+            )?,
             peak: ForwardPeak::new(ctx, old.map(|o| &o.peak))?,
             attenuation: AttenuationMaps::new(ctx, atlas, old.map(|o| &o.attenuation))?,
             integrate: Integration::new(ctx, layout.grid, old.map(|o| &o.integrate))?,
@@ -87,8 +92,9 @@ pub struct SeaColour {
     /// CPU time the last [`SeaColour::new`] or [`Section::set_scene`] spent on the scene's
     /// data and tables, ms.
     pub(crate) precompute_ms: f64,
-    /// How the image reads the integrated scattering map between its vertices.
-    map_reading: MapReading,
+    /// How the image reads the integrated scattering map between its vertices, where
+    /// [`SeaColour::set_map_reading`] chose it (else the method's, [`MapReading::of`]).
+    map_reading: Option<MapReading>,
 }
 
 impl SeaColour {
@@ -103,8 +109,9 @@ impl SeaColour {
         check_scene(scene)?;
         let data = SceneData::build(ctx, scene, old.map(|o| &o.data))?;
         let precompute_ms = t0.elapsed().as_secs_f64() * 1e3;
-        let map_reading = old.map_or_else(MapReading::default, |o| o.map_reading);
-        let passes = Passes::new(ctx, scene, &data, map_reading, old.map(|o| &o.passes))?;
+        let map_reading = old.and_then(|o| o.map_reading);
+        let reading = map_reading.unwrap_or(MapReading::of(scene.method));
+        let passes = Passes::new(ctx, scene, &data, reading, old.map(|o| &o.passes))?;
         Ok(SeaColour {
             scene: scene.clone(),
             data,
@@ -115,19 +122,19 @@ impl SeaColour {
     }
 
     /// How the image reads the integrated scattering map between the grid vertices that hold
-    /// it: [`MapReading::Bilinear`] (the thesis's, the default) or [`MapReading::CatmullRom`]
-    /// (no seams on the map's grid lines). Compiles the image program for it; kept across
-    /// [`Section::set_scene`].
+    /// it: [`MapReading::Bilinear`] (the thesis method's) or [`MapReading::CatmullRom`] (the
+    /// corrected method's: no seams on the map's grid lines), over the scene's method.
+    /// Compiles the image program for it; kept across [`Section::set_scene`].
     pub fn set_map_reading(&mut self, ctx: &Context, reading: MapReading) -> Result<(), crate::Error> {
         let size = [self.scene.image.width, self.scene.image.height];
         self.passes.image = ImagePass::new(ctx, size, reading, Some(&self.passes.image))?;
-        self.map_reading = reading;
+        self.map_reading = Some(reading);
         Ok(())
     }
 
-    /// The map reading in use ([`SeaColour::set_map_reading`]).
+    /// The map reading in use: [`SeaColour::set_map_reading`]'s, else the scene's method's.
     pub fn map_reading(&self) -> MapReading {
-        self.map_reading
+        self.map_reading.unwrap_or(MapReading::of(self.scene.method))
     }
 
     /// The scene this pipeline renders.
@@ -172,9 +179,11 @@ impl SeaColour {
             timer.time(ctx, "scattering maps (Eq. 1 accumulation)", || {
                 p.second.run(ctx, d, g, samples)
             })?;
-            timer.time(ctx, "forward peak of the second scattering", || {
-                p.peak.run(ctx, double, d, g, samples)
-            })?;
+            if !d.model.dirs.published {
+                timer.time(ctx, "forward peak of the second scattering", || {
+                    p.peak.run(ctx, double, d, g, samples)
+                })?;
+            }
         }
         timer.time(ctx, "attenuation maps", || p.attenuation.run(ctx, d, g, samples))?;
         if let Some(dir) = dump {

@@ -74,12 +74,7 @@ pub(super) fn cell_vsf_table(dirs: &Directions, iops: &[Iop; 4], nv: usize) -> V
     let results: Vec<Vec<[f32; 4]>> = points
         .par_iter()
         .map(|&(i, j)| {
-            let f = |k: usize| -V_RADIUS + 2.0 * V_RADIUS * k as f32 / (nv - 1) as f32;
-            let mut xy = Vec2::new(f(i), f(j));
-            if xy.length() > 0.95 {
-                xy = xy.normalize() * 0.95;
-            }
-            let v = Vec3::new(xy.x, xy.y, (1.0 - xy.length_squared()).sqrt());
+            let v = view_direction(i, j, nv);
             let per_band: Vec<Vec<f32>> = iops
                 .iter()
                 .map(|iop| dirs.cell_quadrature(iop, v, 8, PEAK_CONE))
@@ -93,6 +88,57 @@ pub(super) fn cell_vsf_table(dirs: &Directions, iops: &[Iop; 4], nv: usize) -> V
         }
     }
     out
+}
+
+/// Sub-cells per cell of the sun's table (θ × φ, [`Directions::axis_samples`]).
+const SUN_SUB: [usize; 2] = [16, 8];
+
+/// The corrected method's table of the sun's light scattered toward the eye: for each cell m
+/// and direction to the eye v on the grid of [`cell_vsf_table`], per band (RGBA), columns
+/// 0..nv: W_m(v) = ∫_cell β(axis·ω) β(ω·v) dω (m⁻² sr⁻¹), columns nv..2nv: the W-weighted
+/// mean ω.z over the cell ([`Directions::sun_quadrature`]), leaving out the peak cone. Row
+/// m·nv + j, column i (+ nv). `second.frag` multiplies W by the sun's irradiance and the path
+/// integral at w̄, which varies slowly across a cell where both β factors do not.
+pub(super) fn sun_cell_table(dirs: &Directions, iops: &[Iop; 4], nv: usize) -> Vec<f32> {
+    let nd = dirs.len();
+    let width = 2 * nv;
+    let mut out = vec![0f32; nd * nv * width * 4];
+    let samples: Vec<_> = iops
+        .iter()
+        .map(|iop| dirs.axis_samples(iop, SUN_SUB[0], SUN_SUB[1]))
+        .collect();
+    let points: Vec<(usize, usize)> = (0..nv).flat_map(|j| (0..nv).map(move |i| (i, j))).collect();
+    let results: Vec<Vec<[[f32; 2]; 4]>> = points
+        .par_iter()
+        .map(|&(i, j)| {
+            let v = view_direction(i, j, nv);
+            let per_band: Vec<Vec<[f32; 2]>> = (0..4)
+                .map(|b| dirs.sun_quadrature(&iops[b], &samples[b], v, PEAK_CONE))
+                .collect();
+            (0..nd).map(|m| [0, 1, 2, 3].map(|b| per_band[b][m])).collect()
+        })
+        .collect();
+    for (p, &(i, j)) in points.iter().enumerate() {
+        for m in 0..nd {
+            for b in 0..4 {
+                let [w, mean] = results[p][m][b];
+                out[((m * nv + j) * width + i) * 4 + b] = w;
+                out[((m * nv + j) * width + nv + i) * 4 + b] = mean;
+            }
+        }
+    }
+    out
+}
+
+/// The direction to the eye at point (i, j) of the VSF tables' nv × nv grid over v.xy, clamped
+/// inside the refraction cone.
+fn view_direction(i: usize, j: usize, nv: usize) -> Vec3 {
+    let f = |k: usize| -V_RADIUS + 2.0 * V_RADIUS * k as f32 / (nv - 1) as f32;
+    let mut xy = Vec2::new(f(i), f(j));
+    if xy.length() > 0.95 {
+        xy = xy.normalize() * 0.95;
+    }
+    Vec3::new(xy.x, xy.y, (1.0 - xy.length_squared()).sqrt())
 }
 
 /// The beams as a 2-row texture: row 0 (direction of travel, μ), row 1 the irradiance of the
@@ -123,9 +169,11 @@ const TABLE_MAX: f32 = 1e30;
 
 /// The luminance table for four bands: row k·n_d + m, column i ↔ L = length_of(i/(N−1)):
 ///   Σ_j E_j W_jm ∫_0^L e^{−c (z_k + l ω_m.z)/μ_j} e^{−c l} dl
-/// divided by ΔΩ_m, with W_jm = ∫_cell β(ω_j·ω) dω — exactly, per ring, for the sun (the
-/// grid's axis), and the cap-averaged β times ΔΩ_m for the sky's beams. This is L1(z_k, ω_m),
-/// the radiance arriving from cell m averaged over the cell, for the luminance map of Eq. (1).
+/// divided by ΔΩ_m: L1(z_k, ω_m), the luminance map of Eq. (1).
+/// - The thesis method: W_jm = β(ω_j·ω_m) ΔΩ_m for every beam — L1 at the direction itself.
+/// - The corrected method: the radiance arriving from cell m averaged over the cell, with
+///   W_jm = ∫_cell β(ω_j·ω) dω: the cap-averaged β times ΔΩ_m for the sky's beams; the sun's
+///   beam (the grid's axis) is left out, `sun_cell_table` integrating it with the VSF.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn l1_table(
     dirs: &Directions,
@@ -137,21 +185,21 @@ pub(super) fn l1_table(
     scale: f32,
 ) -> Vec<f32> {
     let nd = dirs.len();
-    let sun_w: Vec<[f32; 4]> = (0..nd)
-        .map(|m| [0, 1, 2, 3].map(|b| dirs.sun_weight(m, &iops[b])))
-        .collect();
     // W_jm, the first scattering of beam j into cell m (independent of the plane).
     let weights: Vec<Vec<[f32; 4]>> = beams
         .iter()
         .map(|beam| {
             (0..nd)
                 .map(|m| {
-                    if beam.is_sun {
-                        sun_w[m]
+                    let alpha = beam.dir.dot(dirs.dirs[m]).clamp(-1.0, 1.0).acos();
+                    let omega = dirs.solid_angle[m];
+                    if dirs.published {
+                        [0, 1, 2, 3].map(|b| iops[b].vsf(alpha.cos()) * omega)
+                    } else if beam.is_sun {
+                        [0.0; 4]
                     } else {
-                        let alpha = beam.dir.dot(dirs.dirs[m]).clamp(-1.0, 1.0).acos();
-                        let r = cap_radius(dirs.solid_angle[m]).min(CAP_R_MAX);
-                        [0, 1, 2, 3].map(|b| cap_average(|c| iops[b].vsf(c), alpha, r) * dirs.solid_angle[m])
+                        let r = cap_radius(omega).min(CAP_R_MAX);
+                        [0, 1, 2, 3].map(|b| cap_average(|c| iops[b].vsf(c), alpha, r) * omega)
                     }
                 })
                 .collect()
