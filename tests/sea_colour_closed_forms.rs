@@ -6,7 +6,7 @@ mod common;
 use waterlight::gl::BackendChoice;
 use waterlight::optics::interface::fresnel_reflectance;
 use waterlight::optics::sky::sun_irradiance;
-use waterlight::scene::Scene;
+use waterlight::scene::{Method, Scene};
 use waterlight::sea_colour::{Scattering, SeaColour};
 
 /// `tests/scenes/sea_colour_flat.toml` with custom water (`water`: its a, b and phase lines),
@@ -54,17 +54,19 @@ fn single_scattering_matches_closed_form() {
     }
 }
 
-/// Second order for isotropic scattering in deep water under the sun, looking straight down:
+/// Second order for isotropic scattering in deep water under the sun, looking straight down
+/// (the corrected method):
 ///   L2 = T/n² ∫_0^∞ J2(z) e^{−c z} dz,  J2(z) = (b/4π)² E′ 2π ∫_{−1}^{1} F(z, w) dw
 /// with F the closed-form path integral (model::l1_path_integral), evaluated here by a fine
 /// independent quadrature.
 #[test]
 fn second_order_matches_quadrature_for_isotropic_scattering() {
-    let s = scene(
+    let mut s = scene(
         "a = 0.05\nb = 0.15\nphase = \"isotropic\"",
         35.0,
         "[sea_colour]\nplanes = 48\nspacing = 1.0\n",
     );
+    s.method = Method::Corrected;
     let got = render(&s, Scattering::Second);
     let n = 1.34f32;
     let th = 35f32.to_radians();

@@ -4,7 +4,7 @@
 mod common;
 
 use waterlight::gl::BackendChoice;
-use waterlight::scene::Scene;
+use waterlight::scene::{Method, Scene};
 use waterlight::sea_colour::{Scattering, SeaColour};
 
 /// The two headless backends render fig3c alike: relative RMSE under 1e-6.
@@ -27,40 +27,54 @@ fn egl_and_osmesa_agree_on_sea_colour() {
 }
 
 /// The figure presets against the CPU reference (GPU: scattering maps; reference: exact single
-/// scattering and brute-force second order, no planes or maps), at 40 × 30. Relative RMSE of
-/// the whole image under 1%, and of the light scattered in the water alone under 3% (fig3a)
-/// and 5% (fig3c).
+/// scattering and brute-force second order, no planes or maps), at 40 × 30: the relative RMSE
+/// of the whole image and of the light scattered in the water alone. The corrected method:
+/// under 1% and 3% (fig3a), 1% and 5% (fig3c); measured 0.09% and 0.46%, 0.43% and 1.29%. The
+/// thesis method at its own measured levels, each limit a tenth above: fig3a 1.65% and 9.1%,
+/// fig3c 0.47% and 2.6%.
 #[test]
 fn presets_match_the_reference() {
     use waterlight::kit::spectral_to_image;
     use waterlight::reference::sea_colour::{render as reference, ReferenceOptions};
-    for (name, image_limit, scattered_limit) in [("fig3a", 0.01, 0.03), ("fig3c", 0.01, 0.05)] {
+    for (name, limits) in [
+        (
+            "fig3a",
+            [(Method::Corrected, 0.01, 0.03), (Method::Thesis, 0.0182, 0.100)],
+        ),
+        (
+            "fig3c",
+            [(Method::Corrected, 0.01, 0.05), (Method::Thesis, 0.0052, 0.029)],
+        ),
+    ] {
         let mut s = Scene::load(name).unwrap();
         s.set_size(40, 30).unwrap();
-        let ctx = common::ctx_on(BackendChoice::Auto);
-        let p = SeaColour::new(&ctx, &s).unwrap();
-        let full = p.render(&ctx, Scattering::Double, None).unwrap();
-        let none = p.render(&ctx, Scattering::None, None).unwrap();
         let r = reference(&s, &ReferenceOptions::default()).unwrap();
         let (w, h) = (r.width, r.height);
         let reference_image = spectral_to_image(w, h, &s.bands, &r.total(true, true));
-        let gpu_scattered: Vec<f32> = full.spectral.iter().zip(&none.spectral).map(|(a, b)| a - b).collect();
         let ref_scattered: Vec<f32> = r.single.iter().zip(&r.double).map(|(a, b)| a + b).collect();
-        let test = format!("presets_match_the_reference/{name}");
-        let d = common::check_images(&format!("{test}_image"), &full.image, &reference_image, |d| {
-            d.relative_rmse < image_limit
-        });
-        let ds = common::check_images(
-            &format!("{test}_scattered_light"),
-            &spectral_to_image(w, h, &s.bands, &gpu_scattered),
-            &spectral_to_image(w, h, &s.bands, &ref_scattered),
-            |d| d.relative_rmse < scattered_limit,
-        );
-        eprintln!("{name}: image {d}; scattered light {ds}");
-        assert!(
-            ds.mean_b.iter().all(|&v| v > 0.0),
-            "{name}: the reference scatters light"
-        );
+        for (method, image_limit, scattered_limit) in limits {
+            s.method = method;
+            let ctx = common::ctx_on(BackendChoice::Auto);
+            let p = SeaColour::new(&ctx, &s).unwrap();
+            let full = p.render(&ctx, Scattering::Double, None).unwrap();
+            let none = p.render(&ctx, Scattering::None, None).unwrap();
+            let gpu_scattered: Vec<f32> = full.spectral.iter().zip(&none.spectral).map(|(a, b)| a - b).collect();
+            let test = format!("presets_match_the_reference/{name}_{method}");
+            let d = common::check_images(&format!("{test}_image"), &full.image, &reference_image, |d| {
+                d.relative_rmse < image_limit
+            });
+            let ds = common::check_images(
+                &format!("{test}_scattered_light"),
+                &spectral_to_image(w, h, &s.bands, &gpu_scattered),
+                &spectral_to_image(w, h, &s.bands, &ref_scattered),
+                |d| d.relative_rmse < scattered_limit,
+            );
+            eprintln!("{name} ({method}): image {d}; scattered light {ds}");
+            assert!(
+                ds.mean_b.iter().all(|&v| v > 0.0),
+                "{name}: the reference scatters light"
+            );
+        }
     }
 }
 

@@ -1,12 +1,12 @@
 //! §3 over the range of the water's a and b, the floor and the plane spacing (issue 24), tier:
-//! the GPU against the CPU reference. Every image finite, and the light scattered in the water
+//! the GPU in the corrected method against the CPU reference. Every image finite, and the light scattered in the water
 //! (single + second order) against the reference's, by its mean and its per-pixel relative
 //! RMSE, at 8 × 6 pixels.
 mod common;
 
 use waterlight::gl::BackendChoice;
 use waterlight::reference::sea_colour::{render as reference, ReferenceOptions};
-use waterlight::scene::Scene;
+use waterlight::scene::{Method, Scene};
 use waterlight::sea_colour::{Scattering, SeaColour};
 
 /// A preset's text with `edits` applied (a line as it is in the preset, its replacement), and
@@ -22,7 +22,9 @@ fn preset(name: &str, edits: &[(&str, &str)], flat: bool) -> Scene {
         let j = text[i + 1..].find("\n[").unwrap() + i + 1;
         text = format!("{}{}", &text[..i], &text[j..]).replacen("kind = \"fft\"", "kind = \"flat\"", 1);
     }
-    Scene::from_toml(&text, &format!("{name}-edited.toml")).unwrap()
+    let mut s = Scene::from_toml(&text, &format!("{name}-edited.toml")).unwrap();
+    s.method = Method::Corrected;
+    s
 }
 
 /// fig3a with custom water (a, b in m⁻¹; the Petzold phase function) and, if `flat`, a flat

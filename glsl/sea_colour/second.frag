@@ -21,7 +21,7 @@ uniform vec4 l1_size;
 #if CORRECTED
 uniform sampler2D cell_vsf;      // integral of beta over cell m, by v.xy: row m*nv + j, column i
 uniform vec2 cell_vsf_size;      // (nv, V_RADIUS)
-uniform sampler2D sun_cells;     // W_m(v) in columns i, the mean w.z over the cell in nv + i
+uniform sampler2D sun_cells;     // two nodes: W_m(v), mean w.z, W_m(v), mean w.z in blocks of nv columns
 uniform vec4 sun_beam;           // the sun's perpendicular irradiance below the surface, per band
 uniform float sun_mu;            // its cos theta'
 uniform vec4 attenuation;        // c per band
@@ -68,19 +68,21 @@ void main() {
     int m = row - plane * int(l1_size.w);
     float v_row = (float(m) * nv + f.y + 0.5) / (nv * l1_size.w);
     vec4 beta = texture(cell_vsf, vec2((f.x + 0.5) / nv, v_row));
-    // The sun's light over the cell: E W_m(v) times the path integral at the mean w.z, its
-    // path back along -w to the surface (going down) or the floor (coming up).
-    vec4 w_sun = texture(sun_cells, vec2((f.x + 0.5) / (2.0 * nv), v_row));
-    vec4 w_mean = texture(sun_cells, vec2((f.x + nv + 0.5) / (2.0 * nv), v_row));
+    // The sun's light over the cell: for each of its two nodes, E W times the path integral at
+    // the node's mean w.z, its path back along -w to the surface (going down) or the floor.
     float z = plane_depth(plane);
     vec4 sun = vec4(0.0);
-    for (int i = 0; i < 4; ++i) {
-        float w = w_mean[i];
-        float len;
-        if (w < 0.0) len = z / -w;
-        else if (flat_floor.x > 0.5) len = flat_floor.y >= 1e29 || w <= 1e-6 ? 1e30 : (flat_floor.y - z) / w;
-        else len = floor_distance(p.xy);
-        sun[i] = sun_beam[i] * w_sun[i] * path_integral(attenuation[i], z, sun_mu, w, len);
+    for (int node = 0; node < 2; ++node) {
+        vec4 w_sun = texture(sun_cells, vec2((f.x + float(2 * node) * nv + 0.5) / (4.0 * nv), v_row));
+        vec4 w_mean = texture(sun_cells, vec2((f.x + float(2 * node + 1) * nv + 0.5) / (4.0 * nv), v_row));
+        for (int i = 0; i < 4; ++i) {
+            float w = w_mean[i];
+            float len;
+            if (w < 0.0) len = z / -w;
+            else if (flat_floor.x > 0.5) len = flat_floor.y >= 1e29 || w <= 1e-6 ? 1e30 : (flat_floor.y - z) / w;
+            else len = floor_distance(p.xy);
+            sun[i] += sun_beam[i] * w_sun[i] * path_integral(attenuation[i], z, sun_mu, w, len);
+        }
     }
     vec4 product = lum * beta + sun;
     if (mode == 1) lum += sun / max(beta, vec4(1e-30));

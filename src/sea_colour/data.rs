@@ -11,7 +11,8 @@ use super::kept::Kept;
 use super::maps::{rgba, BeamUniforms, Layout, VsfUniforms};
 use super::model::{water_lights, Bathymetry, WaterLight};
 use super::tables::{
-    beam_texture, cap_radius, cell_vsf_table, floor_table, l1_table, sun_cell_table, vsf_table, PEAK_CONE, VSF_ENTRIES,
+    beam_texture, cap_radius, cell_vsf_table, floor_table, l1_table, sun_cell_table, vsf_table, PEAK_CONE, SUN_BLOCKS,
+    VSF_ENTRIES,
 };
 use crate::gl::objects::Sampling;
 use crate::gl::{Context, Geometry, GlError, Primitive, Texture2d, TextureFormat};
@@ -128,7 +129,7 @@ pub(super) enum VsfTables {
     Cells {
         /// ∫_cell β(ω·v) dω per band.
         cell_vsf: Kept<(Directions, GroupWater), Texture2d>,
-        /// ∫_cell β(axis·ω) β(ω·v) dω and the mean ω.z, per band.
+        /// ∫_cell β(axis·ω) β(ω·v) dω and the mean ω.z of its two nodes, per band.
         sun_cells: Kept<(Directions, GroupWater), Texture2d>,
     },
 }
@@ -216,7 +217,7 @@ impl Group {
                     })?,
                     sun_cells: Kept::reuse(old_sun, inputs, |(d, w)| {
                         let table = sun_cell_table(d, &w.iops(), CELL_VSF_GRID);
-                        rgba(ctx, 2 * CELL_VSF_GRID, CELL_VSF_GRID * nd, true, &table)
+                        rgba(ctx, SUN_BLOCKS * CELL_VSF_GRID, CELL_VSF_GRID * nd, true, &table)
                     })?,
                 }
             },

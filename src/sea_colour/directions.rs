@@ -58,6 +58,35 @@ pub(super) struct AxisSample {
     pub(super) weight: f32,
 }
 
+/// β by angle on a fine table over u = sin(θ/2) (θ steps of 0.03° at the forward peak),
+/// linear between entries: the fast β of the tables' quadratures.
+pub(super) struct VsfLookup {
+    table: Vec<f32>,
+}
+
+impl VsfLookup {
+    const ENTRIES: usize = 4096;
+
+    pub(super) fn new(iop: &Iop) -> VsfLookup {
+        let n = Self::ENTRIES;
+        let table = (0..n)
+            .map(|i| {
+                let u = i as f32 / (n - 1) as f32;
+                iop.vsf(1.0 - 2.0 * u * u)
+            })
+            .collect();
+        VsfLookup { table }
+    }
+
+    /// β at the angle of cosine `cos`, m⁻¹ sr⁻¹.
+    pub(super) fn at(&self, cos: f32) -> f32 {
+        let x = (0.5 - 0.5 * cos).clamp(0.0, 1.0).sqrt() * (Self::ENTRIES - 1) as f32;
+        let i = (x as usize).min(Self::ENTRIES - 2);
+        let w = x - i as f32;
+        self.table[i] + w * (self.table[i + 1] - self.table[i])
+    }
+}
+
 /// Cumulative fraction of scattering within θ of the forward direction, on a fine table.
 pub(super) struct Cdf {
     theta: Vec<f64>,
@@ -269,28 +298,39 @@ impl Directions {
     /// The sun's light scattered toward the eye, cell by cell: for a beam along the grid's axis
     /// and a direction v to the eye, per cell m
     ///   W_m = ∫_cell β(axis·ω) β(ω·v) dω            (m⁻² sr⁻¹)
-    /// and the W-weighted mean of ω.z over the cell, w̄_m, where the path integral of the
-    /// beam's light toward the sample point (smooth in ω) is evaluated; the cone of half-angle
-    /// `cone` about v is left out (the peak pass integrates it). Sub-cells: `sub_theta` steps
-    /// in θ (logarithmic in the ring about the axis, where β(axis·ω) peaks) × `sub_phi` in φ,
-    /// `samples` the first factor on the sub-cells ([`Directions::axis_samples`]).
-    pub(super) fn sun_quadrature(&self, iop: &Iop, samples: &[AxisSample], v: Vec3, cone: f32) -> Vec<[f32; 2]> {
+    /// as two nodes, the cell's directions split at the W-weighted median of ω.z: each half's
+    /// W and its W-weighted mean ω.z, where the path integral of the beam's light toward the
+    /// sample point is evaluated (smooth in ω.z, but curved over a wide cell: one node at the
+    /// mean leaves 1–3%). The cone of half-angle `cone` about v is left out (the peak pass
+    /// integrates it). `samples` holds the first factor on the sub-cells
+    /// ([`Directions::axis_samples`]). Per cell: [W_1, w̄_1, W_2, w̄_2].
+    pub(super) fn sun_quadrature(&self, vsf: &VsfLookup, samples: &[AxisSample], v: Vec3, cone: f32) -> Vec<[f32; 4]> {
         let cos_cone = cone.cos();
         let per_cell = samples.len() / self.len();
+        let mut kept: Vec<(f32, f64)> = Vec::with_capacity(per_cell);
         samples
             .chunks(per_cell)
             .map(|cell| {
-                let (mut w, mut wz) = (0.0f64, 0.0f64);
-                for s in cell {
+                kept.clear();
+                kept.extend(cell.iter().filter_map(|s| {
                     let c = s.dir.dot(v);
-                    if c <= cos_cone {
-                        let x = (s.weight * iop.vsf(c)) as f64;
-                        w += x;
-                        wz += x * s.dir.z as f64;
-                    }
+                    (c <= cos_cone).then(|| (s.dir.z, (s.weight * vsf.at(c)) as f64))
+                }));
+                kept.sort_by(|a, b| a.0.total_cmp(&b.0));
+                let total: f64 = kept.iter().map(|k| k.1).sum();
+                let mut nodes = [(0.0f64, 0.0f64); 2];
+                let mut below = 0.0;
+                for &(w, x) in &kept {
+                    // The share of x below the median goes to node 0, the rest to node 1.
+                    let lo = (0.5 * total - below).clamp(0.0, x);
+                    below += x;
+                    nodes[0].0 += lo;
+                    nodes[0].1 += lo * w as f64;
+                    nodes[1].0 += x - lo;
+                    nodes[1].1 += (x - lo) * w as f64;
                 }
-                let mean = if w > 0.0 { (wz / w) as f32 } else { 0.0 };
-                [w as f32, mean]
+                let mean = |(w, wz): (f64, f64)| if w > 0.0 { (wz / w) as f32 } else { 0.0 };
+                [nodes[0].0 as f32, mean(nodes[0]), nodes[1].0 as f32, mean(nodes[1])]
             })
             .collect()
     }

@@ -12,8 +12,9 @@
 //!   left out: the sum is all of Eq. (1).
 //! - **corrected** (`CORRECTED 1`): B_m = ∫_cell m β(ω · v) dω from a table over v, times the
 //!   sky's L1 averaged over the cell; and the sun's light as one product over the cell,
-//!   E_sun W_m(v) F(z_k, w̄_m(v), L) with W_m = ∫_cell β(axis·ω) β(ω·v) dω and F the path
-//!   integral of `model::l1_path_integral` at the W-weighted mean ω.z (`tables::sun_cell_table`);
+//!   E_sun Σ_n W_mn(v) F(z_k, w̄_mn(v), L) with W_m = ∫_cell β(axis·ω) β(ω·v) dω split into two
+//!   nodes n by ω.z and F the path integral of `model::l1_path_integral` at each node's mean
+//!   ω.z (`tables::sun_cell_table`);
 //!   both leave out the forward peak about v, which `peak.rs` integrates.
 use super::data::{Group, SceneData, VsfTables, CELL_VSF_GRID};
 use super::kept::Kept;
@@ -75,7 +76,8 @@ crate::uniforms! {
         pub(super) cell_vsf: &'a Texture2d,
         /// (nv, the view grid's half extent in v.xy).
         pub(super) cell_vsf_size: [f32; 2],
-        /// W_m(v) (columns 0..nv, m⁻² sr⁻¹) and w̄_m(v) (columns nv..2nv): row m·nv + j.
+        /// The two nodes' W_m(v) (m⁻² sr⁻¹) and w̄_m(v), in blocks of nv columns W_1, w̄_1,
+        /// W_2, w̄_2: row m·nv + j.
         pub(super) sun_cells: &'a Texture2d,
         /// The sun's beam below the surface: perpendicular irradiance per band, W m⁻² nm⁻¹.
         pub(super) sun_beam: [f32; 4],

@@ -5,7 +5,7 @@
 use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 
-use super::directions::Directions;
+use super::directions::{Directions, VsfLookup};
 use super::model::{l1_path_integral, Bathymetry, WaterLight};
 use crate::optics::water::Iop;
 
@@ -90,30 +90,34 @@ pub(super) fn cell_vsf_table(dirs: &Directions, iops: &[Iop; 4], nv: usize) -> V
     out
 }
 
+/// Blocks of columns of the sun's table: W and w̄ of its two nodes.
+pub(super) const SUN_BLOCKS: usize = 4;
+
 /// Sub-cells per cell of the sun's table (θ × φ, [`Directions::axis_samples`]).
 const SUN_SUB: [usize; 2] = [16, 8];
 
 /// The corrected method's table of the sun's light scattered toward the eye: for each cell m
-/// and direction to the eye v on the grid of [`cell_vsf_table`], per band (RGBA), columns
-/// 0..nv: W_m(v) = ∫_cell β(axis·ω) β(ω·v) dω (m⁻² sr⁻¹), columns nv..2nv: the W-weighted
-/// mean ω.z over the cell ([`Directions::sun_quadrature`]), leaving out the peak cone. Row
-/// m·nv + j, column i (+ nv). `second.frag` multiplies W by the sun's irradiance and the path
-/// integral at w̄, which varies slowly across a cell where both β factors do not.
+/// and direction to the eye v on the grid of [`cell_vsf_table`], per band (RGBA), the two nodes
+/// of [`Directions::sun_quadrature`] in four blocks of nv columns: W_1, w̄_1, W_2, w̄_2 (W in
+/// m⁻² sr⁻¹: ∫ β(axis·ω) β(ω·v) dω over the node's half of the cell; w̄ its mean ω.z), leaving
+/// out the peak cone. Row m·nv + j, column b·nv + i for block b. `second.frag` multiplies each
+/// W by the sun's irradiance and the path integral at its w̄.
 pub(super) fn sun_cell_table(dirs: &Directions, iops: &[Iop; 4], nv: usize) -> Vec<f32> {
     let nd = dirs.len();
-    let width = 2 * nv;
+    let width = SUN_BLOCKS * nv;
     let mut out = vec![0f32; nd * nv * width * 4];
     let samples: Vec<_> = iops
         .iter()
         .map(|iop| dirs.axis_samples(iop, SUN_SUB[0], SUN_SUB[1]))
         .collect();
+    let lookups: Vec<VsfLookup> = iops.iter().map(VsfLookup::new).collect();
     let points: Vec<(usize, usize)> = (0..nv).flat_map(|j| (0..nv).map(move |i| (i, j))).collect();
-    let results: Vec<Vec<[[f32; 2]; 4]>> = points
+    let results: Vec<Vec<[[f32; 4]; 4]>> = points
         .par_iter()
         .map(|&(i, j)| {
             let v = view_direction(i, j, nv);
-            let per_band: Vec<Vec<[f32; 2]>> = (0..4)
-                .map(|b| dirs.sun_quadrature(&iops[b], &samples[b], v, PEAK_CONE))
+            let per_band: Vec<Vec<[f32; 4]>> = (0..4)
+                .map(|b| dirs.sun_quadrature(&lookups[b], &samples[b], v, PEAK_CONE))
                 .collect();
             (0..nd).map(|m| [0, 1, 2, 3].map(|b| per_band[b][m])).collect()
         })
@@ -121,9 +125,9 @@ pub(super) fn sun_cell_table(dirs: &Directions, iops: &[Iop; 4], nv: usize) -> V
     for (p, &(i, j)) in points.iter().enumerate() {
         for m in 0..nd {
             for b in 0..4 {
-                let [w, mean] = results[p][m][b];
-                out[((m * nv + j) * width + i) * 4 + b] = w;
-                out[((m * nv + j) * width + nv + i) * 4 + b] = mean;
+                for (block, &x) in results[p][m][b].iter().enumerate() {
+                    out[((m * nv + j) * width + block * nv + i) * 4 + b] = x;
+                }
             }
         }
     }
