@@ -16,17 +16,17 @@
 //! |---|---|---|
 //! | HG g −0.3 | 0.86% | 1.08% |
 //! | HG g 0.5 | 0.48% | 0.77% |
-//! | HG g 0.8 | 0.43% | 0.61% |
-//! | HG g 0.95 | 0.53% | 0.56% |
-//! | Fournier–Forand | 0.30% | 0.46% |
-//! | Petzold clear | 0.23% | 0.44% |
-//! | Petzold coastal | 0.18% | 0.54% |
-//! | Petzold harbour | 0.24% | 0.50% |
-//! | molecular | 0.67% | 0.93% |
+//! | HG g 0.8 | 0.44% | 0.61% |
+//! | HG g 0.95 | 0.54% | 0.56% |
+//! | Fournier–Forand | 0.34% | 0.46% |
+//! | Petzold clear | 0.23% | 0.48% |
+//! | Petzold coastal | 0.18% | 0.51% |
+//! | Petzold harbour | 0.26% | 0.50% |
+//! | molecular | 0.66% | 0.93% |
 //! | isotropic (= HG g 0) | 0.87% | 1.12% |
 //!
-//! The largest are the sun at 60° over the waves, where the slab of each plane and the
-//! per-vertex maps add theirs to the directions'.
+//! The largest are mostly the sun at 60° over the waves, where the slab of each plane and the
+//! per-vertex maps add theirs to the directions'. The whole test: about 70 s on this machine.
 //!
 //! The thesis method (Eq. (1) as published: β and L1 at the centres of a (θ, φ) grid about the
 //! vertical) is pinned on the case, HG g 0.8 with the sun at 30° over the flat sea: at

@@ -2,11 +2,11 @@
 // Eq. (1), one direction m per instance, added into the accumulation target by blending:
 //   luminance map  L1(z_k, w_m) from the precomputed table, by path length back to the surface
 //                  or |P_k Q_P|: the radiance arriving along w_m (CORRECTED 0, the thesis), or
-//                  the sky's averaged over cell m (CORRECTED 1)
+//                  the sky's averaged over cell m (CORRECTED 1; the sun's is in peak.frag)
 //   VSF map        CORRECTED 0: beta(alpha'(w_m)) dOmega_m at this sample point's direction to
 //                  the eye v = -t, dOmega_m = sin(theta_m) dtheta dphi;
-//                  CORRECTED 1: beta integrated over cell m (precomputed table over v), and
-//                  the sun's light integrated with it over the cell: E_sun W_m(v) F(w_m(v))
+//                  CORRECTED 1: beta integrated over cell m (precomputed table over v); the
+//                  sun's light is integrated with it over the cells in a table (peak.frag)
 //   output         their product (mode 0), or either map alone for --dump-maps (1, 2)
 flat in int tile;
 flat in int plane;
@@ -21,10 +21,6 @@ uniform vec4 l1_size;
 #if CORRECTED
 uniform sampler2D cell_vsf;      // integral of beta over cell m, by v.xy: row m*nv + j, column i
 uniform vec2 cell_vsf_size;      // (nv, V_RADIUS)
-uniform sampler2D sun_cells;     // two nodes: W_m(v), mean w.z, W_m(v), mean w.z in blocks of nv columns
-uniform vec4 sun_beam;           // the sun's perpendicular irradiance below the surface, per band
-uniform float sun_mu;            // its cos theta'
-uniform vec4 attenuation;        // c per band
 #endif
 uniform sampler2D floor_table;   // |P_k Q_P| on a grid over each plane: row k*n_d + m, column gy*G + gx
 uniform vec4 floor_grid;         // (G, min x, min y, 0)
@@ -66,26 +62,8 @@ void main() {
     float nv = cell_vsf_size.x;
     vec2 f = clamp((-t.xy + cell_vsf_size.y) / (2.0 * cell_vsf_size.y) * (nv - 1.0), vec2(0.0), vec2(nv - 1.0));
     int m = row - plane * int(l1_size.w);
-    float v_row = (float(m) * nv + f.y + 0.5) / (nv * l1_size.w);
-    vec4 beta = texture(cell_vsf, vec2((f.x + 0.5) / nv, v_row));
-    // The sun's light over the cell: for each of its two nodes, E W times the path integral at
-    // the node's mean w.z, its path back along -w to the surface (going down) or the floor.
-    float z = plane_depth(plane);
-    vec4 sun = vec4(0.0);
-    for (int node = 0; node < 2; ++node) {
-        vec4 w_sun = texture(sun_cells, vec2((f.x + float(2 * node) * nv + 0.5) / (4.0 * nv), v_row));
-        vec4 w_mean = texture(sun_cells, vec2((f.x + float(2 * node + 1) * nv + 0.5) / (4.0 * nv), v_row));
-        for (int i = 0; i < 4; ++i) {
-            float w = w_mean[i];
-            float len;
-            if (w < 0.0) len = z / -w;
-            else if (flat_floor.x > 0.5) len = flat_floor.y >= 1e29 || w <= 1e-6 ? 1e30 : (flat_floor.y - z) / w;
-            else len = floor_distance(p.xy);
-            sun[i] += sun_beam[i] * w_sun[i] * path_integral(attenuation[i], z, sun_mu, w, len);
-        }
-    }
-    vec4 product = lum * beta + sun;
-    if (mode == 1) lum += sun / max(beta, vec4(1e-30));
+    vec4 beta = texture(cell_vsf, vec2((f.x + 0.5) / nv, (float(m) * nv + f.y + 0.5) / (nv * l1_size.w)));
+    vec4 product = lum * beta;
 #else
     // The VSF map: beta at the angle between w_m and the way to the eye, times dOmega_m.
     vec4 beta = vsf(dot(dir.xyz, -t)) * (2.0 * PI * (1.0 - cos(dir.w)));

@@ -11,7 +11,7 @@ use super::kept::Kept;
 use super::maps::{rgba, BeamUniforms, Layout, VsfUniforms};
 use super::model::{water_lights, Bathymetry, WaterLight};
 use super::tables::{
-    beam_texture, cap_radius, cell_vsf_table, floor_table, l1_table, sun_cell_table, vsf_table, PEAK_CONE, SUN_BLOCKS,
+    beam_texture, cap_radius, cell_vsf_table, floor_table, l1_table, sun_plane_table, vsf_table, PEAK_CONE, SUN_FLOOR_LEVELS,
     VSF_ENTRIES,
 };
 use crate::gl::objects::Sampling;
@@ -120,8 +120,9 @@ impl GroupWater {
 
 /// The VSF map's tables: none in the thesis method (`second.frag` evaluates β(α′) ΔΩ_m at
 /// each sample point); in the corrected method the cell integrals of β toward the eye
-/// (`tables::cell_vsf_table`) and of the sun's light with it (`tables::sun_cell_table`), both
-/// over a [`CELL_VSF_GRID`]² grid of directions to the eye.
+/// (`tables::cell_vsf_table`) and the sun's light scattered twice, integrated over the cells
+/// with β and summed (`tables::sun_plane_table`), both over a [`CELL_VSF_GRID`]² grid of
+/// directions to the eye.
 pub(super) enum VsfTables {
     /// β at the directions themselves.
     Published,
@@ -129,10 +130,16 @@ pub(super) enum VsfTables {
     Cells {
         /// ∫_cell β(ω·v) dω per band.
         cell_vsf: Kept<(Directions, GroupWater), Texture2d>,
-        /// ∫_cell β(axis·ω) β(ω·v) dω and the mean ω.z of its two nodes, per band.
-        sun_cells: Kept<(Directions, GroupWater), Texture2d>,
+        /// J2_sun(z_k, v, h) per band.
+        sun_plane: Kept<SunInputs, Texture2d>,
+        /// Floor heights of `sun_plane` (1: no floor).
+        sun_levels: usize,
     },
 }
+
+/// What the sun's table is built from: directions, water, plane depths (metres), the sun's
+/// beam (irradiance per band, μ), floor heights, length scale (metres).
+pub(super) type SunInputs = (Directions, GroupWater, Vec<f32>, ([f32; 4], f32), usize, f32);
 
 /// What the luminance table is built from: directions, beams, water, group, plane depths
 /// (metres), columns, length scale (metres).
@@ -160,9 +167,6 @@ pub(super) struct Group {
     pub(super) sun_radiance: [f32; 4],
     /// Solar irradiance per band, W m⁻² nm⁻¹.
     pub(super) sun_irradiance: [f32; 4],
-    /// The sun's beam just below the surface: perpendicular irradiance per band
-    /// (W m⁻² nm⁻¹, 0 without a sun) and its cos θ′.
-    pub(super) sun_beam: ([f32; 4], f32),
     /// Floor albedo per band (0 without a floor).
     pub(super) albedo: [f32; 4],
     /// Beams in [`Group::beams`].
@@ -184,6 +188,10 @@ impl Group {
         };
         let nd = model.dirs.len();
         let (dirs, beams) = (&model.dirs, &model.beams);
+        let sun_beam = beams.iter().find(|b| b.is_sun).map_or(([0.0; 4], 1.0), |b| {
+            let nb = b.e.len();
+            ([0, 1, 2, 3].map(|k| b.e[(g * 4 + k).min(nb - 1)]), b.mu)
+        });
         let l1_inputs = (
             dirs.clone(),
             beams.clone(),
@@ -206,19 +214,32 @@ impl Group {
                 VsfTables::Published
             } else {
                 let (old_cells, old_sun) = match old.map(|o| &o.vsf_tables) {
-                    Some(VsfTables::Cells { cell_vsf, sun_cells }) => (Some(cell_vsf), Some(sun_cells)),
+                    Some(VsfTables::Cells { cell_vsf, sun_plane, .. }) => (Some(cell_vsf), Some(sun_plane)),
                     _ => (None, None),
                 };
-                let inputs = (dirs.clone(), water.clone());
+                let levels = match model.bathy {
+                    Bathymetry::Infinite => 1,
+                    _ => SUN_FLOOR_LEVELS,
+                };
+                let sun_inputs = (
+                    dirs.clone(),
+                    water.clone(),
+                    model.layout.depths(),
+                    sun_beam,
+                    levels,
+                    model.l1_scale,
+                );
                 VsfTables::Cells {
-                    cell_vsf: Kept::reuse(old_cells, inputs.clone(), |(d, w)| {
+                    cell_vsf: Kept::reuse(old_cells, (dirs.clone(), water.clone()), |(d, w)| {
                         let table = cell_vsf_table(d, &w.iops(), CELL_VSF_GRID);
                         rgba(ctx, CELL_VSF_GRID, CELL_VSF_GRID * nd, true, &table)
                     })?,
-                    sun_cells: Kept::reuse(old_sun, inputs, |(d, w)| {
-                        let table = sun_cell_table(d, &w.iops(), CELL_VSF_GRID);
-                        rgba(ctx, SUN_BLOCKS * CELL_VSF_GRID, CELL_VSF_GRID * nd, true, &table)
+                    sun_plane: Kept::reuse(old_sun, sun_inputs, |(d, w, depths, sun, levels, scale)| {
+                        let nv = CELL_VSF_GRID;
+                        let table = sun_plane_table(d, &w.iops(), nv, depths, *sun, *levels, *scale);
+                        rgba(ctx, levels * nv, depths.len() * nv, true, &table)
                     })?,
+                    sun_levels: levels,
                 }
             },
             beams: Kept::reuse(
@@ -235,10 +256,6 @@ impl Group {
             c: pack(&model.optics, g, |o| o.c),
             sun_radiance: pack(&model.optics, g, |o| o.sun_radiance),
             sun_irradiance: pack(&model.optics, g, |o| o.sun_irradiance),
-            sun_beam: beams.iter().find(|b| b.is_sun).map_or(([0.0; 4], 1.0), |b| {
-                let nb = b.e.len();
-                ([0, 1, 2, 3].map(|k| b.e[(g * 4 + k).min(nb - 1)]), b.mu)
-            }),
             albedo: match scene.bottom.material() {
                 Some((a, _)) => lambdas.map(|l| a.at(l)),
                 None => [0.0; 4],
@@ -351,7 +368,7 @@ impl SceneData {
 fn check_texture_sizes(ctx: &Context, scene: &Scene, nd: usize) -> Result<(), crate::Error> {
     let p = &scene.sea_colour;
     let max_tex = ctx.info().max_texture_size as usize;
-    if p.planes * nd > max_tex || p.table_grid * p.table_grid > max_tex {
+    if p.planes * nd.max(CELL_VSF_GRID) > max_tex || p.table_grid * p.table_grid > max_tex {
         return Err(crate::Error::Unsupported(format!(
             "scene `{}`: sea_colour.planes × n_theta × n_phi = {} and table_grid² = {} must each be ≤ {max_tex} (GL_MAX_TEXTURE_SIZE)",
             scene.name,

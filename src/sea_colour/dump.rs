@@ -2,7 +2,8 @@
 //! as R, G, B). Before the attenuation multiply: `attenuation.exr`, `single_accumulated.exr`,
 //! `scattering_accumulated.exr`, and for every sample plane k `plane_k_luminance.exr` and
 //! `plane_k_vsf.exr` (atlases with one tile per direction m, in the order of
-//! `Directions::dirs`); after it, `single.exr` and `scattering.exr`.
+//! `Directions::dirs`; in the corrected method the luminance maps hold the sky's light only,
+//! the sun's being integrated with β in the peak pass's table); after it, `single.exr` and `scattering.exr`.
 use std::path::Path;
 
 use super::data::{Group, SceneData};

@@ -15,8 +15,8 @@
 //!   L2(z_k) ≈ G(z_k) Σ_{m=1}^{n_d} β(α′(ω_m)) L1(z_k, ω_m) ΔΩ_m,   G(z_k) = e^{−c z_k sec θ_ji}
 //!
 //! β the volume scattering function (m⁻¹ sr⁻¹), α′ the angle between ω_m and the way to the
-//! eye, L1 the single-scattered radiance arriving from direction cell m (W m⁻² sr⁻¹ nm⁻¹), ΔΩ_m
-//! the cell's solid angle (sr: the sin θ Δθ Δφ weight, derived in `directions.rs`), c the beam
+//! eye, L1 the single-scattered radiance arriving from direction m (W m⁻² sr⁻¹ nm⁻¹), ΔΩ_m
+//! its solid angle (sr: the sin θ Δθ Δφ weight, derived in `directions.rs`), c the beam
 //! attenuation (m⁻¹), θ_ji the refracted ray's angle from the vertical. The scene model (beams
 //! in the water, bathymetry, closed forms, shared with the CPU reference) is [`model`]; the
 //! precomputed tables are `tables.rs`.
@@ -26,11 +26,24 @@
 //! beams; `table_grid` (the distance table's points per side); `table_lengths` (the luminance
 //! table's path lengths); `map_stride` (map texels every that many surface grid vertices).
 //!
+//! **The two methods** ([`crate::scene::Method`], the scene's `method`):
+//! - `thesis` (the default): Eq. (1) as published — the paper's (θ, φ) grid about the vertical,
+//!   β(α′) and L1 taken at the n_d cell centres, weighted sin θ_m Δθ Δφ (`directions.rs` says
+//!   why sin θ and not the summary's sin α′), summed (ONE, ONE) and multiplied by the
+//!   attenuation map; the integrated map read bilinearly between its vertices.
+//! - `corrected`: the same passes, Eq. (1) integrated better — the grid about the sun's refracted
+//!   beam with rings that split the phase function's distribution; L1 and β integrated over each
+//!   cell, the sun's light and β toward the eye as one product over the cell (the two forward
+//!   peaks lie in different cells); the peak of β about the way to the eye analytically; the map
+//!   read by Catmull-Rom (no seams). Its second order is within 1.2% of the reference for every
+//!   phase function of the scene format (`tests/sea_colour_second_order.rs`).
+//!
 //! **The passes** (per group of four bands; one file each, shaders in `glsl/sea_colour/`):
 //! 1. `samples.rs` — the sample points (CPU): every map texel's refracted viewing ray.
 //! 2. `single.rs` — the single-scattering maps J1 of every plane.
 //! 3. `second.rs` — Eq. (1): luminance map × VSF map per direction, accumulated (ONE, ONE);
-//!    `peak.rs` adds the forward peak of β around the way to the eye.
+//!    in the corrected method `peak.rs` adds the forward peak of β around the way to the eye
+//!    and the sun's light from its table.
 //! 4. `attenuation.rs` — the attenuation maps G(z_k) over each plane's slab, and both
 //!    scattering atlases multiplied by them by blending (DST_COLOR, ZERO).
 //! 5. `integrate.rs` — the planes' maps summed into one map on the surface grid; `image.rs` —

@@ -7,13 +7,16 @@
 //!   L1(P_k, v) = Σ_j β(ω_j · v) E_j F(z_k, μ_j, v.z, L)       (`model::l1_path_integral`)
 //!
 //! with L the path back along −v to the floor (`floor.glsl`). The VSF map's cells integrate the
-//! rest of β.
-use super::data::{Group, SceneData};
+//! rest of β for the sky's light; for the sun's, this pass adds the rest too, from the table of
+//! `tables::sun_plane_table` (the sun's light integrated with β over each direction cell and
+//! summed over the cells), by the direction to the eye and the floor's height above P_k.
+use super::data::{Group, SceneData, VsfTables, CELL_VSF_GRID};
 use super::floor::FloorUniforms;
 use super::kept::Kept;
 use super::maps::{self, AtlasUniforms, BeamUniforms, SampleUniforms, VsfUniforms};
 use super::samples::SamplePoints;
-use crate::gl::{Clear, Context, FloatTarget, Geometry, GlError, Pass, PassDesc, Program, RenderState};
+use super::tables::V_RADIUS;
+use crate::gl::{Clear, Context, FloatTarget, Geometry, GlError, Pass, PassDesc, Program, RenderState, Texture2d};
 
 crate::uniforms! {
     /// The uniforms of `glsl/sea_colour/peak.frag` (with `maps.glsl`, `floor.glsl`) and `atlas.vert`.
@@ -32,6 +35,10 @@ crate::uniforms! {
         pub(super) attenuation: [f32; 4],
         /// B_cone per band, m⁻¹.
         pub(super) peak_b: [f32; 4],
+        /// J2_sun per band: row k·nv + j, column level·nv + i.
+        pub(super) sun_plane: &'a Texture2d,
+        /// (nv, the view grid's half extent in v.xy, floor levels, length scale in metres).
+        pub(super) sun_plane_size: [f32; 4],
     }
 }
 
@@ -77,6 +84,16 @@ impl ForwardPeak {
         samples: &SamplePoints,
     ) -> Result<(), GlError> {
         let layout = &data.model.layout;
+        let VsfTables::Cells {
+            sun_plane, sun_levels, ..
+        } = &g.vsf_tables
+        else {
+            return Err(GlError::Uniform {
+                program: "sea_colour/peak.frag".into(),
+                name: "sun_plane".into(),
+                problem: "the forward peak is the corrected method's: no table in the thesis method".into(),
+            });
+        };
         let uniforms = PeakUniforms {
             atlas: layout.atlas(1),
             samples: samples.uniforms(),
@@ -85,6 +102,8 @@ impl ForwardPeak {
             floor: data.floor.uniforms(),
             attenuation: g.c,
             peak_b: g.peak_b,
+            sun_plane,
+            sun_plane_size: [CELL_VSF_GRID as f32, V_RADIUS, *sun_levels as f32, data.model.l1_scale],
         };
         let mut pass = Pass::begin(
             ctx,

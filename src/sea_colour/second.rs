@@ -11,11 +11,9 @@
 //!   sample point (`#define CORRECTED 0`), ΔΩ_m = sin θ_m Δθ Δφ; L1 at ω_m itself. Nothing is
 //!   left out: the sum is all of Eq. (1).
 //! - **corrected** (`CORRECTED 1`): B_m = ∫_cell m β(ω · v) dω from a table over v, times the
-//!   sky's L1 averaged over the cell; and the sun's light as one product over the cell,
-//!   E_sun Σ_n W_mn(v) F(z_k, w̄_mn(v), L) with W_m = ∫_cell β(axis·ω) β(ω·v) dω split into two
-//!   nodes n by ω.z and F the path integral of `model::l1_path_integral` at each node's mean
-//!   ω.z (`tables::sun_cell_table`);
-//!   both leave out the forward peak about v, which `peak.rs` integrates.
+//!   sky's L1 averaged over the cell, leaving out the forward peak about v. The sun's light,
+//!   integrated with β over each cell as one product and summed over the cells
+//!   (`tables::sun_plane_table`), and the forward peak are added by `peak.rs`.
 use super::data::{Group, SceneData, VsfTables, CELL_VSF_GRID};
 use super::kept::Kept;
 use super::maps::{self, AtlasUniforms, SampleUniforms, VsfUniforms};
@@ -68,7 +66,7 @@ crate::uniforms! {
 }
 
 crate::uniforms! {
-    /// The corrected method's program: the cell tables and the sun's beam.
+    /// The corrected method's program: the cell table.
     pub(super) struct CorrectedUniforms<'a> {
         /// What both methods set.
         pub(super) common: SecondUniforms<'a>,
@@ -76,15 +74,6 @@ crate::uniforms! {
         pub(super) cell_vsf: &'a Texture2d,
         /// (nv, the view grid's half extent in v.xy).
         pub(super) cell_vsf_size: [f32; 2],
-        /// The two nodes' W_m(v) (m⁻² sr⁻¹) and w̄_m(v), in blocks of nv columns W_1, w̄_1,
-        /// W_2, w̄_2: row m·nv + j.
-        pub(super) sun_cells: &'a Texture2d,
-        /// The sun's beam below the surface: perpendicular irradiance per band, W m⁻² nm⁻¹.
-        pub(super) sun_beam: [f32; 4],
-        /// Its cos θ′.
-        pub(super) sun_mu: f32,
-        /// c per band, m⁻¹.
-        pub(super) attenuation: [f32; 4],
     }
 }
 
@@ -241,15 +230,11 @@ impl ScatteringMaps {
                 };
                 pass.draw(p, &self.quad, &u, instances)?;
             }
-            (Eq1Program::Corrected(p), VsfTables::Cells { cell_vsf, sun_cells }) => {
+            (Eq1Program::Corrected(p), VsfTables::Cells { cell_vsf, .. }) => {
                 let u = CorrectedUniforms {
                     common,
                     cell_vsf,
                     cell_vsf_size: [CELL_VSF_GRID as f32, V_RADIUS],
-                    sun_cells,
-                    sun_beam: g.sun_beam.0,
-                    sun_mu: g.sun_beam.1,
-                    attenuation: g.c,
                 };
                 pass.draw(p, &self.quad, &u, instances)?;
             }

@@ -90,44 +90,121 @@ pub(super) fn cell_vsf_table(dirs: &Directions, iops: &[Iop; 4], nv: usize) -> V
     out
 }
 
-/// Blocks of columns of the sun's table: W and w̄ of its two nodes.
-pub(super) const SUN_BLOCKS: usize = 4;
+/// Heights of the floor above a plane in the sun's table where there is a floor.
+pub(super) const SUN_FLOOR_LEVELS: usize = 12;
 
 /// Sub-cells per cell of the sun's table (θ × φ, [`Directions::axis_samples`]).
 const SUN_SUB: [usize; 2] = [16, 8];
 
-/// The corrected method's table of the sun's light scattered toward the eye: for each cell m
-/// and direction to the eye v on the grid of [`cell_vsf_table`], per band (RGBA), the two nodes
-/// of [`Directions::sun_quadrature`] in four blocks of nv columns: W_1, w̄_1, W_2, w̄_2 (W in
-/// m⁻² sr⁻¹: ∫ β(axis·ω) β(ω·v) dω over the node's half of the cell; w̄ its mean ω.z), leaving
-/// out the peak cone. Row m·nv + j, column b·nv + i for block b. `second.frag` multiplies each
-/// W by the sun's irradiance and the path integral at its w̄.
-pub(super) fn sun_cell_table(dirs: &Directions, iops: &[Iop; 4], nv: usize) -> Vec<f32> {
-    let nd = dirs.len();
-    let width = SUN_BLOCKS * nv;
-    let mut out = vec![0f32; nd * nv * width * 4];
+/// The corrected method's table of the sun's light scattered twice toward the eye, summed over
+/// the cells: for each plane k, direction to the eye v on the grid of [`cell_vsf_table`] and
+/// height h of the floor above the plane, per band (RGBA),
+///   J2_sun(z_k, v, h) = E Σ_m Σ_n W_mn(v) F(z_k, w̄_mn(v), L),   L = z_k/(−w̄) going down, h/w̄ up
+/// with W_mn and w̄_mn the two nodes of cell m ([`Directions::sun_quadrature`]: ∫ β(axis·ω)
+/// β(ω·v) dω over each half of the cell, and its mean ω.z), E and μ the sun's beam (`sun`), F
+/// the path integral ([`l1_path_integral`]), the peak cone about v left out. The floor's height
+/// h = length_of(l/(H − 1)) on `levels` = H columns blocks (the last ∞; H = 1: no floor).
+/// Row k·nv + j, column l·nv + i. The peak pass adds it to each plane once (`peak.frag`), the
+/// floor's height taken straight below the sample point.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn sun_plane_table(
+    dirs: &Directions,
+    iops: &[Iop; 4],
+    nv: usize,
+    depths: &[f32],
+    (e, mu): ([f32; 4], f32),
+    levels: usize,
+    scale: f32,
+) -> Vec<f32> {
+    let width = levels * nv;
+    let mut out = vec![0f32; depths.len() * nv * width * 4];
+    if e.iter().all(|&x| x <= 0.0) {
+        return out;
+    }
     let samples: Vec<_> = iops
         .iter()
         .map(|iop| dirs.axis_samples(iop, SUN_SUB[0], SUN_SUB[1]))
         .collect();
     let lookups: Vec<VsfLookup> = iops.iter().map(VsfLookup::new).collect();
+    let heights: Vec<f32> = (0..levels)
+        .map(|l| {
+            if levels == 1 {
+                f32::INFINITY
+            } else {
+                length_of(l as f32 / (levels - 1) as f32, scale)
+            }
+        })
+        .collect();
     let points: Vec<(usize, usize)> = (0..nv).flat_map(|j| (0..nv).map(move |i| (i, j))).collect();
-    let results: Vec<Vec<[[f32; 4]; 4]>> = points
+    // F = e^{−c z/μ} (1 − e^{−κL})/κ, κ = c (1 + w/μ): the light going down (its path to the
+    // surface z/(−w)) depends on the plane, the light coming up (h/w to the floor) on the level.
+    let tail = |kappa: f32, len: f32| -> f32 {
+        if kappa.abs() < 1e-7 {
+            len
+        } else if len.is_infinite() {
+            if kappa > 0.0 {
+                1.0 / kappa
+            } else {
+                0.0
+            }
+        } else {
+            -(-kappa * len).exp_m1() / kappa
+        }
+    };
+    // Per view point: [plane][level][band].
+    let results: Vec<Vec<Vec<[f32; 4]>>> = points
         .par_iter()
         .map(|&(i, j)| {
             let v = view_direction(i, j, nv);
-            let per_band: Vec<Vec<[f32; 4]>> = (0..4)
-                .map(|b| dirs.sun_quadrature(&lookups[b], &samples[b], v, PEAK_CONE))
+            let nodes: Vec<Vec<[f32; 2]>> = (0..4)
+                .map(|b| {
+                    let cells = dirs.sun_quadrature(&lookups[b], &samples[b], v, PEAK_CONE);
+                    cells
+                        .iter()
+                        .flat_map(|c| [[c[0], c[1]], [c[2], c[3]]])
+                        .filter(|n| n[0] > 0.0)
+                        .collect()
+                })
                 .collect();
-            (0..nd).map(|m| [0, 1, 2, 3].map(|b| per_band[b][m])).collect()
+            let c: [f32; 4] = [0, 1, 2, 3].map(|b| iops[b].c());
+            let up: Vec<[f32; 4]> = heights
+                .iter()
+                .map(|&h| {
+                    [0, 1, 2, 3].map(|b| {
+                        let sum: f32 = nodes[b]
+                            .iter()
+                            .filter(|n| n[1] >= 0.0)
+                            .map(|&[w_sun, w]| {
+                                let len = if w > 1e-6 { h / w } else { f32::INFINITY };
+                                w_sun * tail(c[b] * (1.0 + w / mu), len)
+                            })
+                            .sum();
+                        e[b] * sum
+                    })
+                })
+                .collect();
+            depths
+                .iter()
+                .map(|&z| {
+                    let head_down = [0, 1, 2, 3].map(|b| {
+                        let down: f32 = nodes[b]
+                            .iter()
+                            .filter(|n| n[1] < 0.0)
+                            .map(|&[w_sun, w]| w_sun * tail(c[b] * (1.0 + w / mu), z / -w))
+                            .sum();
+                        ((-c[b] * z / mu).exp(), e[b] * down)
+                    });
+                    up.iter()
+                        .map(|u| [0, 1, 2, 3].map(|b| (head_down[b].0 * (head_down[b].1 + u[b])).min(TABLE_MAX)))
+                        .collect()
+                })
+                .collect()
         })
         .collect();
     for (p, &(i, j)) in points.iter().enumerate() {
-        for m in 0..nd {
-            for b in 0..4 {
-                for (block, &x) in results[p][m][b].iter().enumerate() {
-                    out[((m * nv + j) * width + block * nv + i) * 4 + b] = x;
-                }
+        for (k, per_level) in results[p].iter().enumerate() {
+            for (l, x) in per_level.iter().enumerate() {
+                out[((k * nv + j) * width + l * nv + i) * 4..][..4].copy_from_slice(x);
             }
         }
     }
