@@ -4,13 +4,14 @@
 //! seams (figure 3(a): streaks and rectangular blocks, issue #18). The mesh's own grid lines
 //! kink the image too (the interpolated normals, as in the CPU reference), every mesh line
 //! alike. The bilinear read (the thesis's per-vertex values as hardware interpolates them, the
-//! default) kinks the light scattered in the water on the map's lines several times as much as
-//! on the mesh lines between them; the Catmull-Rom read ([`MapReading::CatmullRom`]) no more.
+//! thesis method's) kinks the light scattered in the water on the map's lines several times as
+//! much as on the mesh lines between them; the Catmull-Rom read ([`MapReading::CatmullRom`], the
+//! corrected method's) no more. Both read the corrected method's maps.
 mod common;
 
 use glam::Vec3;
 use waterlight::gl::BackendChoice;
-use waterlight::scene::Scene;
+use waterlight::scene::{Method, Scene};
 use waterlight::sea_colour::{MapReading, Scattering, SeaColour};
 use waterlight::surface::SurfaceMesh;
 use waterlight::Section;
@@ -37,7 +38,7 @@ fn kinks_on_lines(values: &[f64], coords: &[f64], stride: f64, sums: &mut [(f64,
     }
 }
 
-/// For fig3a at `w` × `h` with the map read as `reading` says, over the region x 150–470,
+/// For fig3a in the corrected method at `w` × `h` with the map read as `reading` says, over the region x 150–470,
 /// y 250–480 of 640 × 480 (the lower half, where the seams showed): the mean |second
 /// difference| of the light scattered in the water (image minus the image without scattering)
 /// on the map's grid lines over that on the mesh lines between them, along rows (lines of
@@ -46,7 +47,11 @@ fn seam_ratios(w: usize, h: usize, reading: MapReading) -> [f64; 2] {
     let mut s = Scene::load("fig3a").unwrap();
     s.set_size(w, h).unwrap();
     let ctx = common::ctx_on(BackendChoice::Auto);
+    // Each method's own reading: the thesis's bilinear, the corrected method's Catmull-Rom.
+    assert_eq!(SeaColour::new(&ctx, &s).unwrap().map_reading(), MapReading::Bilinear);
+    s.method = Method::Corrected;
     let mut p = SeaColour::new(&ctx, &s).unwrap();
+    assert_eq!(p.map_reading(), MapReading::CatmullRom);
     p.set_map_reading(&ctx, reading).unwrap();
     // A new scene keeps the reading.
     p.set_scene(&ctx, &s).unwrap();

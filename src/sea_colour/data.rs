@@ -11,8 +11,8 @@ use super::kept::Kept;
 use super::maps::{rgba, BeamUniforms, Layout, VsfUniforms};
 use super::model::{water_lights, Bathymetry, WaterLight};
 use super::tables::{
-    beam_texture, cap_radius, cell_vsf_table, floor_table, l1_table, sun_plane_table, vsf_table, PEAK_CONE, SUN_FLOOR_LEVELS,
-    VSF_ENTRIES,
+    beam_texture, cap_radius, cell_vsf_table, floor_table, l1_table, sun_plane_table, vsf_table, PEAK_CONE,
+    SUN_FLOOR_LEVELS, VSF_ENTRIES,
 };
 use crate::gl::objects::Sampling;
 use crate::gl::{Context, Geometry, GlError, Primitive, Texture2d, TextureFormat};
@@ -214,7 +214,9 @@ impl Group {
                 VsfTables::Published
             } else {
                 let (old_cells, old_sun) = match old.map(|o| &o.vsf_tables) {
-                    Some(VsfTables::Cells { cell_vsf, sun_plane, .. }) => (Some(cell_vsf), Some(sun_plane)),
+                    Some(VsfTables::Cells {
+                        cell_vsf, sun_plane, ..
+                    }) => (Some(cell_vsf), Some(sun_plane)),
                     _ => (None, None),
                 };
                 let levels = match model.bathy {
