@@ -123,6 +123,8 @@ impl GroupWater {
 /// (`tables::cell_vsf_table`) and the sun's light scattered twice, integrated over the cells
 /// with β and summed (`tables::sun_plane_table`), both over a [`CELL_VSF_GRID`]² grid of
 /// directions to the eye.
+// One per band group, built in place and never moved about: the size of the variant is no cost.
+#[allow(clippy::large_enum_variant)]
 pub(super) enum VsfTables {
     /// β at the directions themselves.
     Published,
