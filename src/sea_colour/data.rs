@@ -11,14 +11,15 @@ use super::kept::Kept;
 use super::maps::{rgba, BeamUniforms, Layout, VsfUniforms};
 use super::model::{water_lights, Bathymetry, WaterLight};
 use super::tables::{
-    beam_texture, cap_radius, cell_vsf_table, floor_table, l1_table, vsf_table, PEAK_CONE, VSF_ENTRIES,
+    beam_texture, cap_radius, cell_vsf_table, floor_table, l1_table, sun_plane_table, vsf_table, PEAK_CONE,
+    SUN_FLOOR_LEVELS, VSF_ENTRIES,
 };
 use crate::gl::objects::Sampling;
 use crate::gl::{Context, Geometry, GlError, Primitive, Texture2d, TextureFormat};
 use crate::kit::{band_groups, pack};
 use crate::optics::water::{Iop, WaterModel};
 use crate::scene::lighting::Lighting;
-use crate::scene::{Scene, Sky, Sun};
+use crate::scene::{Method, Scene, Sky, Sun};
 use crate::surface::SurfaceMesh;
 
 /// View directions per side of the grid over which the VSF map's cell integrals are tabulated.
@@ -46,7 +47,8 @@ pub(super) struct Model {
     pub(super) beams: Vec<WaterLight>,
     /// The sea floor.
     pub(super) bathy: Bathymetry,
-    /// The n_d directions ω_m of Eq. (1), about the sun's refracted beam.
+    /// The n_d directions ω_m of Eq. (1): the thesis's (θ, φ) grid, or (corrected) about the
+    /// sun's refracted beam.
     pub(super) dirs: Directions,
     /// Per direction m: ω_m (xyz) and the angular radius of the cap of its cell's solid angle
     /// (w, radians): `second.vert`'s `directions`.
@@ -78,7 +80,10 @@ impl Model {
         let beams = water_lights(scene, &lighting, n_path, p.sky_theta, p.sky_phi);
         let axis = beams.iter().find(|b| b.is_sun).map_or(Vec3::NEG_Z, |b| b.dir);
         let mid = scene.bands.centres[scene.bands.len() / 2];
-        let dirs = Directions::new(axis, &scene.water.model.iop(mid), p.n_theta, p.n_phi);
+        let dirs = match scene.method {
+            Method::Thesis => Directions::published(p.n_theta, p.n_phi),
+            Method::Corrected => Directions::new(axis, &scene.water.model.iop(mid), p.n_theta, p.n_phi),
+        };
         let directions = dirs
             .dirs
             .iter()
@@ -113,6 +118,31 @@ impl GroupWater {
     }
 }
 
+/// The VSF map's tables: none in the thesis method (`second.frag` evaluates β(α′) ΔΩ_m at
+/// each sample point); in the corrected method the cell integrals of β toward the eye
+/// (`tables::cell_vsf_table`) and the sun's light scattered twice, integrated over the cells
+/// with β and summed (`tables::sun_plane_table`), both over a [`CELL_VSF_GRID`]² grid of
+/// directions to the eye.
+// One per band group, built in place and never moved about: the size of the variant is no cost.
+#[allow(clippy::large_enum_variant)]
+pub(super) enum VsfTables {
+    /// β at the directions themselves.
+    Published,
+    /// Cell integrals.
+    Cells {
+        /// ∫_cell β(ω·v) dω per band.
+        cell_vsf: Kept<(Directions, GroupWater), Texture2d>,
+        /// J2_sun(z_k, v, h) per band.
+        sun_plane: Kept<SunInputs, Texture2d>,
+        /// Floor heights of `sun_plane` (1: no floor).
+        sun_levels: usize,
+    },
+}
+
+/// What the sun's table is built from: directions, water, plane depths (metres), the sun's
+/// beam (irradiance per band, μ), floor heights, length scale (metres).
+pub(super) type SunInputs = (Directions, GroupWater, Vec<f32>, ([f32; 4], f32), usize, f32);
+
 /// What the luminance table is built from: directions, beams, water, group, plane depths
 /// (metres), columns, length scale (metres).
 type L1Inputs = (Directions, Vec<WaterLight>, GroupWater, usize, Vec<f32>, usize, f32);
@@ -123,9 +153,8 @@ pub(super) struct Group {
     pub(super) sky: Kept<(Sun, Sky, [f32; 4]), Texture2d>,
     /// β by angle (`tables::vsf_table`).
     pub(super) vsf: Kept<GroupWater, Texture2d>,
-    /// The VSF map's table: ∫_cell β per direction cell and view direction
-    /// (`tables::cell_vsf_table`, [`CELL_VSF_GRID`]²).
-    pub(super) cell_vsf: Kept<(Directions, GroupWater), Texture2d>,
+    /// The VSF map's tables ([`VsfTables`]).
+    pub(super) vsf_tables: VsfTables,
     /// The beams (`tables::beam_texture`), from the beams, the group and the band count.
     pub(super) beams: Kept<(Vec<WaterLight>, usize, usize), Texture2d>,
     /// The luminance table L1(z_k, ω_m, L) (`tables::l1_table`).
@@ -161,6 +190,10 @@ impl Group {
         };
         let nd = model.dirs.len();
         let (dirs, beams) = (&model.dirs, &model.beams);
+        let sun_beam = beams.iter().find(|b| b.is_sun).map_or(([0.0; 4], 1.0), |b| {
+            let nb = b.e.len();
+            ([0, 1, 2, 3].map(|k| b.e[(g * 4 + k).min(nb - 1)]), b.mu)
+        });
         let l1_inputs = (
             dirs.clone(),
             beams.clone(),
@@ -179,10 +212,40 @@ impl Group {
             vsf: Kept::reuse(old.map(|o| &o.vsf), water.clone(), |w| {
                 rgba(ctx, VSF_ENTRIES, 1, true, &vsf_table(&w.iops()))
             })?,
-            cell_vsf: Kept::reuse(old.map(|o| &o.cell_vsf), (dirs.clone(), water.clone()), |(d, w)| {
-                let table = cell_vsf_table(d, &w.iops(), CELL_VSF_GRID);
-                rgba(ctx, CELL_VSF_GRID, CELL_VSF_GRID * nd, true, &table)
-            })?,
+            vsf_tables: if dirs.published {
+                VsfTables::Published
+            } else {
+                let (old_cells, old_sun) = match old.map(|o| &o.vsf_tables) {
+                    Some(VsfTables::Cells {
+                        cell_vsf, sun_plane, ..
+                    }) => (Some(cell_vsf), Some(sun_plane)),
+                    _ => (None, None),
+                };
+                let levels = match model.bathy {
+                    Bathymetry::Infinite => 1,
+                    _ => SUN_FLOOR_LEVELS,
+                };
+                let sun_inputs = (
+                    dirs.clone(),
+                    water.clone(),
+                    model.layout.depths(),
+                    sun_beam,
+                    levels,
+                    model.l1_scale,
+                );
+                VsfTables::Cells {
+                    cell_vsf: Kept::reuse(old_cells, (dirs.clone(), water.clone()), |(d, w)| {
+                        let table = cell_vsf_table(d, &w.iops(), CELL_VSF_GRID);
+                        rgba(ctx, CELL_VSF_GRID, CELL_VSF_GRID * nd, true, &table)
+                    })?,
+                    sun_plane: Kept::reuse(old_sun, sun_inputs, |(d, w, depths, sun, levels, scale)| {
+                        let nv = CELL_VSF_GRID;
+                        let table = sun_plane_table(d, &w.iops(), nv, depths, *sun, *levels, *scale);
+                        rgba(ctx, levels * nv, depths.len() * nv, true, &table)
+                    })?,
+                    sun_levels: levels,
+                }
+            },
             beams: Kept::reuse(
                 old.map(|o| &o.beams),
                 (beams.clone(), g, scene.bands.len()),
@@ -309,7 +372,7 @@ impl SceneData {
 fn check_texture_sizes(ctx: &Context, scene: &Scene, nd: usize) -> Result<(), crate::Error> {
     let p = &scene.sea_colour;
     let max_tex = ctx.info().max_texture_size as usize;
-    if p.planes * nd > max_tex || p.table_grid * p.table_grid > max_tex {
+    if p.planes * nd.max(CELL_VSF_GRID) > max_tex || p.table_grid * p.table_grid > max_tex {
         return Err(crate::Error::Unsupported(format!(
             "scene `{}`: sea_colour.planes × n_theta × n_phi = {} and table_grid² = {} must each be ≤ {max_tex} (GL_MAX_TEXTURE_SIZE)",
             scene.name,

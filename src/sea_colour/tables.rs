@@ -5,7 +5,7 @@
 use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 
-use super::directions::Directions;
+use super::directions::{Directions, VsfLookup};
 use super::model::{l1_path_integral, Bathymetry, WaterLight};
 use crate::optics::water::Iop;
 
@@ -74,12 +74,7 @@ pub(super) fn cell_vsf_table(dirs: &Directions, iops: &[Iop; 4], nv: usize) -> V
     let results: Vec<Vec<[f32; 4]>> = points
         .par_iter()
         .map(|&(i, j)| {
-            let f = |k: usize| -V_RADIUS + 2.0 * V_RADIUS * k as f32 / (nv - 1) as f32;
-            let mut xy = Vec2::new(f(i), f(j));
-            if xy.length() > 0.95 {
-                xy = xy.normalize() * 0.95;
-            }
-            let v = Vec3::new(xy.x, xy.y, (1.0 - xy.length_squared()).sqrt());
+            let v = view_direction(i, j, nv);
             let per_band: Vec<Vec<f32>> = iops
                 .iter()
                 .map(|iop| dirs.cell_quadrature(iop, v, 8, PEAK_CONE))
@@ -93,6 +88,138 @@ pub(super) fn cell_vsf_table(dirs: &Directions, iops: &[Iop; 4], nv: usize) -> V
         }
     }
     out
+}
+
+/// Heights of the floor above a plane in the sun's table where there is a floor.
+pub(super) const SUN_FLOOR_LEVELS: usize = 12;
+
+/// Sub-cells per cell of the sun's table (θ × φ, [`Directions::axis_samples`]).
+const SUN_SUB: [usize; 2] = [16, 8];
+
+/// The corrected method's table of the sun's light scattered twice toward the eye, summed over
+/// the cells: for each plane k, direction to the eye v on the grid of [`cell_vsf_table`] and
+/// height h of the floor above the plane, per band (RGBA),
+///   J2_sun(z_k, v, h) = E Σ_m Σ_n W_mn(v) F(z_k, w̄_mn(v), L),   L = z_k/(−w̄) going down, h/w̄ up
+/// with W_mn and w̄_mn the two nodes of cell m ([`Directions::sun_quadrature`]: ∫ β(axis·ω)
+/// β(ω·v) dω over each half of the cell, and its mean ω.z), E and μ the sun's beam (`sun`), F
+/// the path integral ([`l1_path_integral`]), the peak cone about v left out. The floor's height
+/// h = length_of(l/(H − 1)) on `levels` = H columns blocks (the last ∞; H = 1: no floor).
+/// Row k·nv + j, column l·nv + i. The peak pass adds it to each plane once (`peak.frag`), the
+/// floor's height taken straight below the sample point.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn sun_plane_table(
+    dirs: &Directions,
+    iops: &[Iop; 4],
+    nv: usize,
+    depths: &[f32],
+    (e, mu): ([f32; 4], f32),
+    levels: usize,
+    scale: f32,
+) -> Vec<f32> {
+    let width = levels * nv;
+    let mut out = vec![0f32; depths.len() * nv * width * 4];
+    if e.iter().all(|&x| x <= 0.0) {
+        return out;
+    }
+    let samples: Vec<_> = iops
+        .iter()
+        .map(|iop| dirs.axis_samples(iop, SUN_SUB[0], SUN_SUB[1]))
+        .collect();
+    let lookups: Vec<VsfLookup> = iops.iter().map(VsfLookup::new).collect();
+    let heights: Vec<f32> = (0..levels)
+        .map(|l| {
+            if levels == 1 {
+                f32::INFINITY
+            } else {
+                length_of(l as f32 / (levels - 1) as f32, scale)
+            }
+        })
+        .collect();
+    let points: Vec<(usize, usize)> = (0..nv).flat_map(|j| (0..nv).map(move |i| (i, j))).collect();
+    // F = e^{−c z/μ} (1 − e^{−κL})/κ, κ = c (1 + w/μ): the light going down (its path to the
+    // surface z/(−w)) depends on the plane, the light coming up (h/w to the floor) on the level.
+    let tail = |kappa: f32, len: f32| -> f32 {
+        if kappa.abs() < 1e-7 {
+            len
+        } else if len.is_infinite() {
+            if kappa > 0.0 {
+                1.0 / kappa
+            } else {
+                0.0
+            }
+        } else {
+            -(-kappa * len).exp_m1() / kappa
+        }
+    };
+    // Per view point: [plane][level][band].
+    let results: Vec<Vec<Vec<[f32; 4]>>> = points
+        .par_iter()
+        .map(|&(i, j)| {
+            let v = view_direction(i, j, nv);
+            let nodes: Vec<Vec<[f32; 2]>> = (0..4)
+                .map(|b| {
+                    let cells = dirs.sun_quadrature(&lookups[b], &samples[b], v, PEAK_CONE);
+                    cells
+                        .iter()
+                        .flat_map(|c| [[c[0], c[1]], [c[2], c[3]]])
+                        .filter(|n| n[0] > 0.0)
+                        .collect()
+                })
+                .collect();
+            let c: [f32; 4] = [0, 1, 2, 3].map(|b| iops[b].c());
+            let up: Vec<[f32; 4]> = heights
+                .iter()
+                .map(|&h| {
+                    [0, 1, 2, 3].map(|b| {
+                        let sum: f32 = nodes[b]
+                            .iter()
+                            .filter(|n| n[1] >= 0.0)
+                            .map(|&[w_sun, w]| {
+                                let len = if w > 1e-6 { h / w } else { f32::INFINITY };
+                                w_sun * tail(c[b] * (1.0 + w / mu), len)
+                            })
+                            .sum();
+                        e[b] * sum
+                    })
+                })
+                .collect();
+            depths
+                .iter()
+                .map(|&z| {
+                    let head_down = [0, 1, 2, 3].map(|b| {
+                        let down: f32 = nodes[b]
+                            .iter()
+                            .filter(|n| n[1] < 0.0)
+                            .map(|&[w_sun, w]| w_sun * tail(c[b] * (1.0 + w / mu), z / -w))
+                            .sum();
+                        ((-c[b] * z / mu).exp(), e[b] * down)
+                    });
+                    up.iter()
+                        .map(|u| [0, 1, 2, 3].map(|b| (head_down[b].0 * (head_down[b].1 + u[b])).min(TABLE_MAX)))
+                        .collect()
+                })
+                .collect()
+        })
+        .collect();
+    for (p, &(i, j)) in points.iter().enumerate() {
+        for (k, per_level) in results[p].iter().enumerate() {
+            for (l, x) in per_level.iter().enumerate() {
+                out[((k * nv + j) * width + l * nv + i) * 4..][..4].copy_from_slice(x);
+            }
+        }
+    }
+    out
+}
+
+/// The direction to the eye at point (i, j) of the VSF tables' nv × nv grid over v.xy, clamped
+/// inside the refraction cone.
+fn view_direction(i: usize, j: usize, nv: usize) -> Vec3 {
+    let f = |k: usize| -V_RADIUS + 2.0 * V_RADIUS * k as f32 / (nv - 1) as f32;
+    let mut xy = Vec2::new(f(i), f(j));
+    if xy.length() > 0.95 {
+        xy = xy.normalize() * 0.95;
+    }
+    Vec3::new(xy.x, xy.y, (1.0 - xy.length_squared()).sqrt())
 }
 
 /// The beams as a 2-row texture: row 0 (direction of travel, μ), row 1 the irradiance of the
@@ -123,9 +250,11 @@ const TABLE_MAX: f32 = 1e30;
 
 /// The luminance table for four bands: row k·n_d + m, column i ↔ L = length_of(i/(N−1)):
 ///   Σ_j E_j W_jm ∫_0^L e^{−c (z_k + l ω_m.z)/μ_j} e^{−c l} dl
-/// divided by ΔΩ_m, with W_jm = ∫_cell β(ω_j·ω) dω — exactly, per ring, for the sun (the
-/// grid's axis), and the cap-averaged β times ΔΩ_m for the sky's beams. This is L1(z_k, ω_m),
-/// the radiance arriving from cell m averaged over the cell, for the luminance map of Eq. (1).
+/// divided by ΔΩ_m: L1(z_k, ω_m), the luminance map of Eq. (1).
+/// - The thesis method: W_jm = β(ω_j·ω_m) ΔΩ_m for every beam — L1 at the direction itself.
+/// - The corrected method: the radiance arriving from cell m averaged over the cell, with
+///   W_jm = ∫_cell β(ω_j·ω) dω: the cap-averaged β times ΔΩ_m for the sky's beams; the sun's
+///   beam (the grid's axis) is left out, `sun_cell_table` integrating it with the VSF.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn l1_table(
     dirs: &Directions,
@@ -137,21 +266,21 @@ pub(super) fn l1_table(
     scale: f32,
 ) -> Vec<f32> {
     let nd = dirs.len();
-    let sun_w: Vec<[f32; 4]> = (0..nd)
-        .map(|m| [0, 1, 2, 3].map(|b| dirs.sun_weight(m, &iops[b])))
-        .collect();
     // W_jm, the first scattering of beam j into cell m (independent of the plane).
     let weights: Vec<Vec<[f32; 4]>> = beams
         .iter()
         .map(|beam| {
             (0..nd)
                 .map(|m| {
-                    if beam.is_sun {
-                        sun_w[m]
+                    let alpha = beam.dir.dot(dirs.dirs[m]).clamp(-1.0, 1.0).acos();
+                    let omega = dirs.solid_angle[m];
+                    if dirs.published {
+                        [0, 1, 2, 3].map(|b| iops[b].vsf(alpha.cos()) * omega)
+                    } else if beam.is_sun {
+                        [0.0; 4]
                     } else {
-                        let alpha = beam.dir.dot(dirs.dirs[m]).clamp(-1.0, 1.0).acos();
-                        let r = cap_radius(dirs.solid_angle[m]).min(CAP_R_MAX);
-                        [0, 1, 2, 3].map(|b| cap_average(|c| iops[b].vsf(c), alpha, r) * dirs.solid_angle[m])
+                        let r = cap_radius(omega).min(CAP_R_MAX);
+                        [0, 1, 2, 3].map(|b| cap_average(|c| iops[b].vsf(c), alpha, r) * omega)
                     }
                 })
                 .collect()
