@@ -37,7 +37,11 @@ impl Pipeline {
         use crate::scene::PipelineKind;
         Ok(match scene.pipeline {
             PipelineKind::Surface => Pipeline::Surface(Box::new(crate::above_water::AboveWater::new(ctx, scene)?)),
-            PipelineKind::SeaColour => Pipeline::SeaColour(Box::new(crate::sea_colour::SeaColour::new(ctx, scene)?)),
+            PipelineKind::SeaColour => Pipeline::SeaColour(Box::new(crate::sea_colour::SeaColour::with_orders_tally(
+                ctx,
+                scene,
+                crate::reference::sea_colour::orders_beyond_the_second,
+            )?)),
             PipelineKind::Underwater => Pipeline::Underwater(Box::new(crate::underwater::Underwater::new(ctx, scene)?)),
             PipelineKind::SurfaceCaustics => {
                 let mut scene = scene.clone();

@@ -453,3 +453,41 @@ pub fn multiple_layers(scene: &Scene, paths: usize, seed: u64, progress: bool) -
         parts: [(na, a), (nb, b), (nc, c), (nd, d)],
     })
 }
+
+/// The Monte Carlo of the orders ≥ 3 that §3's corrected method fits its table to
+/// ([`crate::sea_colour::OrdersTally`]): `scene`'s water under a flat surface over deep water,
+/// the sky split into `sky_split` beams; per way up in `ups` (toward the eye) the radiance of
+/// orders ≥ 3 arriving at the surface from below and its standard error, per band, node-major,
+/// from `paths` paths a node, node k's stream seeded by [`mc::pixel_seed`]`(seed, k)`.
+pub fn orders_beyond_the_second(
+    scene: &Scene,
+    ups: &[Vec3],
+    sky_split: (usize, usize),
+    paths: usize,
+    seed: u64,
+) -> Result<(Vec<f32>, Vec<f32>), crate::Error> {
+    use rayon::prelude::*;
+    let opts = ReferenceOptions {
+        sky_theta: sky_split.0,
+        sky_phi: sky_split.1,
+        ..Default::default()
+    };
+    let mut setup = Setup::new(scene, &opts)?;
+    setup.bathy = Bathymetry::Infinite;
+    let tallies: Vec<mc::Tally> = ups
+        .par_iter()
+        .enumerate()
+        .map(|(k, &up)| {
+            let ray = ViewRay {
+                origin: Vec3::ZERO,
+                dir: -up,
+                end: f32::INFINITY,
+                floor: None,
+            };
+            mc::trace(&setup, &ray, paths, mc::pixel_seed(seed, k as u64))
+        })
+        .collect();
+    let mean = tallies.iter().flat_map(|t| t.mean[2].iter().copied()).collect();
+    let stderr = tallies.iter().flat_map(|t| t.stderr[2].iter().copied()).collect();
+    Ok((mean, stderr))
+}

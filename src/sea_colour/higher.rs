@@ -11,8 +11,9 @@
 //!
 //! with θ the angle of the way to the eye −t from the zenith and φ its azimuth. It already
 //! holds the attenuation along the view ray (it is the integral of the ≥ 3 source along it).
-//! Per scene it is tallied by the CPU reference's own Monte Carlo (`reference::sea_colour::mc`,
-//! the full RTE, orders by interaction count) from the surface at `THETA_NODES` θ from 0 to
+//! Per scene it is tallied by the CPU reference's own Monte Carlo (the full RTE, orders by
+//! interaction count: `reference::sea_colour::orders_beyond_the_second`, handed to the section
+//! as an [`OrdersTally`] by the dispatcher, since no section names the references) from the surface at `THETA_NODES` θ from 0 to
 //! `THETA_MAX` × `PHI_BINS` φ, `PATHS` paths per node and band, the sky split into at most
 //! `SKY_SPLIT` beams (the GPU's `sea_colour.sky_theta × sky_phi` where coarser). It is kept across `set_scene` while the water, the light and the bands are
 //! the same (an animation reuses it).
@@ -20,10 +21,8 @@
 //! **Applied** per map texel with its refracted viewing ray t (`samples.rs`): the table read
 //! bilinearly at −t (azimuth wrapping), times 1 (the attenuation is in it). Over a floor the
 //! half-space table does not hold (the floor cuts the paths short and reflects some back):
-//! it is applied as for deep water and the error is measured (`notes/orders.md`).
+//! it is applied as for deep water and the error is measured (README, "The thesis and the corrected method").
 use std::time::Instant;
-
-use rayon::prelude::*;
 
 use super::kept::Kept;
 use super::maps::{self, AtlasUniforms, Layout};
@@ -33,9 +32,7 @@ use crate::gl::{
     Clear, Context, FloatTarget, Geometry, GlError, Pass, PassDesc, Program, RenderState, Texture2d, TextureFormat,
 };
 use crate::kit::pack;
-use crate::reference::sea_colour::{mc, ReferenceOptions, Setup, ViewRay};
 use crate::scene::{Method, Scene};
-use crate::sea_colour::model::Bathymetry;
 
 /// θ nodes of the table, from the zenith to [`THETA_MAX`] (7.5° apart).
 pub(super) const THETA_NODES: usize = 9;
@@ -49,8 +46,22 @@ pub(super) const PATHS: usize = 2048;
 /// The table's sky split at most (θ × φ beams): the orders ≥ 3 of a diffuse sky do not
 /// resolve a finer one, and the Monte Carlo's cost is proportional to the beams.
 pub(super) const SKY_SPLIT: (usize, usize) = (3, 8);
-/// Seed of the table's Monte Carlo streams (node i: `mc::pixel_seed(SEED, i)`).
+/// Seed of the table's Monte Carlo streams (node i: the reference's pixel seed of i).
 const SEED: u64 = 0x5EAC_010E;
+
+/// The Monte Carlo of the orders ≥ 3 that the corrected method's table is fitted to: for
+/// `scene`'s water under a flat surface over deep water, the sky split into at most `sky_split`
+/// beams, per way up in `ups` (unit, toward the eye) the radiance of orders ≥ 3 arriving at the
+/// surface from below and its standard error, per band, node-major (W m⁻² sr⁻¹ nm⁻¹), from
+/// `paths` paths a node, streams seeded by `seed`. The CPU reference's
+/// (`reference::sea_colour::orders_beyond_the_second`); `Pipeline::new` hands it over.
+pub type OrdersTally = fn(
+    scene: &Scene,
+    ups: &[glam::Vec3],
+    sky_split: (usize, usize),
+    paths: usize,
+    seed: u64,
+) -> Result<(Vec<f32>, Vec<f32>), crate::Error>;
 
 crate::uniforms! {
     /// The uniforms of `glsl/sea_colour/higher.frag` and `atlas.vert`.
@@ -99,42 +110,26 @@ pub(super) fn node_direction(i: usize, j: usize) -> glam::Vec3 {
 /// (i θ, j φ) at `(i · PHI_BINS + j) · bands + b`, W m⁻² sr⁻¹ nm⁻¹ in the water — the
 /// least-squares fit ([`fit`]) of the nodes' Monte Carlo tallies, and the tallies' relative
 /// standard error and the fit's relative RMS residual (over the nodes and bands).
-pub(super) fn table_values(scene: &Scene) -> Result<(Vec<f32>, f64, f64), crate::Error> {
+pub(super) fn table_values(scene: &Scene, tally: OrdersTally) -> Result<(Vec<f32>, f64, f64), crate::Error> {
     let p = &scene.sea_colour;
-    let opts = ReferenceOptions {
-        sky_theta: p.sky_theta.min(SKY_SPLIT.0),
-        sky_phi: p.sky_phi.min(SKY_SPLIT.1),
-        ..Default::default()
-    };
-    let mut setup = Setup::new(scene, &opts)?;
-    setup.bathy = Bathymetry::Infinite;
     let nodes = THETA_NODES * PHI_BINS;
     let nb = scene.bands.len();
-    let tallies: Vec<mc::Tally> = (0..nodes)
-        .into_par_iter()
-        .map(|k| {
-            let ray = ViewRay {
-                origin: glam::Vec3::ZERO,
-                dir: -node_direction(k / PHI_BINS, k % PHI_BINS),
-                end: f32::INFINITY,
-                floor: None,
-            };
-            mc::trace(&setup, &ray, PATHS, mc::pixel_seed(SEED, k as u64))
-        })
-        .collect();
+    let ups: Vec<glam::Vec3> = (0..nodes).map(|k| node_direction(k / PHI_BINS, k % PHI_BINS)).collect();
+    let sky_split = (p.sky_theta.min(SKY_SPLIT.0), p.sky_phi.min(SKY_SPLIT.1));
+    let (mean, stderr) = tally(scene, &ups, sky_split, PATHS, SEED)?;
     let basis: Vec<[f64; BASIS]> = (0..nodes)
         .map(|k| basis_at(node_direction(k / PHI_BINS, k % PHI_BINS), scene.sun.azimuth))
         .collect();
     let mut out = vec![0f32; nodes * nb];
     let (mut se2, mut res2, mut m2) = (0f64, 0f64, 0f64);
     for b in 0..nb {
-        let y: Vec<f64> = tallies.iter().map(|t| f64::from(t.mean[2][b])).collect();
+        let y: Vec<f64> = (0..nodes).map(|k| f64::from(mean[k * nb + b])).collect();
         let coef = fit(&basis, &y);
         for k in 0..nodes {
             let v: f64 = basis[k].iter().zip(&coef).map(|(a, c)| a * c).sum();
             out[k * nb + b] = v.max(0.0) as f32;
             res2 += (v - y[k]).powi(2);
-            se2 += f64::from(tallies[k].stderr[2][b]).powi(2);
+            se2 += f64::from(stderr[k * nb + b]).powi(2);
             m2 += y[k].powi(2);
         }
     }
@@ -196,9 +191,9 @@ fn fit(basis: &[[f64; BASIS]], y: &[f64]) -> [f64; BASIS] {
 }
 
 impl HigherTable {
-    fn new(ctx: &Context, scene: &Scene) -> Result<HigherTable, crate::Error> {
+    fn new(ctx: &Context, scene: &Scene, tally: OrdersTally) -> Result<HigherTable, crate::Error> {
         let t0 = Instant::now();
-        let (values, se, residual) = table_values(scene)?;
+        let (values, se, residual) = table_values(scene, tally)?;
         log::info!(
             "§3 corrected: orders ≥ 3 table of `{}` ({THETA_NODES} × {PHI_BINS} directions × {PATHS} paths × {} bands) in {:.0} ms; the nodes' relative standard error {:.1}%, the fit's residual {:.1}%",
             scene.name,
@@ -239,9 +234,14 @@ pub(super) struct HigherOrders {
 }
 
 impl HigherOrders {
-    /// The pass for `scene`, keeping what `old` has; the table is built (or kept) in the
-    /// corrected method only.
-    pub(super) fn new(ctx: &Context, scene: &Scene, old: Option<&HigherOrders>) -> Result<HigherOrders, crate::Error> {
+    /// The pass for `scene`, keeping what `old` has; the table is built (or kept) from `tally`
+    /// in the corrected method only.
+    pub(super) fn new(
+        ctx: &Context,
+        scene: &Scene,
+        old: Option<&HigherOrders>,
+        tally: Option<OrdersTally>,
+    ) -> Result<HigherOrders, crate::Error> {
         let inputs = TableInputs {
             water: scene.water.clone(),
             bands: scene.bands.clone(),
@@ -250,11 +250,11 @@ impl HigherOrders {
             sky_split: (scene.sea_colour.sky_theta, scene.sea_colour.sky_phi),
         };
         let t0 = Instant::now();
-        let table = match scene.method {
-            Method::Corrected => Some(Kept::reuse(old.and_then(|o| o.table.as_ref()), inputs, |_| {
-                HigherTable::new(ctx, scene)
+        let table = match (scene.method, tally) {
+            (Method::Corrected, Some(tally)) => Some(Kept::reuse(old.and_then(|o| o.table.as_ref()), inputs, |_| {
+                HigherTable::new(ctx, scene, tally)
             })?),
-            Method::Thesis => None,
+            _ => None,
         };
         let table_ms = t0.elapsed().as_secs_f64() * 1e3;
         Ok(HigherOrders {
@@ -273,11 +273,14 @@ impl HigherOrders {
 
     /// The table: in the corrected method; in the thesis method an error (`--scattering all`
     /// is the corrected method's).
-    pub(super) fn table(&self) -> Result<&HigherTable, crate::Error> {
-        self.table.as_deref().ok_or_else(|| {
-            crate::Error::Usage(
+    pub(super) fn table(&self, method: Method) -> Result<&HigherTable, crate::Error> {
+        self.table.as_deref().ok_or_else(|| match method {
+            Method::Thesis => crate::Error::Usage(
                 "--scattering all: the orders beyond the second are the corrected method's (method = \"corrected\"); the thesis stops at the second".into(),
-            )
+            ),
+            Method::Corrected => crate::Error::Unsupported(
+                "--scattering all: this §3 section was made without the Monte Carlo its table of the orders beyond the second is fitted to: make it with `SeaColour::with_orders_tally` (as `Pipeline::new` does)".into(),
+            ),
         })
     }
 

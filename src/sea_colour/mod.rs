@@ -72,5 +72,6 @@ mod single;
 mod tables;
 
 pub use crate::kit::Scattering;
+pub use higher::OrdersTally;
 pub use image::MapReading;
 pub use pipeline::{check_scene, SeaColour};

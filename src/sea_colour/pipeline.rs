@@ -6,7 +6,7 @@ use std::time::Instant;
 use super::attenuation::AttenuationMaps;
 use super::data::{Group, SceneData};
 use super::dump;
-use super::higher::HigherOrders;
+use super::higher::{HigherOrders, OrdersTally};
 use super::image::{ImagePass, MapReading};
 use super::integrate::Integration;
 use super::peak::ForwardPeak;
@@ -63,7 +63,7 @@ impl Passes {
         ctx: &Context,
         scene: &Scene,
         data: &SceneData,
-        reading: MapReading,
+        (reading, tally): (MapReading, Option<OrdersTally>),
         old: Option<&Passes>,
     ) -> Result<Passes, crate::Error> {
         let layout = &data.model.layout;
@@ -80,7 +80,7 @@ impl Passes {
             peak: ForwardPeak::new(ctx, old.map(|o| &o.peak))?,
             attenuation: AttenuationMaps::new(ctx, atlas, old.map(|o| &o.attenuation))?,
             integrate: Integration::new(ctx, layout.grid, old.map(|o| &o.integrate))?,
-            higher: HigherOrders::new(ctx, scene, old.map(|o| &o.higher))?,
+            higher: HigherOrders::new(ctx, scene, old.map(|o| &o.higher), tally)?,
             image: ImagePass::new(ctx, image, reading, old.map(|o| &o.image))?,
         })
     }
@@ -98,23 +98,39 @@ pub struct SeaColour {
     /// How the image reads the integrated scattering map between its vertices, where
     /// [`SeaColour::set_map_reading`] chose it (else the method's, [`MapReading::of`]).
     map_reading: Option<MapReading>,
+    /// The Monte Carlo the corrected method's orders ≥ 3 are fitted to, if given.
+    tally: Option<OrdersTally>,
 }
 
 impl SeaColour {
-    /// Compiles the programs and builds the targets and the scene's tables.
+    /// Compiles the programs and builds the targets and the scene's tables. Without a Monte
+    /// Carlo for the orders beyond the second, the corrected method renders orders 1 and 2
+    /// and refuses `--scattering all` ([`SeaColour::with_orders_tally`] gives it one).
     pub fn new(ctx: &Context, scene: &Scene) -> Result<SeaColour, crate::Error> {
-        SeaColour::build(ctx, scene, None)
+        SeaColour::build(ctx, scene, None, None)
+    }
+
+    /// As [`SeaColour::new`], with `tally` the Monte Carlo of the orders ≥ 3 that the
+    /// corrected method's table is fitted to (the CPU reference's,
+    /// `reference::sea_colour::orders_beyond_the_second`, as `Pipeline::new` gives it).
+    pub fn with_orders_tally(ctx: &Context, scene: &Scene, tally: OrdersTally) -> Result<SeaColour, crate::Error> {
+        SeaColour::build(ctx, scene, None, Some(tally))
     }
 
     /// The pipeline for `scene`, sharing with `old` what was built from the same inputs.
-    fn build(ctx: &Context, scene: &Scene, old: Option<&SeaColour>) -> Result<SeaColour, crate::Error> {
+    fn build(
+        ctx: &Context,
+        scene: &Scene,
+        old: Option<&SeaColour>,
+        tally: Option<OrdersTally>,
+    ) -> Result<SeaColour, crate::Error> {
         let t0 = Instant::now();
         check_scene(scene)?;
         let data = SceneData::build(ctx, scene, old.map(|o| &o.data))?;
         let precompute_ms = t0.elapsed().as_secs_f64() * 1e3;
         let map_reading = old.and_then(|o| o.map_reading);
         let reading = map_reading.unwrap_or(MapReading::of(scene.method));
-        let passes = Passes::new(ctx, scene, &data, reading, old.map(|o| &o.passes))?;
+        let passes = Passes::new(ctx, scene, &data, (reading, tally), old.map(|o| &o.passes))?;
         // The corrected method's table of the orders beyond the second is precomputation too.
         let precompute_ms = precompute_ms + passes.higher.table_ms;
         Ok(SeaColour {
@@ -123,6 +139,7 @@ impl SeaColour {
             passes,
             precompute_ms,
             map_reading,
+            tally,
         })
     }
 
@@ -210,7 +227,7 @@ impl SeaColour {
             p.integrate.run(ctx, &d.model.layout, (single, double), scattering)
         })?;
         if scattering.higher() {
-            let table = p.higher.table()?;
+            let table = p.higher.table(self.scene.method)?;
             timer.time(ctx, "orders beyond the second (corrected method)", || {
                 p.higher
                     .run(ctx, (table, gi), &d.model.layout, samples, p.integrate.target())
@@ -236,7 +253,7 @@ impl Section for SeaColour {
     /// Rebuilds the surface mesh and the CPU model, and of the tables, targets and programs
     /// only those whose inputs changed (the Eq. (1) program only with n_d, its `#define`).
     fn set_scene(&mut self, ctx: &Context, scene: &Scene) -> Result<(), crate::Error> {
-        *self = SeaColour::build(ctx, scene, Some(self))?;
+        *self = SeaColour::build(ctx, scene, Some(self), self.tally)?;
         Ok(())
     }
     fn draw(
