@@ -53,7 +53,7 @@ fn monte_carlo_mean(s: &Scene, paths: usize) -> (Vec<f64>, Vec<f64>) {
 /// without scattering: the surface reflection and nothing else).
 fn gpu_mean(s: &Scene, orders: Scattering) -> Vec<f64> {
     let ctx = common::ctx_on(BackendChoice::Auto);
-    let p = SeaColour::new(&ctx, s).unwrap();
+    let p = SeaColour::with_orders_tally(&ctx, s, waterlight::reference::sea_colour::orders_beyond_the_second).unwrap();
     let with = p.render(&ctx, orders, None).unwrap().spectral;
     let without = p.render(&ctx, Scattering::None, None).unwrap().spectral;
     let nb = s.bands.len();
@@ -120,6 +120,15 @@ fn all_orders_are_the_corrected_methods() {
         Err(e) => e.to_string(),
     };
     assert!(err.contains("corrected"), "{err}");
+    // A corrected section made without the Monte Carlo its table is fitted to says so.
+    let mut corrected = s.clone();
+    corrected.method = Method::Corrected;
+    let p = SeaColour::new(&ctx, &corrected).unwrap();
+    let err = match p.render(&ctx, Scattering::All, None) {
+        Ok(_) => panic!("a section without its Monte Carlo rendered --scattering all"),
+        Err(e) => e.to_string(),
+    };
+    assert!(err.contains("with_orders_tally"), "{err}");
     let err = Scattering::for_method(Some(Scattering::All), Method::Thesis)
         .unwrap_err()
         .to_string();
