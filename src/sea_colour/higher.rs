@@ -41,7 +41,7 @@ pub(super) const THETA_NODES: usize = 9;
 pub(super) const THETA_MAX: f32 = std::f32::consts::FRAC_PI_3;
 /// φ bins of the table over 2π (22.5° apart), centred at (j + ½) 2π / `PHI_BINS`.
 pub(super) const PHI_BINS: usize = 16;
-/// Monte Carlo paths per node and band (the cost: `notes/orders.md`).
+/// Monte Carlo paths per node and band (the cost: README, "The thesis and the corrected method").
 pub(super) const PATHS: usize = 2048;
 /// The table's sky split at most (θ × φ beams): the orders ≥ 3 of a diffuse sky do not
 /// resolve a finer one, and the Monte Carlo's cost is proportional to the beams.
