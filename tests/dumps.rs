@@ -90,27 +90,6 @@ fn three_sines() -> Scene {
     scene_file("underwater_three_sines")
 }
 
-/// The flux the surface mesh transmits per unit horizontal area: Σ E0 max(0, ω·n) T(θ) A over
-/// its facets (ω toward the sun, n the facet's unit normal, cos θ = ω·n, A its area), over the
-/// mesh's horizontal area; one band.
-fn transmitted_flux_per_area(scene: &Scene) -> f64 {
-    let light = waterlight::scene::lighting::Lighting::new(scene);
-    let bands = BandOptics::all(scene, &light);
-    let (mesh, _) = waterlight::underwater::volumes(scene, &bands, &light).unwrap();
-    let mut flux = 0.0f64;
-    for t in mesh.indices.chunks_exact(3) {
-        let [a, b, c] = [0, 1, 2].map(|i| mesh.positions[t[i] as usize]);
-        let an = 0.5 * (b - a).cross(c - a);
-        let cos = (an / an.length()).dot(light.sun_dir);
-        if cos > 0.0 {
-            let tr = 1.0 - fresnel_reflectance(cos, 1.0, bands[0].n);
-            flux += (bands[0].e_sun * cos * tr * an.length()) as f64;
-        }
-    }
-    let extent = mesh.max - mesh.min;
-    flux / (extent.x * extent.y) as f64
-}
-
 /// The area-averaged floor map of the three sines, its mean over one 8 m period (x in [−6, 2],
 /// y in [−4, 4], well inside the lit region: the light drifts ~1.9 m toward −x on its way
 /// down), is the flux the surface transmits per unit area, within 1% — with no translations of

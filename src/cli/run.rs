@@ -390,24 +390,22 @@ fn bench(
         names
     };
     // Every preset is loaded (its overrides checked) before the first is timed.
-    let methods: Vec<Option<crate::scene::Method>> = match methods {
-        [] => vec![None],
-        m => m.iter().copied().map(Some).collect(),
-    };
     let scenes = names
         .iter()
-        .flat_map(|n| methods.iter().map(move |&method| (n, method)))
-        .map(|(n, method)| {
+        .map(|n| {
             SceneArgs {
                 scene: n.clone(),
                 size: None,
                 defines: defines.to_vec(),
-                method: method.into_iter().collect(),
+                method: methods.to_vec(),
                 print_scene: false,
             }
-            .load()
+            .load_each()
         })
-        .collect::<Result<Vec<Scene>, Error>>()?;
+        .collect::<Result<Vec<Vec<Scene>>, Error>>()?
+        .into_iter()
+        .flatten()
+        .collect::<Vec<Scene>>();
     let ctx = Context::new_with(backend, profile)?;
     let mut rows = Vec::new();
     let bar = crate::kit::progress::Phase::start(scenes.len(), "bench", "presets");

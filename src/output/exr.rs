@@ -94,13 +94,18 @@ impl Batch {
     }
 }
 
+/// `path` opened for reading, or the error naming it.
+fn open(path: &Path) -> Result<File, OutputError> {
+    File::open(path).map_err(|source| OutputError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
 /// Reads the layer `name` (channels `name.R`, `name.G`, `name.B`, as
 /// [`Batch::exr_with_layers`] writes them) of the first part, as f32. Row 0 at the top.
 pub fn read_exr_layer(path: &Path, name: &str) -> Result<Image, OutputError> {
-    let file = File::open(path).map_err(|source| OutputError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let file = open(path)?;
     let result = read()
         .no_deep_data()
         .largest_resolution_level()
@@ -136,10 +141,7 @@ pub fn read_exr_layer(path: &Path, name: &str) -> Result<Image, OutputError> {
 /// f32) of the first layer that has them, at the largest resolution level.
 /// Other channels (e.g. alpha) are ignored. Row 0 at the top.
 pub fn read_exr(path: &Path) -> Result<Image, OutputError> {
-    let file = File::open(path).map_err(|source| OutputError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let file = open(path)?;
     let result = read()
         .no_deep_data()
         .largest_resolution_level()

@@ -184,3 +184,24 @@ macro_rules! assert_images {
 }
 #[allow(unused_imports)]
 pub(crate) use assert_images;
+
+/// The flux the surface mesh transmits per unit horizontal area: Σ E0 max(0, ω·n) T(θ) A over
+/// its facets (ω toward the sun, n the facet's unit normal, cos θ = ω·n, A its area), over the
+/// mesh's horizontal area; one band.
+pub fn transmitted_flux_per_area(scene: &Scene) -> f64 {
+    let light = waterlight::scene::lighting::Lighting::new(scene);
+    let bands = waterlight::water_light::BandOptics::all(scene, &light);
+    let (mesh, _) = waterlight::underwater::volumes(scene, &bands, &light).unwrap();
+    let mut flux = 0.0f64;
+    for t in mesh.indices.chunks_exact(3) {
+        let [a, b, c] = [0, 1, 2].map(|i| mesh.positions[t[i] as usize]);
+        let an = 0.5 * (b - a).cross(c - a);
+        let cos = (an / an.length()).dot(light.sun_dir);
+        if cos > 0.0 {
+            let tr = 1.0 - waterlight::optics::interface::fresnel_reflectance(cos, 1.0, bands[0].n);
+            flux += (bands[0].e_sun * cos * tr * an.length()) as f64;
+        }
+    }
+    let extent = mesh.max - mesh.min;
+    flux / (extent.x * extent.y) as f64
+}
